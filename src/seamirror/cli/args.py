@@ -1,0 +1,76 @@
+"""Argument parsing helpers shared by every subcommand: each error names the bad value."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+
+def _fail(msg: str) -> argparse.ArgumentTypeError:
+    return argparse.ArgumentTypeError(msg)
+
+
+def finite(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise _fail(f"not a number: {text!r}") from None
+    if not math.isfinite(value):
+        raise _fail(f"must be finite, not {text!r}")
+    return value
+
+
+def ranged(lo: float, hi: float, *, open_lo: bool = False, open_hi: bool = False):
+    """A float parser that accepts only lo..hi (open ends where asked)."""
+
+    def parse(text: str) -> float:
+        value = finite(text)
+        if value < lo or value > hi or (open_lo and value == lo) or (open_hi and value == hi):
+            left, right = "(" if open_lo else "[", ")" if open_hi else "]"
+            raise _fail(f"must be in {left}{lo:g}, {hi:g}{right}, not {text!r}")
+        return value
+
+    return parse
+
+
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise _fail(f"not an integer: {text!r}") from None
+    if value <= 0:
+        raise _fail(f"must be > 0, not {text!r}")
+    return value
+
+
+def nonnegative_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise _fail(f"not an integer: {text!r}") from None
+    if value < 0:
+        raise _fail(f"must be >= 0, not {text!r}")
+    return value
+
+
+def vec3(text: str) -> tuple[float, float, float]:
+    parts = text.split(",")
+    if len(parts) != 3:
+        raise _fail(f"must be X,Y,Z, not {text!r}")
+    try:
+        values = tuple(float(p) for p in parts)
+    except ValueError:
+        raise _fail(f"must be three numbers X,Y,Z, not {text!r}") from None
+    if not all(math.isfinite(v) for v in values):
+        raise _fail(f"must be finite, not {text!r}")
+    return values  # type: ignore[return-value]
+
+
+def size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(p) for p in text.lower().split("x"))
+    except ValueError:
+        raise _fail(f"must be WxH with both > 0, not {text!r}") from None
+    if w <= 0 or h <= 0 or w > 16384 or h > 16384:
+        raise _fail(f"must be WxH with both in 1..16384, not {text!r}")
+    return w, h

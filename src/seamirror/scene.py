@@ -1,0 +1,156 @@
+"""Scenes are plain data: camera, sun, sky, sea and render settings (no GL here).
+
+``Scene()`` is the built-in default scene; ``load_scene(path)`` reads the same fields from TOML
+(tables ``[camera]``, ``[sun]``, ``[sky]``, ``[sea]``, ``[render]``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .errors import SeamirrorError
+
+DEBUG_VIEWS = ("fresnel", "env", "etex", "normal", "bump")
+PIPELINES = ("classic",)
+
+
+@dataclass
+class Camera:
+    eye: tuple[float, float, float] = (0.0, 0.0, 6.0)  # metres; z is height above sea level
+    look_at: tuple[float, float, float] = (0.0, 400.0, -10.0)  # a little below the horizon
+    fov_deg: float = 50.0  # vertical field of view (gluPerspective)
+    width: int = 1280
+    height: int = 720
+
+    def validate(self) -> None:
+        for name in ("eye", "look_at"):
+            v = getattr(self, name)
+            if len(v) != 3 or not all(math.isfinite(c) for c in v):
+                raise SeamirrorError(f"camera {name} must be three finite numbers, not {v!r}")
+        if not (0.0 < self.fov_deg < 180.0) or not math.isfinite(self.fov_deg):
+            raise SeamirrorError(f"fov must be in (0, 180) degrees, not {self.fov_deg!r}")
+        if self.width <= 0 or self.height <= 0 or self.width > 16384 or self.height > 16384:
+            raise SeamirrorError(
+                f"size must be WxH with both in 1..16384, not {self.width}x{self.height}")
+        fwd = [b - a for a, b in zip(self.eye, self.look_at, strict=True)]
+        norm = math.sqrt(sum(c * c for c in fwd))
+        if norm == 0.0:
+            raise SeamirrorError(f"look-at must differ from eye, both are {self.eye!r}")
+        if math.hypot(fwd[0], fwd[1]) < 1e-4 * norm:
+            raise SeamirrorError(
+                f"look-at {self.look_at!r} is straight above or below eye {self.eye!r}: "
+                "the view direction must not be vertical (up is +Z)")
+
+
+@dataclass
+class Sun:
+    azimuth_deg: float = 10.0  # from north, clockwise toward east
+    elevation_deg: float = 14.0  # above the horizon
+
+    def validate(self) -> None:
+        if not math.isfinite(self.azimuth_deg):
+            raise SeamirrorError(f"sun azimuth must be finite, not {self.azimuth_deg!r}")
+        if not (-90.0 <= self.elevation_deg <= 90.0):
+            raise SeamirrorError(
+                f"sun elevation must be in [-90, 90] degrees, not {self.elevation_deg!r}")
+
+
+@dataclass
+class Sky:
+    env_path: str | None = None  # a polar map file (PNG, HDR, EXR) instead of the built-in sky
+    map_size: int = 512  # edge of the generated polar map, texels
+    exposure: float = 1.0  # multiplies linear radiance before the classic 8-bit tone curve
+    below_strength: float = 0.35  # brightness of the below-horizon grey reflection band
+    below_saturation: float = 0.25  # 0 = fully grey, 1 = the mirrored sky's own colours
+    below_tint: tuple[float, float, float] = (0.85, 0.95, 1.0)  # linear RGB multiplier
+    below_blend_deg: float = 3.0  # width of the smooth blend just below the horizon
+
+    def validate(self) -> None:
+        if not (16 <= self.map_size <= 8192):
+            raise SeamirrorError(f"map size must be in 16..8192, not {self.map_size!r}")
+        if not (self.exposure > 0.0 and math.isfinite(self.exposure)):
+            raise SeamirrorError(f"exposure must be > 0, not {self.exposure!r}")
+        if not (0.0 <= self.below_strength <= 1.0):
+            raise SeamirrorError(f"below strength must be in [0, 1], not {self.below_strength!r}")
+        if not (0.0 <= self.below_saturation <= 1.0):
+            raise SeamirrorError(
+                f"below saturation must be in [0, 1], not {self.below_saturation!r}")
+
+
+@dataclass
+class Sea:
+    calm: bool = False  # a flat mirror: no geometric waves and no bumps
+    wind_speed: float = 7.0  # m/s at 10 m
+    wind_direction_deg: float = 200.0  # where the wind blows FROM, clockwise from north
+    seed: int = 1
+
+    def validate(self) -> None:
+        if not (0.0 <= self.wind_speed <= 40.0):
+            raise SeamirrorError(f"wind speed must be in [0, 40] m/s, not {self.wind_speed!r}")
+        if not math.isfinite(self.wind_direction_deg):
+            raise SeamirrorError(
+                f"wind direction must be finite, not {self.wind_direction_deg!r}")
+        if self.seed < 0:
+            raise SeamirrorError(f"seed must be >= 0, not {self.seed!r}")
+
+
+@dataclass
+class RenderSettings:
+    pipeline: str = "classic"
+    debug_view: str | None = None  # one of DEBUG_VIEWS, or None for the final image
+    time: float = 0.0  # seconds of wave animation
+    merged: bool = True  # classic: passes 3 and 4 as one (DST_ALPHA, SRC_ALPHA) pass
+    grid: tuple[int, int] = (160, 120)  # projected sea grid, vertices across x down
+
+    def validate(self) -> None:
+        if self.pipeline not in PIPELINES:
+            raise SeamirrorError(
+                f"pipeline must be one of {', '.join(PIPELINES)}, not {self.pipeline!r}")
+        if self.debug_view is not None and self.debug_view not in DEBUG_VIEWS:
+            raise SeamirrorError(
+                f"debug view must be one of {', '.join(DEBUG_VIEWS)}, not {self.debug_view!r}")
+        if not math.isfinite(self.time):
+            raise SeamirrorError(f"time must be finite, not {self.time!r}")
+        if len(self.grid) != 2 or min(self.grid) < 2 or max(self.grid) > 2048:
+            raise SeamirrorError(f"grid must be two sizes in 2..2048, not {self.grid!r}")
+
+
+@dataclass
+class Scene:
+    camera: Camera = field(default_factory=Camera)
+    sun: Sun = field(default_factory=Sun)
+    sky: Sky = field(default_factory=Sky)
+    sea: Sea = field(default_factory=Sea)
+    render: RenderSettings = field(default_factory=RenderSettings)
+
+    def validate(self) -> Scene:
+        for part in (self.camera, self.sun, self.sky, self.sea, self.render):
+            part.validate()
+        return self
+
+
+def load_scene(path: str | Path) -> Scene:
+    """Read a scene from TOML; unknown tables or keys are errors, not silently ignored."""
+    import tomllib
+
+    p = Path(path)
+    try:
+        data = tomllib.loads(p.read_text())
+    except FileNotFoundError:
+        raise SeamirrorError(f"scene file not found: {str(p)!r}") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise SeamirrorError(f"scene file {str(p)!r} is not valid TOML: {exc}") from None
+    scene = Scene()
+    for table, values in data.items():
+        if table not in {f.name for f in dataclasses.fields(Scene)} or not isinstance(values, dict):
+            raise SeamirrorError(f"unknown scene table [{table}] in {str(p)!r}")
+        part = getattr(scene, table)
+        names = {f.name for f in dataclasses.fields(part)}
+        for key, value in values.items():
+            if key not in names:
+                raise SeamirrorError(f"unknown key {key!r} in [{table}] of {str(p)!r}")
+            setattr(part, key, tuple(value) if isinstance(value, list) else value)
+    return scene.validate()

@@ -1,0 +1,86 @@
+"""The below-horizon band: the seed's "modulated grey reflection of the sky".
+
+A reflected ray of a wavy sea can point below the horizon, i.e. back at the sea. Texels with
+z < 0 get the map's own sky at the mirrored direction (x, y, -z), sampled bilinearly, then
+    band = strength * tint * (grey + saturation * (sky - grey)),  grey = Rec.709 luminance
+blended in over ``blend_deg`` below the horizon with a smoothstep, starting from the unmodified
+mirrored sky, which equals the sky at the horizon itself: the map is continuous there.
+It works on any finished polar map, so sky models and HDRIs share it. Defaults: ``scene.Sky``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import mapping
+
+# Rec. 709 / sRGB luminance weights of linear R, G, B.
+LUMA = np.array([0.2126, 0.7152, 0.0722], dtype=np.float32)
+
+
+@dataclass(frozen=True)
+class BelowParams:
+    strength: float = 0.35  # brightness of the band relative to the mirrored sky
+    saturation: float = 0.25  # 0 = grey, 1 = the mirrored sky's own colours
+    tint: tuple[float, float, float] = (0.85, 0.95, 1.0)  # linear RGB multiplier
+    blend_deg: float = 3.0  # smoothstep width just below the horizon, degrees
+
+    @classmethod
+    def from_sky(cls, sky) -> BelowParams:
+        """The band parameters of a ``scene.Sky`` (its below_* fields)."""
+        return cls(float(sky.below_strength), float(sky.below_saturation),
+                   tuple(float(c) for c in sky.below_tint), float(sky.below_blend_deg))
+
+
+def as_params(below) -> BelowParams:
+    """Accept a BelowParams, a scene.Sky, or None (the defaults)."""
+    if below is None:
+        return BelowParams()
+    if isinstance(below, BelowParams):
+        return below
+    return BelowParams.from_sky(below)
+
+
+def sample_bilinear(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
+    """Bilinear samples (..., C) of an image-order map at texture coordinates uv (..., 2).
+
+    Coordinates are clamped to the texel centres at the border (GL's CLAMP_TO_EDGE).
+    """
+    n = image.shape[0]
+    px = mapping.uv_to_pixel(uv, n)
+    col = np.clip(px[..., 0], 0.0, n - 1.0)
+    row = np.clip(px[..., 1], 0.0, n - 1.0)
+    c0 = np.minimum(col.astype(np.intp), n - 2)
+    r0 = np.minimum(row.astype(np.intp), n - 2)
+    fc = (col - c0).astype(np.float32)[..., None]
+    fr = (row - r0).astype(np.float32)[..., None]
+    top = image[r0, c0] * (1 - fc) + image[r0, c0 + 1] * fc
+    bottom = image[r0 + 1, c0] * (1 - fc) + image[r0 + 1, c0 + 1] * fc
+    return top * (1 - fr) + bottom * fr
+
+
+def smoothstep(x: np.ndarray) -> np.ndarray:
+    x = np.clip(x, 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+def apply_below(radiance: np.ndarray, k: float = mapping.POLAR.k, below=None) -> np.ndarray:
+    """A copy of the (N, N, 3) map with the below-horizon band filled in (float32)."""
+    p = as_params(below)
+    n = radiance.shape[0]
+    src = np.asarray(radiance, dtype=np.float32)
+    out = src.copy()
+    dirs = mapping.texel_directions(n, k)
+    mask = dirs[..., 2] < 0.0
+    d = dirs[mask]
+    mirrored = d * np.array([1.0, 1.0, -1.0])
+    sky = sample_bilinear(src, mapping.polar_uv(mirrored, k))
+    grey = (sky @ LUMA)[..., None]
+    band = p.strength * np.asarray(p.tint, dtype=np.float32) * (grey + p.saturation * (sky - grey))
+    depth = np.degrees(np.arcsin(-d[:, 2]))
+    w = smoothstep(depth / p.blend_deg) if p.blend_deg > 0 else np.ones_like(depth)
+    w = w.astype(np.float32)[:, None]
+    out[mask] = (1.0 - w) * sky + w * band
+    return out

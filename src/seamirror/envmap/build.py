@@ -1,0 +1,111 @@
+"""Building finished polar maps: the Preetham sky (with sun disc) or an HDRI panorama.
+
+Map radiance unit: 1.0 = KCD_PER_UNIT kcd/m^2 of luminance, chosen so that exposure 1 through
+``classic.tone_map`` shows a clear day sky at mid grey-blue, not white.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..constants import POLAR
+from ..errors import SeamirrorError
+from . import mapping, preetham
+from .below import apply_below
+from .classic import SUN_RADIUS, disc_visible_fraction
+from .polarmap import PolarEnvMap
+
+# Luminance of map value 1.0, kcd/m^2 (a clear sky's zenith at sun elevation 45 deg is ~7).
+KCD_PER_UNIT = 20.0
+# Sub-samples per texel edge when measuring the sun disc's coverage of its texels.
+DISC_SUPERSAMPLE = 16
+
+
+def check_size(size: int) -> int:
+    if not (isinstance(size, (int, np.integer)) and 16 <= size <= 8192):
+        raise SeamirrorError(f"map size must be an integer in 16..8192, not {size!r}")
+    return int(size)
+
+
+def disc_coverage(n: int, k: float, sun_dir: np.ndarray, radius: float = SUN_RADIUS):
+    """Texels touched by the disc and the disc's solid angle inside each one (above z = 0).
+
+    Returns (rows, cols, omega): each texel is sub-sampled DISC_SUPERSAMPLE^2 times and each
+    sub-sample weighted by its own solid angle, then the total is rescaled to the exact
+    2 pi (1 - cos R) times the visible fraction, so the disc's energy is right at any size.
+    """
+    s = np.asarray(sun_dir, dtype=np.float64) / np.linalg.norm(sun_dir)
+    visible = disc_visible_fraction(math.asin(float(np.clip(s[2], -1.0, 1.0))), radius)
+    if visible <= 0.0:
+        return np.zeros(0, np.intp), np.zeros(0, np.intp), np.zeros(0)
+    col, row = mapping.uv_to_pixel(mapping.polar_uv(s, k), n)
+    theta = math.acos(float(np.clip(s[2], -1.0, 1.0)))
+    stretch = theta / math.sin(theta) if theta > 1e-6 else 1.0  # tangential texels shrink
+    half = int(math.ceil(radius * n * k * stretch)) + 2
+    rows = np.arange(max(int(round(row)) - half, 0), min(int(round(row)) + half + 1, n))
+    cols = np.arange(max(int(round(col)) - half, 0), min(int(round(col)) + half + 1, n))
+    m = DISC_SUPERSAMPLE
+    sub = (np.arange(m) + 0.5) / m
+    # uv of every sub-sample: s = (i + a) / n, t = 1 - (j + b) / n
+    su = (cols[:, None] + sub[None, :]).reshape(-1) / n
+    tv = 1.0 - (rows[:, None] + sub[None, :]).reshape(-1) / n
+    uu, vv = np.meshgrid(su, tv)
+    dirs = mapping.polar_dir(np.stack([uu, vv], axis=-1), k)
+    th = np.hypot(uu - 0.5, vv - 0.5) / k
+    w = np.sinc(th / np.pi) / (k * k * n * n * m * m)  # solid angle of each sub-sample
+    inside = (np.einsum("...i,i->...", dirs, s) >= math.cos(radius)) & (dirs[..., 2] > 0)
+    omega = (w * inside).reshape(len(rows), m, len(cols), m).sum(axis=(1, 3))
+    total = omega.sum()
+    if total <= 0.0:
+        return np.zeros(0, np.intp), np.zeros(0, np.intp), np.zeros(0)
+    omega *= 2.0 * math.pi * (1.0 - math.cos(radius)) * visible / total
+    rr, cc = np.meshgrid(rows, cols, indexing="ij")
+    keep = omega > 0
+    return rr[keep], cc[keep], omega[keep]
+
+
+def add_sun_disc(radiance: np.ndarray, k: float, sun_dir: np.ndarray,
+                 sun_rgb: np.ndarray) -> None:
+    """Add a disc of radiance sun_rgb so that sum(texel * solid angle) is the disc's energy."""
+    n = radiance.shape[0]
+    rows, cols, omega = disc_coverage(n, k, sun_dir)
+    if len(rows):
+        texel_omega = mapping.texel_solid_angle(n, k)[rows, cols]
+        radiance[rows, cols] += (omega / texel_omega)[:, None] * sun_rgb[None, :]
+
+
+def sky_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: float = 3.0,
+            size: int = POLAR.size, below=None, k: float = POLAR.k) -> PolarEnvMap:
+    """The Preetham clear sky with the sun disc, in the polar layout, below band filled in.
+
+    ``below``: a scene.Sky (its below_* fields), a below.BelowParams, or None for defaults.
+    Radiance unit: KCD_PER_UNIT kcd/m^2. With the sun below the horizon the dome uses the
+    clamped sun of ``preetham.SKY_MIN_ELEVATION_DEG`` and no disc is drawn.
+    """
+    n = check_size(size)
+    for name, v in (("azimuth", sun_azimuth_deg), ("elevation", sun_elevation_deg)):
+        if not math.isfinite(v):
+            raise SeamirrorError(f"sun {name} must be finite, not {v!r}")
+    if not -90.0 <= sun_elevation_deg <= 90.0:
+        raise SeamirrorError(f"sun elevation must be in [-90, 90], not {sun_elevation_deg!r}")
+    preetham.check_turbidity(turbidity)
+    sun = mapping.direction(sun_azimuth_deg, sun_elevation_deg)
+    dirs = mapping.texel_directions(n, k).astype(np.float32)
+    rad = preetham.sky_radiance(dirs, sun, turbidity) * np.float32(1.0 / KCD_PER_UNIT)
+    rad = apply_below(rad, k, below)  # before the disc: the band mirrors sky, not sun
+    sun_rgb = preetham.sun_radiance(sun_elevation_deg, turbidity) / KCD_PER_UNIT
+    add_sun_disc(rad, k, sun, sun_rgb)
+    return PolarEnvMap(radiance=rad.astype(np.float32), k=k, sun_direction=sun)
+
+
+def panorama_map(path: str | Path, size: int = POLAR.size, rotate_deg: float = 0.0,
+                 below=None, k: float = POLAR.k) -> PolarEnvMap:
+    """An equirectangular HDRI resampled into the polar layout (see ``hdri``), band applied."""
+    from .hdri import import_panorama
+
+    env = import_panorama(path, check_size(size), rotate_deg=rotate_deg, k=k)
+    env.radiance = apply_below(env.radiance, k, below)
+    return env

@@ -1,0 +1,8 @@
+"""seamirror: real-time sea surfaces as a rippled Fresnel mirror of a world-space polar map."""
+
+from .scene import Camera, RenderSettings, Scene, Sea, Sky, Sun, load_scene
+from .session import Session, render
+
+__all__ = ["Camera", "RenderSettings", "Scene", "Sea", "Session", "Sky", "Sun", "load_scene",
+           "render"]
+__version__ = "0.1.0"

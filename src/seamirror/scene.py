@@ -35,6 +35,8 @@ class Camera:
         if self.width <= 0 or self.height <= 0 or self.width > 16384 or self.height > 16384:
             raise SeamirrorError(
                 f"size must be WxH with both in 1..16384, not {self.width}x{self.height}")
+        if self.eye[2] < 0.1:
+            raise SeamirrorError(f"eye must be >= 0.1 m above the sea, not z = {self.eye[2]!r}")
         fwd = [b - a for a, b in zip(self.eye, self.look_at, strict=True)]
         norm = math.sqrt(sum(c * c for c in fwd))
         if norm == 0.0:

@@ -1,0 +1,96 @@
+"""From a scene to pixels: builds the environment map and the sea once, then renders frames.
+
+A ``Session`` keeps its GL objects between frames (animation, benchmarks, the viewer): moving the
+eye or advancing time never rebuilds the environment map.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from .camera import view_projection
+from .envmap.classic import to_classic_rgba
+from .envmap.mapping import direction
+from .envmap.polarmap import PolarEnvMap, load_polar_map
+from .scene import Camera, Scene
+from .sea.frame import mean_square_slope, sea_frame
+from .waves.model import WaveModel
+
+
+def build_environment(scene: Scene) -> PolarEnvMap:
+    """The scene's polar map: the user's file, or the built-in physical sky."""
+    sun = direction(scene.sun.azimuth_deg, scene.sun.elevation_deg)
+    if scene.sky.env_path:
+        env = load_polar_map(scene.sky.env_path)
+        if env.sun_direction is None:
+            env.sun_direction = sun
+        return env
+    from .envmap.build import sky_map
+
+    return sky_map(scene.sun.azimuth_deg, scene.sun.elevation_deg, size=scene.sky.map_size,
+                   below=scene.sky)
+
+
+def build_waves(scene: Scene) -> WaveModel | None:
+    if scene.sea.calm:
+        return None
+    from .waves.sines import default_sines
+
+    return default_sines()
+
+
+class Session:
+    """Renders frames of one scene; change ``camera`` or the time freely between frames."""
+
+    def __init__(self, scene: Scene, ctx=None):
+        from .gl.classic import ClassicRenderer
+        from .gl.context import get_context
+
+        self.scene = scene.validate()
+        self.ctx = ctx or get_context()
+        self.env = build_environment(scene)
+        self.waves = build_waves(scene)
+        mss = self.waves.mss_residual if self.waves is not None else 0.0
+        if self.waves is not None:
+            mss += mean_square_slope(self.waves.bump_tile(0.0))  # the lookup ignores bumps
+        self.env_rgba = to_classic_rgba(self.env, mss, scene.sky.exposure)
+        cam = scene.camera
+        self.renderer = ClassicRenderer(self.ctx, cam.width, cam.height, self.env_rgba,
+                                        k=self.env.k)
+
+    @property
+    def camera(self) -> Camera:
+        return self.scene.camera
+
+    def move_camera(self, **changes) -> None:
+        """Change eye, look_at or fov (the image size is fixed for a session)."""
+        cam = dataclasses.replace(self.scene.camera, **changes)
+        if (cam.width, cam.height) != (self.camera.width, self.camera.height):
+            raise ValueError("a session's image size is fixed; start a new session")
+        cam.validate()
+        self.scene = dataclasses.replace(self.scene, camera=cam)
+
+    def frame(self, t: float | None = None, *, last_pass: int | None = None,
+              debug_view: str | None = None, sky: bool = True) -> np.ndarray:
+        """(H, W, 4) uint8 framebuffer at time t (default: the scene's time)."""
+        settings = self.scene.render
+        t = settings.time if t is None else t
+        sea = sea_frame(self.camera, settings.grid, self.waves, t)
+        view = debug_view if debug_view is not None else settings.debug_view
+        return self.renderer.draw(sea, view_projection(self.camera), self.camera.eye,
+                                  merged=settings.merged, last_pass=last_pass, sky=sky,
+                                  debug_view=view)
+
+    def close(self) -> None:
+        self.renderer.release()
+
+
+def render(scene: Scene | None = None) -> np.ndarray:
+    """Render one still: an (H, W, 3) uint8 array (sRGB-looking display values, row 0 on top)."""
+    session = Session(scene if scene is not None else Scene())
+    try:
+        return np.ascontiguousarray(session.frame()[..., :3])
+    finally:
+        session.close()

@@ -1,0 +1,67 @@
+"""The per-vertex stage (the seed's ``Etex``): reflection -> polar (s, t), exact Fresnel, and the
+emboss shift delta. NumPy twin of ``gl/shaders/stage.glsl``.
+
+Emboss: cos_i of the bump-perturbed normal is, to first order, c - G . grad h with
+G = N_z (E_xy - c N_xy) (for a surface z = H + h with unit normal N and E toward the eye). The
+bump image stores b = 0.5 + h * scale, sampled at u = P_xy / L, so
+g (b(u) - b(u + delta)) ~= -g scale L grad h . delta. Choosing
+delta = -|dF/dc| G / (g scale L) makes F_v + g (b(u) - b(u + delta)) equal the exact Fresnel of the
+perturbed normal to first order; delta points away from the eye, so the subtracted image appears
+shifted toward the viewer (the seed's "perturbation towards the eye").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..constants import OPTICS, POLAR
+from ..envmap.mapping import polar_uv
+from .fresnel import fresnel, fresnel_dcos
+
+
+@dataclass(frozen=True)
+class Emboss:
+    gain: float = 0.25  # g: weight of the bump image in passes 1 and 2 (keeps F + g b <= 1 mostly)
+    scale: float = 0.0  # b = 0.5 + h * scale (1/m); 0 means no bumps
+    tile_m: float = 1.0  # L, metres of sea per bump tile
+    max_shift: float = 0.02  # |delta| cap in texture units: first order holds for small shifts
+
+    def as_vec4(self) -> tuple[float, float, float, float]:
+        return (self.gain, self.scale, self.tile_m, self.max_shift)
+
+
+def reflect(v: np.ndarray, n: np.ndarray) -> np.ndarray:
+    return v - 2.0 * np.sum(v * n, axis=-1, keepdims=True) * n
+
+
+def emboss_shift(normal: np.ndarray, to_eye: np.ndarray, cos_i: np.ndarray, dfdc: np.ndarray,
+                 emboss: Emboss) -> np.ndarray:
+    """delta (..., 2) in bump texture units, capped at ``emboss.max_shift``."""
+    if emboss.scale == 0.0:
+        return np.zeros(normal.shape[:-1] + (2,))
+    g_vec = normal[..., 2:3] * (to_eye[..., :2] - cos_i[..., None] * normal[..., :2])
+    delta = -np.abs(dfdc)[..., None] * g_vec / (emboss.gain * emboss.scale * emboss.tile_m)
+    length = np.linalg.norm(delta, axis=-1, keepdims=True)
+    return delta * np.minimum(1.0, emboss.max_shift / np.maximum(length, 1e-30))
+
+
+def vertex_stage(position: np.ndarray, normal: np.ndarray, eye, *, k: float = POLAR.k,
+                 ior: float = OPTICS.water_ior, emboss: Emboss = Emboss()) -> dict[str, np.ndarray]:
+    """Per-vertex quantities for positions and unit normals (N, 3)."""
+    p = np.asarray(position, dtype=np.float64)
+    n = np.asarray(normal, dtype=np.float64)
+    v = p - np.asarray(eye, dtype=np.float64)
+    v /= np.linalg.norm(v, axis=-1, keepdims=True)
+    r = reflect(v, n)
+    cos_i = np.clip(-np.sum(v * n, axis=-1), 0.0, 1.0)
+    dfdc = fresnel_dcos(cos_i, ior)
+    return {
+        "reflect": r,
+        "etex": polar_uv(r, k),
+        "cos_i": cos_i,
+        "fresnel": fresnel(cos_i, ior),
+        "bump_uv": p[:, :2] / emboss.tile_m,
+        "delta": emboss_shift(n, -v, cos_i, dfdc, emboss),
+    }

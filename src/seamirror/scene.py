@@ -64,6 +64,7 @@ class Sun:
 class Sky:
     env_path: str | None = None  # a polar map file (PNG, HDR, EXR) instead of the built-in sky
     map_size: int = 512  # edge of the generated polar map, texels
+    turbidity: float = 3.0  # Preetham haze: 2 = very clear, 3 = clear day, 6+ = hazy
     exposure: float = 1.0  # multiplies linear radiance before the classic 8-bit tone curve
     below_strength: float = 0.35  # brightness of the below-horizon grey reflection band
     below_saturation: float = 0.25  # 0 = fully grey, 1 = the mirrored sky's own colours
@@ -73,6 +74,9 @@ class Sky:
     def validate(self) -> None:
         if not (16 <= self.map_size <= 8192):
             raise SeamirrorError(f"map size must be in 16..8192, not {self.map_size!r}")
+        from .envmap.preetham import check_turbidity
+
+        check_turbidity(self.turbidity)
         if not (self.exposure > 0.0 and math.isfinite(self.exposure)):
             raise SeamirrorError(f"exposure must be > 0, not {self.exposure!r}")
         if not (0.0 <= self.below_strength <= 1.0):

@@ -29,8 +29,8 @@ def build_environment(scene: Scene) -> PolarEnvMap:
         return env
     from .envmap.build import sky_map
 
-    return sky_map(scene.sun.azimuth_deg, scene.sun.elevation_deg, size=scene.sky.map_size,
-                   below=scene.sky)
+    return sky_map(scene.sun.azimuth_deg, scene.sun.elevation_deg,
+                   turbidity=scene.sky.turbidity, size=scene.sky.map_size, below=scene.sky)
 
 
 def build_waves(scene: Scene) -> WaveModel | None:

@@ -18,6 +18,7 @@ from .shaders import source
 from .textures import bump_texture, polar_texture, update_bump
 
 PASS_NAMES = {
+    0: "per-vertex Fresnel",
     1: "Fresnel + bump elevation",
     2: "- shifted bump",
     3: "x environment",
@@ -38,7 +39,7 @@ class ClassicRenderer:
         vert = source("sea.vert")
         self.passes = {p: ctx.program(vertex_shader=vert,
                                       fragment_shader=source("classic.frag", {"PASS": p}))
-                       for p in PASS_NAMES}
+                       for p in range(1, 6)}
         self.debug = ctx.program(vertex_shader=vert, fragment_shader=source("debug.frag"))
         self.sky = ctx.program(vertex_shader=source("sky.vert"), fragment_shader=source("sky.frag"))
         self.sky_vao = ctx.vertex_array(self.sky, [])
@@ -115,8 +116,9 @@ class ClassicRenderer:
              debug_view: str | None = None) -> np.ndarray:
         """Render and read back (H, W, 4) uint8, row 0 at the top.
 
-        ``last_pass`` stops after that pass (for the seed's image sequence); ``debug_view``
-        replaces the passes by one linear quantity.
+        ``last_pass`` stops after that pass (for the seed's image sequence; 0 draws pass 1 with
+        no bump, the per-vertex Fresnel alone); ``debug_view`` replaces the passes by one linear
+        quantity.
         """
         ctx = self.ctx
         self.fbo.use()
@@ -127,7 +129,7 @@ class ClassicRenderer:
         sequence = [5] if merged else [3, 4]
         sequence = [1, 2, *sequence] if debug_view is None else []
         if last_pass is not None:
-            sequence = [p for p in sequence if p <= last_pass]
+            sequence = [p for p in sequence if p <= max(last_pass, 1)]
         if frame is not None and len(frame.indices):
             self._set_sea(frame)
             self.bump.use(0)
@@ -140,6 +142,8 @@ class ClassicRenderer:
             for i, p in enumerate(sequence):
                 prog = self.passes[p]
                 self._uniforms(prog, mvp, eye, frame.emboss)
+                if last_pass == 0:
+                    prog["u_gain"].value = 0.0
                 self._blend(p)
                 self._vao(prog).render(moderngl.TRIANGLES, self._index_count)
                 if i == 0:

@@ -1,0 +1,38 @@
+"""``seamirror bench``: steady-state frame times of each pipeline."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from . import args as a
+from .scene_args import add_scene_options, scene_from_args
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("bench", help="measure frame times (median, 90th percentile)",
+                       description="Render an animation of the scene with each pipeline after a "
+                       "warm-up and report the median and 90th percentile frame time. Each frame "
+                       "updates the waves, draws every pass and reads the pixels back.")
+    p.add_argument("--frames", type=a.positive_int, default=40,
+                   help="frames timed per pipeline after 5 warm-up frames (default 40)")
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    add_scene_options(p)
+    p.set_defaults(func=run)
+
+
+def run(ns: argparse.Namespace) -> int:
+    from ..bench import run_all
+
+    report = run_all(scene_from_args(ns), ns.frames)
+    if ns.json:
+        print(json.dumps(report, indent=2))
+        return 0
+    m = report["machine"]
+    print(f"{m['gl']['renderer']} | {m['gl']['version']} | {m['cpus']} CPUs | {m['platform']}")
+    for r in report["results"]:
+        print(f"{r['pipeline']:>10} {r['width']}x{r['height']}  median {r['ms_median']:8.2f} ms"
+              f"  p90 {r['ms_p90']:8.2f} ms  ({r['frames']} frames)")
+    for extra in report.get("extras", []):
+        print(f"{extra['name']:>40}  median {extra['ms_median']:8.2f} ms")
+    return 0

@@ -1,0 +1,78 @@
+"""``seamirror passes``: the seed's image sequence, one PNG per pass and a contact sheet."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import SeamirrorError
+from ..output import write_png
+from .scene_args import add_scene_options, scene_from_args
+
+# (file stem, label, last pass, merged, sky): the framebuffer after each pass of DESIGN.md sec. 4
+STEPS = (
+    ("1_fresnel", "1  per-vertex Fresnel", 0, False, False),
+    ("2_plus_bump", "2  + bump elevation (pass 1, GL_ADD)", 1, False, False),
+    ("3_minus_shifted_bump", "3  - bump shifted toward the eye", 2, False, False),
+    ("4_times_environment", "4  x environment map", 3, False, False),
+    ("5_plus_sun", "5  + environment-mapped sun", 4, False, False),
+    ("6_merged", "6  passes 3+4 merged (DST_ALPHA, SRC_ALPHA)", 5, True, False),
+    ("7_final", "7  final, with the sky", None, True, True),
+)
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("passes", help="write the framebuffer after each classic pass",
+                       description="Write the seed's image sequence: the 8-bit framebuffer after "
+                       "each pass of the classic pipeline, then a labelled contact sheet.")
+    p.add_argument("-o", "--output", required=True, metavar="DIR",
+                   help="folder for the images (created if missing)")
+    add_scene_options(p)
+    p.set_defaults(func=run)
+
+
+def contact_sheet(images: list[np.ndarray], labels: list[str], columns: int = 3) -> np.ndarray:
+    """Thumbnails of ``images`` in a grid, each captioned with its label."""
+    from PIL import Image, ImageDraw
+
+    h, w = images[0].shape[:2]
+    tw = 480
+    th = round(h * tw / w)
+    cap = 22
+    rows = -(-len(images) // columns)
+    sheet = Image.new("RGB", (columns * tw, rows * (th + cap)), (24, 24, 24))
+    draw = ImageDraw.Draw(sheet)
+    for i, (img, label) in enumerate(zip(images, labels, strict=True)):
+        x, y = (i % columns) * tw, (i // columns) * (th + cap)
+        sheet.paste(Image.fromarray(img).resize((tw, th), Image.LANCZOS), (x, y + cap))
+        draw.text((x + 6, y + 5), label, fill=(235, 235, 235))
+    return np.asarray(sheet)
+
+
+def run(ns: argparse.Namespace) -> int:
+    from ..session import Session
+
+    out = Path(ns.output)
+    if out.exists() and not out.is_dir():
+        raise SeamirrorError(f"output must be a folder, not the file {ns.output!r}")
+    scene = scene_from_args(ns)
+    if scene.render.debug_view:
+        raise SeamirrorError(
+            f"passes shows the real passes, not --debug-view {scene.render.debug_view!r}")
+    session = Session(scene)
+    images = []
+    try:
+        for _, _, last, merged, sky in STEPS:
+            session.scene.render = dataclasses.replace(session.scene.render, merged=merged)
+            images.append(np.ascontiguousarray(session.frame(last_pass=last, sky=sky)[..., :3]))
+    finally:
+        session.close()
+    out.mkdir(parents=True, exist_ok=True)
+    for (stem, *_), img in zip(STEPS, images, strict=True):
+        write_png(out / f"{stem}.png", img)
+    write_png(out / "passes_sheet.png", contact_sheet(images, [s[1] for s in STEPS]))
+    print(f"wrote {len(STEPS)} pass images and passes_sheet.png to {out}")
+    return 0

@@ -1,0 +1,33 @@
+"""``seamirror render``: one still image."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from ..output import write_png
+from .scene_args import add_scene_options, scene_from_args
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("render", help="render a still image (PNG)",
+                       description="Render one still of the scene to an 8-bit PNG.")
+    p.add_argument("-o", "--output", default="ocean.png", metavar="FILE",
+                   help="output PNG (default ocean.png); written only when complete")
+    add_scene_options(p)
+    p.set_defaults(func=run)
+
+
+def run(ns: argparse.Namespace) -> int:
+    from ..errors import SeamirrorError
+    from ..session import render
+
+    out = Path(ns.output)
+    if out.suffix.lower() != ".png":
+        raise SeamirrorError(f"output must be a .png file, not {ns.output!r}")
+    if not (out.parent if str(out.parent) else Path(".")).is_dir():
+        raise SeamirrorError(f"output folder does not exist: {str(out.parent)!r}")
+    image = render(scene_from_args(ns))
+    write_png(out, image)
+    print(f"wrote {out} ({image.shape[1]}x{image.shape[0]})")
+    return 0

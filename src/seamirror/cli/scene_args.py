@@ -1,0 +1,111 @@
+"""Scene options shared by render, passes, bench and animate: argparse -> Scene."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+from datetime import datetime, timezone
+
+from ..errors import SeamirrorError
+from ..scene import DEBUG_VIEWS, PIPELINES, Scene, load_scene
+from . import args as a
+
+
+def time_or_date(text: str) -> float | datetime:
+    """``--time``: seconds of wave animation, or an ISO-8601 UTC instant that places the sun."""
+    try:
+        return a.finite(text)
+    except argparse.ArgumentTypeError:
+        pass
+    try:
+        when = datetime.fromisoformat(text.replace("Z", "+00:00"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"must be seconds or an ISO-8601 time like 2026-06-21T12:00:00Z, not {text!r}"
+        ) from None
+    if when.tzinfo is None:
+        raise argparse.ArgumentTypeError(f"needs a time zone (Z for UTC), not {text!r}")
+    return when.astimezone(timezone.utc)
+
+
+def add_scene_options(p: argparse.ArgumentParser) -> None:
+    d = Scene()
+    p.add_argument("--scene", metavar="TOML", help="start from a scene file (tables [camera], "
+                   "[sun], [sky], [sea], [render]); the options below override it")
+    p.add_argument("--size", type=a.size, metavar="WxH",
+                   help=f"image size (default {d.camera.width}x{d.camera.height})")
+    p.add_argument("--pipeline", choices=PIPELINES, help="rendering pipeline (default classic)")
+    p.add_argument("--eye", type=a.vec3, metavar="X,Y,Z",
+                   help="eye position in metres, Z up (default "
+                   f"{','.join(map(str, d.camera.eye))})")
+    p.add_argument("--look-at", type=a.vec3, metavar="X,Y,Z",
+                   help="point the camera looks at (default "
+                   f"{','.join(map(str, d.camera.look_at))})")
+    p.add_argument("--fov", type=a.ranged(0, 180, open_lo=True, open_hi=True), metavar="DEG",
+                   help=f"vertical field of view in degrees (default {d.camera.fov_deg:g})")
+    p.add_argument("--time", type=time_or_date, metavar="SECONDS|UTC",
+                   help="seconds of wave animation (default 0), or an ISO-8601 UTC time that "
+                   "places the sun together with --lat and --lon")
+    p.add_argument("--lat", type=a.ranged(-90, 90), metavar="DEG",
+                   help="latitude for the sun position, degrees north")
+    p.add_argument("--lon", type=a.ranged(-180, 180), metavar="DEG",
+                   help="longitude for the sun position, degrees east")
+    p.add_argument("--sun-elevation", type=a.ranged(-90, 90), metavar="DEG",
+                   help=f"sun elevation above the horizon (default {d.sun.elevation_deg:g})")
+    p.add_argument("--sun-azimuth", type=a.finite, metavar="DEG",
+                   help=f"sun azimuth, clockwise from north (default {d.sun.azimuth_deg:g})")
+    p.add_argument("--turbidity", type=a.finite, metavar="T",
+                   help=f"sky haze, Preetham turbidity (default {d.sky.turbidity:g})")
+    p.add_argument("--env", metavar="FILE", help="use this polar environment map (PNG, HDR, EXR, "
+                   "e.g. written by 'seamirror envmap') instead of the built-in sky")
+    p.add_argument("--exposure", type=a.ranged(0, 1e6, open_lo=True),
+                   help="exposure of an HDR map before the 8-bit tone curve (default 1)")
+    p.add_argument("--calm", action="store_true", help="a flat sea: no geometric waves, no bumps")
+    p.add_argument("--wind", type=a.ranged(0, 40), metavar="M/S",
+                   help=f"wind speed at 10 m (default {d.sea.wind_speed:g})")
+    p.add_argument("--wind-direction", type=a.finite, metavar="DEG",
+                   help="direction the wind blows from, clockwise from north "
+                   f"(default {d.sea.wind_direction_deg:g})")
+    p.add_argument("--seed", type=a.nonnegative_int, help=f"wave seed (default {d.sea.seed})")
+    p.add_argument("--grid", type=a.size, metavar="COLSxROWS",
+                   help="projected sea grid, vertices across and down (default "
+                   f"{'x'.join(map(str, d.render.grid))})")
+    p.add_argument("--unmerged", action="store_true",
+                   help="classic: draw environment and sun as two passes instead of one merged")
+    p.add_argument("--debug-view", choices=DEBUG_VIEWS,
+                   help="write one linear quantity (value x 255) instead of the image")
+
+
+def _set(obj, **changes):
+    return dataclasses.replace(obj, **{k: v for k, v in changes.items() if v is not None})
+
+
+def scene_from_args(ns: argparse.Namespace) -> Scene:
+    scene = load_scene(ns.scene) if ns.scene else Scene()
+    width, height = ns.size if ns.size else (None, None)
+    cam = _set(scene.camera, eye=ns.eye, look_at=ns.look_at, fov_deg=ns.fov, width=width,
+               height=height)
+    seconds = ns.time if isinstance(ns.time, float) else None
+    sun = _set(scene.sun, azimuth_deg=ns.sun_azimuth, elevation_deg=ns.sun_elevation)
+    if isinstance(ns.time, datetime) or ns.lat is not None or ns.lon is not None:
+        sun = _sun_from_date(ns)
+    sky = _set(scene.sky, env_path=ns.env, turbidity=ns.turbidity, exposure=ns.exposure)
+    sea = _set(scene.sea, wind_speed=ns.wind, wind_direction_deg=ns.wind_direction,
+               seed=ns.seed, calm=True if ns.calm else None)
+    render = _set(scene.render, pipeline=ns.pipeline, time=seconds, grid=ns.grid,
+                  debug_view=ns.debug_view, merged=False if ns.unmerged else None)
+    return Scene(cam, sun, sky, sea, render).validate()
+
+
+def _sun_from_date(ns: argparse.Namespace):
+    from ..envmap.sunpos import sun_position
+    from ..scene import Sun
+
+    if not isinstance(ns.time, datetime) or ns.lat is None or ns.lon is None:
+        raise SeamirrorError("the sun from a date needs all of --time UTC, --lat and --lon, "
+                             f"not --time {ns.time!r} --lat {ns.lat!r} --lon {ns.lon!r}")
+    if ns.sun_elevation is not None or ns.sun_azimuth is not None:
+        raise SeamirrorError("give either --sun-elevation/--sun-azimuth or --time/--lat/--lon, "
+                             "not both")
+    pos = sun_position(ns.time, ns.lat, ns.lon)
+    return Sun(azimuth_deg=pos.azimuth, elevation_deg=pos.elevation)

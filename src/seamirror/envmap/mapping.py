@@ -17,8 +17,8 @@ HALF_PI = 0.5 * np.pi
 
 def direction(azimuth_deg, elevation_deg) -> np.ndarray:
     """Unit vector for azimuth (from north, clockwise to east) and elevation, degrees."""
-    az = np.radians(np.asarray(azimuth_deg, dtype=np.float64))
-    el = np.radians(np.asarray(elevation_deg, dtype=np.float64))
+    az, el = np.broadcast_arrays(np.radians(np.asarray(azimuth_deg, dtype=np.float64)),
+                                 np.radians(np.asarray(elevation_deg, dtype=np.float64)))
     return np.stack([np.sin(az) * np.cos(el), np.cos(az) * np.cos(el), np.sin(el)], axis=-1)
 
 
@@ -33,8 +33,7 @@ def azimuth_elevation(d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def polar_uv(d: np.ndarray, k: float = POLAR.k) -> np.ndarray:
     """Texture coordinates (..., 2) of directions d (..., 3); d need not be unit length."""
     d = np.asarray(d, dtype=np.float64)
-    length = np.linalg.norm(d, axis=-1)
-    theta = np.arccos(np.clip(d[..., 2] / np.where(length > 0, length, 1.0), -1.0, 1.0))
+    theta = np.arctan2(np.hypot(d[..., 0], d[..., 1]), d[..., 2])  # = acos(z / |d|)
     phi = np.arctan2(d[..., 1], d[..., 0])  # atan2(0, 0) = 0: the zenith maps to the centre
     r = k * theta
     return np.stack([0.5 + r * np.cos(phi), 0.5 + r * np.sin(phi)], axis=-1)

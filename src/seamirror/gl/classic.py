@@ -14,6 +14,7 @@ from ..constants import OPTICS, POLAR
 from ..scene import DEBUG_VIEWS
 from ..sea.frame import SeaFrame
 from ..vertex.stage import Emboss
+from .context import release_framebuffer
 from .shaders import source
 from .textures import bump_texture, polar_texture, update_bump
 
@@ -166,7 +167,8 @@ class ClassicRenderer:
 
     def release(self) -> None:
         self._release_mesh()
-        for obj in (self._ibo, self.bump, self.env, self.fbo, self.sky_vao, self.sky, self.debug,
+        release_framebuffer(self.fbo)
+        for obj in (self._ibo, self.bump, self.env, self.sky_vao, self.sky, self.debug,
                     *self.passes.values()):
             if obj is not None:
                 obj.release()

@@ -42,6 +42,13 @@ def get_context() -> moderngl.Context:
     raise SeamirrorError("no EGL device gave an OpenGL 3.3 context (" + "; ".join(errors) + ")")
 
 
+def release_framebuffer(fbo: moderngl.Framebuffer) -> None:
+    """Release ``fbo`` after binding the default one: moderngl re-binds the framebuffer that was
+    current when it creates the next one, and a released name there is GL_INVALID_OPERATION."""
+    fbo.ctx.detect_framebuffer(0).use()
+    fbo.release()
+
+
 def describe() -> dict:
     """Renderer facts for benchmarks and bug reports."""
     ctx = get_context()

@@ -27,8 +27,13 @@ def _expand(name: str, seen: tuple[str, ...]) -> str:
 
 def source(name: str, defines: dict[str, object] | None = None) -> str:
     """The full text of shader ``name`` with includes expanded and ``${NAME}`` substituted."""
+    return compose(_expand(name, ()), defines, name)
+
+
+def compose(text: str, defines: dict[str, object] | None = None, name: str = "<text>") -> str:
+    """Expand includes and defines in shader ``text`` (a harness of tests, or a file's text)."""
     defines = defines or {}
-    text = _expand(name, ())
+    text = _INCLUDE.sub(lambda m: _expand(m.group(1), (name,)), text)
 
     def sub(m: re.Match) -> str:
         if m.group(1) not in defines:

@@ -1,0 +1,28 @@
+"""One headless EGL context for the whole run; GL errors are checked around every GL test and
+state is reset between tests (moderngl's own fixture does the same)."""
+
+from __future__ import annotations
+
+import moderngl
+import pytest
+
+from seamirror.gl.context import get_context
+
+
+@pytest.fixture(scope="session")
+def _gl_context() -> moderngl.Context:
+    return get_context()
+
+
+@pytest.fixture
+def ctx(_gl_context: moderngl.Context):
+    c = _gl_context
+    assert c.error == "GL_NO_ERROR", "a GL error was pending before the test"
+    yield c
+    err = c.error
+    c.disable(moderngl.BLEND | moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+    c.blend_equation = moderngl.FUNC_ADD
+    c.blend_func = moderngl.DEFAULT_BLENDING
+    c.depth_mask = True
+    c.gc()
+    assert err == "GL_NO_ERROR", f"the test left a GL error: {err}"

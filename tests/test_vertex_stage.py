@@ -32,6 +32,9 @@ def test_glsl_stage_matches_numpy(ctx):
     fe = evaluate(ctx, body + "return vec4(s.fresnel, s.etex, 0.0);", a, b, uniforms,
                   prelude)
     sh = evaluate(ctx, body + "return vec4(s.bump_uv, s.delta);", a, b, uniforms, prelude)
+    gain = evaluate(ctx, body + "return vec4(s.gain);", a, b, uniforms, prelude)[:, 0]
+    np.testing.assert_allclose(gain, want["gain"], atol=3e-6)
+    assert want["gain"].min() < 0.25 and want["gain"].max() == 0.25  # both regimes covered
     np.testing.assert_allclose(fe[:, 0], want["fresnel"], atol=3e-6)
     np.testing.assert_allclose(fe[:, 1:3], want["etex"], atol=3e-6)
     np.testing.assert_allclose(sh[:, 0:2], want["bump_uv"], rtol=1e-6, atol=1e-5)
@@ -70,7 +73,7 @@ def exact_and_emboss(amplitude, seed=2):
     exact = fresnel(np.clip(-np.sum(v * n2, axis=1), 0, 1))
     b0 = 0.5 + h(p[:, :2]) * scale
     b1 = 0.5 + h(p[:, :2] + st["delta"] * tile) * scale
-    classic = st["fresnel"] + emboss.gain * (b0 - b1)
+    classic = st["fresnel"] + st["gain"] * (b0 - b1)
     seen = st["cos_i"] > 0.05  # faces turned away from the eye have no Fresnel to compare
     return exact[seen], classic[seen], st["fresnel"][seen]
 
@@ -97,6 +100,13 @@ def test_emboss_sign_fresnel_rises_where_the_surface_climbs_toward_the_eye():
     st = vertex_stage(p, np.array([[0.0, 0.0, 1.0]]), (0.0, 0.0, 6.0),
                       emboss=Emboss(scale=10.0, tile_m=4.0))
     assert st["delta"][0, 1] > 0 and abs(st["delta"][0, 0]) < 1e-15
+
+
+def test_pass_one_has_headroom_for_the_bump():
+    p, nrm, _ = base_surface(2000, 7)
+    st = vertex_stage(p, nrm, (0, 0, 4.0), emboss=Emboss(scale=5.0, tile_m=3.0))
+    room = st["fresnel"] < 1 - 0.02
+    assert np.all(st["fresnel"][room] + st["gain"][room] * 1.0 <= 1.0 + 1e-12)
 
 
 def test_emboss_shift_is_capped():

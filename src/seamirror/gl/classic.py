@@ -40,7 +40,7 @@ class ClassicRenderer:
         vert = source("sea.vert")
         self.passes = {p: ctx.program(vertex_shader=vert,
                                       fragment_shader=source("classic.frag", {"PASS": p}))
-                       for p in range(1, 6)}
+                       for p in PASS_NAMES}
         self.debug = ctx.program(vertex_shader=vert, fragment_shader=source("debug.frag"))
         self.sky = ctx.program(vertex_shader=source("sky.vert"), fragment_shader=source("sky.frag"))
         self.sky_vao = ctx.vertex_array(self.sky, [])
@@ -89,7 +89,7 @@ class ClassicRenderer:
     def _uniforms(self, prog: moderngl.Program, mvp: np.ndarray, eye, emboss: Emboss) -> None:
         # the linker drops uniforms a pass does not use, so set only those that remain
         values = {"u_eye": tuple(float(c) for c in eye), "u_k": self.k, "u_ior": self.ior,
-                  "u_emboss": emboss.as_vec4(), "u_gain": emboss.gain, "u_bump": 0, "u_env": 1}
+                  "u_emboss": emboss.as_vec4(), "u_bump": 0, "u_env": 1}
         prog["u_mvp"].write(mvp.T.astype(np.float32).tobytes())  # GL is column-major
         for name, value in values.items():
             if name in prog:
@@ -98,7 +98,7 @@ class ClassicRenderer:
     def _blend(self, p: int) -> None:
         ctx = self.ctx
         ctx.blend_equation = moderngl.FUNC_ADD
-        if p == 1:
+        if p in (0, 1):  # replace
             ctx.disable(moderngl.BLEND)
             return
         ctx.enable(moderngl.BLEND)
@@ -129,8 +129,10 @@ class ClassicRenderer:
         self.env.use(1)
         sequence = [5] if merged else [3, 4]
         sequence = [1, 2, *sequence] if debug_view is None else []
-        if last_pass is not None:
-            sequence = [p for p in sequence if p <= max(last_pass, 1)]
+        if last_pass == 0:
+            sequence = [0]
+        elif last_pass is not None:
+            sequence = [p for p in sequence if p <= last_pass]
         if frame is not None and len(frame.indices):
             self._set_sea(frame)
             self.bump.use(0)
@@ -143,8 +145,6 @@ class ClassicRenderer:
             for i, p in enumerate(sequence):
                 prog = self.passes[p]
                 self._uniforms(prog, mvp, eye, frame.emboss)
-                if last_pass == 0:
-                    prog["u_gain"].value = 0.0
                 self._blend(p)
                 self._vao(prog).render(moderngl.TRIANGLES, self._index_count)
                 if i == 0:

@@ -8,6 +8,11 @@ g (b(u) - b(u + delta)) ~= -g scale L grad h . delta. Choosing
 delta = -|dF/dc| G / (g scale L) makes F_v + g (b(u) - b(u + delta)) equal the exact Fresnel of the
 perturbed normal to first order; delta points away from the eye, so the subtracted image appears
 shifted toward the viewer (the seed's "perturbation towards the eye").
+
+Headroom: the 8-bit pass 1 clamps F_v + g b at 1, which near grazing (F_v -> 1) would lose the
+bump and darken the horizon once pass 2 subtracts. The gain is therefore chosen per vertex,
+g_v = clamp(1 - F_v, MIN_GAIN, g), and delta divides by g_v, so the emboss keeps its first-order
+value while pass 1 stays below 1.
 """
 
 from __future__ import annotations
@@ -23,7 +28,7 @@ from .fresnel import fresnel, fresnel_dcos
 
 @dataclass(frozen=True)
 class Emboss:
-    gain: float = 0.25  # g: weight of the bump image in passes 1 and 2 (keeps F + g b <= 1 mostly)
+    gain: float = 0.25  # g: largest weight of the bump image in passes 1 and 2
     scale: float = 0.0  # b = 0.5 + h * scale (1/m); 0 means no bumps
     tile_m: float = 1.0  # L, metres of sea per bump tile
     max_shift: float = 0.02  # |delta| cap in texture units: first order holds for small shifts
@@ -32,17 +37,25 @@ class Emboss:
         return (self.gain, self.scale, self.tile_m, self.max_shift)
 
 
+MIN_GAIN = 0.02  # below this the shift would need to be huge; such vertices are near grazing
+
+
+def vertex_gain(f: np.ndarray, emboss: Emboss) -> np.ndarray:
+    """g_v = clamp(1 - F_v, MIN_GAIN, g): the bump weight that keeps pass 1 from clamping."""
+    return np.clip(1.0 - np.asarray(f, dtype=np.float64), MIN_GAIN, emboss.gain)
+
+
 def reflect(v: np.ndarray, n: np.ndarray) -> np.ndarray:
     return v - 2.0 * np.sum(v * n, axis=-1, keepdims=True) * n
 
 
 def emboss_shift(normal: np.ndarray, to_eye: np.ndarray, cos_i: np.ndarray, dfdc: np.ndarray,
-                 emboss: Emboss) -> np.ndarray:
+                 gain: np.ndarray, emboss: Emboss) -> np.ndarray:
     """delta (..., 2) in bump texture units, capped at ``emboss.max_shift``."""
     if emboss.scale == 0.0:
         return np.zeros(normal.shape[:-1] + (2,))
     g_vec = normal[..., 2:3] * (to_eye[..., :2] - cos_i[..., None] * normal[..., :2])
-    delta = -np.abs(dfdc)[..., None] * g_vec / (emboss.gain * emboss.scale * emboss.tile_m)
+    delta = -np.abs(dfdc)[..., None] * g_vec / (gain[..., None] * emboss.scale * emboss.tile_m)
     length = np.linalg.norm(delta, axis=-1, keepdims=True)
     return delta * np.minimum(1.0, emboss.max_shift / np.maximum(length, 1e-30))
 
@@ -57,11 +70,14 @@ def vertex_stage(position: np.ndarray, normal: np.ndarray, eye, *, k: float = PO
     r = reflect(v, n)
     cos_i = np.clip(-np.sum(v * n, axis=-1), 0.0, 1.0)
     dfdc = fresnel_dcos(cos_i, ior)
+    f = fresnel(cos_i, ior)
+    gain = vertex_gain(f, emboss)
     return {
         "reflect": r,
         "etex": polar_uv(r, k),
         "cos_i": cos_i,
-        "fresnel": fresnel(cos_i, ior),
+        "fresnel": f,
+        "gain": gain,
         "bump_uv": p[:, :2] / emboss.tile_m,
-        "delta": emboss_shift(n, -v, cos_i, dfdc, emboss),
+        "delta": emboss_shift(n, -v, cos_i, dfdc, gain, emboss),
     }

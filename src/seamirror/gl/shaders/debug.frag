@@ -6,6 +6,7 @@
 #define VIEW_BUMP 4
 
 in float v_fresnel;
+in float v_gain;  // g_v, per vertex
 in vec2 v_etex;
 in vec2 v_bump_uv;
 in vec2 v_shift_uv;
@@ -13,7 +14,6 @@ in vec3 v_normal;
 
 uniform sampler2D u_bump;
 uniform sampler2D u_env;
-uniform float u_gain;
 uniform int u_view;
 
 out vec4 frag;
@@ -24,7 +24,7 @@ void main() {
         // the bump-mapped Fresnel term the environment is multiplied by (passes 1 and 2)
         float b0 = texture(u_bump, v_bump_uv).r;
         float b1 = texture(u_bump, v_shift_uv).r;
-        value = vec3(clamp(v_fresnel + u_gain * (b0 - b1), 0.0, 1.0));
+        value = vec3(clamp(v_fresnel + v_gain * (b0 - b1), 0.0, 1.0));
     } else if (u_view == VIEW_ENV) {
         value = texture(u_env, v_etex).rgb;
     } else if (u_view == VIEW_ETEX) {

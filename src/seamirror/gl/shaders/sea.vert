@@ -11,6 +11,7 @@ uniform float u_ior;
 uniform vec4 u_emboss;  // (gain, scale, tile metres, max shift)
 
 out float v_fresnel;
+out float v_gain;
 out vec2 v_etex;
 out vec2 v_bump_uv;
 out vec2 v_shift_uv;
@@ -21,6 +22,7 @@ invariant gl_Position;
 void main() {
     Stage s = vertex_stage(in_pos, in_normal, u_eye, u_k, u_ior, u_emboss);
     v_fresnel = s.fresnel;
+    v_gain = s.gain;
     v_etex = s.etex;
     v_bump_uv = s.bump_uv;
     v_shift_uv = s.bump_uv + s.delta;

@@ -2,8 +2,11 @@
 #include "polar.glsl"
 #include "fresnel.glsl"
 
+const float MIN_GAIN = 0.02;  // twin of vertex/stage.py
+
 struct Stage {
     float fresnel;
+    float gain;  // g_v: the bump weight that keeps pass 1 below 1
     vec2 etex;
     vec2 bump_uv;
     vec2 delta;
@@ -16,12 +19,13 @@ Stage vertex_stage(vec3 P, vec3 N, vec3 eye, float k, float ior, vec4 emboss) {
     vec3 R = V - 2.0 * dot(V, N) * N;
     float c = clamp(-dot(V, N), 0.0, 1.0);
     s.fresnel = fresnel(c, ior);
+    s.gain = clamp(1.0 - s.fresnel, MIN_GAIN, emboss.x);
     s.etex = polar_uv(R, k);
     s.bump_uv = P.xy / emboss.z;
     s.delta = vec2(0.0);
     if (emboss.y > 0.0) {
         vec2 G = N.z * (-V.xy - c * N.xy);
-        vec2 d = -abs(fresnel_dcos(c, ior)) * G / (emboss.x * emboss.y * emboss.z);
+        vec2 d = -abs(fresnel_dcos(c, ior)) * G / (s.gain * emboss.y * emboss.z);
         float len = length(d);
         s.delta = len > emboss.w ? d * (emboss.w / len) : d;
     }

@@ -1,0 +1,148 @@
+"""The classic multipass pipeline end to end on llvmpipe: debug views against NumPy, the pass
+sequence's blend algebra, merged vs unmerged, and the view-independent environment."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from seamirror import Camera, RenderSettings, Scene, Sea, Session
+from seamirror.camera import pixel_rays
+from seamirror.envmap.mapping import direction, polar_uv
+from seamirror.vertex.fresnel import fresnel
+from seamirror.vertex.stage import reflect
+
+W, H = 192, 108
+
+
+def scene(calm=False, **render):
+    cam = Camera(eye=(0.0, 0.0, 5.0), look_at=(0.0, 100.0, -6.0), fov_deg=50, width=W, height=H)
+    return Scene(camera=cam, sea=Sea(calm=calm), render=RenderSettings(**render))
+
+
+@pytest.fixture
+def calm(ctx):
+    s = Session(scene(calm=True), ctx)
+    yield s
+    s.close()
+
+
+@pytest.fixture
+def wavy(ctx):
+    s = Session(scene(calm=False), ctx)
+    yield s
+    s.close()
+
+
+def sea_pixels(cam):
+    """Pixel rays that hit the flat sea well inside the mesh (not the last rows at the horizon)."""
+    rays = pixel_rays(cam)
+    return rays, rays[..., 2] < -0.02
+
+
+def test_fresnel_view_of_a_flat_sea_matches_the_exact_fresnel(calm):
+    img = calm.frame(debug_view="fresnel")[..., 0] / 255.0
+    rays, sea = sea_pixels(calm.camera)
+    want = fresnel(-rays[..., 2])  # cos_i = -V.N with N = +Z
+    assert np.abs(img[sea] - want[sea]).max() < 2.5 / 255  # quantisation + Gouraud
+    assert np.all(img[rays[..., 2] > 0.01] == 0)  # 0 on sky pixels
+
+
+def test_etex_view_matches_the_polar_map_of_the_reflected_ray(calm):
+    img = calm.frame(debug_view="etex") / 255.0
+    rays, sea = sea_pixels(calm.camera)
+    want = polar_uv(reflect(rays, np.array([0.0, 0.0, 1.0])))
+    np.testing.assert_array_less(np.abs(img[..., :2][sea] - want[sea]), 2.5 / 255)
+    assert np.all(img[..., 2][sea] == 0)
+
+
+def test_normal_view_of_a_flat_sea_is_straight_up(calm):
+    img = calm.frame(debug_view="normal").astype(int)
+    _, sea = sea_pixels(calm.camera)
+    assert np.all(np.abs(img[sea][:, :3] - [128, 128, 255]) <= 1)
+
+
+def test_sky_view_puts_the_sun_where_the_camera_sees_it(ctx):
+    # look east, a little up, with the sun due east at 8 degrees
+    cam = Camera(eye=(0, 0, 5.0), look_at=(100.0, 0.0, 5.0 + 100 * np.tan(np.radians(8))),
+                 fov_deg=40, width=W, height=H)
+    sc = Scene(camera=cam, sea=Sea(calm=True))
+    sc.sun.azimuth_deg, sc.sun.elevation_deg = 90.0, 8.0
+    s = Session(sc, ctx)
+    try:
+        img = s.frame(debug_view="env")[..., :3].sum(axis=-1)
+    finally:
+        s.close()
+    img[pixel_rays(cam)[..., 2] < 0] = 0  # the calm sea mirrors the sun: look at the sky only
+    row, col = np.unravel_index(np.argmax(img), img.shape)
+    assert abs(col - (W - 1) / 2) <= 2 and abs(row - (H - 1) / 2) <= 2
+    # and the polar map's own sun texel is in the east
+    s_, t_ = polar_uv(direction(90.0, 8.0))
+    assert s_ > 0.85 and abs(t_ - 0.5) < 1e-9
+
+
+def test_pass_sequence_follows_the_blend_algebra(wavy):
+    wavy.scene.render.merged = False
+    f0, f1, f2, f3, f4 = (wavy.frame(last_pass=p, sky=False).astype(int) for p in range(5))
+    sea = f1[..., 3] > 0
+    assert sea.mean() > 0.3
+    assert np.all(f1[sea] >= f0[sea])  # + bump elevation
+    assert np.all(f2[..., :3] <= f1[..., :3])  # reverse subtract: dst - src
+    assert (f2[..., :3] < f1[..., :3]).mean() > 0.3
+    assert np.all(f3[..., :3] <= f2[..., :3] + 1)  # x environment (<= 1)
+    assert np.array_equal(f3[..., 3], f2[..., 3])  # alpha keeps F for pass 4
+    assert np.all(f4[..., :3] >= f3[..., :3])  # + sun term
+    assert (f4[..., :3] > f3[..., :3]).any()
+    # the bump-mapped Fresnel is not the per-vertex one: the emboss did something
+    assert np.abs(f2[sea][:, 0] - f0[sea][:, 0]).mean() > 1.0
+
+
+def test_merged_equals_unmerged_within_quantisation(wavy):
+    wavy.scene.render.merged = False
+    unmerged = wavy.frame().astype(int)
+    wavy.scene.render.merged = True
+    merged = wavy.frame().astype(int)
+    assert np.abs(merged[..., :3] - unmerged[..., :3]).max() <= 2
+
+
+def test_a_calm_sea_cancels_the_emboss(calm):
+    calm.scene.render.merged = False
+    f0 = calm.frame(last_pass=0, sky=False).astype(int)
+    f2 = calm.frame(last_pass=2, sky=False).astype(int)
+    assert np.abs(f2 - f0).max() <= 1
+
+
+def test_moving_the_eye_never_rebuilds_the_environment(wavy):
+    env = wavy.renderer.env
+    glo = env.glo
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("environment texture re-uploaded")
+
+    env.write = refuse
+    images = []
+    for eye in ((0, 0, 5.0), (40, -30, 12.0), (-80, 200, 3.0)):
+        wavy.move_camera(eye=eye)
+        images.append(wavy.frame())
+    assert wavy.renderer.env.glo == glo and wavy.renderer.env_uploads == 1
+    assert not np.array_equal(images[0], images[1])
+
+
+def test_same_scene_same_bytes(ctx):
+    a = Session(scene(), ctx)
+    b = Session(scene(), ctx)
+    try:
+        assert np.array_equal(a.frame(0.7), b.frame(0.7))
+    finally:
+        a.close()
+        b.close()
+
+
+def test_time_animates_the_sea(wavy):
+    assert not np.array_equal(wavy.frame(0.0), wavy.frame(0.5))
+
+
+def test_session_refuses_a_new_image_size(wavy):
+    with pytest.raises(ValueError):
+        wavy.move_camera(width=64)
+    assert dataclasses.is_dataclass(wavy.camera)

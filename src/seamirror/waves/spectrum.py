@@ -1,0 +1,157 @@
+"""A directional wind-sea spectrum: JONSWAP / Pierson-Moskowitz energy range, a calibrated
+Elfouhaily-shaped short-wave (gravity-capillary) tail, Mitsuyasu cos-2s spreading.
+
+Omnidirectional wavenumber spectrum F(k) (m^3, variance = integral of F dk), curvature
+B(k) = k^3 F(k), directional Cartesian spectrum psi(kx, ky) = F(k) D(theta, k) / k (m^4).
+
+- Energy range: JONSWAP in angular frequency, S(w) = alpha g^2 w^-5 exp(-5/4 (wp/w)^4) gamma^r,
+  with Hasselmann 1973 fetch laws; no fetch (or a fetch past the fully developed one) gives the
+  Pierson-Moskowitz limit, U10 form w_p = 0.855 g / U10, alpha = 0.0081, gamma = 1.
+  S(w) becomes F(k) through the dispersion relation, and above the peak it is rolled off by
+  Elfouhaily's long-wave cut-off exp(-(Omega/sqrt 10)(sqrt(k/k_p) - 1)), Omega = U10/c_p.
+- Short waves: Elfouhaily et al. 1997, B_h = alpha_m/2 (c_m/c) exp(-(k/k_m - 1)^2 / 4) L_PM(k),
+  with the level alpha_m = a0 + a1 u*/c_m fitted so that the total mean square slope follows
+  Cox & Munk 1954 (see params.SpectrumParams and calibrate.py).
+- Dispersion: deep water with surface tension, w^2 = g k (1 + (k/k_m)^2); below k ~ 10 rad/m it
+  is w^2 = g k to better than 0.1 %.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..constants import EARTH
+from .params import SPECTRUM, SpectrumParams
+
+_lgamma = np.vectorize(math.lgamma, otypes=[float])
+
+
+def downwind_unit(wind_direction_deg: float) -> np.ndarray:
+    """Unit (x east, y north) vector the waves travel toward: the wind blows FROM the azimuth."""
+    az = math.radians(wind_direction_deg + 180.0)
+    return np.array([math.sin(az), math.cos(az)])
+
+
+class WindSea:
+    """The spectrum of a wind sea at U10 (m/s) from ``wind_direction_deg``, fetch in km or None."""
+
+    def __init__(self, wind_speed: float, wind_direction_deg: float = 0.0,
+                 fetch_km: float | None = None, params: SpectrumParams = SPECTRUM) -> None:
+        if not (math.isfinite(wind_speed) and wind_speed >= params.min_wind):
+            raise ValueError(f"wind speed must be >= {params.min_wind} m/s, not {wind_speed!r}")
+        if fetch_km is not None and not (math.isfinite(fetch_km) and fetch_km > 0):
+            raise ValueError(f"fetch must be > 0 km, not {fetch_km!r}")
+        p, g, u = params, EARTH.g, float(wind_speed)
+        self.params, self.g, self.wind_speed = p, g, u
+        self.wind_direction_deg = float(wind_direction_deg)
+        self.downwind = downwind_unit(wind_direction_deg)
+        self.fetch_km = fetch_km
+        wp_pm = p.pm_omega_coef * g / u
+        wp_fetch = None
+        if fetch_km is not None:
+            x = g * fetch_km * 1e3 / u**2  # dimensionless fetch
+            wp_fetch = 2 * math.pi * p.fp_coef * (g / u) * x**p.fp_exp
+        # a fetch long enough to bring the peak below the PM peak is fully developed
+        self.fully_developed = wp_fetch is None or wp_fetch <= wp_pm
+        if self.fully_developed:
+            self.omega_p, self.alpha, self.gamma = wp_pm, p.pm_alpha, 1.0
+        else:
+            self.omega_p, self.alpha, self.gamma = wp_fetch, p.alpha_coef * x**p.alpha_exp, p.gamma
+        self.k_p = self.omega_p**2 / g  # gravity waves at the peak: k = w^2 / g
+        self.inverse_wave_age = u * self.omega_p / g  # Omega = U10 / c_p
+        self.u_star = math.sqrt((p.cd_a + p.cd_b * u) * 1e-3) * u
+        self.u12_5 = u + self.u_star / p.kappa * math.log(12.5 / 10.0)
+        self.alpha_m = max(0.0, p.alpha_m0 + p.alpha_m1 * self.u_star / p.c_m)
+        om = self.inverse_wave_age
+        self.s_p = p.s_coef * om**p.s_exp
+
+    # -- dispersion ------------------------------------------------------------------------
+    def omega(self, k: np.ndarray) -> np.ndarray:
+        """Angular frequency (rad/s) of wavenumber k (rad/m): w^2 = g k (1 + (k/k_m)^2)."""
+        k = np.asarray(k, float)
+        return np.sqrt(self.g * k * (1.0 + (k / self.params.k_m) ** 2))
+
+    def _domega_dk(self, k: np.ndarray) -> np.ndarray:
+        return self.g * (1.0 + 3.0 * (k / self.params.k_m) ** 2) / (2.0 * self.omega(k))
+
+    # -- frequency spectrum ----------------------------------------------------------------
+    def s_omega(self, w: np.ndarray) -> np.ndarray:
+        """JONSWAP (or PM) frequency spectrum S(w), m^2 s, alone (no tail roll-off)."""
+        w = np.asarray(w, float)
+        p, wp = self.params, self.omega_p
+        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+            sig = np.where(w <= wp, p.sigma_low, p.sigma_high)
+            r = np.exp(-((w - wp) ** 2) / (2 * sig**2 * wp**2))
+            s = self.alpha * self.g**2 * w**-5.0 * np.exp(-1.25 * (wp / w) ** 4) * self.gamma**r
+        return np.where(w > 0, s, 0.0)
+
+    # -- wavenumber spectrum ---------------------------------------------------------------
+    def f_long(self, k: np.ndarray) -> np.ndarray:
+        """Energy range in k: S(w(k)) dw/dk, rolled off above the peak (Elfouhaily's cut-off)."""
+        k = np.asarray(k, float)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x = np.sqrt(np.maximum(k, 0.0) / self.k_p)
+            cut = np.exp(-self.inverse_wave_age / math.sqrt(10.0) * np.maximum(x - 1.0, 0.0))
+            f = self.s_omega(self.omega(k)) * self._domega_dk(k) * cut
+        return np.where(k > 0, f, 0.0)
+
+    def f_short(self, k: np.ndarray) -> np.ndarray:
+        """Gravity-capillary range in k: Elfouhaily's B_h / k^3 at the calibrated level."""
+        k = np.asarray(k, float)
+        p = self.params
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            c = self.omega(k) / k
+            l_pm = np.exp(-1.25 * (self.k_p / k) ** 2)
+            b = 0.5 * self.alpha_m * (p.c_m / c) * np.exp(-0.25 * (k / p.k_m - 1.0) ** 2) * l_pm
+            f = b / k**3
+        return np.where(k > 0, f, 0.0)
+
+    def f(self, k: np.ndarray) -> np.ndarray:
+        """Omnidirectional wavenumber spectrum F(k), m^3 (height variance = integral F dk)."""
+        return self.f_long(k) + self.f_short(k)
+
+    # -- directions ------------------------------------------------------------------------
+    def spreading_s(self, k: np.ndarray) -> np.ndarray:
+        """Mitsuyasu's s(w(k)): s_p (w/wp)^5 below the peak, s_p (w/wp)^-2.5 above."""
+        ratio = np.maximum(self.omega(k), 1e-300) / self.omega_p
+        p = self.params
+        return self.s_p * np.where(ratio < 1.0, ratio**p.s_low_exp, ratio**p.s_high_exp)
+
+    def spreading(self, theta: np.ndarray, k: np.ndarray) -> np.ndarray:
+        """D(theta; k), theta from downwind in (-pi, pi]: Mitsuyasu cos-2s, integral 1 (1/rad)."""
+        s = np.maximum(self.spreading_s(k), 1e-9)
+        log_norm = (2 * s - 1) * math.log(2.0) + 2 * _lgamma(s + 1) - _lgamma(2 * s + 1)
+        return np.exp(log_norm) / math.pi * np.abs(np.cos(0.5 * np.asarray(theta))) ** (2 * s)
+
+    def psi(self, kx: np.ndarray, ky: np.ndarray) -> np.ndarray:
+        """Directional spectrum in Cartesian wavenumbers (x east, y north), m^4."""
+        kx, ky = np.asarray(kx, float), np.asarray(ky, float)
+        k = np.hypot(kx, ky)
+        d = self.downwind
+        theta = np.arctan2(d[0] * ky - d[1] * kx, d[0] * kx + d[1] * ky)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out = self.f(k) * self.spreading(theta, k) / k
+        return np.where(k > 0, out, 0.0)
+
+    # -- integrals -------------------------------------------------------------------------
+    def band_moments(self, k_lo: float, k_hi: float | None = None,
+                     points: int = 6000) -> tuple[float, float]:
+        """(height variance m^2, mean square slope) of the band k_lo <= |k| < k_hi."""
+        k_hi = self.params.k_max if k_hi is None else min(k_hi, self.params.k_max)
+        k_lo = max(k_lo, 1e-3 * self.k_p)  # F is below 1e-300 there (exp(-5/4 (wp/w)^4))
+        if k_hi <= k_lo:
+            return 0.0, 0.0
+        lk = np.linspace(math.log(k_lo), math.log(k_hi), points)
+        k = np.exp(lk)
+        fk = self.f(k) * k  # F dk = F k dln k
+        return float(np.trapezoid(fk, lk)), float(np.trapezoid(fk * k * k, lk))
+
+    def hs(self) -> float:
+        """Significant wave height 4 sqrt(m0), metres."""
+        return 4.0 * math.sqrt(self.band_moments(0.0)[0])
+
+    def mss(self) -> float:
+        """Total mean square slope of the spectrum, converged at k_max."""
+        return self.band_moments(0.0)[1]

@@ -1,0 +1,111 @@
+"""FFT synthesis of one periodic tile from the lattice modes of a wavenumber annulus
+(Tessendorf 2001), with mip levels that drop the shortest waves.
+
+Tile of edge L, n samples: array [j, i] at x = i L/n, y = j L/n (row 0 south). Lattice modes
+k = 2 pi (p, q) / L with k_lo <= |k| < k_hi (never the mean, never the Nyquist row or column).
+Each mode carries c(k, t) = h0(k) e^{-i w t} + conj(h0(-k)) e^{+i w t}, so c(-k) = conj(c(k))
+and heights are real; a component with h0(k) alone travels along +k. E|h0|^2 = psi(k) dk^2 / 2,
+so the expected height variance is the lattice sum of psi dk^2.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .spectrum import WindSea
+
+# Spectral multiplier of each field for mode k (D: horizontal displacement, i k/|k| h, so that a
+# crest gathers points toward it as a Gerstner wave does; hx = dh/dx; dxx = dDx/dx, ...).
+FIELDS = ("h", "hx", "hy", "dx", "dy", "dxx", "dyy", "dxy")
+
+
+def _multipliers(names: tuple[str, ...], kx: np.ndarray, ky: np.ndarray,
+                 k: np.ndarray) -> np.ndarray:
+    table = {
+        "h": np.ones_like(k) + 0j, "hx": 1j * kx, "hy": 1j * ky,
+        "dx": 1j * kx / k, "dy": 1j * ky / k,
+        "dxx": -kx * kx / k + 0j, "dyy": -ky * ky / k + 0j, "dxy": -kx * ky / k + 0j,
+    }
+    return np.stack([table[n] for n in names])
+
+
+class TileSynth:
+    """One periodic tile of the spectrum ``sea`` restricted to k_lo <= |k| < k_hi."""
+
+    def __init__(self, sea: WindSea, tile_m: float, size: int, k_lo: float, k_hi: float,
+                 seed: tuple[int, ...], period: float | None = None) -> None:
+        self.tile_m, self.size, self.period = float(tile_m), int(size), period
+        n, dk = self.size, 2 * math.pi / tile_m
+        self.k_lo, self.k_hi = float(k_lo), float(min(k_hi, math.pi * n / tile_m))
+        q = np.fft.fftfreq(n, 1.0 / n).astype(int)  # row index -> ky units, fft order
+        kx_full, ky_full = np.meshgrid(q * dk, q * dk)  # [j, i] = [ky, kx]
+        kk = np.hypot(kx_full, ky_full)
+        active = (kk >= self.k_lo) & (kk < self.k_hi) & (kk > 0)
+        # deterministic from the seed: the same unit normals at every lattice site
+        rng = np.random.default_rng(list(seed))
+        xi = (rng.standard_normal((n, n)) + 1j * rng.standard_normal((n, n))) / math.sqrt(2)
+        amp = np.zeros((n, n))
+        amp[active] = np.sqrt(sea.psi(kx_full[active], ky_full[active]) * dk * dk / 2)
+        h0 = xi * amp
+        jq, ip = np.nonzero(active & (q[None, :] >= 0))  # half plane p >= 0 (rfft layout)
+        self._q, self._p = q[jq], q[ip]
+        self.kx, self.ky = self._p * dk, self._q * dk
+        self.k = np.hypot(self.kx, self.ky)
+        self._h0 = h0[jq, ip]
+        self._h0m = np.conj(h0[(-jq) % n, (-ip) % n])  # conj(h0(-k))
+        w = sea.omega(self.k)
+        if period is not None:  # w on multiples of 2 pi / T (never frozen): loops in T
+            w0 = 2 * math.pi / period
+            w = np.maximum(1.0, np.round(w / w0)) * w0
+        self.omega = w
+        # expected moments of what the tile holds: each half-plane mode and its mirror
+        power = amp[jq, ip] ** 2 + amp[(-jq) % n, (-ip) % n] ** 2  # E|c(k)|^2
+        weight = np.where(self._p > 0, 2.0, 1.0)  # p = 0 column holds both k and -k itself
+        expected = weight * power
+        self.variance = float(np.sum(expected))
+        self.mss = float(np.sum(expected * self.k**2))
+        self.modes = int(np.sum(active))
+        self._cache: dict = {}
+        self._setup: dict = {}
+
+    def levels(self, min_size: int = 8) -> int:
+        """Mip levels with any mode: level m keeps |k| < k_hi / 2^m on an (n / 2^m)^2 grid."""
+        m = 0
+        while (self.size >> (m + 1)) >= min_size and np.any(self.k < self.k_hi / 2 ** (m + 1)):
+            m += 1
+        return m + 1
+
+    def coefficients(self, t: float) -> np.ndarray:
+        """c(k, t) of the half-plane modes (complex128)."""
+        if self.period is not None:
+            t = t % self.period  # t = T gives exactly the phases of t = 0
+        phase = np.exp(-1j * self.omega * t)
+        return self._h0 * phase + self._h0m * np.conj(phase)
+
+    def _level_setup(self, names: tuple[str, ...], level: int):
+        key = ("setup", names, level)
+        if key not in self._setup:
+            nm = self.size >> level
+            keep = self.k < self.k_hi / 2**level
+            mult = _multipliers(names, self.kx[keep], self.ky[keep], self.k[keep]) * nm * nm
+            self._setup[key] = keep, self._q[keep] % nm, mult
+        return self._setup[key]
+
+    def fields(self, t: float, names: tuple[str, ...] = ("h",), level: int = 0) -> np.ndarray:
+        """(len(names), n_m, n_m) float32 tiles at time t, mip level ``level``."""
+        key = (t, names, level)
+        hit = self._cache.get(key)
+        if hit is not None:
+            return hit
+        if len(self._cache) > 16:
+            self._cache.clear()
+        nm = self.size >> level
+        keep, rows, mult = self._level_setup(names, level)
+        spec = np.zeros((len(names), nm, nm // 2 + 1), np.complex64)
+        spec[:, rows, self._p[keep]] = mult * self.coefficients(t)[keep]
+        # numpy's default backward norm is the fast path; n^2 is folded into ``mult``
+        out = np.fft.irfft2(spec, s=(nm, nm)).astype(np.float32, copy=False)
+        self._cache[key] = out
+        return out

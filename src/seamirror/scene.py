@@ -92,6 +92,9 @@ class Sea:
     wind_speed: float = 7.0  # m/s at 10 m
     wind_direction_deg: float = 200.0  # where the wind blows FROM, clockwise from north
     seed: int = 1
+    # deep-water body colour as a fraction of the sky's mean brightness (classic pass 6);
+    # (0, 0, 0) leaves the seed's pure mirror
+    water_albedo: tuple[float, float, float] = (0.05, 0.12, 0.17)
 
     def validate(self) -> None:
         if not (0.0 <= self.wind_speed <= 40.0):
@@ -99,6 +102,9 @@ class Sea:
         if not math.isfinite(self.wind_direction_deg):
             raise SeamirrorError(
                 f"wind direction must be finite, not {self.wind_direction_deg!r}")
+        if len(self.water_albedo) != 3 or not all(0.0 <= c <= 1.0 for c in self.water_albedo):
+            raise SeamirrorError(
+                f"water albedo must be three numbers in [0, 1], not {self.water_albedo!r}")
         if self.seed < 0:
             raise SeamirrorError(f"seed must be >= 0, not {self.seed!r}")
 

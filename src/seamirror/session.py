@@ -12,7 +12,7 @@ import numpy as np
 
 from .camera import view_projection
 from .envmap.classic import to_classic_rgba
-from .envmap.mapping import direction
+from .envmap.mapping import direction, texel_directions, texel_solid_angle
 from .envmap.polarmap import PolarEnvMap, load_polar_map
 from .scene import Camera, Scene
 from .sea.frame import mean_square_slope, sea_frame
@@ -31,6 +31,17 @@ def build_environment(scene: Scene) -> PolarEnvMap:
 
     return sky_map(scene.sun.azimuth_deg, scene.sun.elevation_deg,
                    turbidity=scene.sky.turbidity, size=scene.sky.map_size, below=scene.sky)
+
+
+def water_colour(env_rgba: np.ndarray, albedo, k: float) -> tuple[float, float, float]:
+    """W = albedo x the cosine-weighted mean display colour of the sky above the horizon: light
+    scattered up from deep water, as bright as the sky that lights it (display space, like the
+    rest of the classic pipeline)."""
+    n = env_rgba.shape[0]
+    d = texel_directions(n, k)
+    w = texel_solid_angle(n, k) * np.clip(d[..., 2], 0.0, None)
+    mean = (env_rgba[..., :3] / 255.0 * w[..., None]).sum(axis=(0, 1)) / w.sum()
+    return tuple(float(c) for c in np.clip(np.asarray(albedo) * mean, 0.0, 1.0))
 
 
 def build_waves(scene: Scene) -> WaveModel | None:
@@ -57,6 +68,7 @@ class Session:
             mss += mean_square_slope(self.waves.bump_tile(0.0))  # the lookup ignores bumps
         self.env_rgba = to_classic_rgba(self.env, mss, scene.sky.exposure)
         cam = scene.camera
+        self.water = water_colour(self.env_rgba, scene.sea.water_albedo, self.env.k)
         self.renderer = ClassicRenderer(self.ctx, cam.width, cam.height, self.env_rgba,
                                         k=self.env.k)
 
@@ -80,7 +92,8 @@ class Session:
         sea = sea_frame(self.camera, settings.grid, self.waves, t)
         view = debug_view if debug_view is not None else settings.debug_view
         return self.renderer.draw(sea, view_projection(self.camera), self.camera.eye,
-                                  merged=settings.merged, last_pass=last_pass, sky=sky,
+                                  merged=settings.merged, water=self.water,
+                                  last_pass=last_pass, sky=sky,
                                   debug_view=view)
 
     def close(self) -> None:

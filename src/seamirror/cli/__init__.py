@@ -9,7 +9,7 @@ import sys
 from ..errors import SeamirrorError
 
 # Subcommand modules in help order; each defines add_parser(subparsers) that sets func(args)->int.
-COMMANDS = ("render", "passes", "bench")
+COMMANDS = ("render", "passes", "waves", "bench")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -20,7 +20,8 @@ STEPS = (
     ("4_times_environment", "4  x environment map", 3, False, False),
     ("5_plus_sun", "5  + environment-mapped sun", 4, False, False),
     ("6_merged", "6  passes 3+4 merged (DST_ALPHA, SRC_ALPHA)", 5, True, False),
-    ("7_final", "7  final, with the sky", None, True, True),
+    ("7_water_body", "7  + (1 - F) water body (beyond the seed)", 6, True, False),
+    ("8_final", "8  final, with the sky", None, True, True),
 )
 
 

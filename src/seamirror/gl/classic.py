@@ -2,6 +2,8 @@
 
 1 F_v + g b(u) (replace) | 2 g b(u + delta) (dst - src) | 3 x environment (DST_COLOR, ZERO; alpha
 keeps F) | 4 + sun (DST_ALPHA, ONE) -- or 3+4 merged as one (DST_ALPHA, SRC_ALPHA) pass.
+Beyond the seed, pass 6 adds the light scattered up from the water body, (1 - F) W, with
+(ONE_MINUS_DST_ALPHA, ONE): every pass before it leaves F in alpha for that.
 The sky is drawn last at the far plane so it fills only what the sea left empty.
 """
 
@@ -25,6 +27,7 @@ PASS_NAMES = {
     3: "x environment",
     4: "+ sun",
     5: "x environment + sun (merged)",
+    6: "+ (1 - F) water body",
 }
 
 
@@ -81,8 +84,11 @@ class ClassicRenderer:
     def _vao(self, prog: moderngl.Program) -> moderngl.VertexArray:
         key = prog.glo
         if key not in self._vaos:
+            # a pass that never reads the normal has no such input: skip those bytes
+            names = [n for n in ("in_pos", "in_normal") if n in prog]
+            fmt = " ".join("3f" if n in names else "12x" for n in ("in_pos", "in_normal"))
             self._vaos[key] = self.ctx.vertex_array(
-                prog, [(self._vbo, "3f 3f", "in_pos", "in_normal")], index_buffer=self._ibo)
+                prog, [(self._vbo, fmt, *names)], index_buffer=self._ibo)
         return self._vaos[key]
 
     # -- drawing ----------------------------------------------------------------------------
@@ -109,17 +115,21 @@ class ClassicRenderer:
             ctx.blend_func = (moderngl.DST_COLOR, moderngl.ZERO, moderngl.ZERO, moderngl.ONE)
         elif p == 4:
             ctx.blend_func = (moderngl.DST_ALPHA, moderngl.ONE, moderngl.ZERO, moderngl.ONE)
+        elif p == 5:  # alpha keeps F for the water pass
+            ctx.blend_func = (moderngl.DST_ALPHA, moderngl.SRC_ALPHA, moderngl.ZERO, moderngl.ONE)
         else:
-            ctx.blend_func = (moderngl.DST_ALPHA, moderngl.SRC_ALPHA)
+            ctx.blend_func = (moderngl.ONE_MINUS_DST_ALPHA, moderngl.ONE,
+                              moderngl.ZERO, moderngl.ONE)
 
     def draw(self, frame: SeaFrame | None, mvp: np.ndarray, eye, *, merged: bool = True,
+             water: tuple[float, float, float] = (0.0, 0.0, 0.0),
              last_pass: int | None = None, sky: bool = True,
              debug_view: str | None = None) -> np.ndarray:
         """Render and read back (H, W, 4) uint8, row 0 at the top.
 
         ``last_pass`` stops after that pass (for the seed's image sequence; 0 draws pass 1 with
         no bump, the per-vertex Fresnel alone); ``debug_view`` replaces the passes by one linear
-        quantity.
+        quantity. ``water`` is the water-body colour W of pass 6 (all zero: no pass 6).
         """
         ctx = self.ctx
         self.fbo.use()
@@ -128,6 +138,8 @@ class ClassicRenderer:
         ctx.enable(moderngl.DEPTH_TEST)
         self.env.use(1)
         sequence = [5] if merged else [3, 4]
+        if any(c > 0 for c in water):
+            sequence.append(6)
         sequence = [1, 2, *sequence] if debug_view is None else []
         if last_pass == 0:
             sequence = [0]
@@ -145,6 +157,8 @@ class ClassicRenderer:
             for i, p in enumerate(sequence):
                 prog = self.passes[p]
                 self._uniforms(prog, mvp, eye, frame.emboss)
+                if p == 6:
+                    prog["u_water"].value = tuple(float(c) for c in water)
                 self._blend(p)
                 self._vao(prog).render(moderngl.TRIANGLES, self._index_count)
                 if i == 0:

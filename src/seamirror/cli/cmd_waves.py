@@ -1,0 +1,105 @@
+"""``seamirror waves``: export periodic wave tiles (heights and slopes) as EXR, plus waves.json.
+
+The exported tile is one periodic tile of edge --tile metres and --size samples holding every
+lattice mode of the spectrum it can represent (2 pi/L <= |k| < pi N/L): a seamless, complete
+sea tile for other tools. The model's cascades and slope budget go to waves.json.
+
+Files per frame i (time = --time + i / --fps): ``height_IIII.exr`` (one channel ``Y``, metres)
+and ``slope_IIII.exr`` (channels ``X`` = dh/dx east, ``Y`` = dh/dy north). File row 0 is the
+NORTH edge (images are written top-down), i.e. the model's [j, i] arrays (row 0 south) flipped
+vertically; column 0 is the west edge. Sample (row r, col i) sits at x = i L/N, y = (N-1-r) L/N.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import SeamirrorError
+from ..output import write_atomic, write_exr
+from ..scene import Sea
+from ..waves.ocean import OceanWaves
+from . import args as A
+
+MIN_SIZE, MAX_SIZE = 16, 4096
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("waves", help="export periodic wave height and slope tiles (EXR)",
+                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("-o", "--output", required=True, help="existing folder for the files")
+    p.add_argument("--wind", type=A.ranged(0.0, 40.0), default=Sea.wind_speed,
+                   help="wind speed U10 at 10 m, m/s (default %(default)s; < 0.5 is glassy)")
+    p.add_argument("--wind-direction", type=A.finite, default=Sea.wind_direction_deg,
+                   help="where the wind blows FROM, degrees clockwise from north "
+                        "(default %(default)s); waves travel the opposite way")
+    p.add_argument("--tile", type=A.ranged(0.0, 1e5, open_lo=True), default=64.0,
+                   help="edge of the exported tile, metres (default %(default)s)")
+    p.add_argument("--size", type=A.positive_int, default=256,
+                   help=f"samples per tile edge, a power of two in {MIN_SIZE}..{MAX_SIZE} "
+                        "(default %(default)s)")
+    p.add_argument("--time", type=A.finite, default=0.0,
+                   help="time of the first frame, seconds (default %(default)s)")
+    p.add_argument("--frames", type=A.positive_int, default=1,
+                   help="number of frames (default %(default)s)")
+    p.add_argument("--fps", type=A.ranged(0.0, 1e4, open_lo=True), default=30.0,
+                   help="frames per second: frame i is at time + i/fps (default %(default)s)")
+    p.add_argument("--period", type=A.ranged(0.0, 1e6, open_lo=True), default=None,
+                   help="loop period, seconds: frequencies are quantised to multiples of "
+                        "2 pi/period so the sea at time + period equals the sea at time")
+    p.add_argument("--seed", type=A.nonnegative_int, default=Sea.seed,
+                   help="random seed: the same seed gives the same sea (default %(default)s)")
+    p.add_argument("--fetch", type=A.ranged(0.0, 1e5, open_lo=True), default=None,
+                   help="fetch, km (JONSWAP fetch laws); omitted: fully developed sea "
+                        "(Pierson-Moskowitz)")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    out = Path(args.output)
+    if not out.is_dir():
+        raise SeamirrorError(f"output folder does not exist: {str(out)!r}")
+    n = args.size
+    if n < MIN_SIZE or n > MAX_SIZE or n & (n - 1):
+        raise SeamirrorError(f"--size must be a power of two in {MIN_SIZE}..{MAX_SIZE}, "
+                             f"not {n!r}")
+    if args.frames > 100000:
+        raise SeamirrorError(f"--frames must be <= 100000, not {args.frames!r}")
+    sea = Sea(wind_speed=args.wind, wind_direction_deg=args.wind_direction, seed=args.seed)
+    sea.validate()
+    model = OceanWaves.from_sea(sea, period=args.period, fetch_km=args.fetch)
+    times = [args.time + i / args.fps for i in range(args.frames)]
+    band = model.full_tile_band(args.tile, n)
+    summary = {
+        "wind_speed": args.wind, "wind_direction_deg": args.wind_direction,
+        "fetch_km": args.fetch, "seed": args.seed, "period_s": args.period,
+        "fps": args.fps, "times_s": times, "tile_m": args.tile, "size": n,
+        "layout": "file row 0 = north edge (arrays [j, i] with row 0 south, flipped); "
+                  "column 0 = west; sample (r, i) at x = i L/N, y = (N-1-r) L/N",
+        "files": {"height": "height_%04d.exr (Y: metres)",
+                  "slope": "slope_%04d.exr (X: dh/dx east, Y: dh/dy north)"},
+        "tile": band.to_dict(),
+        **model.summary(),
+    }
+    for i, t in enumerate(times):
+        h, hx, hy = (np.flipud(f) for f in model.full_tile(t, args.tile, n))
+        write_exr(out / f"height_{i:04d}.exr", h, channels=("Y",))
+        write_exr(out / f"slope_{i:04d}.exr", np.stack([hx, hy], axis=-1), channels=("X", "Y"))
+    text = json.dumps(summary, indent=2, default=_jsonable, allow_nan=False)
+    write_atomic(out / "waves.json", lambda tmp: tmp.write_text(text + "\n"))
+    print(f"wrote {len(times)} frame(s) of {n}x{n} over {args.tile:g} m to {out}: "
+          f"mss {model.mss_total:.4f} (resolved {model.mss_resolved:.4f}, "
+          f"residual {model.mss_residual:.4f})")
+    return 0
+
+
+def _jsonable(value):
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"not JSON serialisable: {value!r}")

@@ -214,16 +214,25 @@ def splat(pano: np.ndarray, n: int, k: float, rotate_deg: float):
 
 
 def bilinear_lookup(pano: np.ndarray, dirs: np.ndarray, rotate_deg: float) -> np.ndarray:
-    """Bilinear panorama radiance in directions (..., 3); u wraps, v clamps at the poles."""
+    """Bilinear panorama radiance in directions (..., 3).
+
+    u wraps (no seam); above the first row's centre it blends into the pole's value (the
+    mean of that row, weighted alike by symmetry), so the zenith is no hole or smear.
+    """
     h, w, _ = pano.shape
+    padded = np.concatenate([pano[:1].mean(axis=1, keepdims=True).repeat(w, axis=1), pano,
+                             pano[-1:].mean(axis=1, keepdims=True).repeat(w, axis=1)])
     az, el = mapping.azimuth_elevation(dirs)
     x = (((az - rotate_deg) / 360.0 + 0.5) % 1.0) * w - 0.5
-    y = np.clip((90.0 - el) / 180.0 * h - 0.5, 0.0, h - 1.0)
-    x0, y0 = np.floor(x).astype(np.intp), np.minimum(np.floor(y).astype(np.intp), h - 2)
+    y = (90.0 - el) / 180.0 * h - 0.5  # -0.5 at the zenith, h - 0.5 at the nadir
+    # padded rows: 0 = pole (half a row from row 0), 1..h = the rows, h + 1 = other pole
+    y = np.where(y < 0, 2 * (y + 0.5), np.where(y > h - 1, h + 2 * (y - h + 1), y + 1))
+    y = np.clip(y, 0.0, h + 1.0)
+    x0, y0 = np.floor(x).astype(np.intp), np.minimum(np.floor(y).astype(np.intp), h)
     fx, fy = (x - x0)[..., None], (y - y0)[..., None]
     x0, x1 = x0 % w, (x0 + 1) % w
-    top = pano[y0, x0] * (1 - fx) + pano[y0, x1] * fx
-    bot = pano[y0 + 1, x0] * (1 - fx) + pano[y0 + 1, x1] * fx
+    top = padded[y0, x0] * (1 - fx) + padded[y0, x1] * fx
+    bot = padded[y0 + 1, x0] * (1 - fx) + padded[y0 + 1, x1] * fx
     return (top * (1 - fy) + bot * fy).astype(np.float32)
 
 

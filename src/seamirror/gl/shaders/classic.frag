@@ -4,6 +4,8 @@
 // 6 the water body's colour, added where the surface transmits: (1 - F) W.
 #define PASS ${PASS}
 
+#include "envlookup.glsl"
+
 in float v_fresnel;
 in float v_gain;  // g_v, per vertex
 in vec2 v_etex;
@@ -25,11 +27,11 @@ void main() {
 #elif PASS == 2
     frag = vec4(v_gain * texture(u_bump, v_shift_uv).r);
 #elif PASS == 3
-    frag = vec4(texture(u_env, v_etex).rgb, 1.0);
+    frag = vec4(env_lookup(u_env, v_etex).rgb, 1.0);
 #elif PASS == 4
-    frag = vec4(texture(u_env, v_etex).a);
+    frag = vec4(env_lookup(u_env, v_etex).a);
 #elif PASS == 5
-    frag = texture(u_env, v_etex);
+    frag = env_lookup(u_env, v_etex);
 #else
     frag = vec4(u_water, 0.0);
 #endif

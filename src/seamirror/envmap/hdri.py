@@ -243,11 +243,13 @@ def resample(pano: np.ndarray, n: int, k: float = POLAR.k, rotate_deg: float = 0
     acc, wsum = splat(pano, n, k, rotate_deg)
     mean = (acc / np.maximum(wsum, 1e-30)[:, None]).reshape(n, n, 3)
     dirs = mapping.texel_directions(n, k)
-    # expected pixels per texel: the tent (2 x 2 texels) holds >= 2 pixels from 0.5 on, where
-    # its mean is used alone; bilinear lookup alone at 0.25 or fewer (the panorama is coarser)
-    cos_el = np.maximum(np.sqrt(np.maximum(1.0 - dirs[..., 2] ** 2, 0.0)), 1e-9)
-    per_texel = mapping.texel_solid_angle(n, k) / ((2 * math.pi / w) * (math.pi / h) * cos_el)
-    blend = np.clip(np.log2(per_texel) + 2.0, 0.0, 1.0) * (wsum.reshape(n, n) > 0)
+    # pixels per texel along each axis (rows radially; columns, merged toward the poles to at
+    # most 2 pi / w, tangentially): the tent mean alone from 1, bilinear alone at 0.5 or less
+    theta = np.arccos(np.clip(dirs[..., 2], -1.0, 1.0))
+    radial = 1.0 / (n * k) / (math.pi / h)
+    tangential = np.sinc(theta / np.pi) / (n * k) / (2 * math.pi / w)  # sin(th)/(n k th)
+    per_axis = np.minimum(radial, tangential)
+    blend = np.clip(np.log2(per_axis) + 1.0, 0.0, 1.0) * (wsum.reshape(n, n) > 0)
     out = mean * blend[..., None]
     if np.any(blend < 1.0):
         todo = blend < 1.0

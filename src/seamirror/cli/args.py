@@ -74,3 +74,16 @@ def size(text: str) -> tuple[int, int]:
     if w <= 0 or h <= 0 or w > 16384 or h > 16384:
         raise _fail(f"must be WxH with both in 1..16384, not {text!r}")
     return w, h
+
+
+def utc_datetime(text: str):
+    """An ISO-8601 instant with a time zone (Z for UTC), returned as an aware UTC datetime."""
+    from datetime import datetime, timezone
+
+    try:
+        when = datetime.fromisoformat(text.strip().replace("z", "Z"))
+    except ValueError:
+        raise _fail(f"must be an ISO-8601 time like 2026-06-21T12:00:00Z, not {text!r}") from None
+    if when.tzinfo is None:
+        raise _fail(f"needs a time zone (Z for UTC), not {text!r}")
+    return when.astimezone(timezone.utc)

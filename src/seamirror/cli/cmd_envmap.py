@@ -1,0 +1,157 @@
+"""``seamirror envmap``: build a polar environment map from the sky model or an HDRI panorama."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..errors import SeamirrorError
+from . import args as a
+
+DEFAULT_MSS = 0.003  # about the default sea's unresolved ripples (bump tile), for PNG alpha
+
+
+def add_parser(sub) -> None:
+    from ..scene import Scene
+
+    d = Scene()
+    p = sub.add_parser("envmap", help="build a polar environment map (EXR or classic PNG)",
+                       description="Build a world-space polar environment map: the Preetham "
+                       "clear sky with the sun disc, or an equirectangular HDRI resampled. "
+                       ".exr output is linear float radiance; .png output is the classic 8-bit "
+                       "form: tone-mapped sRGB in RGB, the sun term in alpha.")
+    p.add_argument("-o", "--output", required=True, metavar="FILE",
+                   help="output map, .exr (linear HDR) or .png (classic RGBA)")
+    p.add_argument("--size", type=a.positive_int, default=1024, metavar="N",
+                   help="map edge in texels, 16..8192 (default 1024)")
+    p.add_argument("--sun-elevation", type=a.ranged(-90, 90), metavar="DEG",
+                   help=f"sun elevation above the horizon (default {d.sun.elevation_deg:g})")
+    p.add_argument("--sun-azimuth", type=a.finite, metavar="DEG",
+                   help=f"sun azimuth, clockwise from north (default {d.sun.azimuth_deg:g})")
+    p.add_argument("--time", type=a.utc_datetime, metavar="ISO",
+                   help="place the sun for this ISO-8601 instant (with --lat and --lon), "
+                   "e.g. 2026-06-21T12:00:00Z")
+    p.add_argument("--lat", type=a.ranged(-90, 90), metavar="DEG", help="latitude, degrees north")
+    p.add_argument("--lon", type=a.ranged(-180, 180), metavar="DEG",
+                   help="longitude, degrees east")
+    p.add_argument("--turbidity", type=a.finite, metavar="T",
+                   help=f"sky haze, Preetham turbidity 1.7..10 (default {d.sky.turbidity:g})")
+    p.add_argument("--from", dest="panorama", metavar="PANORAMA",
+                   help="resample this equirectangular HDRI (.hdr, .exr; 2:1, centre column "
+                   "north) instead of the sky model; its brightest spot becomes the sun")
+    p.add_argument("--rotate", type=a.finite, metavar="DEG",
+                   help="with --from: turn the panorama about the vertical, clockwise (default 0)")
+    p.add_argument("--exposure", type=a.ranged(0, 1e6, open_lo=True), default=1.0,
+                   help="exposure before the tone curve, for .png output and --preview "
+                   "(default 1)")
+    p.add_argument("--mss", type=a.ranged(0, 1), default=DEFAULT_MSS,
+                   help="mean square slope of the unresolved ripples, which spreads the sun term "
+                   f"in a .png's alpha (default {DEFAULT_MSS:g})")
+    p.add_argument("--preview", metavar="PNG",
+                   help="also write a tone-mapped picture of the map with the horizon ring, the "
+                   "sun and N/E/S/W marked")
+    p.set_defaults(func=run)
+
+
+def _check_output(path: str, suffixes: tuple[str, ...], what: str) -> Path:
+    out = Path(path)
+    if out.suffix.lower() not in suffixes:
+        raise SeamirrorError(f"{what} must end in {' or '.join(suffixes)}, not {path!r}")
+    folder = out.parent if str(out.parent) else Path(".")
+    if not folder.is_dir():
+        raise SeamirrorError(f"output folder does not exist: {str(folder)!r}")
+    return out
+
+
+def _sun(ns: argparse.Namespace, d) -> tuple[float, float] | None:
+    """(azimuth, elevation) asked for, or None when nothing about the sun was given."""
+    dated = ns.time is not None or ns.lat is not None or ns.lon is not None
+    direct = ns.sun_elevation is not None or ns.sun_azimuth is not None
+    if dated and direct:
+        raise SeamirrorError("give either --sun-elevation/--sun-azimuth or --time/--lat/--lon, "
+                             "not both")
+    if dated:
+        if ns.time is None or ns.lat is None or ns.lon is None:
+            raise SeamirrorError("the sun from a date needs all of --time, --lat and --lon")
+        from ..envmap.sunpos import sun_position
+
+        pos = sun_position(ns.time, ns.lat, ns.lon)
+        return pos.azimuth, pos.elevation
+    if direct:
+        az = ns.sun_azimuth if ns.sun_azimuth is not None else d.sun.azimuth_deg
+        el = ns.sun_elevation if ns.sun_elevation is not None else d.sun.elevation_deg
+        return az, el
+    return None
+
+
+def run(ns: argparse.Namespace) -> int:
+    from ..envmap import build, mapping
+    from ..envmap.preetham import check_turbidity
+    from ..output import write_exr, write_png
+    from ..scene import Scene
+
+    d = Scene()
+    out = _check_output(ns.output, (".exr", ".png"), "output")
+    preview = _check_output(ns.preview, (".png",), "preview") if ns.preview else None
+    size = build.check_size(ns.size)
+    sun = _sun(ns, d)
+    if ns.panorama is None and ns.rotate is not None:
+        raise SeamirrorError("--rotate only applies to a panorama given with --from")
+    if ns.panorama is not None and ns.turbidity is not None:
+        raise SeamirrorError("--turbidity only applies to the sky model, not to --from")
+    if ns.panorama is not None:
+        if not Path(ns.panorama).is_file():
+            raise SeamirrorError(f"panorama file not found: {ns.panorama!r}")
+        _progress(f"resampling {ns.panorama} into a {size}x{size} polar map")
+        env = build.panorama_map(ns.panorama, size, ns.rotate or 0.0, below=d.sky)
+        if sun is not None:  # an explicit sun overrides the detected one
+            env.sun_direction = mapping.direction(*sun)
+    else:
+        t = check_turbidity(ns.turbidity if ns.turbidity is not None else d.sky.turbidity)
+        az, el = sun if sun is not None else (d.sun.azimuth_deg, d.sun.elevation_deg)
+        _progress(f"building a {size}x{size} Preetham sky, turbidity {t:g}, "
+                  f"sun azimuth {az:.2f} elevation {el:.2f}")
+        env = build.sky_map(az, el, turbidity=t, size=size, below=d.sky)
+    if out.suffix.lower() == ".png":
+        from ..envmap.classic import to_classic_rgba
+
+        write_png(out, to_classic_rgba(env, ns.mss, ns.exposure))
+    else:
+        write_exr(out, env.radiance, channels=("R", "G", "B"))
+    if preview is not None:
+        write_png(preview, preview_image(env, ns.exposure))
+    print(f"wrote {out} ({size}x{size})" + (f" and {preview}" if preview else ""))
+    return 0
+
+
+def preview_image(env, exposure: float):
+    """The map tone-mapped, with the horizon ring, the sun and N/E/S/W marked (uint8 RGB)."""
+    import numpy as np
+    from PIL import Image, ImageDraw, ImageFont
+
+    from ..envmap import mapping
+    from ..envmap.classic import to_uint8, tone_map
+
+    n = env.size
+    img = Image.fromarray(to_uint8(tone_map(env.radiance, exposure)), "RGB")
+    draw = ImageDraw.Draw(img)
+    line = max(1, n // 512)
+    cx, cy = mapping.uv_to_pixel(np.array([0.5, 0.5]), n)
+    r = mapping.horizon_radius(env.k) * n
+    draw.ellipse([cx - r, cy - r, cx + r, cy + r], outline=(255, 64, 64), width=line)
+    font = ImageFont.load_default(size=max(10, n // 32))
+    for name, az in (("N", 0.0), ("E", 90.0), ("S", 180.0), ("W", 270.0)):
+        x, y = mapping.uv_to_pixel(mapping.polar_uv(mapping.direction(az, -4.5), env.k), n)
+        draw.text((x, y), name, fill=(255, 255, 0), font=font, anchor="mm")
+    if env.sun_direction is not None:
+        x, y = mapping.uv_to_pixel(mapping.polar_uv(env.sun_direction, env.k), n)
+        m = max(6, n // 60)
+        up = env.sun_direction[2] > 0
+        draw.ellipse([x - m, y - m, x + m, y + m], outline=(255, 0, 255) if up else (0, 255, 255),
+                     width=line)
+    return np.asarray(img, dtype=np.uint8)
+
+
+def _progress(message: str) -> None:
+    print(f"seamirror envmap: {message} ...", file=sys.stderr, flush=True)

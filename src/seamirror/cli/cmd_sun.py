@@ -1,0 +1,36 @@
+"""``seamirror sun``: where the sun is at a UTC instant, seen from a latitude and longitude."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from . import args as a
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("sun", help="print the sun's azimuth and elevation for a time and place",
+                       description="Sun position from the NOAA solar calculator equations: "
+                       "azimuth clockwise from north, geometric elevation (no refraction).")
+    p.add_argument("--time", type=a.utc_datetime, required=True, metavar="ISO",
+                   help="ISO-8601 instant with a time zone, e.g. 2026-06-21T12:00:00Z")
+    p.add_argument("--lat", type=a.ranged(-90, 90), required=True, metavar="DEG",
+                   help="latitude, degrees north (south negative)")
+    p.add_argument("--lon", type=a.ranged(-180, 180), required=True, metavar="DEG",
+                   help="longitude, degrees east (west negative)")
+    p.add_argument("--json", action="store_true",
+                   help='print {"azimuth": ..., "elevation": ...} instead of a line of text')
+    p.set_defaults(func=run)
+
+
+def run(ns: argparse.Namespace) -> int:
+    from ..envmap.sunpos import sun_position
+
+    pos = sun_position(ns.time, ns.lat, ns.lon)
+    if ns.json:
+        print(json.dumps({"azimuth": round(pos.azimuth, 6), "elevation": round(pos.elevation, 6)}))
+    else:
+        state = "above" if pos.elevation > 0 else "below"
+        print(f"azimuth {pos.azimuth:.3f} deg, elevation {pos.elevation:.3f} deg "
+              f"({state} the horizon) at {ns.time.isoformat()} lat {ns.lat:g} lon {ns.lon:g}")
+    return 0

@@ -5,8 +5,9 @@ of everything finer than the bump tile is reported as ``mss_residual``.
 
 Footprint filtering: each cascade has spectral mip levels (level m keeps |k| < k_hi / 2^m on an
 (n / 2^m)^2 grid, band-limited exactly rather than box-filtered). A vertex of footprint f reads
-level l = log2(4 f / lambda_min) trilinearly, so a wave of length lambda is whole while
-f <= lambda / 4 and gone once f >= lambda / 2: a coarse distant mesh never aliases it.
+level l = log2(4 f / lambda_min) trilinearly. A wave of length lambda is gone once
+f >= lambda / 2 (a coarse distant mesh never aliases it) and whole while f <= lambda / 8
+(lambda / 4 at the short end of each octave: the levels are octaves).
 """
 
 from __future__ import annotations

@@ -59,7 +59,8 @@ def add_scene_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--env", metavar="FILE", help="use this polar environment map (PNG, HDR, EXR, "
                    "e.g. written by 'seamirror envmap') instead of the built-in sky")
     p.add_argument("--exposure", type=a.ranged(0, 1e6, open_lo=True),
-                   help="exposure of an HDR map before the 8-bit tone curve (default 1)")
+                   help="exposure of the HDR sky before the 8-bit tone curve "
+                   f"(default {d.sky.exposure:g})")
     p.add_argument("--calm", action="store_true", help="a flat sea: no geometric waves, no bumps")
     p.add_argument("--wind", type=a.ranged(0, 40), metavar="M/S",
                    help=f"wind speed at 10 m (default {d.sea.wind_speed:g})")

@@ -101,10 +101,12 @@ def run(ns: argparse.Namespace) -> int:
     if ns.panorama is not None and ns.turbidity is not None:
         raise SeamirrorError("--turbidity only applies to the sky model, not to --from")
     if ns.panorama is not None:
-        if not Path(ns.panorama).is_file():
-            raise SeamirrorError(f"panorama file not found: {ns.panorama!r}")
-        _progress(f"resampling {ns.panorama} into a {size}x{size} polar map")
-        env = build.panorama_map(ns.panorama, size, ns.rotate or 0.0, below=d.sky)
+        from ..envmap.hdri import read_panorama
+
+        pano = read_panorama(ns.panorama)  # checked before anything is said or written
+        _progress(f"resampling {ns.panorama} ({pano.shape[1]}x{pano.shape[0]}) into a "
+                  f"{size}x{size} polar map")
+        env = build.panorama_map(pano, size, ns.rotate or 0.0, below=d.sky)
         if sun is not None:  # an explicit sun overrides the detected one
             env.sun_direction = mapping.direction(*sun)
     else:

@@ -101,11 +101,18 @@ def sky_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: float =
     return PolarEnvMap(radiance=rad.astype(np.float32), k=k, sun_direction=sun)
 
 
-def panorama_map(path: str | Path, size: int = POLAR.size, rotate_deg: float = 0.0,
+def panorama_map(path: str | Path | np.ndarray, size: int = POLAR.size, rotate_deg: float = 0.0,
                  below=None, k: float = POLAR.k) -> PolarEnvMap:
-    """An equirectangular HDRI resampled into the polar layout (see ``hdri``), band applied."""
-    from .hdri import import_panorama
+    """An equirectangular HDRI resampled into the polar layout (see ``hdri``), band applied.
 
-    env = import_panorama(path, check_size(size), rotate_deg=rotate_deg, k=k)
-    env.radiance = apply_below(env.radiance, k, below)
-    return env
+    ``path`` may also be a panorama already read and checked by ``hdri.read_panorama``.
+    ``below`` as for sky_map; the band replaces the panorama's own ground below the horizon.
+    """
+    from . import hdri
+
+    n = check_size(size)
+    if not math.isfinite(rotate_deg):
+        raise SeamirrorError(f"rotation must be finite, not {rotate_deg!r}")
+    pano = path if isinstance(path, np.ndarray) else hdri.read_panorama(path)
+    rad = apply_below(hdri.resample(pano, n, k, rotate_deg), k, below)
+    return PolarEnvMap(radiance=rad, k=k, sun_direction=hdri.find_sun(pano, rotate_deg))

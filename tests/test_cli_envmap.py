@@ -65,8 +65,6 @@ def test_png_classic_form_with_sun_from_a_date(tmp_path):
     assert np.any((ring[:, 0] > 200) & (ring[:, 1] < 120))
 
 
-@pytest.mark.xfail(reason="polarmap.read_image lets OpenImageIO premultiply PNG alpha: "
-                   "RGB reads back as 0 where alpha is 0 (needs oiio:UnassociatedAlpha=1)")
 def test_png_loads_back_as_stored(tmp_path):
     out = tmp_path / "sky.png"
     assert main(["envmap", "-o", str(out), "--size", "64"]) == 0

@@ -45,11 +45,12 @@ def water_colour(env_rgba: np.ndarray, albedo, k: float) -> tuple[float, float, 
 
 
 def build_waves(scene: Scene) -> WaveModel | None:
+    """The wind sea of the scene (None for a calm, flat mirror)."""
     if scene.sea.calm:
         return None
-    from .waves.sines import default_sines
+    from .waves.ocean import OceanWaves
 
-    return default_sines()
+    return OceanWaves.from_sea(scene.sea)
 
 
 class Session:
@@ -63,9 +64,10 @@ class Session:
         self.ctx = ctx or get_context()
         self.env = build_environment(scene)
         self.waves = build_waves(scene)
-        mss = self.waves.mss_residual if self.waves is not None else 0.0
-        if self.waves is not None:
-            mss += mean_square_slope(self.waves.bump_tile(0.0))  # the lookup ignores bumps
+        # the environment lookup follows the mesh normal only: the bump and residual slopes
+        # widen the sun's reflection instead
+        mss = 0.0 if self.waves is None else self.waves.mss_residual + mean_square_slope(
+            self.waves.bump_tile(0.0))
         self.env_rgba = to_classic_rgba(self.env, mss, scene.sky.exposure)
         cam = scene.camera
         self.water = water_colour(self.env_rgba, scene.sea.water_albedo, self.env.k)

@@ -45,7 +45,9 @@ def read_image(path: str | Path) -> np.ndarray:
     p = Path(path)
     if not p.is_file():
         raise SeamirrorError(f"image file not found: {str(p)!r}")
-    inp = oiio.ImageInput.open(str(p))
+    config = oiio.ImageSpec()
+    config.attribute("oiio:UnassociatedAlpha", 1)  # a classic map's alpha is the sun, not coverage
+    inp = oiio.ImageInput.open(str(p), config)
     if inp is None:
         reason = oiio.geterror().strip() or "unknown format"
         raise SeamirrorError(f"cannot read image {str(p)!r}: {reason}")

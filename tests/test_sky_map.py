@@ -42,7 +42,7 @@ def test_sun_disc_energy_and_centroid(n, az, el):
 @pytest.mark.parametrize("n", [128, 512, 2048])
 def test_disc_coverage_touches_only_texels_near_the_sun(n):
     sun = mapping.direction(45.0, 30.0)
-    rows, cols, omega = disc_coverage(n, mapping.POLAR.k, sun)
+    rows, cols, omega, _ = disc_coverage(n, mapping.POLAR.k, sun)
     assert omega.sum() == pytest.approx(preetham.sun_disc_solid_angle(), rel=1e-6)
     centres = mapping.texel_directions(n)[rows, cols]
     reach = math.radians(0.2665) + 1.5 / (n * mapping.POLAR.k)  # radius + a texel's diagonal
@@ -56,7 +56,7 @@ def test_disc_coverage_touches_only_texels_near_the_sun(n):
 def test_half_set_sun_and_sun_below_horizon():
     n = 256
     half = sky_map(90.0, 0.0, 3.0, size=n)
-    _, _, omega = disc_coverage(n, mapping.POLAR.k, mapping.direction(90.0, 0.0))
+    _, _, omega, _ = disc_coverage(n, mapping.POLAR.k, mapping.direction(90.0, 0.0))
     assert omega.sum() == pytest.approx(0.5 * preetham.sun_disc_solid_angle(), rel=1e-6)
     assert np.all(np.isfinite(half.radiance))
     night = sky_map(90.0, -12.0, 3.0, size=n)

@@ -66,13 +66,18 @@ def smoothstep(x: np.ndarray) -> np.ndarray:
     return x * x * (3.0 - 2.0 * x)
 
 
-def apply_below(radiance: np.ndarray, k: float = mapping.POLAR.k, below=None) -> np.ndarray:
-    """A copy of the (N, N, 3) map with the below-horizon band filled in (float32)."""
+def apply_below(radiance: np.ndarray, k: float = mapping.POLAR.k, below=None,
+                dirs: np.ndarray | None = None) -> np.ndarray:
+    """A copy of the (N, N, 3) map with the below-horizon band filled in (float32).
+
+    ``dirs``: the map's mapping.texel_directions, when the caller already has them.
+    """
     p = as_params(below)
     n = radiance.shape[0]
     src = np.asarray(radiance, dtype=np.float32)
     out = src.copy()
-    dirs = mapping.texel_directions(n, k)
+    if dirs is None:
+        dirs = mapping.texel_directions(n, k)
     mask = dirs[..., 2] < 0.0
     d = dirs[mask]
     mirrored = d * np.array([1.0, 1.0, -1.0])

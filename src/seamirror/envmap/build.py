@@ -33,14 +33,15 @@ def check_size(size: int) -> int:
 def disc_coverage(n: int, k: float, sun_dir: np.ndarray, radius: float = SUN_RADIUS):
     """Texels touched by the disc and the disc's solid angle inside each one (above z = 0).
 
-    Returns (rows, cols, omega): each texel is sub-sampled DISC_SUPERSAMPLE^2 times and each
-    sub-sample weighted by its own solid angle, then the total is rescaled to the exact
-    2 pi (1 - cos R) times the visible fraction, so the disc's energy is right at any size.
+    Returns (rows, cols, omega, texel_omega): each texel is sub-sampled DISC_SUPERSAMPLE^2
+    times and each sub-sample weighted by its own solid angle (their sum is texel_omega); the
+    disc's total is rescaled to the exact 2 pi (1 - cos R) times the visible fraction, so its
+    energy is right at any map size.
     """
     s = np.asarray(sun_dir, dtype=np.float64) / np.linalg.norm(sun_dir)
     visible = disc_visible_fraction(math.asin(float(np.clip(s[2], -1.0, 1.0))), radius)
     if visible <= 0.0:
-        return np.zeros(0, np.intp), np.zeros(0, np.intp), np.zeros(0)
+        return np.zeros(0, np.intp), np.zeros(0, np.intp), np.zeros(0), np.zeros(0)
     col, row = mapping.uv_to_pixel(mapping.polar_uv(s, k), n)
     theta = math.acos(float(np.clip(s[2], -1.0, 1.0)))
     stretch = theta / math.sin(theta) if theta > 1e-6 else 1.0  # tangential texels shrink
@@ -58,22 +59,21 @@ def disc_coverage(n: int, k: float, sun_dir: np.ndarray, radius: float = SUN_RAD
     w = np.sinc(th / np.pi) / (k * k * n * n * m * m)  # solid angle of each sub-sample
     inside = (np.einsum("...i,i->...", dirs, s) >= math.cos(radius)) & (dirs[..., 2] > 0)
     omega = (w * inside).reshape(len(rows), m, len(cols), m).sum(axis=(1, 3))
+    texel = w.reshape(len(rows), m, len(cols), m).sum(axis=(1, 3))  # same quadrature
     total = omega.sum()
     if total <= 0.0:
-        return np.zeros(0, np.intp), np.zeros(0, np.intp), np.zeros(0)
+        return np.zeros(0, np.intp), np.zeros(0, np.intp), np.zeros(0), np.zeros(0)
     omega *= 2.0 * math.pi * (1.0 - math.cos(radius)) * visible / total
     rr, cc = np.meshgrid(rows, cols, indexing="ij")
     keep = omega > 0
-    return rr[keep], cc[keep], omega[keep]
+    return rr[keep], cc[keep], omega[keep], texel[keep]
 
 
 def add_sun_disc(radiance: np.ndarray, k: float, sun_dir: np.ndarray,
                  sun_rgb: np.ndarray) -> None:
     """Add a disc of radiance sun_rgb so that sum(texel * solid angle) is the disc's energy."""
-    n = radiance.shape[0]
-    rows, cols, omega = disc_coverage(n, k, sun_dir)
-    if len(rows):
-        texel_omega = mapping.texel_solid_angle(n, k)[rows, cols]
+    rows, cols, omega, texel_omega = disc_coverage(radiance.shape[0], k, sun_dir)
+    if len(rows):  # fraction of each texel's solid angle inside the disc, times the radiance
         radiance[rows, cols] += (omega / texel_omega)[:, None] * sun_rgb[None, :]
 
 
@@ -93,9 +93,9 @@ def sky_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: float =
         raise SeamirrorError(f"sun elevation must be in [-90, 90], not {sun_elevation_deg!r}")
     preetham.check_turbidity(turbidity)
     sun = mapping.direction(sun_azimuth_deg, sun_elevation_deg)
-    dirs = mapping.texel_directions(n, k).astype(np.float32)
+    dirs = mapping.texel_directions(n, k)
     rad = preetham.sky_radiance(dirs, sun, turbidity) * np.float32(1.0 / KCD_PER_UNIT)
-    rad = apply_below(rad, k, below)  # before the disc: the band mirrors sky, not sun
+    rad = apply_below(rad, k, below, dirs)  # before the disc: the band mirrors sky, not sun
     sun_rgb = preetham.sun_radiance(sun_elevation_deg, turbidity) / KCD_PER_UNIT
     add_sun_disc(rad, k, sun, sun_rgb)
     return PolarEnvMap(radiance=rad.astype(np.float32), k=k, sun_direction=sun)

@@ -208,7 +208,7 @@ def splat(pano: np.ndarray, n: int, k: float, rotate_deg: float):
             size = 0
     if batch:
         flush()
-    g = grid.reshape(4, m, m)
+    g = grid.reshape(4, m, m).astype(np.float32)  # sums are done: float32 is ample to filter
     tex = _tent_decimate(_tent_decimate(g, 1, n), 2, n).reshape(4, n * n)
     return tex[:3].T, tex[3]
 
@@ -247,7 +247,8 @@ def resample(pano: np.ndarray, n: int, k: float = POLAR.k, rotate_deg: float = 0
     # most 2 pi / w, tangentially): the tent mean alone from 1, bilinear alone at 0.5 or less
     theta = np.arccos(np.clip(dirs[..., 2], -1.0, 1.0))
     radial = 1.0 / (n * k) / (math.pi / h)
-    tangential = np.sinc(theta / np.pi) / (n * k) / (2 * math.pi / w)  # sin(th)/(n k th)
+    sin_ratio = np.sin(theta) / np.maximum(theta, 1e-12)  # -> 1 at the zenith
+    tangential = sin_ratio / (n * k) / (2 * math.pi / w)  # texel arc sin(th) / (n k th)
     per_axis = np.minimum(radial, tangential)
     blend = np.clip(np.log2(per_axis) + 1.0, 0.0, 1.0) * (wsum.reshape(n, n) > 0)
     out = mean * blend[..., None]

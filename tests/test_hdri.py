@@ -141,3 +141,24 @@ def test_bad_files_raise(tmp_path):
             hdri.import_panorama(tmp_path / name, 32)
         msg = str(info.value)
         assert needle in msg.lower() and "\n" not in msg, msg
+
+
+def test_panorama_map_puts_the_band_below_the_horizon(tmp_path):
+    from seamirror.envmap.below import LUMA, BelowParams
+    from seamirror.envmap.build import panorama_map
+
+    h, n = 256, 64
+    d = pixel_dirs(h, 2 * h)
+    pano = np.stack([0.2 + 0.1 * d[..., 0], 0.3 + 0.0 * d[..., 1], 0.6 + 0.2 * d[..., 2]], -1)
+    pano[d[..., 2] < 0] = [5.0, 0.0, 0.0]  # a red ground the band must replace
+    path = tmp_path / "p.exr"
+    write_exr(path, pano)
+    p = BelowParams(strength=0.5, saturation=0.0, tint=(1.0, 1.0, 1.0), blend_deg=2.0)
+    env = panorama_map(path, n, below=p)
+    dirs = mapping.texel_directions(n)
+    deep = dirs[..., 2] < math.sin(math.radians(-4.0))
+    mirrored = dirs[deep] * [1, 1, -1]
+    sky = np.stack([0.2 + 0.1 * mirrored[:, 0], np.full(len(mirrored), 0.3),
+                    0.6 + 0.2 * mirrored[:, 2]], -1)
+    assert np.allclose(env.radiance[deep], 0.5 * (sky @ LUMA)[:, None], atol=0.01)
+    assert env.sun_direction is None

@@ -5,12 +5,14 @@ clockwise from north (the centre column looks north, u = 0.75 east); row v in [0
 top <-> elevation 90 - 180 v deg. ``rotate_deg`` turns the panorama about Z: what it shows at
 azimuth a appears at a + rotate_deg. Pixels are linear radiance, R, G, B found by channel name.
 
-Resampling is area-weighted: every panorama pixel is splatted with its solid angle into the
-nearest 2 x 2 polar texels (a tent of one texel radius) and each texel is the weighted mean, so
-a panorama far finer than the map cannot alias and its mean radiance is kept. The panorama is
-first box-averaged by halves (a mip pyramid, wrapping u) while its pixels stay under half a
-texel, for speed. Where pixels are coarser than texels (magnification) the mean blends into a
-bilinear lookup (u wraps, so no seam at the panorama's edge; the pole rows meet at the zenith).
+Resampling is area-weighted: every panorama pixel's radiance times its solid angle is binned
+on a grid of half texels, which a tent of one texel radius then filters down to texels; each
+texel is the weighted mean, so a panorama far finer than the map cannot alias and its mean
+radiance is kept. For speed the panorama is first box-averaged by halves (a mip pyramid) while
+its pixels stay under half a texel, toward the poles pixels of a row are merged up to the
+equator's width, and rows off the map are skipped. Where pixels are coarser than texels
+(magnification) the mean blends into a bilinear lookup that wraps u (no seam at the
+panorama's edge) and meets the pole's mean above the first row (no hole at the zenith).
 """
 
 from __future__ import annotations

@@ -162,3 +162,16 @@ def test_panorama_map_puts_the_band_below_the_horizon(tmp_path):
                     0.6 + 0.2 * mirrored[:, 2]], -1)
     assert np.allclose(env.radiance[deep], 0.5 * (sky @ LUMA)[:, None], atol=0.01)
     assert env.sun_direction is None
+
+
+def test_radiance_hdr_file(tmp_path):
+    import OpenImageIO as oiio
+
+    path = str(tmp_path / "sky.hdr")
+    data = np.broadcast_to(np.float32([4.0, 2.0, 0.5]), (32, 64, 3)).copy()
+    out = oiio.ImageOutput.create(path)
+    assert out.open(path, oiio.ImageSpec(64, 32, 3, "float"))
+    assert out.write_image(data)
+    out.close()
+    rad = hdri.import_panorama(path, 16).radiance
+    assert np.allclose(rad, [4.0, 2.0, 0.5], rtol=0.02)  # RGBE keeps ~1% precision

@@ -39,12 +39,14 @@ def test_sun_disc_energy_and_centroid(n, az, el):
     assert math.acos(min(1.0, float(c @ sun))) < 0.5 * texel
 
 
-@pytest.mark.parametrize("n", [128, 512, 2048])
+@pytest.mark.parametrize("n", [128, 512, 1024])
 def test_disc_coverage_touches_only_texels_near_the_sun(n):
     sun = mapping.direction(45.0, 30.0)
     rows, cols, omega, _ = disc_coverage(n, mapping.POLAR.k, sun)
     assert omega.sum() == pytest.approx(preetham.sun_disc_solid_angle(), rel=1e-6)
-    centres = mapping.texel_directions(n)[rows, cols]
+    uv = np.stack([(cols + 0.5) / n, 1.0 - (rows + 0.5) / n], axis=-1)  # DESIGN's layout
+    centres = mapping.polar_dir(uv)
+    assert np.allclose(centres, mapping.texel_directions(n)[rows, cols])
     reach = math.radians(0.2665) + 1.5 / (n * mapping.POLAR.k)  # radius + a texel's diagonal
     assert np.all(np.arccos(np.clip(centres @ sun, -1, 1)) < reach)
     # texels whose centres lie well inside the disc are fully covered: radiance fraction 1

@@ -131,8 +131,12 @@ def bad_files(tmp_path):
     write_exr(tmp_path / "square.exr", np.ones((32, 32, 3), np.float32))
     (tmp_path / "corrupt.exr").write_bytes(b"\x76\x2f\x31\x01" + bytes(range(256)) * 4)
     (tmp_path / "text.hdr").write_text("not an image\n")
+    write_exr(tmp_path / "full.exr", np.random.default_rng(2).random((128, 256, 3)))
+    whole = (tmp_path / "full.exr").read_bytes()
+    (tmp_path / "cut.exr").write_bytes(whole[: len(whole) // 2])
     return {"missing.exr": "not found", "nan.exr": "nan", "neg.exr": "-0.25",
-            "square.exr": "32x32", "corrupt.exr": "corrupt.exr", "text.hdr": "text.hdr"}
+            "square.exr": "32x32", "corrupt.exr": "corrupt.exr", "text.hdr": "text.hdr",
+            "cut.exr": "cut.exr"}
 
 
 def test_bad_files_raise(tmp_path):

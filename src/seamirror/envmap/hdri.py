@@ -57,7 +57,8 @@ def read_panorama(path: str | Path) -> np.ndarray:
     finally:
         inp.close()
     if not isinstance(data, np.ndarray) or data.size == 0:
-        raise SeamirrorError(f"cannot read panorama {str(p)!r}: {err or 'corrupt file'}")
+        reason = err.splitlines()[0] if err else "corrupt file"
+        raise SeamirrorError(f"cannot read panorama {str(p)!r}: {reason}")
     data = data.reshape(spec.height, spec.width, spec.nchannels)
     if spec.width != 2 * spec.height or spec.height < 4:
         raise SeamirrorError(f"panorama {str(p)!r} must be 2:1 equirectangular (width = 2 x "

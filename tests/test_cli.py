@@ -91,7 +91,7 @@ def test_passes_writes_the_sequence_and_a_sheet(tmp_path, capsys):
 
 
 def test_bench_json(capsys):
-    code, out, _ = run(capsys, "bench", "--json", "--frames", "2", *SMALL)
+    code, out, _ = run(capsys, "bench", "--json", "--frames", "2", "--frames-only", *SMALL)
     assert code == 0
     report = json.loads(out)
     r = report["results"][0]

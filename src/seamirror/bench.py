@@ -3,18 +3,11 @@
 from __future__ import annotations
 
 import dataclasses
+import os
 import platform
-import time
-
-import numpy as np
 
 from .scene import Scene
-
-
-def _stats(samples_ms: list[float]) -> dict:
-    a = np.asarray(samples_ms)
-    return {"ms_median": round(float(np.median(a)), 3),
-            "ms_p90": round(float(np.percentile(a, 90)), 3), "frames": len(a)}
+from .timing import summary, time_ms
 
 
 def time_pipeline(scene: Scene, frames: int = 40, warmup: int = 5, fps: float = 30.0) -> dict:
@@ -22,22 +15,18 @@ def time_pipeline(scene: Scene, frames: int = 40, warmup: int = 5, fps: float = 
     from .session import Session
 
     session = Session(scene)
-    samples = []
-    try:
-        for i in range(warmup + frames):
-            start = time.perf_counter()
-            session.frame(scene.render.time + i / fps)  # readback finishes the GL work
-            if i >= warmup:
-                samples.append((time.perf_counter() - start) * 1e3)
+    try:  # the pixel readback in frame() finishes the GL work
+        samples = time_ms(lambda i: session.frame(scene.render.time + i / fps), frames, warmup)
     finally:
         session.close()
+    stats = summary(samples)
     cam = scene.camera
     return {"pipeline": scene.render.pipeline, "width": cam.width, "height": cam.height,
-            "grid": list(scene.render.grid), **_stats(samples)}
+            "grid": list(scene.render.grid), "ms_median": stats["ms_median"],
+            "ms_p90": stats["ms_p90"], "frames": frames}
 
 
 def machine() -> dict:
-    import os
 
     from .gl.context import describe
 
@@ -46,9 +35,26 @@ def machine() -> dict:
             "gl": describe()}
 
 
-def run_all(scene: Scene, frames: int) -> dict:
+def extras() -> list[dict]:
+    """CPU-side figures: building environment maps and synthesising waves."""
+    from .envmap.bench_maps import time_maps
+    from .waves.bench_waves import time_model, time_synthesis
+
+    synth = time_synthesis()
+    model = time_model()
+    return [*time_maps(with_file=False),
+            {"name": f"waves synthesis {synth['size']}^2 (h, hx, hy)",
+             "ms_median": round(synth["median_ms"], 3), "target_ms": 5.0},
+            {"name": f"waves geometry {model['vertices']} vertices + bump tile",
+             "ms_median": round(model["frame_ms"], 3), "target_ms": None}]
+
+
+def run_all(scene: Scene, frames: int, with_extras: bool = True) -> dict:
     from .scene import PIPELINES
 
     results = [time_pipeline(dataclasses.replace(
         scene, render=dataclasses.replace(scene.render, pipeline=p)), frames) for p in PIPELINES]
-    return {"results": results, "machine": machine()}
+    report = {"results": results, "machine": machine()}
+    if with_extras:
+        report["extras"] = extras()
+    return report

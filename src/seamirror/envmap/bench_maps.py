@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import statistics
 import tempfile
-import time
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
+from ..timing import summary, time_ms
 from . import build, mapping
 
 MAP_SIZE = 1024
@@ -29,13 +28,9 @@ def synthetic_panorama(width: int = PANORAMA[0], height: int = PANORAMA[1]) -> n
 
 
 def _median_ms(fn: Callable[[], object], runs: int) -> dict:
-    fn()  # warm-up: first-touch memory and imports are not what is being measured
-    times = []
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        fn()
-        times.append(1000.0 * (time.perf_counter() - t0))
-    return {"ms_median": statistics.median(times), "ms_min": min(times), "runs": runs}
+    # one warm-up call: first-touch memory and imports are not what is being measured
+    stats = summary(time_ms(lambda _: fn(), runs, warmup=1))
+    return {"ms_median": stats["ms_median"], "runs": runs}
 
 
 def time_maps(runs: int = 3, with_file: bool = True) -> list[dict]:

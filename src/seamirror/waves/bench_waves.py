@@ -3,23 +3,14 @@
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 
 from ..scene import Sea
+from ..timing import median_ms
 from .ocean import OceanWaves
 from .spectrum import WindSea
 from .synth import FIELDS, TileSynth
-
-
-def _median_ms(fn, repeats: int) -> float:
-    times = []
-    for i in range(repeats):
-        start = time.perf_counter()
-        fn(i)
-        times.append(time.perf_counter() - start)
-    return 1e3 * float(np.median(times))
 
 
 def time_synthesis(size: int = 256, repeats: int = 30, wind: float = 7.0,
@@ -27,7 +18,7 @@ def time_synthesis(size: int = 256, repeats: int = 30, wind: float = 7.0,
     """One frame of a size^2 full-band tile (heights + both slopes), a new time each repeat."""
     synth = TileSynth(WindSea(wind), tile_m, size, 0.0, math.inf, (1, 2))
     synth.fields(0.0, FIELDS[:3])  # warm the per-level setup
-    ms = _median_ms(lambda i: synth.fields(0.01 * (i + 1), FIELDS[:3]), repeats)
+    ms = median_ms(lambda i: synth.fields(0.01 * (i + 1), FIELDS[:3]), repeats)
     return {"size": size, "tile_m": tile_m, "fields": "h,hx,hy", "repeats": repeats,
             "median_ms": ms}
 
@@ -41,7 +32,7 @@ def time_model(vertices: int = 20000, repeats: int = 15, wind: float = 7.0,
     j, i = np.divmod(np.arange(vertices), int(side))
     xy = np.stack([i * 0.5, j * 0.5 + 0.02 * j**2], axis=1) + rng.random((vertices, 2))
     foot = np.geomspace(0.1, 10.0, vertices) if footprint else None
-    geo = _median_ms(lambda k: model.geometry(xy, 0.02 * (k + 1), foot), repeats)
-    bump = _median_ms(lambda k: model.bump_tile(0.02 * (k + 1)), repeats)
+    geo = median_ms(lambda k: model.geometry(xy, 0.02 * (k + 1), foot), repeats)
+    bump = median_ms(lambda k: model.bump_tile(0.02 * (k + 1)), repeats)
     return {"vertices": vertices, "cascades": len(model.cascades), "wind": wind,
             "geometry_ms": geo, "bump_tile_ms": bump, "frame_ms": geo + bump}

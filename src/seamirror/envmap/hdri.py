@@ -63,7 +63,9 @@ def read_panorama(path: str | Path) -> np.ndarray:
     if spec.width != 2 * spec.height or spec.height < 4:
         raise SeamirrorError(f"panorama {str(p)!r} must be 2:1 equirectangular (width = 2 x "
                              f"height), not {spec.width}x{spec.height}")
-    rgb = data[..., rgb_channels(names)]
+    idx = rgb_channels(names)
+    # a view when R, G, B come first (the common case): copying 100 MB costs as much as reading
+    rgb = data[..., :3] if idx == [0, 1, 2] else data[..., idx]
     bad = ~np.isfinite(rgb)
     if bad.any():
         j, i, c = np.argwhere(bad)[0]
@@ -73,7 +75,7 @@ def read_panorama(path: str | Path) -> np.ndarray:
         j, i, c = np.unravel_index(np.argmin(rgb), rgb.shape)
         raise SeamirrorError(f"panorama {str(p)!r} holds negative radiance {rgb[j, i, c]:g} "
                              f"at pixel ({i}, {j})")
-    return np.ascontiguousarray(rgb, dtype=np.float32)
+    return rgb.astype(np.float32, copy=False)
 
 
 def rgb_channels(names: list[str]) -> list[int]:

@@ -179,3 +179,18 @@ def test_radiance_hdr_file(tmp_path):
     out.close()
     rad = hdri.import_panorama(path, 16).radiance
     assert np.allclose(rad, [4.0, 2.0, 0.5], rtol=0.02)  # RGBE keeps ~1% precision
+
+
+def test_a_panorama_sun_does_not_come_back_in_the_band(tmp_path):
+    from seamirror.envmap.build import panorama_map
+
+    h, n = 256, 64
+    d = pixel_dirs(h, 2 * h)
+    pano = np.full(d.shape, 0.5, np.float32)
+    pano[(d @ mapping.direction(90.0, 6.0)) > math.cos(math.radians(1.0))] = 1e5
+    path = tmp_path / "lowsun.exr"
+    write_exr(path, pano)
+    env = panorama_map(path, n)
+    assert env.sun_direction is not None
+    band = env.radiance[mapping.texel_directions(n)[..., 2] < 0]
+    assert band.max() < 0.5  # mirrored sky at most 0.5, darkened; no mirrored sun

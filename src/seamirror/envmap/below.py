@@ -67,10 +67,12 @@ def smoothstep(x: np.ndarray) -> np.ndarray:
 
 
 def apply_below(radiance: np.ndarray, k: float = mapping.POLAR.k, below=None,
-                dirs: np.ndarray | None = None) -> np.ndarray:
+                dirs: np.ndarray | None = None, source_max: float | None = None) -> np.ndarray:
     """A copy of the (N, N, 3) map with the below-horizon band filled in (float32).
 
     ``dirs``: the map's mapping.texel_directions, when the caller already has them.
+    ``source_max``: mirrored sky brighter than this luminance is scaled down to it, so that a
+    sun inside a panorama does not come back as a second sun in the band.
     """
     p = as_params(below)
     n = radiance.shape[0]
@@ -83,6 +85,9 @@ def apply_below(radiance: np.ndarray, k: float = mapping.POLAR.k, below=None,
     mirrored = d * np.array([1.0, 1.0, -1.0])
     sky = sample_bilinear(src, mapping.polar_uv(mirrored, k))
     grey = (sky @ LUMA)[..., None]
+    if source_max is not None:
+        scale = np.minimum(1.0, source_max / np.maximum(grey, 1e-30)).astype(np.float32)
+        sky, grey = sky * scale, grey * scale
     band = p.strength * np.asarray(p.tint, dtype=np.float32) * (grey + p.saturation * (sky - grey))
     depth = np.degrees(np.arcsin(-d[:, 2]))
     w = smoothstep(depth / p.blend_deg) if p.blend_deg > 0 else np.ones_like(depth)

@@ -14,7 +14,7 @@ import numpy as np
 from ..constants import POLAR
 from ..errors import SeamirrorError
 from . import mapping, preetham
-from .below import apply_below
+from .below import LUMA, apply_below
 from .classic import SUN_RADIUS, disc_visible_fraction
 from .polarmap import PolarEnvMap
 
@@ -22,6 +22,8 @@ from .polarmap import PolarEnvMap
 KCD_PER_UNIT = 20.0
 # Sub-samples per texel edge when measuring the sun disc's coverage of its texels.
 DISC_SUPERSAMPLE = 16
+# A panorama with a sun: the band mirrors its sky clamped to this percentile of luminance.
+BAND_SOURCE_PERCENTILE = 99.0
 
 
 def check_size(size: int) -> int:
@@ -114,5 +116,12 @@ def panorama_map(path: str | Path | np.ndarray, size: int = POLAR.size, rotate_d
     if not math.isfinite(rotate_deg):
         raise SeamirrorError(f"rotation must be finite, not {rotate_deg!r}")
     pano = path if isinstance(path, np.ndarray) else hdri.read_panorama(path)
-    rad = apply_below(hdri.resample(pano, n, k, rotate_deg), k, below)
-    return PolarEnvMap(radiance=rad, k=k, sun_direction=hdri.find_sun(pano, rotate_deg))
+    rad = hdri.resample(pano, n, k, rotate_deg)
+    dirs = mapping.texel_directions(n, k)
+    sun = hdri.find_sun(pano, rotate_deg)
+    # with a sun in the panorama, the band mirrors the sky up to its 99th percentile luminance
+    source_max = None
+    if sun is not None:
+        source_max = float(np.percentile(rad[dirs[..., 2] > 0] @ LUMA, BAND_SOURCE_PERCENTILE))
+    rad = apply_below(rad, k, below, dirs, source_max=source_max)
+    return PolarEnvMap(radiance=rad, k=k, sun_direction=sun)

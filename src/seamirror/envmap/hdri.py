@@ -104,9 +104,9 @@ def downsample(pano: np.ndarray) -> np.ndarray:
 
 
 def pyramid_level(pano: np.ndarray, n: int, k: float) -> np.ndarray:
-    """Halve the panorama while its pixels stay under half a polar texel; then its rows alone
-    while they stay under one texel (texels are 1.6x longer radially than tangentially at the
-    horizon, so rows can be coarser than columns)."""
+    """Halve the panorama while its pixels stay under half a polar texel; then its rows alone,
+    once, if they stay under one texel (at the horizon texels are 1.6x longer radially than
+    tangentially, so rows may be coarser than columns)."""
     texel = 1.0 / (n * k)  # radians per texel, radially
     while pano.shape[0] % 2 == 0 and pano.shape[1] % 2 == 0 and pano.shape[0] >= 8 \
             and 2 * math.pi / pano.shape[0] <= 0.5 * texel:

@@ -161,3 +161,45 @@ def test_a_user_polar_map_renders(tmp_path, capsys):
     assert run(capsys, "render", "-o", str(out), *SMALL, "--env", str(env))[0] == 0
     sky = np.asarray(Image.open(out))[0]
     np.testing.assert_allclose(sky.mean(axis=0), [180, 180, 200], atol=3)  # used as stored
+
+
+def pixel_rays_of(w, h):
+    from seamirror import Camera
+    from seamirror.camera import pixel_rays
+
+    return pixel_rays(Camera(width=w, height=h))
+
+
+def test_an_unlabelled_hdr_map_finds_its_own_sun(tmp_path):
+    from seamirror.envmap.build import sky_map
+    from seamirror.envmap.mapping import direction
+    from seamirror.envmap.polarmap import load_polar_map
+    from seamirror.output import write_exr
+
+    env = sky_map(130.0, 25.0, size=256)
+    write_exr(tmp_path / "m.exr", env.radiance)  # no metadata
+    got = load_polar_map(tmp_path / "m.exr").sun_direction
+    assert np.degrees(np.arccos(got @ direction(130.0, 25.0))) < 0.3
+
+
+@pytest.mark.parametrize("suffix", [".exr", ".png"])
+def test_render_accepts_what_envmap_writes(tmp_path, capsys, suffix):
+    env = tmp_path / f"sky{suffix}"
+    assert run(capsys, "envmap", "-o", str(env), "--size", "128", "--sun-elevation", "35",
+               "--sun-azimuth", "0", "--exposure", "0.6")[0] == 0  # render's default exposure
+    out = tmp_path / "o.png"
+    code, _, err = run(capsys, "render", "-o", str(out), *SMALL, "--env", str(env))
+    assert code == 0, err
+    scene = tmp_path / "s.toml"
+    scene.write_text("[sky]\nmap_size = 128\n")
+    default = tmp_path / "d.png"
+    assert run(capsys, "render", "-o", str(default), *SMALL, "--sun-elevation", "35",
+               "--sun-azimuth", "0", "--scene", str(scene))[0] == 0
+    a = np.asarray(Image.open(out)).astype(int)
+    b = np.asarray(Image.open(default)).astype(int)
+    # the built-in sky and the file hold the same map: the same image, up to 8-bit rounding
+    if suffix == ".exr":  # the map file names its sun, so the sun term lands where the disc is
+        assert np.abs(a - b).max() <= 2
+    else:  # the PNG's alpha is the sun term as envmap drew it (its own --mss): sky identical
+        sky = pixel_rays_of(96, 54)[..., 2] > 0.02
+        assert np.abs(a - b)[sky].max() <= 2 and np.abs(a - b).mean() < 8

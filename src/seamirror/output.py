@@ -52,8 +52,10 @@ def write_png(path: str | os.PathLike, image: np.ndarray) -> Path:
 
 
 def write_exr(path: str | os.PathLike, image: np.ndarray,
-              channels: tuple[str, ...] | None = None) -> Path:
-    """Write a float array (H, W[, C]) as a linear float EXR through OpenImageIO."""
+              channels: tuple[str, ...] | None = None,
+              attributes: dict[str, str] | None = None) -> Path:
+    """Write a float array (H, W[, C]) as a linear float EXR through OpenImageIO, with optional
+    string metadata ``attributes``."""
     import OpenImageIO as oiio
 
     data = np.ascontiguousarray(image, dtype=np.float32)
@@ -63,6 +65,8 @@ def write_exr(path: str | os.PathLike, image: np.ndarray,
     spec = oiio.ImageSpec(w, h, c, "float")
     if channels is not None:
         spec.channelnames = tuple(channels)
+    for name, value in (attributes or {}).items():
+        spec.attribute(name, value)
 
     def writer(tmp: Path) -> None:
         out = oiio.ImageOutput.create(str(tmp))

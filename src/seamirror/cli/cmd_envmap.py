@@ -87,6 +87,7 @@ def _sun(ns: argparse.Namespace, d) -> tuple[float, float] | None:
 
 def run(ns: argparse.Namespace) -> int:
     from ..envmap import build, mapping
+    from ..envmap.polarmap import SUN_ATTRIBUTE
     from ..envmap.preetham import check_turbidity
     from ..output import write_exr, write_png
     from ..scene import Scene
@@ -120,7 +121,9 @@ def run(ns: argparse.Namespace) -> int:
 
         write_png(out, to_classic_rgba(env, ns.mss, ns.exposure))
     else:
-        write_exr(out, env.radiance, channels=("R", "G", "B"))
+        sun = env.sun_direction
+        meta = {} if sun is None else {SUN_ATTRIBUTE: " ".join(f"{c:.9f}" for c in sun)}
+        write_exr(out, env.radiance, channels=("R", "G", "B"), attributes=meta)
     if preview is not None:
         write_png(preview, preview_image(env, ns.exposure))
     print(f"wrote {out} ({size}x{size})" + (f" and {preview}" if preview else ""))

@@ -279,11 +279,30 @@ def find_sun(pano: np.ndarray, rotate_deg: float = 0.0) -> np.ndarray | None:
     az = ((np.arange(w) + 0.5) / w - 0.5) * 360.0 + rotate_deg
     dirs = mapping.direction(*np.broadcast_arrays(az[None, :], el[rows, None]))
     peak_dir = mapping.direction(az[i], el[j])
+    return _centroid(dirs, upper[rows], cos_el[rows], peak_dir, peak)
+
+
+def _centroid(dirs: np.ndarray, lum: np.ndarray, weight: np.ndarray, peak_dir: np.ndarray,
+              peak: float) -> np.ndarray:
+    """Radiance-weighted mean direction of the bright texels near the peak (the sun)."""
     near = dirs @ peak_dir >= math.cos(math.radians(SUN_SEARCH_DEG))
-    lum = upper[rows]
-    wgt = np.where(near & (lum >= SUN_THRESHOLD * peak), lum * cos_el[rows], 0.0)
-    c = (dirs * wgt[..., None]).sum(axis=(0, 1))
+    wgt = np.where(near & (lum >= SUN_THRESHOLD * peak), lum * weight, 0.0)
+    c = (dirs * wgt[..., None]).sum(axis=tuple(range(dirs.ndim - 1)))
     return c / np.linalg.norm(c)
+
+
+def find_map_sun(radiance: np.ndarray, k: float = POLAR.k) -> np.ndarray | None:
+    """The sun of a polar map (same rule as :func:`find_sun`), or None if it has none."""
+    n = radiance.shape[0]
+    dirs = mapping.texel_directions(n, k)
+    weight = mapping.texel_solid_angle(n, k) * (dirs[..., 2] > 0)
+    lum = (radiance @ LUMA) * (weight > 0)
+    mean = float((lum * weight).sum() / weight.sum())
+    j, i = np.unravel_index(np.argmax(lum), lum.shape)
+    peak = float(lum[j, i])
+    if peak <= 0.0 or peak < SUN_MIN_CONTRAST * mean:
+        return None
+    return _centroid(dirs, lum, weight, dirs[j, i], peak)
 
 
 def import_panorama(path: str | Path, size: int = POLAR.size, rotate_deg: float = 0.0,

@@ -13,6 +13,8 @@ import numpy as np
 from ..constants import POLAR
 from ..errors import SeamirrorError
 
+SUN_ATTRIBUTE = "seamirror:sun_direction"  # EXR metadata: "x y z" of the map's sun
+
 
 @dataclass
 class PolarEnvMap:
@@ -35,10 +37,11 @@ def _check_map_array(data: np.ndarray, path: Path) -> None:
         raise SeamirrorError(f"environment map {str(path)!r} is too small: {data.shape[0]} px")
 
 
-def read_image(path: str | Path) -> np.ndarray:
+def read_image(path: str | Path, attributes: dict | None = None) -> np.ndarray:
     """Read any image OpenImageIO knows as float32 (H, W, C), row 0 at the top.
 
     8-bit files come back as 0..1 values of the stored code (no colour-space conversion).
+    ``attributes``, if given, receives the file's string metadata.
     """
     import OpenImageIO as oiio
 
@@ -52,6 +55,9 @@ def read_image(path: str | Path) -> np.ndarray:
         reason = oiio.geterror().strip() or "unknown format"
         raise SeamirrorError(f"cannot read image {str(p)!r}: {reason}")
     try:
+        if attributes is not None:
+            attributes.update({a.name: a.value for a in inp.spec().extra_attribs
+                               if isinstance(a.value, str)})
         data = inp.read_image(format="float")
         err = inp.geterror()
     finally:
@@ -66,9 +72,14 @@ def read_image(path: str | Path) -> np.ndarray:
 
 
 def load_polar_map(path: str | Path) -> PolarEnvMap:
-    """Load a polar map: 8-bit PNG (classic form, used as stored) or HDR/EXR (linear float)."""
+    """Load a polar map: 8-bit PNG (classic form, used as stored) or HDR/EXR (linear float).
+
+    The sun of an HDR map is the one its metadata names (``seamirror envmap`` writes it), else
+    its brightest compact spot, else unknown (None).
+    """
     p = Path(path)
-    data = read_image(p)
+    meta: dict = {}
+    data = read_image(p, meta)
     if data.shape[2] == 1:
         data = np.repeat(data, 3, axis=2)
     _check_map_array(data, p)
@@ -82,4 +93,20 @@ def load_polar_map(path: str | Path) -> PolarEnvMap:
 
         return PolarEnvMap(radiance=srgb_decode(data[..., :3]).astype(np.float32),
                            classic_rgba=rgba)
-    return PolarEnvMap(radiance=np.ascontiguousarray(data[..., :3], dtype=np.float32))
+    radiance = np.ascontiguousarray(data[..., :3], dtype=np.float32)
+    return PolarEnvMap(radiance=radiance, sun_direction=_sun_of(radiance, meta, p))
+
+
+def _sun_of(radiance: np.ndarray, meta: dict, path: Path) -> np.ndarray | None:
+    from .hdri import find_map_sun
+
+    if SUN_ATTRIBUTE not in meta:
+        return find_map_sun(radiance)
+    try:
+        d = np.array([float(c) for c in meta[SUN_ATTRIBUTE].split()])
+    except ValueError:
+        d = np.zeros(0)
+    if d.shape != (3,) or not np.all(np.isfinite(d)) or np.linalg.norm(d) == 0:
+        raise SeamirrorError(
+            f"environment map {str(path)!r} has a bad {SUN_ATTRIBUTE}: {meta[SUN_ATTRIBUTE]!r}")
+    return d / np.linalg.norm(d)

@@ -146,3 +146,10 @@ def test_session_refuses_a_new_image_size(wavy):
     with pytest.raises(ValueError):
         wavy.move_camera(width=64)
     assert dataclasses.is_dataclass(wavy.camera)
+
+
+def test_the_first_frame_of_a_session_is_like_any_other(wavy):
+    # texture updates must not change filtering state (moderngl's build_mipmaps resets it)
+    first = wavy.frame(0.3)
+    assert np.array_equal(wavy.frame(0.3), first)
+    assert wavy.renderer.bump.filter[0] == wavy.renderer.env.filter[0]

@@ -115,7 +115,7 @@ class RenderSettings:
     debug_view: str | None = None  # one of DEBUG_VIEWS, or None for the final image
     time: float = 0.0  # seconds of wave animation
     merged: bool = True  # classic: passes 3 and 4 as one (DST_ALPHA, SRC_ALPHA) pass
-    grid: tuple[int, int] = (160, 120)  # projected sea grid, vertices across x down
+    grid: tuple[int, int] = (128, 96)  # projected sea grid, vertices across x down
 
     def validate(self) -> None:
         if self.pipeline not in PIPELINES:

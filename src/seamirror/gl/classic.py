@@ -3,7 +3,8 @@
 1 F_v + g b(u) (replace) | 2 g b(u + delta) (dst - src) | 3 x environment (DST_COLOR, ZERO; alpha
 keeps F) | 4 + sun (DST_ALPHA, ONE) -- or 3+4 merged as one (DST_ALPHA, SRC_ALPHA) pass.
 Beyond the seed, pass 6 adds the light scattered up from the water body, (1 - F) W, with
-(ONE_MINUS_DST_ALPHA, ONE): every pass before it leaves F in alpha for that.
+(ONE_MINUS_DST_ALPHA, ONE): every pass before it leaves F in alpha for that. It is a full-screen
+triangle kept to sea pixels by the depth test, so it costs no second trip through the mesh.
 The sky is drawn last at the far plane so it fills only what the sea left empty.
 """
 
@@ -29,6 +30,25 @@ PASS_NAMES = {
     5: "x environment + sun (merged)",
     6: "+ (1 - F) water body",
 }
+MESH_PASSES = (0, 1, 2, 3, 4, 5)
+M = moderngl
+BLENDS = {  # (equation, func): None disables blending (replace)
+    0: None,
+    1: None,
+    2: (M.FUNC_REVERSE_SUBTRACT, (M.ONE, M.ONE)),  # dst - src
+    3: (M.FUNC_ADD, (M.DST_COLOR, M.ZERO, M.ZERO, M.ONE)),  # RGB x env, alpha keeps F
+    4: (M.FUNC_ADD, (M.DST_ALPHA, M.ONE, M.ZERO, M.ONE)),
+    5: (M.FUNC_ADD, (M.DST_ALPHA, M.SRC_ALPHA, M.ZERO, M.ONE)),  # alpha keeps F for pass 6
+    6: (M.FUNC_ADD, (M.ONE_MINUS_DST_ALPHA, M.ONE, M.ZERO, M.ONE)),
+}
+
+
+def pass_sequence(merged: bool, water: bool, last_pass: int | None) -> list[int]:
+    """The passes drawn, in order; ``last_pass`` stops early (0: the per-vertex Fresnel alone)."""
+    if last_pass == 0:
+        return [0]
+    seq = [1, 2, *([5] if merged else [3, 4]), *([6] if water else [])]
+    return seq if last_pass is None else [p for p in seq if p <= last_pass]
 
 
 class ClassicRenderer:
@@ -43,10 +63,12 @@ class ClassicRenderer:
         vert = source("sea.vert")
         self.passes = {p: ctx.program(vertex_shader=vert,
                                       fragment_shader=source("classic.frag", {"PASS": p}))
-                       for p in PASS_NAMES}
+                       for p in MESH_PASSES}
         self.debug = ctx.program(vertex_shader=vert, fragment_shader=source("debug.frag"))
-        self.sky = ctx.program(vertex_shader=source("sky.vert"), fragment_shader=source("sky.frag"))
-        self.sky_vao = ctx.vertex_array(self.sky, [])
+        screen = source("sky.vert")
+        self.sky = ctx.program(vertex_shader=screen, fragment_shader=source("sky.frag"))
+        self.water = ctx.program(vertex_shader=screen, fragment_shader=source("water.frag"))
+        self._screen_vaos = {id(p): ctx.vertex_array(p, []) for p in (self.sky, self.water)}
         self.env = polar_texture(ctx, env_rgba)
         self.env_uploads = 1  # counted so tests can prove moving the eye never re-uploads
         self.bump: moderngl.Texture | None = None
@@ -82,14 +104,13 @@ class ClassicRenderer:
         self._vbo = None
 
     def _vao(self, prog: moderngl.Program) -> moderngl.VertexArray:
-        key = prog.glo
-        if key not in self._vaos:
+        if prog.glo not in self._vaos:
             # a pass that never reads the normal has no such input: skip those bytes
             names = [n for n in ("in_pos", "in_normal") if n in prog]
             fmt = " ".join("3f" if n in names else "12x" for n in ("in_pos", "in_normal"))
-            self._vaos[key] = self.ctx.vertex_array(
+            self._vaos[prog.glo] = self.ctx.vertex_array(
                 prog, [(self._vbo, fmt, *names)], index_buffer=self._ibo)
-        return self._vaos[key]
+        return self._vaos[prog.glo]
 
     # -- drawing ----------------------------------------------------------------------------
     def _uniforms(self, prog: moderngl.Program, mvp: np.ndarray, eye, emboss: Emboss) -> None:
@@ -103,23 +124,40 @@ class ClassicRenderer:
 
     def _blend(self, p: int) -> None:
         ctx = self.ctx
-        ctx.blend_equation = moderngl.FUNC_ADD
-        if p in (0, 1):  # replace
+        if BLENDS[p] is None:
             ctx.disable(moderngl.BLEND)
             return
         ctx.enable(moderngl.BLEND)
-        if p == 2:
-            ctx.blend_equation = moderngl.FUNC_REVERSE_SUBTRACT  # dst - src
-            ctx.blend_func = (moderngl.ONE, moderngl.ONE)
-        elif p == 3:  # RGB x env, alpha keeps F for pass 4
-            ctx.blend_func = (moderngl.DST_COLOR, moderngl.ZERO, moderngl.ZERO, moderngl.ONE)
-        elif p == 4:
-            ctx.blend_func = (moderngl.DST_ALPHA, moderngl.ONE, moderngl.ZERO, moderngl.ONE)
-        elif p == 5:  # alpha keeps F for the water pass
-            ctx.blend_func = (moderngl.DST_ALPHA, moderngl.SRC_ALPHA, moderngl.ZERO, moderngl.ONE)
-        else:
-            ctx.blend_func = (moderngl.ONE_MINUS_DST_ALPHA, moderngl.ONE,
-                              moderngl.ZERO, moderngl.ONE)
+        ctx.blend_equation, ctx.blend_func = BLENDS[p]
+
+    def _draw_mesh(self, prog: moderngl.Program, frame: SeaFrame, mvp, eye) -> None:
+        self._uniforms(prog, mvp, eye, frame.emboss)
+        self._vao(prog).render(moderngl.TRIANGLES, self._index_count)
+
+    def _draw_sea(self, frame: SeaFrame, mvp, eye, sequence: list[int], water, debug_view):
+        ctx = self.ctx
+        self._set_sea(frame)
+        self.bump.use(0)
+        ctx.depth_mask, ctx.depth_func = True, "<"
+        if debug_view is not None:
+            self.debug["u_view"].value = DEBUG_VIEWS.index(debug_view)
+            self._draw_mesh(self.debug, frame, mvp, eye)
+        for i, p in enumerate(sequence):
+            self._blend(p)
+            if p == 6:
+                self.water["u_water"].value = tuple(float(c) for c in water)
+                self._draw_screen(self.water, mvp, ">")
+            else:
+                self._draw_mesh(self.passes[p], frame, mvp, eye)
+            if i == 0:  # later passes redraw exactly the visible surface
+                ctx.depth_mask, ctx.depth_func = False, "<="
+        ctx.disable(moderngl.BLEND)
+
+    def _draw_screen(self, prog: moderngl.Program, mvp: np.ndarray, depth_func: str) -> None:
+        self.ctx.depth_mask, self.ctx.depth_func = False, depth_func
+        if "u_inv_vp" in prog:
+            prog["u_inv_vp"].write(np.linalg.inv(mvp).T.astype(np.float32).tobytes())
+        self._screen_vaos[id(prog)].render(moderngl.TRIANGLES, vertices=3)
 
     def draw(self, frame: SeaFrame | None, mvp: np.ndarray, eye, *, merged: bool = True,
              water: tuple[float, float, float] = (0.0, 0.0, 0.0),
@@ -127,9 +165,9 @@ class ClassicRenderer:
              debug_view: str | None = None) -> np.ndarray:
         """Render and read back (H, W, 4) uint8, row 0 at the top.
 
-        ``last_pass`` stops after that pass (for the seed's image sequence; 0 draws pass 1 with
-        no bump, the per-vertex Fresnel alone); ``debug_view`` replaces the passes by one linear
-        quantity. ``water`` is the water-body colour W of pass 6 (all zero: no pass 6).
+        ``last_pass`` stops after that pass (for the seed's image sequence; 0 draws the
+        per-vertex Fresnel alone); ``debug_view`` replaces the passes by one linear quantity.
+        ``water`` is the water-body colour W of pass 6 (all zero: no pass 6).
         """
         ctx = self.ctx
         self.fbo.use()
@@ -137,44 +175,16 @@ class ClassicRenderer:
         self.fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         ctx.enable(moderngl.DEPTH_TEST)
         self.env.use(1)
-        sequence = [5] if merged else [3, 4]
-        if any(c > 0 for c in water):
-            sequence.append(6)
-        sequence = [1, 2, *sequence] if debug_view is None else []
-        if last_pass == 0:
-            sequence = [0]
-        elif last_pass is not None:
-            sequence = [p for p in sequence if p <= last_pass]
+        sequence = [] if debug_view else pass_sequence(merged, any(c > 0 for c in water),
+                                                       last_pass)
         if frame is not None and len(frame.indices):
-            self._set_sea(frame)
-            self.bump.use(0)
-            ctx.depth_mask = True
-            ctx.depth_func = "<"
-            if debug_view is not None:
-                self._uniforms(self.debug, mvp, eye, frame.emboss)
-                self.debug["u_view"].value = DEBUG_VIEWS.index(debug_view)
-                self._vao(self.debug).render(moderngl.TRIANGLES, self._index_count)
-            for i, p in enumerate(sequence):
-                prog = self.passes[p]
-                self._uniforms(prog, mvp, eye, frame.emboss)
-                if p == 6:
-                    prog["u_water"].value = tuple(float(c) for c in water)
-                self._blend(p)
-                self._vao(prog).render(moderngl.TRIANGLES, self._index_count)
-                if i == 0:
-                    ctx.depth_func = "<="  # later passes redraw exactly the visible surface
-                    ctx.depth_mask = False
-        ctx.disable(moderngl.BLEND)
-        ctx.blend_equation = moderngl.FUNC_ADD
-        ctx.depth_mask = False
-        ctx.depth_func = "<"
+            self._draw_sea(frame, mvp, eye, sequence, water, debug_view)
         if sky:
-            self.sky["u_inv_vp"].write(np.linalg.inv(mvp).T.astype(np.float32).tobytes())
             self.sky["u_k"].value = self.k
             self.sky["u_env"].value = 1
             self.sky["u_show"].value = int(debug_view in (None, "env"))
-            self.sky_vao.render(moderngl.TRIANGLES, vertices=3)
-        ctx.depth_mask = True
+            self._draw_screen(self.sky, mvp, "<")
+        ctx.depth_mask, ctx.depth_func = True, "<"
         data = self.fbo.read(components=4)
         w, h = self.size
         return np.flipud(np.frombuffer(data, dtype=np.uint8).reshape(h, w, 4))
@@ -182,7 +192,7 @@ class ClassicRenderer:
     def release(self) -> None:
         self._release_mesh()
         release_framebuffer(self.fbo)
-        for obj in (self._ibo, self.bump, self.env, self.sky_vao, self.sky, self.debug,
-                    *self.passes.values()):
+        for obj in (self._ibo, self.bump, self.env, *self._screen_vaos.values(), self.sky,
+                    self.water, self.debug, *self.passes.values()):
             if obj is not None:
                 obj.release()

@@ -5,12 +5,17 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-ANISOTROPY = 1.0  # sharper bumps and sky toward the horizon, where footprints are long and thin
+ANISOTROPY = 1.0  # llvmpipe's anisotropic filtering costs seconds a frame: off
+# The environment's mip chain stops at level 2 (a 4-texel footprint). At the sea's far edge a
+# pixel quad's helper pixels lie past the vanishing line, where perspective-correct Etex explodes;
+# their derivatives would pick a level that averages the whole horizon ring into a dotted line.
+ENV_MAX_LEVEL = 2
 
 
-def _filtered(tex: moderngl.Texture, repeat: bool) -> moderngl.Texture:
-    tex.build_mipmaps()
-    tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+def _filtered(tex: moderngl.Texture, repeat: bool, max_level: int = 1000,
+              mip_filter: int = moderngl.LINEAR_MIPMAP_LINEAR) -> moderngl.Texture:
+    tex.build_mipmaps(0, max_level)
+    tex.filter = (mip_filter, moderngl.LINEAR)
     tex.repeat_x = tex.repeat_y = repeat
     tex.anisotropy = ANISOTROPY
     return tex
@@ -20,19 +25,24 @@ def polar_texture(ctx: moderngl.Context, rgba: np.ndarray) -> moderngl.Texture:
     """An (N, N, 4) uint8 polar map in image order (row 0 = north) as an RGBA8 texture."""
     n = rgba.shape[0]
     data = np.ascontiguousarray(np.flipud(rgba), dtype=np.uint8)
-    return _filtered(ctx.texture((n, n), 4, data.tobytes()), repeat=False)
+    return _filtered(ctx.texture((n, n), 4, data.tobytes()), repeat=False, max_level=ENV_MAX_LEVEL,
+                     mip_filter=moderngl.LINEAR_MIPMAP_NEAREST)
 
 
 def bump_texture(ctx: moderngl.Context, b: np.ndarray) -> moderngl.Texture:
     """An (n, n) bump image in [0, 1], rows from the south (GL order), as repeating R8."""
     n = b.shape[0]
     tex = ctx.texture((n, n), 1, quantise(b).tobytes())
-    return _filtered(tex, repeat=True)
+    # bilinear within the nearest mip level: the bump's mips differ only in contrast, and on
+    # llvmpipe trilinear costs ~4 ms a pass at 720p
+    return _filtered(tex, repeat=True, mip_filter=moderngl.LINEAR_MIPMAP_NEAREST)
 
 
 def update_bump(tex: moderngl.Texture, b: np.ndarray) -> None:
+    keep = tex.filter  # moderngl's build_mipmaps resets the filter to trilinear
     tex.write(quantise(b).tobytes())
     tex.build_mipmaps()
+    tex.filter = keep
 
 
 def quantise(b: np.ndarray) -> np.ndarray:

@@ -1,10 +1,7 @@
 // The seed's passes as fixed-function texture environments. PASS selects one:
 // 0 the per-vertex Fresnel alone (for the image sequence), 1 Fresnel + bump (GL_ADD), 2 shifted bump (blended dst - src), 3 environment (modulate),
-// 4 sun term (added by dst alpha), 5 environment and sun merged (DST_ALPHA, SRC_ALPHA),
-// 6 the water body's colour, added where the surface transmits: (1 - F) W.
+// 4 sun term (added by dst alpha), 5 environment and sun merged (DST_ALPHA, SRC_ALPHA).
 #define PASS ${PASS}
-
-#include "envlookup.glsl"
 
 in float v_fresnel;
 in float v_gain;  // g_v, per vertex
@@ -15,7 +12,6 @@ in vec3 v_normal;
 
 uniform sampler2D u_bump;  // 8-bit bump image b in [0, 1], repeating
 uniform sampler2D u_env;  // RGB environment, alpha sun term, 8-bit as stored
-uniform vec3 u_water;  // W, display values
 
 out vec4 frag;
 
@@ -27,12 +23,10 @@ void main() {
 #elif PASS == 2
     frag = vec4(v_gain * texture(u_bump, v_shift_uv).r);
 #elif PASS == 3
-    frag = vec4(env_lookup(u_env, v_etex).rgb, 1.0);
+    frag = vec4(texture(u_env, v_etex).rgb, 1.0);
 #elif PASS == 4
-    frag = vec4(env_lookup(u_env, v_etex).a);
-#elif PASS == 5
-    frag = env_lookup(u_env, v_etex);
+    frag = vec4(texture(u_env, v_etex).a);
 #else
-    frag = vec4(u_water, 0.0);
+    frag = texture(u_env, v_etex);
 #endif
 }

@@ -5,8 +5,6 @@
 #define VIEW_NORMAL 3
 #define VIEW_BUMP 4
 
-#include "envlookup.glsl"
-
 in float v_fresnel;
 in float v_gain;  // g_v, per vertex
 in vec2 v_etex;
@@ -28,7 +26,7 @@ void main() {
         float b1 = texture(u_bump, v_shift_uv).r;
         value = vec3(clamp(v_fresnel + v_gain * (b0 - b1), 0.0, 1.0));
     } else if (u_view == VIEW_ENV) {
-        value = env_lookup(u_env, v_etex).rgb;
+        value = texture(u_env, v_etex).rgb;
     } else if (u_view == VIEW_ETEX) {
         value = vec3(v_etex, 0.0);
     } else if (u_view == VIEW_NORMAL) {

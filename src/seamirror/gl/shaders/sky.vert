@@ -1,4 +1,5 @@
-// A full-screen triangle at the far plane: the sky shows wherever no sea was drawn.
+// A full-screen triangle just inside the far plane: the sky (depth test <) shows wherever no
+// sea was drawn; the water pass (depth test >) only where it was.
 uniform mat4 u_inv_vp;
 
 out vec3 v_ray;

@@ -3,6 +3,7 @@ sequence's blend algebra, merged vs unmerged, and the view-independent environme
 
 import dataclasses
 
+import moderngl
 import numpy as np
 import pytest
 
@@ -152,4 +153,4 @@ def test_the_first_frame_of_a_session_is_like_any_other(wavy):
     # texture updates must not change filtering state (moderngl's build_mipmaps resets it)
     first = wavy.frame(0.3)
     assert np.array_equal(wavy.frame(0.3), first)
-    assert wavy.renderer.bump.filter[0] == wavy.renderer.env.filter[0]
+    assert wavy.renderer.bump.filter[0] == moderngl.LINEAR_MIPMAP_NEAREST

@@ -4,18 +4,15 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 from ..errors import SeamirrorError
 from . import args as a
+from .sun_args import add_sun_options, check_output, sun_from_args
 
 DEFAULT_MSS = 0.003  # about the default sea's unresolved ripples (bump tile), for PNG alpha
 
 
 def add_parser(sub) -> None:
-    from ..scene import Scene
-
-    d = Scene()
     p = sub.add_parser("envmap", help="build a polar environment map (EXR or classic PNG)",
                        description="Build a world-space polar environment map: the Preetham "
                        "clear sky with the sun disc, or an equirectangular HDRI resampled. "
@@ -25,18 +22,10 @@ def add_parser(sub) -> None:
                    help="output map, .exr (linear HDR) or .png (classic RGBA)")
     p.add_argument("--size", type=a.positive_int, default=1024, metavar="N",
                    help="map edge in texels, 16..8192 (default 1024)")
-    p.add_argument("--sun-elevation", type=a.ranged(-90, 90), metavar="DEG",
-                   help=f"sun elevation above the horizon (default {d.sun.elevation_deg:g})")
-    p.add_argument("--sun-azimuth", type=a.finite, metavar="DEG",
-                   help=f"sun azimuth, clockwise from north (default {d.sun.azimuth_deg:g})")
     p.add_argument("--time", type=a.utc_datetime, metavar="ISO",
                    help="place the sun for this ISO-8601 instant (with --lat and --lon), "
                    "e.g. 2026-06-21T12:00:00Z")
-    p.add_argument("--lat", type=a.ranged(-90, 90), metavar="DEG", help="latitude, degrees north")
-    p.add_argument("--lon", type=a.ranged(-180, 180), metavar="DEG",
-                   help="longitude, degrees east")
-    p.add_argument("--turbidity", type=a.finite, metavar="T",
-                   help=f"sky haze, Preetham turbidity 1.7..10 (default {d.sky.turbidity:g})")
+    add_sun_options(p)
     p.add_argument("--from", dest="panorama", metavar="PANORAMA",
                    help="resample this equirectangular HDRI (.hdr, .exr; 2:1, centre column "
                    "north) instead of the sky model; its brightest spot becomes the sun")
@@ -54,37 +43,6 @@ def add_parser(sub) -> None:
     p.set_defaults(func=run)
 
 
-def _check_output(path: str, suffixes: tuple[str, ...], what: str) -> Path:
-    out = Path(path)
-    if out.suffix.lower() not in suffixes:
-        raise SeamirrorError(f"{what} must end in {' or '.join(suffixes)}, not {path!r}")
-    folder = out.parent if str(out.parent) else Path(".")
-    if not folder.is_dir():
-        raise SeamirrorError(f"output folder does not exist: {str(folder)!r}")
-    return out
-
-
-def _sun(ns: argparse.Namespace, d) -> tuple[float, float] | None:
-    """(azimuth, elevation) asked for, or None when nothing about the sun was given."""
-    dated = ns.time is not None or ns.lat is not None or ns.lon is not None
-    direct = ns.sun_elevation is not None or ns.sun_azimuth is not None
-    if dated and direct:
-        raise SeamirrorError("give either --sun-elevation/--sun-azimuth or --time/--lat/--lon, "
-                             "not both")
-    if dated:
-        if ns.time is None or ns.lat is None or ns.lon is None:
-            raise SeamirrorError("the sun from a date needs all of --time, --lat and --lon")
-        from ..envmap.sunpos import sun_position
-
-        pos = sun_position(ns.time, ns.lat, ns.lon)
-        return pos.azimuth, pos.elevation
-    if direct:
-        az = ns.sun_azimuth if ns.sun_azimuth is not None else d.sun.azimuth_deg
-        el = ns.sun_elevation if ns.sun_elevation is not None else d.sun.elevation_deg
-        return az, el
-    return None
-
-
 def run(ns: argparse.Namespace) -> int:
     from ..envmap import build, mapping
     from ..envmap.polarmap import SUN_ATTRIBUTE
@@ -93,10 +51,10 @@ def run(ns: argparse.Namespace) -> int:
     from ..scene import Scene
 
     d = Scene()
-    out = _check_output(ns.output, (".exr", ".png"), "output")
-    preview = _check_output(ns.preview, (".png",), "preview") if ns.preview else None
+    out = check_output(ns.output, (".exr", ".png"), "output")
+    preview = check_output(ns.preview, (".png",), "preview") if ns.preview else None
     size = build.check_size(ns.size)
-    sun = _sun(ns, d)
+    sun = sun_from_args(ns)
     if ns.panorama is None and ns.rotate is not None:
         raise SeamirrorError("--rotate only applies to a panorama given with --from")
     if ns.panorama is not None and ns.turbidity is not None:

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from ..output import write_png
 from .scene_args import add_scene_options, scene_from_args
+from .sun_args import check_output
 
 
 def add_parser(sub) -> None:
@@ -19,14 +19,9 @@ def add_parser(sub) -> None:
 
 
 def run(ns: argparse.Namespace) -> int:
-    from ..errors import SeamirrorError
     from ..session import render
 
-    out = Path(ns.output)
-    if out.suffix.lower() != ".png":
-        raise SeamirrorError(f"output must be a .png file, not {ns.output!r}")
-    if not (out.parent if str(out.parent) else Path(".")).is_dir():
-        raise SeamirrorError(f"output folder does not exist: {str(out.parent)!r}")
+    out = check_output(ns.output, (".png",))
     image = render(scene_from_args(ns))
     write_png(out, image)
     print(f"wrote {out} ({image.shape[1]}x{image.shape[0]})")

@@ -6,9 +6,9 @@ import argparse
 import dataclasses
 from datetime import datetime, timezone
 
-from ..errors import SeamirrorError
-from ..scene import DEBUG_VIEWS, PIPELINES, Scene, load_scene
+from ..scene import DEBUG_VIEWS, PIPELINES, Scene, Sun, load_scene
 from . import args as a
+from .sun_args import add_sun_options, sun_from_args
 
 
 def time_or_date(text: str) -> float | datetime:
@@ -46,16 +46,7 @@ def add_scene_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--time", type=time_or_date, metavar="SECONDS|UTC",
                    help="seconds of wave animation (default 0), or an ISO-8601 UTC time that "
                    "places the sun together with --lat and --lon")
-    p.add_argument("--lat", type=a.ranged(-90, 90), metavar="DEG",
-                   help="latitude for the sun position, degrees north")
-    p.add_argument("--lon", type=a.ranged(-180, 180), metavar="DEG",
-                   help="longitude for the sun position, degrees east")
-    p.add_argument("--sun-elevation", type=a.ranged(-90, 90), metavar="DEG",
-                   help=f"sun elevation above the horizon (default {d.sun.elevation_deg:g})")
-    p.add_argument("--sun-azimuth", type=a.finite, metavar="DEG",
-                   help=f"sun azimuth, clockwise from north (default {d.sun.azimuth_deg:g})")
-    p.add_argument("--turbidity", type=a.finite, metavar="T",
-                   help=f"sky haze, Preetham turbidity (default {d.sky.turbidity:g})")
+    add_sun_options(p)
     p.add_argument("--env", metavar="FILE", help="use this polar environment map (PNG, HDR, EXR, "
                    "e.g. written by 'seamirror envmap') instead of the built-in sky")
     p.add_argument("--exposure", type=a.ranged(0, 1e6, open_lo=True),
@@ -87,26 +78,11 @@ def scene_from_args(ns: argparse.Namespace) -> Scene:
     cam = _set(scene.camera, eye=ns.eye, look_at=ns.look_at, fov_deg=ns.fov, width=width,
                height=height)
     seconds = ns.time if isinstance(ns.time, float) else None
-    sun = _set(scene.sun, azimuth_deg=ns.sun_azimuth, elevation_deg=ns.sun_elevation)
-    if isinstance(ns.time, datetime) or ns.lat is not None or ns.lon is not None:
-        sun = _sun_from_date(ns)
+    asked = sun_from_args(ns)
+    sun = scene.sun if asked is None else Sun(azimuth_deg=asked[0], elevation_deg=asked[1])
     sky = _set(scene.sky, env_path=ns.env, turbidity=ns.turbidity, exposure=ns.exposure)
     sea = _set(scene.sea, wind_speed=ns.wind, wind_direction_deg=ns.wind_direction,
                seed=ns.seed, calm=True if ns.calm else None)
     render = _set(scene.render, pipeline=ns.pipeline, time=seconds, grid=ns.grid,
                   debug_view=ns.debug_view, merged=False if ns.unmerged else None)
     return Scene(cam, sun, sky, sea, render).validate()
-
-
-def _sun_from_date(ns: argparse.Namespace):
-    from ..envmap.sunpos import sun_position
-    from ..scene import Sun
-
-    if not isinstance(ns.time, datetime) or ns.lat is None or ns.lon is None:
-        raise SeamirrorError("the sun from a date needs all of --time UTC, --lat and --lon, "
-                             f"not --time {ns.time!r} --lat {ns.lat!r} --lon {ns.lon!r}")
-    if ns.sun_elevation is not None or ns.sun_azimuth is not None:
-        raise SeamirrorError("give either --sun-elevation/--sun-azimuth or --time/--lat/--lon, "
-                             "not both")
-    pos = sun_position(ns.time, ns.lat, ns.lon)
-    return Sun(azimuth_deg=pos.azimuth, elevation_deg=pos.elevation)

@@ -1,0 +1,63 @@
+"""Sun and output options shared by render, passes, bench and envmap."""
+
+from __future__ import annotations
+
+import argparse
+from datetime import datetime
+from pathlib import Path
+
+from ..errors import SeamirrorError
+from ..scene import Scene
+from . import args as a
+
+
+def add_sun_options(p: argparse.ArgumentParser) -> None:
+    """--sun-elevation/--sun-azimuth, or --lat/--lon with a --time the command defines."""
+    d = Scene()
+    p.add_argument("--sun-elevation", type=a.ranged(-90, 90), metavar="DEG",
+                   help=f"sun elevation above the horizon (default {d.sun.elevation_deg:g})")
+    p.add_argument("--sun-azimuth", type=a.finite, metavar="DEG",
+                   help=f"sun azimuth, clockwise from north (default {d.sun.azimuth_deg:g})")
+    p.add_argument("--lat", type=a.ranged(-90, 90), metavar="DEG",
+                   help="latitude for the sun position, degrees north (with --time)")
+    p.add_argument("--lon", type=a.ranged(-180, 180), metavar="DEG",
+                   help="longitude for the sun position, degrees east (with --time)")
+    p.add_argument("--turbidity", type=a.finite, metavar="T",
+                   help=f"sky haze, Preetham turbidity 1.7..10 (default {d.sky.turbidity:g})")
+
+
+def sun_from_args(ns: argparse.Namespace) -> tuple[float, float] | None:
+    """(azimuth, elevation) the options ask for, or None when they say nothing of the sun.
+
+    ``ns.time`` counts only when it is a date (render's --time may be seconds of animation).
+    """
+    when = ns.time if isinstance(ns.time, datetime) else None
+    dated = when is not None or ns.lat is not None or ns.lon is not None
+    direct = ns.sun_elevation is not None or ns.sun_azimuth is not None
+    if dated and direct:
+        raise SeamirrorError("give either --sun-elevation/--sun-azimuth or --time/--lat/--lon, "
+                             "not both")
+    if dated:
+        if when is None or ns.lat is None or ns.lon is None:
+            raise SeamirrorError("the sun from a date needs all of --time UTC, --lat and --lon, "
+                                 f"not --time {ns.time!r} --lat {ns.lat!r} --lon {ns.lon!r}")
+        from ..envmap.sunpos import sun_position
+
+        pos = sun_position(when, ns.lat, ns.lon)
+        return pos.azimuth, pos.elevation
+    if direct:
+        d = Scene().sun
+        return (ns.sun_azimuth if ns.sun_azimuth is not None else d.azimuth_deg,
+                ns.sun_elevation if ns.sun_elevation is not None else d.elevation_deg)
+    return None
+
+
+def check_output(path: str, suffixes: tuple[str, ...], what: str = "output") -> Path:
+    """The output path, refused before any work if its suffix or folder is wrong."""
+    out = Path(path)
+    if out.suffix.lower() not in suffixes:
+        raise SeamirrorError(f"{what} must end in {' or '.join(suffixes)}, not {path!r}")
+    folder = out.parent if str(out.parent) else Path(".")
+    if not folder.is_dir():
+        raise SeamirrorError(f"output folder does not exist: {str(folder)!r}")
+    return out

@@ -66,7 +66,9 @@ def test_bad_input_exits_2_and_writes_nothing(tmp_path, capsys, bad):
     assert err and "\n" not in err
 
 
-def test_missing_output_folder_exits_2(tmp_path, capsys):
-    assert main(["waves", "-o", str(tmp_path / "absent")]) == 2
+def test_missing_output_folder_is_created_but_not_its_parent(tmp_path, capsys):
+    assert main(["waves", "-o", str(tmp_path / "absent" / "deeper")]) == 2
     assert "does not exist" in capsys.readouterr().err
     assert not (tmp_path / "absent").exists()
+    assert main(["waves", "-o", str(tmp_path / "new"), "--size", "16"]) == 0
+    assert (tmp_path / "new" / "waves.json").exists()

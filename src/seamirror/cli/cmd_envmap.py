@@ -7,7 +7,7 @@ import sys
 
 from ..errors import SeamirrorError
 from . import args as a
-from .sun_args import add_sun_options, check_output, sun_from_args
+from .options import add_sun_options, check_output, sun_from_args
 
 DEFAULT_MSS = 0.003  # about the default sea's unresolved ripples (bump tile), for PNG alpha
 

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-from pathlib import Path
 
 import numpy as np
 
 from ..errors import SeamirrorError
 from ..output import write_png
+from .options import make_folder, output_folder
 from .scene_args import add_scene_options, scene_from_args
 
 # (file stem, label, last pass, merged, sky): the framebuffer after each pass of DESIGN.md sec. 4
@@ -30,7 +30,7 @@ def add_parser(sub) -> None:
                        description="Write the seed's image sequence: the 8-bit framebuffer after "
                        "each pass of the classic pipeline, then a labelled contact sheet.")
     p.add_argument("-o", "--output", required=True, metavar="DIR",
-                   help="folder for the images (created if missing)")
+                   help="folder for the images (created if missing, inside an existing one)")
     add_scene_options(p)
     p.set_defaults(func=run)
 
@@ -56,9 +56,7 @@ def contact_sheet(images: list[np.ndarray], labels: list[str], columns: int = 3)
 def run(ns: argparse.Namespace) -> int:
     from ..session import Session
 
-    out = Path(ns.output)
-    if out.exists() and not out.is_dir():
-        raise SeamirrorError(f"output must be a folder, not the file {ns.output!r}")
+    out = output_folder(ns.output)
     scene = scene_from_args(ns)
     if scene.render.debug_view:
         raise SeamirrorError(
@@ -71,7 +69,7 @@ def run(ns: argparse.Namespace) -> int:
             images.append(np.ascontiguousarray(session.frame(last_pass=last, sky=sky)[..., :3]))
     finally:
         session.close()
-    out.mkdir(parents=True, exist_ok=True)
+    make_folder(out)
     for (stem, *_), img in zip(STEPS, images, strict=True):
         write_png(out / f"{stem}.png", img)
     write_png(out / "passes_sheet.png", contact_sheet(images, [s[1] for s in STEPS]))

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 
 from ..output import write_png
+from .options import check_output
 from .scene_args import add_scene_options, scene_from_args
-from .sun_args import check_output
 
 
 def add_parser(sub) -> None:

@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 
@@ -24,6 +23,7 @@ from ..output import write_atomic, write_exr
 from ..scene import Sea
 from ..waves.ocean import OceanWaves
 from . import args as A
+from .options import make_folder, output_folder
 
 MIN_SIZE, MAX_SIZE = 16, 4096
 
@@ -31,7 +31,8 @@ MIN_SIZE, MAX_SIZE = 16, 4096
 def add_parser(sub) -> None:
     p = sub.add_parser("waves", help="export periodic wave height and slope tiles (EXR)",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("-o", "--output", required=True, help="existing folder for the files")
+    p.add_argument("-o", "--output", required=True,
+                   help="folder for the files (created if missing, inside an existing one)")
     p.add_argument("--wind", type=A.ranged(0.0, 40.0), default=Sea.wind_speed,
                    help="wind speed U10 at 10 m, m/s (default %(default)s; < 0.5 is glassy)")
     p.add_argument("--wind-direction", type=A.finite, default=Sea.wind_direction_deg,
@@ -60,9 +61,7 @@ def add_parser(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    out = Path(args.output)
-    if not out.is_dir():
-        raise SeamirrorError(f"output folder does not exist: {str(out)!r}")
+    out = output_folder(args.output)
     n = args.size
     if n < MIN_SIZE or n > MAX_SIZE or n & (n - 1):
         raise SeamirrorError(f"--size must be a power of two in {MIN_SIZE}..{MAX_SIZE}, "
@@ -85,6 +84,7 @@ def run(args: argparse.Namespace) -> int:
         "tile": band.to_dict(),
         **model.summary(),
     }
+    make_folder(out)
     for i, t in enumerate(times):
         h, hx, hy = (np.flipud(f) for f in model.full_tile(t, args.tile, n))
         write_exr(out / f"height_{i:04d}.exr", h, channels=("Y",))

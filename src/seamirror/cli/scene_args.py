@@ -8,7 +8,7 @@ from datetime import datetime, timezone
 
 from ..scene import DEBUG_VIEWS, PIPELINES, Scene, Sun, load_scene
 from . import args as a
-from .sun_args import add_sun_options, sun_from_args
+from .options import add_sun_options, sun_from_args
 
 
 def time_or_date(text: str) -> float | datetime:

@@ -1,4 +1,4 @@
-"""Sun and output options shared by render, passes, bench and envmap."""
+"""Options and output checks shared by several commands (sun placement, output paths)."""
 
 from __future__ import annotations
 
@@ -50,6 +50,25 @@ def sun_from_args(ns: argparse.Namespace) -> tuple[float, float] | None:
         return (ns.sun_azimuth if ns.sun_azimuth is not None else d.azimuth_deg,
                 ns.sun_elevation if ns.sun_elevation is not None else d.elevation_deg)
     return None
+
+
+def output_folder(path: str) -> Path:
+    """An output folder: used if it exists, created (after every check) if only its parent does.
+
+    Call :func:`make_folder` once the inputs are known to be good.
+    """
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise SeamirrorError(f"output must be a folder, not the file {path!r}")
+    parent = out.parent if str(out.parent) else Path(".")
+    if not out.exists() and not parent.is_dir():
+        raise SeamirrorError(f"output folder's parent does not exist: {str(parent)!r}")
+    return out
+
+
+def make_folder(out: Path) -> Path:
+    out.mkdir(exist_ok=True)
+    return out
 
 
 def check_output(path: str, suffixes: tuple[str, ...], what: str = "output") -> Path:

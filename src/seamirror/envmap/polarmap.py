@@ -98,7 +98,7 @@ def load_polar_map(path: str | Path) -> PolarEnvMap:
 
 
 def _sun_of(radiance: np.ndarray, meta: dict, path: Path) -> np.ndarray | None:
-    from .hdri import find_map_sun
+    from .sunfind import find_map_sun
 
     if SUN_ATTRIBUTE not in meta:
         return find_map_sun(radiance)

@@ -1,0 +1,64 @@
+"""Reading equirectangular HDR panoramas (.hdr, .exr, any float image OpenImageIO reads).
+
+Checked on the way in: 2:1, R, G, B found by channel name, finite and non-negative radiance.
+The layout convention is in ``hdri``'s docstring.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import SeamirrorError
+
+
+def read_panorama(path: str | Path) -> np.ndarray:
+    """The panorama as float32 (H, W, 3) linear RGB, checked: 2:1, finite, non-negative."""
+    import OpenImageIO as oiio
+
+    p = Path(path)
+    if not p.is_file():
+        raise SeamirrorError(f"panorama file not found: {str(p)!r}")
+    inp = oiio.ImageInput.open(str(p))
+    if inp is None:
+        reason = oiio.geterror().strip().splitlines()
+        raise SeamirrorError(f"cannot read panorama {str(p)!r}: "
+                             f"{reason[0] if reason else 'unknown format'}")
+    try:
+        spec = inp.spec()
+        names = [str(n) for n in spec.channelnames]
+        data = inp.read_image(format="float")
+        err = inp.geterror().strip()
+    finally:
+        inp.close()
+    if not isinstance(data, np.ndarray) or data.size == 0:
+        reason = err.splitlines()[0] if err else "corrupt file"
+        raise SeamirrorError(f"cannot read panorama {str(p)!r}: {reason}")
+    data = data.reshape(spec.height, spec.width, spec.nchannels)
+    if spec.width != 2 * spec.height or spec.height < 4:
+        raise SeamirrorError(f"panorama {str(p)!r} must be 2:1 equirectangular (width = 2 x "
+                             f"height), not {spec.width}x{spec.height}")
+    idx = rgb_channels(names)
+    # a view when R, G, B come first (the common case): copying 100 MB costs as much as reading
+    rgb = data[..., :3] if idx == [0, 1, 2] else data[..., idx]
+    bad = ~np.isfinite(rgb)
+    if bad.any():
+        j, i, c = np.argwhere(bad)[0]
+        raise SeamirrorError(f"panorama {str(p)!r} holds {rgb[j, i, c]} at pixel ({i}, {j}), "
+                             f"channel {names[c] if c < len(names) else c}: not finite")
+    if rgb.min() < 0:
+        j, i, c = np.unravel_index(np.argmin(rgb), rgb.shape)
+        raise SeamirrorError(f"panorama {str(p)!r} holds negative radiance {rgb[j, i, c]:g} "
+                             f"at pixel ({i}, {j})")
+    return rgb.astype(np.float32, copy=False)
+
+
+def rgb_channels(names: list[str]) -> list[int]:
+    """Indices of R, G, B by name (a layer prefix like 'diffuse.R' is fine); grey -> 3 x 0."""
+    base = [n.rsplit(".", 1)[-1].upper() for n in names]
+    if all(c in base for c in "RGB"):
+        return [base.index(c) for c in "RGB"]
+    if len(names) >= 3:
+        return [0, 1, 2]  # unnamed channels: take the first three as R, G, B
+    return [0, 0, 0]

@@ -203,3 +203,34 @@ def test_render_accepts_what_envmap_writes(tmp_path, capsys, suffix):
     else:  # the PNG's alpha is the sun term as envmap drew it (its own --mss): sky identical
         sky = pixel_rays_of(96, 54)[..., 2] > 0.02
         assert np.abs(a - b)[sky].max() <= 2 and np.abs(a - b).mean() < 8
+
+
+@pytest.mark.parametrize("toml, named", [
+    ('[camera]\nfov_deg = "wide"\n', "fov_deg"),
+    ("[camera]\neye = [0, 0]\n", "eye"),
+    ("[sea]\ncalm = 1\n", "calm"),
+    ("[render]\ngrid = [64.5, 48]\n", "grid"),
+    ("[sky]\nexposure = nan\n", "exposure"),
+    ("[ocean]\nwind = 3\n", "ocean"),
+    ("[camera]\nzoom = 2\n", "zoom"),
+    ("[camera\n", "TOML"),
+])
+def test_bad_scene_files_are_one_line_errors(tmp_path, capsys, toml, named):
+    scene = tmp_path / "bad.toml"
+    scene.write_text(toml)
+    out = tmp_path / "o.png"
+    code, _, err = run(capsys, "render", "-o", str(out), *SMALL, "--scene", str(scene))
+    assert code == 2 and named in err and len(err.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_wind_reaches_the_sea(tmp_path, capsys):
+    imgs = []
+    for wind in ("3", "14"):
+        out = tmp_path / f"w{wind}.png"
+        assert run(capsys, "render", "-o", str(out), *SMALL, "--wind", wind,
+                   "--wind-direction", "90", "--debug-view", "normal")[0] == 0
+        imgs.append(np.asarray(Image.open(out)).astype(float))
+    sea = imgs[0][..., 2] > 0
+    # stronger wind, steeper waves: normals stray further from vertical (blue = N_z)
+    assert imgs[1][..., 2][sea].mean() < imgs[0][..., 2][sea].mean()

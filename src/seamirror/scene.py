@@ -164,5 +164,31 @@ def load_scene(path: str | Path) -> Scene:
         for key, value in values.items():
             if key not in names:
                 raise SeamirrorError(f"unknown key {key!r} in [{table}] of {str(p)!r}")
-            setattr(part, key, tuple(value) if isinstance(value, list) else value)
+            setattr(part, key, _typed(value, getattr(part, key), f"[{table}] {key}", p))
     return scene.validate()
+
+
+def _typed(value, default, where: str, path: Path):
+    """``value`` converted to the kind of ``default`` (the field's built-in value), or an error."""
+    def bad(kind: str):
+        return SeamirrorError(f"{where} in {str(path)!r} must be {kind}, not {value!r}")
+
+    if isinstance(default, bool):
+        if not isinstance(value, bool):
+            raise bad("true or false")
+        return value
+    if isinstance(default, int):
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise bad("an integer")
+        return value
+    if isinstance(default, float):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise bad("a number")
+        return float(value)
+    if isinstance(default, tuple):
+        if not isinstance(value, list) or len(value) != len(default):
+            raise bad(f"a list of {len(default)} numbers")
+        return tuple(_typed(v, d, where, path) for v, d in zip(value, default, strict=True))
+    if not isinstance(value, str):  # the optional strings: env_path, debug_view, pipeline
+        raise bad("a string")
+    return value

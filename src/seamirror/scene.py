@@ -49,8 +49,8 @@ class Camera:
 
 @dataclass
 class Sun:
-    azimuth_deg: float = 22.0  # from north, clockwise toward east
-    elevation_deg: float = 16.0  # above the horizon
+    azimuth_deg: float = 8.0  # from north, clockwise toward east
+    elevation_deg: float = 10.0  # above the horizon: late afternoon, glitter toward the eye
 
     def validate(self) -> None:
         if not math.isfinite(self.azimuth_deg):
@@ -64,7 +64,7 @@ class Sun:
 class Sky:
     env_path: str | None = None  # a polar map file (PNG, HDR, EXR) instead of the built-in sky
     map_size: int = 1024  # edge of the generated polar map, texels
-    turbidity: float = 2.5  # Preetham haze: 2 = very clear, 3 = clear day, 6+ = hazy
+    turbidity: float = 3.0  # Preetham haze: 2 = very clear, 3 = clear day, 6+ = hazy
     exposure: float = 0.6  # multiplies linear radiance before the classic 8-bit tone curve
     below_strength: float = 0.35  # brightness of the below-horizon grey reflection band
     below_saturation: float = 0.25  # 0 = fully grey, 1 = the mirrored sky's own colours

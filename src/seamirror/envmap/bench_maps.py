@@ -36,8 +36,12 @@ def _median_ms(fn: Callable[[], object], runs: int) -> dict:
 def time_maps(runs: int = 3, with_file: bool = True) -> list[dict]:
     """Median wall times (ms) of building a 1024^2 map: from the sky model, from a 4096 x 2048
     HDRI in memory and (with_file) the same HDRI read from an EXR file first."""
+    from ..scene import Scene
+
+    d = Scene()  # the default scene's sun and haze
     out = [{"name": f"envmap sky {MAP_SIZE}^2", "target_ms": 500.0,
-            **_median_ms(lambda: build.sky_map(22.0, 16.0, 2.5, size=MAP_SIZE), runs)}]
+            **_median_ms(lambda: build.sky_map(d.sun.azimuth_deg, d.sun.elevation_deg,
+                                               d.sky.turbidity, size=MAP_SIZE), runs)}]
     pano = synthetic_panorama()
     label = f"envmap hdri {PANORAMA[0]}x{PANORAMA[1]} -> {MAP_SIZE}^2"
     out.append({"name": label, "target_ms": 2000.0,

@@ -63,23 +63,48 @@ def test_normal_view_of_a_flat_sea_is_straight_up(calm):
     assert np.all(np.abs(img[sea][:, :3] - [128, 128, 255]) <= 1)
 
 
-def test_sky_view_puts_the_sun_where_the_camera_sees_it(ctx):
+def test_sky_view_puts_the_sun_where_the_camera_sees_it(ctx, tmp_path):
     # look east, a little up, with the sun due east at 8 degrees
+    from seamirror.envmap.build import sky_map
+    from seamirror.output import write_exr
+
     cam = Camera(eye=(0, 0, 5.0), look_at=(100.0, 0.0, 5.0 + 100 * np.tan(np.radians(8))),
                  fov_deg=40, width=W, height=H)
+    sky = tmp_path / "east.exr"
+    write_exr(sky, sky_map(90.0, 8.0, size=512).radiance)  # the disc is in this map's texels
     sc = Scene(camera=cam, sea=Sea(calm=True))
     sc.sun.azimuth_deg, sc.sun.elevation_deg = 90.0, 8.0
-    s = Session(sc, ctx)
+    looked_up = Session(dataclasses.replace(sc, sky=dataclasses.replace(sc.sky,
+                                                                        env_path=str(sky))), ctx)
+    built_in = Session(sc, ctx)  # draws the disc analytically instead
     try:
-        img = s.frame(debug_view="env")[..., :3].sum(axis=-1)
+        views = [looked_up.frame(debug_view="env"), built_in.frame()]
     finally:
-        s.close()
-    img[pixel_rays(cam)[..., 2] < 0] = 0  # the calm sea mirrors the sun: look at the sky only
-    row, col = np.unravel_index(np.argmax(img), img.shape)
-    assert abs(col - (W - 1) / 2) <= 2 and abs(row - (H - 1) / 2) <= 2
+        looked_up.close()
+        built_in.close()
+    for img in views:
+        img = img[..., :3].astype(int).sum(axis=-1)
+        img[pixel_rays(cam)[..., 2] < 0] = 0  # the calm sea mirrors the sun: the sky only
+        row, col = np.unravel_index(np.argmax(img), img.shape)
+        assert abs(col - (W - 1) / 2) <= 2 and abs(row - (H - 1) / 2) <= 2
     # and the polar map's own sun texel is in the east
     s_, t_ = polar_uv(direction(90.0, 8.0))
     assert s_ > 0.85 and abs(t_ - 0.5) < 1e-9
+
+
+def test_the_sun_disc_has_its_angular_size(ctx):
+    cam = Camera(eye=(0, 0, 5.0), look_at=(0.0, 100.0, 5.0 + 100 * np.tan(np.radians(30))),
+                 fov_deg=4.0, width=W, height=H)  # 4 degrees over 108 rows
+    sc = Scene(camera=cam, sea=Sea(calm=True))
+    sc.sun.azimuth_deg, sc.sun.elevation_deg = 0.0, 30.0
+    s = Session(sc, ctx)
+    try:
+        white = (s.frame()[..., :3].min(axis=-1) >= 250).sum()
+    finally:
+        s.close()
+    px = H / 4.0  # pixels per degree
+    disc = np.pi * (0.533 / 2 * px) ** 2
+    assert disc * 0.8 < white < disc * 1.25
 
 
 def test_pass_sequence_follows_the_blend_algebra(wavy):

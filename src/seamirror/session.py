@@ -7,10 +7,12 @@ eye or advancing time never rebuilds the environment map.
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
 from .camera import view_projection
+from .constants import OPTICS
 from .envmap.classic import to_classic_rgba
 from .envmap.mapping import direction, texel_directions, texel_solid_angle
 from .envmap.polarmap import PolarEnvMap, load_polar_map
@@ -29,8 +31,10 @@ def build_environment(scene: Scene) -> PolarEnvMap:
         return env
     from .envmap.build import sky_map
 
+    # the disc is drawn analytically by the sky pass: a texel-sized blob would look square
     return sky_map(scene.sun.azimuth_deg, scene.sun.elevation_deg,
-                   turbidity=scene.sky.turbidity, size=scene.sky.map_size, below=scene.sky)
+                   turbidity=scene.sky.turbidity, size=scene.sky.map_size, below=scene.sky,
+                   disc=False)
 
 
 def water_colour(env_rgba: np.ndarray, albedo, k: float) -> tuple[float, float, float]:
@@ -71,6 +75,9 @@ class Session:
         self.env_rgba = to_classic_rgba(self.env, mss, scene.sky.exposure)
         cam = scene.camera
         self.water = water_colour(self.env_rgba, scene.sea.water_albedo, self.env.k)
+        radius = math.radians(OPTICS.sun_diameter_deg) / 2
+        self.sun_disc = None if scene.sky.env_path or self.env.sun_direction is None else (
+            self.env.sun_direction, radius)
         self.renderer = ClassicRenderer(self.ctx, cam.width, cam.height, self.env_rgba,
                                         k=self.env.k)
 
@@ -95,6 +102,7 @@ class Session:
         view = debug_view if debug_view is not None else settings.debug_view
         return self.renderer.draw(sea, view_projection(self.camera), self.camera.eye,
                                   merged=settings.merged, water=self.water,
+                                  sun_disc=self.sun_disc,
                                   last_pass=last_pass, sky=sky,
                                   debug_view=view)
 

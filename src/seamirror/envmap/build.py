@@ -80,10 +80,13 @@ def add_sun_disc(radiance: np.ndarray, k: float, sun_dir: np.ndarray,
 
 
 def sky_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: float = 3.0,
-            size: int = POLAR.size, below=None, k: float = POLAR.k) -> PolarEnvMap:
+            size: int = POLAR.size, below=None, k: float = POLAR.k,
+            disc: bool = True) -> PolarEnvMap:
     """The Preetham clear sky with the sun disc, in the polar layout, below band filled in.
 
     ``below``: a scene.Sky (its below_* fields), a below.BelowParams, or None for defaults.
+    ``disc=False`` leaves the disc out (a renderer that draws it analytically, sharper than
+    any texel, still gets ``sun_direction``).
     Radiance unit: KCD_PER_UNIT kcd/m^2. With the sun below the horizon the dome uses the
     clamped sun of ``preetham.SKY_MIN_ELEVATION_DEG`` and no disc is drawn.
     """
@@ -99,7 +102,8 @@ def sky_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: float =
     rad = preetham.sky_radiance(dirs, sun, turbidity) * np.float32(1.0 / KCD_PER_UNIT)
     rad = apply_below(rad, k, below, dirs)  # before the disc: the band mirrors sky, not sun
     sun_rgb = preetham.sun_radiance(sun_elevation_deg, turbidity) / KCD_PER_UNIT
-    add_sun_disc(rad, k, sun, sun_rgb)
+    if disc:
+        add_sun_disc(rad, k, sun, sun_rgb)
     return PolarEnvMap(radiance=rad.astype(np.float32), k=k, sun_direction=sun)
 
 

@@ -162,12 +162,13 @@ class ClassicRenderer:
     def draw(self, frame: SeaFrame | None, mvp: np.ndarray, eye, *, merged: bool = True,
              water: tuple[float, float, float] = (0.0, 0.0, 0.0),
              last_pass: int | None = None, sky: bool = True,
-             debug_view: str | None = None) -> np.ndarray:
+             debug_view: str | None = None, sun_disc=None) -> np.ndarray:
         """Render and read back (H, W, 4) uint8, row 0 at the top.
 
         ``last_pass`` stops after that pass (for the seed's image sequence; 0 draws the
         per-vertex Fresnel alone); ``debug_view`` replaces the passes by one linear quantity.
-        ``water`` is the water-body colour W of pass 6 (all zero: no pass 6).
+        ``water`` is the water-body colour W of pass 6 (all zero: no pass 6). ``sun_disc``
+        (unit direction, angular radius) draws the sun in the sky analytically.
         """
         ctx = self.ctx
         self.fbo.use()
@@ -183,6 +184,9 @@ class ClassicRenderer:
             self.sky["u_k"].value = self.k
             self.sky["u_env"].value = 1
             self.sky["u_show"].value = int(debug_view in (None, "env"))
+            disc = (0.0, 0.0, 1.0, 0.0) if sun_disc is None or debug_view else (
+                *(float(c) for c in sun_disc[0]), float(sun_disc[1]))
+            self.sky["u_sun"].value = disc
             self._draw_screen(self.sky, mvp, "<")
         ctx.depth_mask, ctx.depth_func = True, "<"
         data = self.fbo.read(components=4)

@@ -6,10 +6,18 @@ in vec3 v_ray;
 uniform sampler2D u_env;
 uniform float u_k;
 uniform int u_show;  // 1: the map's RGB (final image, env debug view); 0: black (other views)
+uniform vec4 u_sun;  // xyz: unit direction of a sun disc drawn here, w: its angular radius (0: none)
 
 out vec4 frag;
 
 void main() {
-    vec3 rgb = texture(u_env, polar_uv(normalize(v_ray), u_k)).rgb;
+    vec3 d = normalize(v_ray);
+    vec3 rgb = texture(u_env, polar_uv(d, u_k)).rgb;
+    if (u_sun.w > 0.0) {
+        // the chord |d - s| = 2 sin(a / 2) is well conditioned where acos(d . s) is not
+        float a = 2.0 * asin(0.5 * length(d - u_sun.xyz));
+        float cover = clamp((u_sun.w - a) / max(fwidth(a), 1e-7) + 0.5, 0.0, 1.0);
+        rgb = mix(rgb, vec3(1.0), cover);  // the disc saturates the 8-bit tone curve
+    }
     frag = vec4(u_show == 1 ? rgb : vec3(0.0), 0.0);
 }

@@ -109,11 +109,14 @@ class Session:
     def close(self) -> None:
         self.renderer.release()
 
+    def __enter__(self) -> Session:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
 
 def render(scene: Scene | None = None) -> np.ndarray:
     """Render one still: an (H, W, 3) uint8 array (sRGB-looking display values, row 0 on top)."""
-    session = Session(scene if scene is not None else Scene())
-    try:
+    with Session(scene if scene is not None else Scene()) as session:
         return np.ascontiguousarray(session.frame()[..., :3])
-    finally:
-        session.close()

@@ -179,3 +179,15 @@ def test_the_first_frame_of_a_session_is_like_any_other(wavy):
     first = wavy.frame(0.3)
     assert np.array_equal(wavy.frame(0.3), first)
     assert wavy.renderer.bump.filter[0] == moderngl.LINEAR_MIPMAP_NEAREST
+
+
+@pytest.mark.parametrize("fov", [50.0, 110.0])
+def test_waves_never_open_gaps_at_the_screen_edges(ctx, fov):
+    cam = Camera(eye=(0.0, 0.0, 5.0), look_at=(0.0, 100.0, -6.0), fov_deg=fov, width=W, height=H)
+    s = Session(Scene(camera=cam, sea=Sea(wind_speed=10.0)), ctx)
+    try:
+        below = pixel_rays(cam)[..., 2] < -0.05
+        for t in (0.0, 2.5, 5.0, 7.5):
+            assert np.all(s.frame(t, sky=False)[..., 3][below] > 0), f"sea gap at t = {t}"
+    finally:
+        s.close()

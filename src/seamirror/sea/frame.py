@@ -38,7 +38,7 @@ def sea_frame(cam: Camera, grid: tuple[int, int], waves: WaveModel | None, t: fl
               gain: float = Emboss.gain, tile: BumpTile | None = None) -> SeaFrame:
     """Geometry and bumps at time ``t`` as seen by ``cam`` (``waves=None``: a flat mirror)."""
     cols, rows = grid
-    g = projected_grid(cam, cols, rows)
+    g = projected_grid(cam, cols, rows, 0.0 if waves is None else waves.max_displacement)
     if g.empty:
         empty = np.zeros((0, 3), np.float32)
         return SeaFrame(empty, empty, np.zeros(0, np.uint32), FLAT_BUMP, Emboss(gain=gain))

@@ -80,6 +80,12 @@ class OceanWaves:
     def flat(self) -> bool:
         return self.spectrum is None
 
+    @property
+    def max_displacement(self) -> float:
+        """How far a vertex moves, metres, for sizing the mesh's margin: 2 sigma of height
+        (Hs / 2) vertically and as much again times the choppiness sideways."""
+        return 0.0 if self.flat else 0.5 * self.spectrum.hs() * (1.0 + abs(self.choppiness))
+
     # -- the WaveModel protocol ------------------------------------------------------------
     def geometry(self, xy: np.ndarray, t: float,
                  footprint: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:

@@ -32,6 +32,10 @@ class SineWaves:
     tile_size: int = 128
     mss_residual: float = 0.0
 
+    @property
+    def max_displacement(self) -> float:
+        return float(sum(abs(w.amplitude) for w in self.geometric))
+
     def geometry(self, xy: np.ndarray, t: float, footprint: np.ndarray | None = None):
         xy = np.asarray(xy, dtype=np.float64)
         h = np.zeros(len(xy))

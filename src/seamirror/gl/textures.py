@@ -5,6 +5,8 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
+from ..envmap.classic import to_uint8
+
 ANISOTROPY = 1.0  # llvmpipe's anisotropic filtering costs seconds a frame: off
 # The environment's mip chain stops at level 2 (a 4-texel footprint). At the sea's far edge a
 # pixel quad's helper pixels lie past the vanishing line, where perspective-correct Etex explodes;
@@ -46,5 +48,5 @@ def update_bump(tex: moderngl.Texture, b: np.ndarray) -> None:
 
 
 def quantise(b: np.ndarray) -> np.ndarray:
-    """[0, 1] floats to the 8-bit codes the GPU sees (round to nearest)."""
-    return np.ascontiguousarray(np.round(np.clip(b, 0.0, 1.0) * 255.0), dtype=np.uint8)
+    """[0, 1] floats to the 8-bit codes the GPU sees (round to nearest), contiguous."""
+    return np.ascontiguousarray(to_uint8(b))

@@ -191,3 +191,18 @@ def test_waves_never_open_gaps_at_the_screen_edges(ctx, fov):
             assert np.all(s.frame(t, sky=False)[..., 3][below] > 0), f"sea gap at t = {t}"
     finally:
         s.close()
+
+
+def test_multisampling_smooths_edges_without_changing_the_picture(ctx):
+    plain = Session(scene(), ctx)
+    aa = Session(dataclasses.replace(scene(), render=RenderSettings(samples=4)), ctx)
+    try:
+        a, b = plain.frame(0.5).astype(int), aa.frame(0.5).astype(int)
+        aa.scene.render.merged = False
+        c = aa.frame(0.5).astype(int)
+    finally:
+        plain.close()
+        aa.close()
+    assert np.abs(a - b)[..., :3].mean() < 2.0  # the same scene
+    assert not np.array_equal(a, b)  # but resolved from several samples a pixel
+    assert np.abs(b - c)[..., :3].max() <= 2  # merged == unmerged holds per sample too

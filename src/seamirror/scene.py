@@ -116,6 +116,7 @@ class RenderSettings:
     time: float = 0.0  # seconds of wave animation
     merged: bool = True  # classic: passes 3 and 4 as one (DST_ALPHA, SRC_ALPHA) pass
     grid: tuple[int, int] = (128, 96)  # projected sea grid, vertices across x down
+    samples: int = 1  # multisample antialiasing: 1 (off), 2, 4 or 8 samples a pixel
 
     def validate(self) -> None:
         if self.pipeline not in PIPELINES:
@@ -126,6 +127,8 @@ class RenderSettings:
                 f"debug view must be one of {', '.join(DEBUG_VIEWS)}, not {self.debug_view!r}")
         if not math.isfinite(self.time):
             raise SeamirrorError(f"time must be finite, not {self.time!r}")
+        if self.samples not in (1, 2, 4, 8):
+            raise SeamirrorError(f"samples must be 1, 2, 4 or 8, not {self.samples!r}")
         if len(self.grid) != 2 or min(self.grid) < 2 or max(self.grid) > 2048:
             raise SeamirrorError(f"grid must be two sizes in 2..2048, not {self.grid!r}")
 

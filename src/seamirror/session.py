@@ -79,7 +79,7 @@ class Session:
         self.sun_disc = None if scene.sky.env_path or self.env.sun_direction is None else (
             self.env.sun_direction, radius)
         self.renderer = ClassicRenderer(self.ctx, cam.width, cam.height, self.env_rgba,
-                                        k=self.env.k)
+                                        k=self.env.k, samples=scene.render.samples)
 
     @property
     def camera(self) -> Camera:

@@ -14,6 +14,7 @@ import moderngl
 import numpy as np
 
 from ..constants import OPTICS, POLAR
+from ..errors import SeamirrorError
 from ..scene import DEBUG_VIEWS
 from ..sea.frame import SeaFrame
 from ..vertex.stage import Emboss
@@ -55,11 +56,18 @@ class ClassicRenderer:
     """GL objects for the classic pipeline; the environment is uploaded once, never per view."""
 
     def __init__(self, ctx: moderngl.Context, width: int, height: int, env_rgba: np.ndarray,
-                 k: float = POLAR.k, ior: float = OPTICS.water_ior):
+                 k: float = POLAR.k, ior: float = OPTICS.water_ior, samples: int = 1):
         self.ctx, self.size, self.k, self.ior = ctx, (width, height), k, ior
-        self.fbo = ctx.framebuffer(
-            color_attachments=[ctx.renderbuffer((width, height), 4)],
-            depth_attachment=ctx.depth_renderbuffer((width, height)))
+        if samples > 1 and samples > ctx.max_samples:
+            raise SeamirrorError(f"samples must be at most {ctx.max_samples} on this GL, "
+                                 f"not {samples}")
+        ms = samples if samples > 1 else 0
+        self.fbo = ctx.framebuffer(  # every pass blends per sample, as the 8-bit passes would
+            color_attachments=[ctx.renderbuffer((width, height), 4, samples=ms)],
+            depth_attachment=ctx.depth_renderbuffer((width, height), samples=ms))
+        # multisampled pixels are resolved into a plain framebuffer before reading back
+        self.resolved = None if ms == 0 else ctx.framebuffer(
+            color_attachments=[ctx.renderbuffer((width, height), 4)])
         vert = source("sea.vert")
         self.passes = {p: ctx.program(vertex_shader=vert,
                                       fragment_shader=source("classic.frag", {"PASS": p}))
@@ -189,13 +197,17 @@ class ClassicRenderer:
             self.sky["u_sun"].value = disc
             self._draw_screen(self.sky, mvp, "<")
         ctx.depth_mask, ctx.depth_func = True, "<"
-        data = self.fbo.read(components=4)
+        if self.resolved is not None:
+            ctx.copy_framebuffer(self.resolved, self.fbo)
+        data = (self.resolved or self.fbo).read(components=4)
         w, h = self.size
         return np.flipud(np.frombuffer(data, dtype=np.uint8).reshape(h, w, 4))
 
     def release(self) -> None:
         self._release_mesh()
-        release_framebuffer(self.fbo)
+        for fbo in (self.fbo, self.resolved):
+            if fbo is not None:
+                release_framebuffer(fbo)
         for obj in (self._ibo, self.bump, self.env, *self._screen_vaos.values(), self.sky,
                     self.water, self.debug, *self.passes.values()):
             if obj is not None:

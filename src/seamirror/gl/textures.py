@@ -7,11 +7,18 @@ import numpy as np
 
 from ..envmap.classic import to_uint8
 
-ANISOTROPY = 1.0  # llvmpipe's anisotropic filtering costs seconds a frame: off
+ANISOTROPY = 8.0  # sharper bumps toward the horizon on GPUs; off on software GL (see below)
 # The environment's mip chain stops at level 2 (a 4-texel footprint). At the sea's far edge a
 # pixel quad's helper pixels lie past the vanishing line, where perspective-correct Etex explodes;
 # their derivatives would pick a level that averages the whole horizon ring into a dotted line.
 ENV_MAX_LEVEL = 2
+
+
+def anisotropy(ctx: moderngl.Context) -> float:
+    """ANISOTROPY where the GL can afford it: llvmpipe's anisotropic filter costs seconds."""
+    if "llvmpipe" in str(ctx.info.get("GL_RENDERER", "")).lower():
+        return 1.0
+    return float(min(ANISOTROPY, ctx.max_anisotropy))
 
 
 def _filtered(tex: moderngl.Texture, repeat: bool, max_level: int = 1000,
@@ -19,7 +26,7 @@ def _filtered(tex: moderngl.Texture, repeat: bool, max_level: int = 1000,
     tex.build_mipmaps(0, max_level)
     tex.filter = (mip_filter, moderngl.LINEAR)
     tex.repeat_x = tex.repeat_y = repeat
-    tex.anisotropy = ANISOTROPY
+    tex.anisotropy = anisotropy(tex.ctx)
     return tex
 
 

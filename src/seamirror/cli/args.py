@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import math
+from collections.abc import Callable
+from datetime import datetime, timezone
 
 
 def _fail(msg: str) -> argparse.ArgumentTypeError:
@@ -20,7 +22,8 @@ def finite(text: str) -> float:
     return value
 
 
-def ranged(lo: float, hi: float, *, open_lo: bool = False, open_hi: bool = False):
+def ranged(lo: float, hi: float, *, open_lo: bool = False,
+           open_hi: bool = False) -> Callable[[str], float]:
     """A float parser that accepts only lo..hi (open ends where asked)."""
 
     def parse(text: str) -> float:
@@ -76,10 +79,8 @@ def size(text: str) -> tuple[int, int]:
     return w, h
 
 
-def utc_datetime(text: str):
+def utc_datetime(text: str) -> datetime:
     """An ISO-8601 instant with a time zone (Z for UTC), returned as an aware UTC datetime."""
-    from datetime import datetime, timezone
-
     try:
         when = datetime.fromisoformat(text.strip().replace("z", "Z"))
     except ValueError:

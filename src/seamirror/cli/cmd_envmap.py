@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+import numpy as np
+
 from ..errors import SeamirrorError
 from . import args as a
 from .options import add_sun_options, check_output, sun_from_args
@@ -88,7 +90,7 @@ def run(ns: argparse.Namespace) -> int:
     return 0
 
 
-def preview_image(env, exposure: float):
+def preview_image(env, exposure: float) -> np.ndarray:
     """The map tone-mapped, with the horizon ring, the sun and N/E/S/W marked (uint8 RGB)."""
     import numpy as np
     from PIL import Image, ImageDraw, ImageFont

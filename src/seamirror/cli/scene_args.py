@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-from datetime import datetime, timezone
+from datetime import datetime
 
 from ..scene import DEBUG_VIEWS, PIPELINES, Scene, Sun, load_scene
 from . import args as a
@@ -18,14 +18,12 @@ def time_or_date(text: str) -> float | datetime:
     except argparse.ArgumentTypeError:
         pass
     try:
-        when = datetime.fromisoformat(text.replace("Z", "+00:00"))
+        when = datetime.fromisoformat(text.strip())
     except ValueError:
         raise argparse.ArgumentTypeError(
             f"must be seconds or an ISO-8601 time like 2026-06-21T12:00:00Z, not {text!r}"
         ) from None
-    if when.tzinfo is None:
-        raise argparse.ArgumentTypeError(f"needs a time zone (Z for UTC), not {text!r}")
-    return when.astimezone(timezone.utc)
+    return a.utc_datetime(when.isoformat())  # refuses a time without a zone
 
 
 def add_scene_options(p: argparse.ArgumentParser) -> None:

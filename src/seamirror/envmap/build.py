@@ -32,7 +32,8 @@ def check_size(size: int) -> int:
     return int(size)
 
 
-def disc_coverage(n: int, k: float, sun_dir: np.ndarray, radius: float = SUN_RADIUS):
+def disc_coverage(n: int, k: float, sun_dir: np.ndarray, radius: float = SUN_RADIUS,
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Texels touched by the disc and the disc's solid angle inside each one (above z = 0).
 
     Returns (rows, cols, omega, texel_omega): each texel is sub-sampled DISC_SUPERSAMPLE^2

@@ -51,7 +51,7 @@ def pyramid_level(pano: np.ndarray, n: int, k: float) -> np.ndarray:
     return pano
 
 
-def row_bands(h: int, w: int, n: int, k: float):
+def row_bands(h: int, w: int, n: int, k: float) -> list[tuple[int, int, int]]:
     """(first row, last row + 1, u-merge factor f) of the rows that land on the map.
 
     Rows past the map's corners (r > sqrt(2)/2) are skipped. Toward the poles f adjacent
@@ -112,7 +112,8 @@ def _tent_decimate(grid: np.ndarray, axis: int, n: int) -> np.ndarray:
     return out
 
 
-def splat(pano: np.ndarray, n: int, k: float, rotate_deg: float):
+def splat(pano: np.ndarray, n: int, k: float,
+          rotate_deg: float) -> tuple[np.ndarray, np.ndarray]:
     """Area-weighted splat of every pixel: sums (n*n, 3) and weights (n*n,) per texel.
 
     Each pixel's radiance times solid angle is binned into a grid of half texels, which is

@@ -36,7 +36,8 @@ class SineWaves:
     def max_displacement(self) -> float:
         return float(sum(abs(w.amplitude) for w in self.geometric))
 
-    def geometry(self, xy: np.ndarray, t: float, footprint: np.ndarray | None = None):
+    def geometry(self, xy: np.ndarray, t: float,
+                 footprint: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         xy = np.asarray(xy, dtype=np.float64)
         h = np.zeros(len(xy))
         grad = np.zeros((len(xy), 2))

@@ -118,17 +118,23 @@ def test_bands_are_disjoint_and_complete(model):
         q = np.fft.fftfreq(n, 1.0 / n)
         k = 2 * np.pi / L * np.hypot(*np.meshgrid(q, q))
         live = spec > 1e-5 * spec.max()
-        assert k[live].min() >= band.k_lo and k[live].max() < band.k_hi
-    # the lattice variance of the resolved bands adds up to the spectrum's own integral, to
-    # within the point-sampling error of the lattice (modes sample psi at cell centres)
+        # a cell straddling an edge carries its share of the annulus at its centre
+        reach = 2 * np.pi / L / np.sqrt(2)
+        assert k[live].min() >= band.k_lo - reach and k[live].max() < band.k_hi + reach
+    # the lattice variance of the resolved bands adds up to the spectrum's own integral: each
+    # cell carries psi integrated over its share of its band's annulus (4 x 4 quadrature)
     sea = model.spectrum
     kk = np.geomspace(1e-3 * sea.k_p, model.bump.k_hi, 200001)
     fk = sea.f(kk)
     total = np.trapezoid(fk, kk)
     resolved = sum(b.variance for b in bands[:-1])
-    assert resolved == pytest.approx(total, rel=0.08)
+    assert resolved == pytest.approx(total, rel=0.015)
     mss_resolved = np.trapezoid(fk * kk**2, kk)
-    assert model.mss_resolved == pytest.approx(mss_resolved, rel=0.06)
+    assert model.mss_resolved == pytest.approx(mss_resolved, rel=0.015)
+    # band by band too: none counted twice, none lost at any edge
+    for band in bands[:-1]:
+        inside = (kk >= band.k_lo) & (kk < band.k_hi)
+        assert band.variance == pytest.approx(np.trapezoid(fk[inside], kk[inside]), rel=0.03)
     # and what the bump tile really holds matches what the model reports for it
     h = model.bump_tile(0.0).height.astype(np.float64)
     n = h.shape[0]

@@ -2,10 +2,11 @@
 (Tessendorf 2001), with mip levels that drop the shortest waves.
 
 Tile of edge L, n samples: array [j, i] at x = i L/n, y = j L/n (row 0 south). Lattice modes
-k = 2 pi (p, q) / L with k_lo <= |k| < k_hi (never the mean, never the Nyquist row or column).
+k = 2 pi (p, q) / L whose cells overlap k_lo <= |k| < k_hi (never the mean), each carrying the
+spectrum's variance in its share of the annulus (``cell_power``).
 Each mode carries c(k, t) = h0(k) e^{-i w t} + conj(h0(-k)) e^{+i w t}, so c(-k) = conj(c(k))
-and heights are real; a component with h0(k) alone travels along +k. E|h0|^2 = psi(k) dk^2 / 2,
-so the expected height variance is the lattice sum of psi dk^2.
+and heights are real; a component with h0(k) alone travels along +k. E|h0|^2 = P(k) / 2 with
+P the cell's integral of psi, so the expected height variance is the annulus's integral.
 """
 
 from __future__ import annotations
@@ -31,6 +32,37 @@ def _multipliers(names: tuple[str, ...], kx: np.ndarray, ky: np.ndarray,
     return np.stack([table[n] for n in names])
 
 
+CELL_SUBSAMPLES = 4  # per axis: psi is integrated over each lattice cell on a 4 x 4 grid
+
+
+def cell_power(sea: WindSea, kx: np.ndarray, ky: np.ndarray, dk: float, k_lo: float,
+               k_hi: float) -> np.ndarray:
+    """The spectrum's variance in each lattice cell's share of the annulus k_lo <= |k| < k_hi.
+
+    Integrating psi over cell ∩ annulus (rather than sampling it at cell centres) makes each
+    band hold exactly its annulus, so bands that share edges add up to the whole spectrum:
+    none counted twice, none lost. A cell straddling an edge is split between the bands on
+    either side; its mode sits at the cell centre, at most dk / sqrt(2) outside the annulus.
+    """
+    kk = np.hypot(kx, ky)
+    reach = dk / math.sqrt(2.0)
+    near = (kk >= k_lo - reach) & (kk < k_hi + reach) & (kk > 0)
+    power = np.zeros(kx.shape)
+    if k_hi <= k_lo or not near.any():
+        return power
+    cx, cy = kx[near], ky[near]
+    offsets = ((np.arange(CELL_SUBSAMPLES) + 0.5) / CELL_SUBSAMPLES - 0.5) * dk
+    total = np.zeros(cx.shape)
+    for ox in offsets:
+        for oy in offsets:
+            sx, sy = cx + ox, cy + oy
+            ks = np.hypot(sx, sy)
+            inside = (ks >= k_lo) & (ks < k_hi) & (ks > 0)
+            total += np.where(inside, sea.psi(sx, sy), 0.0)
+    power[near] = total * (dk / CELL_SUBSAMPLES) ** 2
+    return power
+
+
 class TileSynth:
     """One periodic tile of the spectrum ``sea`` restricted to k_lo <= |k| < k_hi."""
 
@@ -41,13 +73,15 @@ class TileSynth:
         self.k_lo, self.k_hi = float(k_lo), float(min(k_hi, math.pi * n / tile_m))
         q = np.fft.fftfreq(n, 1.0 / n).astype(int)  # row index -> ky units, fft order
         kx_full, ky_full = np.meshgrid(q * dk, q * dk)  # [j, i] = [ky, kx]
-        kk = np.hypot(kx_full, ky_full)
-        active = (kk >= self.k_lo) & (kk < self.k_hi) & (kk > 0)
         # deterministic from the seed: the same unit normals at every lattice site
         rng = np.random.default_rng(list(seed))
         xi = (rng.standard_normal((n, n)) + 1j * rng.standard_normal((n, n))) / math.sqrt(2)
-        amp = np.zeros((n, n))
-        amp[active] = np.sqrt(sea.psi(kx_full[active], ky_full[active]) * dk * dk / 2)
+        amp = np.sqrt(cell_power(sea, kx_full, ky_full, dk, self.k_lo, self.k_hi) / 2)
+        # the Nyquist row and column alias +k onto -k: they never carry a mode (what the cells
+        # there would hold of the annulus, a sliver at the band's top, is left out)
+        amp[np.abs(q) == n // 2, :] = 0.0
+        amp[:, np.abs(q) == n // 2] = 0.0
+        active = amp > 0
         h0 = xi * amp
         jq, ip = np.nonzero(active & (q[None, :] >= 0))  # half plane p >= 0 (rfft layout)
         self._q, self._p = q[jq], q[ip]
@@ -88,7 +122,9 @@ class TileSynth:
         key = ("setup", names, level)
         if key not in self._setup:
             nm = self.size >> level
-            keep = self.k < self.k_hi / 2**level
+            # level 0 holds every mode (edge cells may sit just past k_hi); level m keeps the
+            # modes below k_hi / 2^m, which its (n / 2^m)^2 grid can represent
+            keep = self.k < self.k_hi / 2**level if level else np.ones(self.k.shape, bool)
             mult = _multipliers(names, self.kx[keep], self.ky[keep], self.k[keep]) * nm * nm
             self._setup[key] = keep, self._q[keep] % nm, mult
         return self._setup[key]

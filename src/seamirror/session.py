@@ -7,6 +7,7 @@ eye or advancing time never rebuilds the environment map.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -52,9 +53,19 @@ def build_waves(scene: Scene) -> WaveModel | None:
     """The wind sea of the scene (None for a calm, flat mirror)."""
     if scene.sea.calm:
         return None
+    sea = scene.sea
+    return _ocean(sea.wind_speed, sea.wind_direction_deg, sea.seed)
+
+
+@functools.lru_cache(maxsize=4)
+def _ocean(wind_speed: float, wind_direction_deg: float, seed: int) -> WaveModel:
+    # building the spectrum's lattice takes ~0.3 s; a model is immutable apart from its
+    # per-time caches, so sessions of the same sea share one
+    from .scene import Sea
     from .waves.ocean import OceanWaves
 
-    return OceanWaves.from_sea(scene.sea)
+    return OceanWaves.from_sea(Sea(wind_speed=wind_speed, wind_direction_deg=wind_direction_deg,
+                                   seed=seed))
 
 
 class Session:

@@ -163,13 +163,6 @@ def test_a_user_polar_map_renders(tmp_path, capsys):
     np.testing.assert_allclose(sky.mean(axis=0), [180, 180, 200], atol=3)  # used as stored
 
 
-def pixel_rays_of(w, h):
-    from seamirror import Camera
-    from seamirror.camera import pixel_rays
-
-    return pixel_rays(Camera(width=w, height=h))
-
-
 def test_an_unlabelled_hdr_map_finds_its_own_sun(tmp_path):
     from seamirror.envmap.build import sky_map
     from seamirror.envmap.mapping import direction
@@ -198,11 +191,9 @@ def test_render_accepts_what_envmap_writes(tmp_path, capsys, suffix):
     a = np.asarray(Image.open(out)).astype(int)
     b = np.asarray(Image.open(default)).astype(int)
     # the built-in sky and the file hold the same map: the same image, up to 8-bit rounding
-    if suffix == ".exr":  # the map file names its sun, so the sun term lands where the disc is
-        assert np.abs(a - b).max() <= 2
-    else:  # the PNG's alpha is the sun term as envmap drew it (its own --mss): sky identical
-        sky = pixel_rays_of(96, 54)[..., 2] > 0.02
-        assert np.abs(a - b)[sky].max() <= 2 and np.abs(a - b).mean() < 8
+    # the EXR names its sun; the PNG's alpha is the sun term spread for the default sea, as
+    # render spreads it: either way the same picture, up to 8-bit rounding
+    assert np.abs(a - b).max() <= 2
 
 
 @pytest.mark.parametrize("toml, named", [

@@ -17,7 +17,7 @@ from .constants import OPTICS
 from .envmap.classic import to_classic_rgba
 from .envmap.mapping import direction, texel_directions, texel_solid_angle
 from .envmap.polarmap import PolarEnvMap, load_polar_map
-from .scene import Camera, Scene
+from .scene import Camera, Scene, Sea
 from .sea.frame import mean_square_slope, sea_frame
 from .waves.model import WaveModel
 
@@ -68,6 +68,19 @@ def _ocean(wind_speed: float, wind_direction_deg: float, seed: int) -> WaveModel
                                    seed=seed))
 
 
+def unresolved_mss(waves: WaveModel | None) -> float:
+    """Mean square slope the environment lookup never sees: the classic passes follow the mesh
+    normal, so the bump tile's slopes and the residual's widen the sun's reflection instead."""
+    if waves is None:
+        return 0.0
+    return waves.mss_residual + mean_square_slope(waves.bump_tile(0.0))
+
+
+def sea_mss(sea: Sea) -> float:
+    """:func:`unresolved_mss` of a scene's sea."""
+    return unresolved_mss(build_waves(Scene(sea=sea)))
+
+
 class Session:
     """Renders frames of one scene; change ``camera`` or the time freely between frames."""
 
@@ -79,11 +92,7 @@ class Session:
         self.ctx = ctx or get_context()
         self.env = build_environment(scene)
         self.waves = build_waves(scene)
-        # the environment lookup follows the mesh normal only: the bump and residual slopes
-        # widen the sun's reflection instead
-        mss = 0.0 if self.waves is None else self.waves.mss_residual + mean_square_slope(
-            self.waves.bump_tile(0.0))
-        self.env_rgba = to_classic_rgba(self.env, mss, scene.sky.exposure)
+        self.env_rgba = to_classic_rgba(self.env, unresolved_mss(self.waves), scene.sky.exposure)
         cam = scene.camera
         self.water = water_colour(self.env_rgba, scene.sea.water_albedo, self.env.k)
         radius = math.radians(OPTICS.sun_diameter_deg) / 2

@@ -11,8 +11,6 @@ from ..errors import SeamirrorError
 from . import args as a
 from .options import add_sun_options, check_output, sun_from_args
 
-DEFAULT_MSS = 0.003  # about the default sea's unresolved ripples (bump tile), for PNG alpha
-
 
 def add_parser(sub) -> None:
     p = sub.add_parser("envmap", help="build a polar environment map (EXR or classic PNG)",
@@ -36,9 +34,12 @@ def add_parser(sub) -> None:
     p.add_argument("--exposure", type=a.ranged(0, 1e6, open_lo=True), default=1.0,
                    help="exposure before the tone curve, for .png output and --preview "
                    "(default 1)")
-    p.add_argument("--mss", type=a.ranged(0, 1), default=DEFAULT_MSS,
-                   help="mean square slope of the unresolved ripples, which spreads the sun term "
-                   f"in a .png's alpha (default {DEFAULT_MSS:g})")
+    p.add_argument("--wind", type=a.ranged(0, 40), metavar="M/S",
+                   help="the sea the .png is for: its unresolved ripples (bump tile + residual "
+                   "slopes) spread the sun term in alpha, as render does (default: the default "
+                   "scene's wind)")
+    p.add_argument("--mss", type=a.ranged(0, 1),
+                   help="mean square slope spreading the sun term instead of --wind's")
     p.add_argument("--preview", metavar="PNG",
                    help="also write a tone-mapped picture of the map with the horizon ring, the "
                    "sun and N/E/S/W marked")
@@ -56,6 +57,7 @@ def run(ns: argparse.Namespace) -> int:
     out = check_output(ns.output, (".exr", ".png"), "output")
     preview = check_output(ns.preview, (".png",), "preview") if ns.preview else None
     size = build.check_size(ns.size)
+    mss = _mss(ns) if out.suffix.lower() == ".png" else None  # checked before any work
     sun = sun_from_args(ns)
     if ns.panorama is None and ns.rotate is not None:
         raise SeamirrorError("--rotate only applies to a panorama given with --from")
@@ -79,7 +81,7 @@ def run(ns: argparse.Namespace) -> int:
     if out.suffix.lower() == ".png":
         from ..envmap.classic import to_classic_rgba
 
-        write_png(out, to_classic_rgba(env, ns.mss, ns.exposure))
+        write_png(out, to_classic_rgba(env, mss, ns.exposure))
     else:
         sun = env.sun_direction
         meta = {} if sun is None else {SUN_ATTRIBUTE: " ".join(f"{c:.9f}" for c in sun)}
@@ -88,6 +90,20 @@ def run(ns: argparse.Namespace) -> int:
         write_png(preview, preview_image(env, ns.exposure))
     print(f"wrote {out} ({size}x{size})" + (f" and {preview}" if preview else ""))
     return 0
+
+
+def _mss(ns: argparse.Namespace) -> float:
+    if ns.mss is not None:
+        if ns.wind is not None:
+            raise SeamirrorError("give either --wind or --mss, not both")
+        return ns.mss
+    import dataclasses
+
+    from ..scene import Scene
+    from ..session import sea_mss
+
+    sea = Scene().sea
+    return sea_mss(sea if ns.wind is None else dataclasses.replace(sea, wind_speed=ns.wind))
 
 
 def preview_image(env, exposure: float) -> np.ndarray:

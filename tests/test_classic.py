@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from seamirror import Camera, RenderSettings, Scene, Sea, Session
-from seamirror.camera import pixel_rays
+from seamirror.camera import pixel_rays, view_projection
 from seamirror.envmap.mapping import direction, polar_uv
 from seamirror.vertex.fresnel import fresnel
 from seamirror.vertex.stage import reflect
@@ -206,3 +206,33 @@ def test_multisampling_smooths_edges_without_changing_the_picture(ctx):
     assert np.abs(a - b)[..., :3].mean() < 2.0  # the same scene
     assert not np.array_equal(a, b)  # but resolved from several samples a pixel
     assert np.abs(b - c)[..., :3].max() <= 2  # merged == unmerged holds per sample too
+
+
+def test_water_colour_is_albedo_times_the_mean_sky():
+    from seamirror.session import water_colour
+
+    env = np.zeros((64, 64, 4), np.uint8)
+    env[..., :3] = (51, 102, 204)
+    w = water_colour(env, (0.1, 0.2, 0.5), 0.29)
+    np.testing.assert_allclose(w, (0.1 * 0.2, 0.2 * 0.4, 0.5 * 0.8), rtol=1e-12)
+
+
+def test_final_pixels_are_the_blend_algebra_of_fresnel_env_and_water(ctx):
+    from seamirror.gl.classic import ClassicRenderer
+    from seamirror.sea.frame import sea_frame
+
+    env = np.zeros((64, 64, 4), np.uint8)
+    env[..., :3] = (180, 150, 120)  # uniform sky, no sun term
+    r = ClassicRenderer(ctx, W, H, env)
+    cam = scene().camera
+    water = (0.05, 0.10, 0.20)
+    try:
+        frame = sea_frame(cam, (64, 48), None, 0.0)
+        mvp = view_projection(cam)
+        f = r.draw(frame, mvp, cam.eye, debug_view="fresnel")[..., 0] / 255.0
+        img = r.draw(frame, mvp, cam.eye, water=water, sky=False)[..., :3].astype(float)
+    finally:
+        r.release()
+    sea = f > 0
+    want = f[..., None] * np.array([180, 150, 120]) + (1 - f[..., None]) * np.array(water) * 255
+    assert np.abs(img[sea] - want[sea]).max() <= 2.0  # three 8-bit roundings

@@ -236,3 +236,28 @@ def test_final_pixels_are_the_blend_algebra_of_fresnel_env_and_water(ctx):
     sea = f > 0
     want = f[..., None] * np.array([180, 150, 120]) + (1 - f[..., None]) * np.array(water) * 255
     assert np.abs(img[sea] - want[sea]).max() <= 2.0  # three 8-bit roundings
+
+
+def test_the_sun_term_spreads_with_the_seas_roughness(ctx):
+    from seamirror.envmap.classic import glint_sigma
+    from seamirror.session import build_waves, unresolved_mss
+
+    spreads = []
+    for wind in (3.0, 14.0):
+        sc = scene()
+        sc.sea.wind_speed = wind
+        s = Session(sc, ctx)
+        try:
+            spreads.append((s.env_rgba[..., 3] > 128).sum())
+            mss = unresolved_mss(build_waves(sc))
+        finally:
+            s.close()
+        # the lobe's half-maximum disc holds ~ pi (1.18 sigma)^2 sr; in texels of the map
+        # near the sun, each of solid angle sin(theta) / (theta (n k)^2)
+        from seamirror.envmap.mapping import polar_uv, texel_solid_angle, uv_to_pixel
+
+        n = s.env_rgba.shape[0]
+        col, row = np.round(uv_to_pixel(polar_uv(s.env.sun_direction), n)).astype(int)
+        expected = np.pi * (1.1774 * glint_sigma(mss)) ** 2 / texel_solid_angle(n)[row, col]
+        assert spreads[-1] == pytest.approx(expected, rel=0.15)
+    assert spreads[1] > 1.5 * spreads[0]

@@ -36,21 +36,22 @@ def ranged(lo: float, hi: float, *, open_lo: bool = False,
     return parse
 
 
-def positive_int(text: str) -> int:
+def integer(text: str) -> int:
     try:
-        value = int(text)
+        return int(text)
     except ValueError:
         raise _fail(f"not an integer: {text!r}") from None
+
+
+def positive_int(text: str) -> int:
+    value = integer(text)
     if value <= 0:
         raise _fail(f"must be > 0, not {text!r}")
     return value
 
 
 def nonnegative_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise _fail(f"not an integer: {text!r}") from None
+    value = integer(text)
     if value < 0:
         raise _fail(f"must be >= 0, not {text!r}")
     return value

@@ -100,6 +100,16 @@ def test_bench_json(capsys):
     assert "renderer" in report["machine"]["gl"]
 
 
+def test_bench_breakdown_adds_up(capsys):
+    code, out, _ = run(capsys, "bench", "--json", "--frames", "4", "--frames-only", "--breakdown",
+                       *SMALL)
+    assert code == 0
+    rows = json.loads(out)["breakdown"]
+    assert rows[0]["step"].startswith("sea on the CPU") and rows[-1]["step"] == "up to sky"
+    steps = rows[1:]
+    assert sum(r["delta_ms"] for r in steps) == pytest.approx(steps[-1]["ms_median"], abs=1e-6)
+
+
 BAD = [
     (["--size", "0x5"], "--size"),
     (["--size", "abc"], "--size"),

@@ -26,6 +26,39 @@ def time_pipeline(scene: Scene, frames: int = 40, warmup: int = 5, fps: float = 
             "ms_p90": stats["ms_p90"], "frames": frames}
 
 
+def breakdown(scene: Scene, frames: int = 20) -> list[dict]:
+    """Where a frame goes: the CPU's sea, then the GL work up to each pass (cumulative draws of
+    the same frame, each read back), the sky last. Medians in ms; deltas are each step's cost."""
+    from .camera import view_projection
+    from .gl.classic import PASS_NAMES, pass_sequence
+    from .sea.frame import sea_frame
+    from .session import Session
+
+    rows = []
+    with Session(scene) as s:
+        grid, t0 = scene.render.grid, scene.render.time
+        sea_ms = summary(time_ms(lambda i: sea_frame(s.camera, grid, s.waves, t0 + i / 30.0),
+                                 frames))["ms_median"]
+        rows.append({"step": "sea on the CPU (grid, waves, bump tile)", "ms_median": sea_ms})
+        sea = sea_frame(s.camera, grid, s.waves, t0)
+        mvp = view_projection(s.camera)
+
+        def draw(last: int | None, sky: bool) -> float:
+            return summary(time_ms(lambda i: s.renderer.draw(
+                sea, mvp, s.camera.eye, merged=scene.render.merged, water=s.water,
+                sun_disc=s.sun_disc, last_pass=last, sky=sky), frames))["ms_median"]
+
+        before = 0.0  # the first step also holds the clear, the uploads and the readback
+        steps = [(p, False) for p in pass_sequence(scene.render.merged, True, None)]
+        for last, sky in [*steps, (None, True)]:
+            total = draw(last, sky)
+            name = "sky" if sky else f"pass {last}: {PASS_NAMES[last]}"
+            rows.append({"step": f"up to {name}", "ms_median": total,
+                         "delta_ms": round(total - before, 3)})
+            before = total
+    return rows
+
+
 def machine() -> dict:
 
     from .gl.context import describe
@@ -49,7 +82,8 @@ def extras() -> list[dict]:
              "ms_median": round(model["frame_ms"], 3), "target_ms": None}]
 
 
-def run_all(scene: Scene, frames: int, with_extras: bool = True) -> dict:
+def run_all(scene: Scene, frames: int, with_extras: bool = True,
+            with_breakdown: bool = False) -> dict:
     from .scene import PIPELINES
 
     results = [time_pipeline(dataclasses.replace(
@@ -57,4 +91,6 @@ def run_all(scene: Scene, frames: int, with_extras: bool = True) -> dict:
     report = {"results": results, "machine": machine()}
     if with_extras:
         report["extras"] = extras()
+    if with_breakdown:
+        report["breakdown"] = breakdown(scene, max(5, frames // 2))
     return report

@@ -17,6 +17,9 @@ def add_parser(sub) -> None:
     p.add_argument("--frames", type=a.positive_int, default=40,
                    help="frames timed per pipeline after 5 warm-up frames (default 40)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    p.add_argument("--breakdown", action="store_true",
+                   help="also time the classic frame step by step: the CPU's sea, then the GL "
+                   "work up to each pass and the sky")
     p.add_argument("--frames-only", action="store_true",
                    help="skip the CPU figures (environment maps, wave synthesis)")
     add_scene_options(p)
@@ -26,7 +29,8 @@ def add_parser(sub) -> None:
 def run(ns: argparse.Namespace) -> int:
     from ..bench import run_all
 
-    report = run_all(scene_from_args(ns), ns.frames, with_extras=not ns.frames_only)
+    report = run_all(scene_from_args(ns), ns.frames, with_extras=not ns.frames_only,
+                     with_breakdown=ns.breakdown)
     if ns.json:
         print(json.dumps(report, indent=2))
         return 0
@@ -35,6 +39,9 @@ def run(ns: argparse.Namespace) -> int:
     for r in report["results"]:
         print(f"{r['pipeline']:>10} {r['width']}x{r['height']}  median {r['ms_median']:8.2f} ms"
               f"  p90 {r['ms_p90']:8.2f} ms  ({r['frames']} frames)")
+    for row in report.get("breakdown", []):
+        delta = f"  (+{row['delta_ms']:.2f})" if "delta_ms" in row else ""
+        print(f"{row['step']:>44}  median {row['ms_median']:8.2f} ms{delta}")
     for extra in report.get("extras", []):
         target = f"  (target < {extra['target_ms']:g} ms)" if extra.get("target_ms") else ""
         print(f"{extra['name']:>44}  median {extra['ms_median']:8.2f} ms{target}")

@@ -103,3 +103,21 @@ def test_the_shaded_image_responds_to_the_bumps(scene_setup):
     bumpy = renderer.draw(frame, mvp, CAM.eye, sky=False)[..., 0].astype(int)
     calm = renderer.draw(flat, mvp, CAM.eye, sky=False)[..., 0].astype(int)
     assert np.abs(bumpy - calm).mean() > 1.0
+
+
+def test_sky_pixels_look_up_the_map_at_their_own_direction(ctx):
+    # a map whose texels hold their own (s, t): the sky pass must read back polar_uv(ray)
+    from seamirror.envmap.mapping import polar_uv, texel_uv
+
+    n = 256
+    env = np.zeros((n, n, 4), np.uint8)
+    env[..., :2] = np.round(texel_uv(n) * 255)
+    cam = Camera(eye=(0, 0, 3.0), look_at=(30.0, 40.0, 25.0), fov_deg=70, width=W, height=H)
+    r = ClassicRenderer(ctx, W, H, env)
+    try:
+        got = r.draw(None, view_projection(cam), cam.eye, debug_view="env")[..., :2] / 255.0
+    finally:
+        r.release()
+    want = polar_uv(pixel_rays(cam))
+    assert np.abs(got - want).max() < 2.5 / 255  # two 8-bit roundings and bilinear filtering
+    assert np.ptp(want[..., 0]) > 0.1 and np.ptp(want[..., 1]) > 0.1

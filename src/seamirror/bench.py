@@ -14,11 +14,8 @@ def time_pipeline(scene: Scene, frames: int = 40, warmup: int = 5, fps: float = 
     """Time whole animation frames: waves at a new time, every pass, and the pixel readback."""
     from .session import Session
 
-    session = Session(scene)
-    try:  # the pixel readback in frame() finishes the GL work
+    with Session(scene) as session:  # the pixel readback in frame() finishes the GL work
         samples = time_ms(lambda i: session.frame(scene.render.time + i / fps), frames, warmup)
-    finally:
-        session.close()
     stats = summary(samples)
     cam = scene.camera
     return {"pipeline": scene.render.pipeline, "width": cam.width, "height": cam.height,
@@ -49,7 +46,8 @@ def breakdown(scene: Scene, frames: int = 20) -> list[dict]:
                 sun_disc=s.sun_disc, last_pass=last, sky=sky), frames))["ms_median"]
 
         before = 0.0  # the first step also holds the clear, the uploads and the readback
-        steps = [(p, False) for p in pass_sequence(scene.render.merged, True, None)]
+        water = any(c > 0 for c in s.water)
+        steps = [(p, False) for p in pass_sequence(scene.render.merged, water, None)]
         for last, sky in [*steps, (None, True)]:
             total = draw(last, sky)
             name = "sky" if sky else f"pass {last}: {PASS_NAMES[last]}"

@@ -30,12 +30,24 @@ def build_environment(scene: Scene) -> PolarEnvMap:
         if env.sun_direction is None:
             env.sun_direction = sun
         return env
+    sky = scene.sky
+    below = (sky.below_strength, sky.below_saturation, tuple(sky.below_tint), sky.below_blend_deg)
+    return _sky(scene.sun.azimuth_deg, scene.sun.elevation_deg, sky.turbidity, sky.map_size,
+                below)
+
+
+@functools.lru_cache(maxsize=4)
+def _sky(azimuth: float, elevation: float, turbidity: float, size: int,
+         below: tuple) -> PolarEnvMap:
+    # a 1024^2 sky takes ~0.25 s; sessions of the same sky share one, read-only
+    from .envmap.below import BelowParams
     from .envmap.build import sky_map
 
     # the disc is drawn analytically by the sky pass: a texel-sized blob would look square
-    return sky_map(scene.sun.azimuth_deg, scene.sun.elevation_deg,
-                   turbidity=scene.sky.turbidity, size=scene.sky.map_size, below=scene.sky,
-                   disc=False)
+    env = sky_map(azimuth, elevation, turbidity=turbidity, size=size,
+                  below=BelowParams(*below), disc=False)
+    env.radiance.flags.writeable = False
+    return env
 
 
 def water_colour(env_rgba: np.ndarray, albedo, k: float) -> tuple[float, float, float]:

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..scene import Sky
 from . import mapping
 
 # Rec. 709 / sRGB luminance weights of linear R, G, B.
@@ -22,10 +23,11 @@ LUMA = np.array([0.2126, 0.7152, 0.0722], dtype=np.float32)
 
 @dataclass(frozen=True)
 class BelowParams:
-    strength: float = 0.35  # brightness of the band relative to the mirrored sky
-    saturation: float = 0.25  # 0 = grey, 1 = the mirrored sky's own colours
-    tint: tuple[float, float, float] = (0.85, 0.95, 1.0)  # linear RGB multiplier
-    blend_deg: float = 3.0  # smoothstep width just below the horizon, degrees
+    # the defaults are the scene's (scene.Sky documents each one)
+    strength: float = Sky.below_strength  # brightness of the band relative to the mirrored sky
+    saturation: float = Sky.below_saturation  # 0 = grey, 1 = the mirrored sky's own colours
+    tint: tuple[float, float, float] = Sky.below_tint  # linear RGB multiplier
+    blend_deg: float = Sky.below_blend_deg  # smoothstep width just below the horizon, degrees
 
     @classmethod
     def from_sky(cls, sky) -> BelowParams:

@@ -34,24 +34,24 @@ def mean_square_slope(tile: BumpTile) -> float:
     return float(power.sum() / n**4)
 
 
-def sea_frame(cam: Camera, grid: tuple[int, int], waves: WaveModel | None, t: float,
-              gain: float = Emboss.gain, tile: BumpTile | None = None) -> SeaFrame:
+def sea_frame(cam: Camera, grid: tuple[int, int], waves: WaveModel | None,
+              t: float) -> SeaFrame:
     """Geometry and bumps at time ``t`` as seen by ``cam`` (``waves=None``: a flat mirror)."""
     cols, rows = grid
     g = projected_grid(cam, cols, rows, 0.0 if waves is None else waves.max_displacement)
     if g.empty:
         empty = np.zeros((0, 3), np.float32)
-        return SeaFrame(empty, empty, np.zeros(0, np.uint32), FLAT_BUMP, Emboss(gain=gain))
+        return SeaFrame(empty, empty, np.zeros(0, np.uint32), FLAT_BUMP, Emboss())
     pos = np.zeros((len(g.rest_xy), 3))
     pos[:, :2] = g.rest_xy
     if waves is None:
         normals = np.tile([0.0, 0.0, 1.0], (len(pos), 1))
-        bump, emboss = FLAT_BUMP, Emboss(gain=gain)
+        bump, emboss = FLAT_BUMP, Emboss()
     else:
         disp, normals = waves.geometry(g.rest_xy, t, g.footprint)
         pos += disp
-        tile = tile if tile is not None else waves.bump_tile(t)
+        tile = waves.bump_tile(t)
         bump, scale = tile.normalised()
-        emboss = Emboss(gain=gain, scale=scale, tile_m=tile.tile_m)
+        emboss = Emboss(scale=scale, tile_m=tile.tile_m)
     return SeaFrame(pos.astype(np.float32), np.asarray(normals, np.float32),
                     grid_indices(cols, rows), bump, emboss)

@@ -26,8 +26,6 @@ HORIZON_PIXELS = 0.25  # the far row sits this many pixels below the horizon
 class SeaGrid:
     rest_xy: np.ndarray  # (rows * cols, 2) world points on z = 0, row-major from the bottom row
     footprint: np.ndarray  # (rows * cols,) metres between neighbouring vertices
-    cols: int
-    rows: int
 
     @property
     def empty(self) -> bool:
@@ -67,7 +65,7 @@ def projected_grid(cam: Camera, cols: int, rows: int, reach_m: float = 0.0) -> S
     y_bottom = -1.0 - m
     f, _, _ = basis(cam)
     if y_top <= y_bottom or f[2] > math.sin(math.radians(89.0)):
-        return SeaGrid(np.zeros((0, 2)), np.zeros(0), cols, rows)
+        return SeaGrid(np.zeros((0, 2)), np.zeros(0))
     xs = np.linspace(-1.0 - m, 1.0 + m, cols)
     ys = np.linspace(y_bottom, y_top, rows)
     d = ndc_rays(cam, *np.meshgrid(xs, ys))
@@ -78,4 +76,4 @@ def projected_grid(cam: Camera, cols: int, rows: int, reach_m: float = 0.0) -> S
     step_x = np.linalg.norm(np.gradient(xy, axis=1), axis=-1)
     step_y = np.linalg.norm(np.gradient(xy, axis=0), axis=-1)
     footprint = np.maximum(step_x, step_y)
-    return SeaGrid(xy.reshape(-1, 2), footprint.reshape(-1), cols, rows)
+    return SeaGrid(xy.reshape(-1, 2), footprint.reshape(-1))

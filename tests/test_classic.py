@@ -139,7 +139,7 @@ def test_a_calm_sea_cancels_the_emboss(calm):
 
 
 def test_moving_the_eye_never_rebuilds_the_environment(wavy):
-    env = wavy.renderer.env
+    env = wavy.pipeline.renderer.env
     glo = env.glo
 
     def refuse(*args, **kwargs):
@@ -150,7 +150,7 @@ def test_moving_the_eye_never_rebuilds_the_environment(wavy):
     for eye in ((0, 0, 5.0), (40, -30, 12.0), (-80, 200, 3.0)):
         wavy.move_camera(eye=eye)
         images.append(wavy.frame())
-    assert wavy.renderer.env.glo == glo and wavy.renderer.env_uploads == 1
+    assert wavy.pipeline.renderer.env.glo == glo and wavy.pipeline.renderer.env_uploads == 1
     assert not np.array_equal(images[0], images[1])
 
 
@@ -178,7 +178,7 @@ def test_the_first_frame_of_a_session_is_like_any_other(wavy):
     # texture updates must not change filtering state (moderngl's build_mipmaps resets it)
     first = wavy.frame(0.3)
     assert np.array_equal(wavy.frame(0.3), first)
-    assert wavy.renderer.bump.filter[0] == moderngl.LINEAR_MIPMAP_NEAREST
+    assert wavy.pipeline.renderer.bump.filter[0] == moderngl.LINEAR_MIPMAP_NEAREST
 
 
 @pytest.mark.parametrize("fov", [50.0, 110.0])
@@ -248,7 +248,7 @@ def test_the_sun_term_spreads_with_the_seas_roughness(ctx):
         sc.sea.wind_speed = wind
         s = Session(sc, ctx)
         try:
-            spreads.append((s.env_rgba[..., 3] > 128).sum())
+            spreads.append((s.pipeline.env_rgba[..., 3] > 128).sum())
             mss = unresolved_mss(build_waves(sc))
         finally:
             s.close()
@@ -256,7 +256,7 @@ def test_the_sun_term_spreads_with_the_seas_roughness(ctx):
         # near the sun, each of solid angle sin(theta) / (theta (n k)^2)
         from seamirror.envmap.mapping import polar_uv, texel_solid_angle, uv_to_pixel
 
-        n = s.env_rgba.shape[0]
+        n = s.pipeline.env_rgba.shape[0]
         col, row = np.round(uv_to_pixel(polar_uv(s.env.sun_direction), n)).astype(int)
         expected = np.pi * (1.1774 * glint_sigma(mss)) ** 2 / texel_solid_angle(n)[row, col]
         assert spreads[-1] == pytest.approx(expected, rel=0.15)

@@ -28,25 +28,25 @@ def breakdown(scene: Scene, frames: int = 20) -> list[dict]:
     the same frame, each read back), the sky last. Medians in ms; deltas are each step's cost."""
     from .camera import view_projection
     from .gl.classic import PASS_NAMES, pass_sequence
-    from .sea.frame import sea_frame
     from .session import Session
 
     rows = []
-    with Session(scene) as s:
-        grid, t0 = scene.render.grid, scene.render.time
-        sea_ms = summary(time_ms(lambda i: sea_frame(s.camera, grid, s.waves, t0 + i / 30.0),
-                                 frames))["ms_median"]
+    classic = dataclasses.replace(scene, render=dataclasses.replace(scene.render,
+                                                                     pipeline="classic"))
+    with Session(classic) as s:
+        p, t0 = s.pipeline, scene.render.time
+        sea_ms = summary(time_ms(lambda i: p.sea(s.camera, t0 + i / 30.0), frames))["ms_median"]
         rows.append({"step": "sea on the CPU (grid, waves, bump tile)", "ms_median": sea_ms})
-        sea = sea_frame(s.camera, grid, s.waves, t0)
+        sea = p.sea(s.camera, t0)
         mvp = view_projection(s.camera)
 
         def draw(last: int | None, sky: bool) -> float:
-            return summary(time_ms(lambda i: s.renderer.draw(
-                sea, mvp, s.camera.eye, merged=scene.render.merged, water=s.water,
-                sun_disc=s.sun_disc, last_pass=last, sky=sky), frames))["ms_median"]
+            return summary(time_ms(lambda i: p.renderer.draw(
+                sea, mvp, s.camera.eye, merged=scene.render.merged, water=p.water,
+                sun_disc=p.sun_disc, last_pass=last, sky=sky), frames))["ms_median"]
 
         before = 0.0  # the first step also holds the clear, the uploads and the readback
-        water = any(c > 0 for c in s.water)
+        water = any(c > 0 for c in p.water)
         steps = [(p, False) for p in pass_sequence(scene.render.merged, water, None)]
         for last, sky in [*steps, (None, True)]:
             total = draw(last, sky)

@@ -8,17 +8,16 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import math
 
 import numpy as np
 
-from .camera import view_projection
-from .constants import OPTICS
-from .envmap.classic import to_classic_rgba
-from .envmap.mapping import direction, texel_directions, texel_solid_angle
+from .envmap.mapping import direction
 from .envmap.polarmap import PolarEnvMap, load_polar_map
+from .errors import SeamirrorError
+from .pipelines import pipeline_class
+from .pipelines.base import Pipeline, SceneInputs
+from .pipelines.classic import unresolved_mss, water_colour  # noqa: F401 - public helpers
 from .scene import Camera, Scene, Sea
-from .sea.frame import mean_square_slope, sea_frame
 from .waves.model import WaveModel
 
 
@@ -50,17 +49,6 @@ def _sky(azimuth: float, elevation: float, turbidity: float, size: int,
     return env
 
 
-def water_colour(env_rgba: np.ndarray, albedo, k: float) -> tuple[float, float, float]:
-    """W = albedo x the cosine-weighted mean display colour of the sky above the horizon: light
-    scattered up from deep water, as bright as the sky that lights it (display space, like the
-    rest of the classic pipeline)."""
-    n = env_rgba.shape[0]
-    d = texel_directions(n, k)
-    w = texel_solid_angle(n, k) * np.clip(d[..., 2], 0.0, None)
-    mean = (env_rgba[..., :3] / 255.0 * w[..., None]).sum(axis=(0, 1)) / w.sum()
-    return tuple(float(c) for c in np.clip(np.asarray(albedo) * mean, 0.0, 1.0))
-
-
 def build_waves(scene: Scene) -> WaveModel | None:
     """The wind sea of the scene (None for a calm, flat mirror)."""
     if scene.sea.calm:
@@ -80,12 +68,13 @@ def _ocean(wind_speed: float, wind_direction_deg: float, seed: int) -> WaveModel
                                    seed=seed))
 
 
-def unresolved_mss(waves: WaveModel | None) -> float:
-    """Mean square slope the environment lookup never sees: the classic passes follow the mesh
-    normal, so the bump tile's slopes and the residual's widen the sun's reflection instead."""
-    if waves is None:
-        return 0.0
-    return waves.mss_residual + mean_square_slope(waves.bump_tile(0.0))
+def build_inputs(scene: Scene) -> SceneInputs:
+    """The view-independent inputs every pipeline of ``scene`` shares."""
+    env = build_environment(scene)
+    return SceneInputs(scene=scene, env=env, waves=build_waves(scene),
+                       sun_direction=env.sun_direction,
+                       sun_disc=not scene.sky.env_path and env.sun_direction is not None,
+                       exposure=scene.sky.exposure)
 
 
 def sea_mss(sea: Sea) -> float:
@@ -94,28 +83,43 @@ def sea_mss(sea: Sea) -> float:
 
 
 class Session:
-    """Renders frames of one scene; change ``camera`` or the time freely between frames."""
+    """Renders frames of one scene; change ``camera`` or the time freely between frames.
+
+    The session owns the scene's shared inputs (polar map, waves, sun) and one pipeline object
+    that draws them (``scene.render.pipeline``); :meth:`set_pipeline` swaps the pipeline and
+    keeps the inputs.
+    """
 
     def __init__(self, scene: Scene, ctx=None):
-        from .gl.classic import ClassicRenderer
         from .gl.context import get_context
 
         self.scene = scene.validate()
         self.ctx = ctx or get_context()
-        self.env = build_environment(scene)
-        self.waves = build_waves(scene)
-        self.env_rgba = to_classic_rgba(self.env, unresolved_mss(self.waves), scene.sky.exposure)
-        cam = scene.camera
-        self.water = water_colour(self.env_rgba, scene.sea.water_albedo, self.env.k)
-        radius = math.radians(OPTICS.sun_diameter_deg) / 2
-        self.sun_disc = None if scene.sky.env_path or self.env.sun_direction is None else (
-            self.env.sun_direction, radius)
-        self.renderer = ClassicRenderer(self.ctx, cam.width, cam.height, self.env_rgba,
-                                        k=self.env.k, samples=scene.render.samples)
+        self.inputs = build_inputs(self.scene)
+        self.pipeline: Pipeline = pipeline_class(self.scene.render.pipeline)(self.ctx,
+                                                                               self.inputs)
+
+    @property
+    def env(self) -> PolarEnvMap:
+        return self.inputs.env
+
+    @property
+    def waves(self) -> WaveModel | None:
+        return self.inputs.waves
 
     @property
     def camera(self) -> Camera:
         return self.scene.camera
+
+    def set_pipeline(self, name: str) -> None:
+        """Draw with pipeline ``name`` from now on (the shared inputs are kept)."""
+        if name == self.pipeline.name:
+            return
+        new = pipeline_class(name)(self.ctx, self.inputs)
+        self.pipeline.release()
+        self.pipeline = new
+        self.scene = dataclasses.replace(
+            self.scene, render=dataclasses.replace(self.scene.render, pipeline=name))
 
     def move_camera(self, **changes) -> None:
         """Change eye, look_at or fov (the image size is fixed for a session)."""
@@ -125,21 +129,31 @@ class Session:
         cam.validate()
         self.scene = dataclasses.replace(self.scene, camera=cam)
 
-    def frame(self, t: float | None = None, *, last_pass: int | None = None,
-              debug_view: str | None = None, sky: bool = True) -> np.ndarray:
-        """(H, W, 4) uint8 framebuffer at time t (default: the scene's time)."""
+    def _view(self, t: float | None, debug_view: str | None) -> tuple[float, str | None]:
         settings = self.scene.render
         t = settings.time if t is None else t
-        sea = sea_frame(self.camera, settings.grid, self.waves, t)
         view = debug_view if debug_view is not None else settings.debug_view
-        return self.renderer.draw(sea, view_projection(self.camera), self.camera.eye,
-                                  merged=settings.merged, water=self.water,
-                                  sun_disc=self.sun_disc,
-                                  last_pass=last_pass, sky=sky,
-                                  debug_view=view)
+        if view is not None and view not in self.pipeline.debug_views:
+            raise SeamirrorError(f"the {self.pipeline.name} pipeline's debug views are "
+                                 f"{', '.join(self.pipeline.debug_views)}, not {view!r}")
+        return t, view
+
+    def frame(self, t: float | None = None, *, debug_view: str | None = None,
+              **options) -> np.ndarray:
+        """(H, W, 4) uint8 display pixels at time t (default: the scene's time).
+
+        ``options`` go to the pipeline (classic: ``last_pass``, ``sky``, ``merged``)."""
+        t, view = self._view(t, debug_view)
+        return self.pipeline.draw(self.camera, t, view, **options)
+
+    def frame_linear(self, t: float | None = None, *,
+                     debug_view: str | None = None) -> np.ndarray:
+        """(H, W, 3) float32 linear radiance before exposure and tone mapping (HDR pipelines)."""
+        t, view = self._view(t, debug_view)
+        return self.pipeline.draw_linear(self.camera, t, view)
 
     def close(self) -> None:
-        self.renderer.release()
+        self.pipeline.release()
 
     def __enter__(self) -> Session:
         return self

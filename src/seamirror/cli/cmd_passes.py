@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 
 import numpy as np
 
@@ -65,8 +64,8 @@ def run(ns: argparse.Namespace) -> int:
     images = []
     try:
         for _, _, last, merged, sky in STEPS:
-            session.scene.render = dataclasses.replace(session.scene.render, merged=merged)
-            images.append(np.ascontiguousarray(session.frame(last_pass=last, sky=sky)[..., :3]))
+            frame = session.frame(last_pass=last, sky=sky, merged=merged)
+            images.append(np.ascontiguousarray(frame[..., :3]))
     finally:
         session.close()
     make_folder(out)

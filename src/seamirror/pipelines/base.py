@@ -1,0 +1,55 @@
+"""What every pipeline receives and what it must offer.
+
+The session builds the scene's shared inputs once (the linear polar map, the wave model, the
+sun) and hands them to a pipeline; the pipeline builds its own GL objects from them, draws
+frames for any camera and time, and releases what it made. Moving the eye never rebuilds the
+inputs: a pipeline that needs an eye-dependent texture (the sphere map) rebuilds it itself.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar, Protocol
+
+import moderngl
+import numpy as np
+
+from ..envmap.polarmap import PolarEnvMap
+from ..scene import Camera, Scene
+from ..waves.model import WaveModel
+
+
+@dataclass(frozen=True)
+class SceneInputs:
+    """The scene's view-independent inputs, shared read-only by every pipeline of a session."""
+
+    scene: Scene  # the validated scene the inputs were built from
+    env: PolarEnvMap  # linear HDR polar map (radiance read-only), map 1.0 = 20 kcd/m^2
+    waves: WaveModel | None  # None: a calm, flat mirror
+    sun_direction: np.ndarray | None  # unit vector to the sun, or None (no sun in the map)
+    sun_disc: bool  # True: the sun is not in the map's texels; a pipeline draws it analytically
+    exposure: float  # linear multiplier applied before the tone curve
+
+
+class Pipeline(Protocol):
+    """One way of rendering the sea. ``draw`` gives display pixels, ``draw_linear`` (HDR
+    pipelines only) the linear image before exposure and tone mapping."""
+
+    name: ClassVar[str]
+    hdr: ClassVar[bool]  # True: draw_linear is available (EXR output)
+    debug_views: ClassVar[tuple[str, ...]]  # the --debug-view names this pipeline draws
+
+    def __init__(self, ctx: moderngl.Context, inputs: SceneInputs) -> None: ...
+
+    def draw(self, camera: Camera, t: float, debug_view: str | None = None,
+             **options) -> np.ndarray:
+        """(H, W, 4) uint8, row 0 at the top; ``options`` are the pipeline's own (classic:
+        ``last_pass``, ``sky``, ``merged``)."""
+        ...
+
+    def draw_linear(self, camera: Camera, t: float,
+                    debug_view: str | None = None) -> np.ndarray:
+        """(H, W, 3) float32 linear radiance (map units), row 0 at the top."""
+        ...
+
+    def release(self) -> None: ...

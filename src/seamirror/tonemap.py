@@ -1,0 +1,50 @@
+"""The one exposure and tone-map path from linear radiance to 8-bit display values.
+
+display = srgb_encode(filmic(exposure * linear)), per channel: every image for people goes
+through it (the classic 8-bit map, envmap's PNG and preview, the HDR pipelines' final image),
+so the same radiance looks the same everywhere. NumPy only; shaders carry a GLSL twin.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def srgb_encode(x: np.ndarray) -> np.ndarray:
+    """Linear -> sRGB-encoded value (IEC 61966-2-1 piecewise curve), float in, float out.
+
+    Negative values are mirrored (sign * f(|x|), the scRGB extension); values above 1 follow
+    the power segment (no clamp here: clamping belongs to whoever quantises).
+    """
+    x = np.asarray(x, dtype=np.float64)
+    a = np.abs(x)
+    y = np.where(a <= 0.0031308, 12.92 * a, 1.055 * np.power(a, 1.0 / 2.4) - 0.055)
+    return np.copysign(y, x)
+
+
+def srgb_decode(x: np.ndarray) -> np.ndarray:
+    """sRGB-encoded value -> linear (inverse of :func:`srgb_encode`), float in, float out."""
+    x = np.asarray(x, dtype=np.float64)
+    a = np.abs(x)
+    y = np.where(a <= 0.04045, a / 12.92, np.power((a + 0.055) / 1.055, 2.4))
+    return np.copysign(y, x)
+
+
+def filmic(x: np.ndarray) -> np.ndarray:
+    """Narkowicz's fit of the ACES filmic curve, linear scene -> linear display, clipped to 0..1.
+
+    f(x) = x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14): f(0) = 0, f(0.18) ~ 0.27, f(1) ~ 0.80,
+    monotonic, reaching 1 near x ~ 10: a soft shoulder so bright skies keep their gradients.
+    """
+    x = np.maximum(np.asarray(x, dtype=np.float64), 0.0)
+    return np.clip(x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0)
+
+
+def tone_map(linear: np.ndarray, exposure: float = 1.0) -> np.ndarray:
+    """Display values 0..1: srgb_encode(filmic(exposure * linear)), applied per channel."""
+    return srgb_encode(filmic(exposure * np.asarray(linear, dtype=np.float64)))
+
+
+def to_uint8(display: np.ndarray) -> np.ndarray:
+    """Quantise display values 0..1 to 8-bit codes (round to nearest)."""
+    return np.round(np.clip(display, 0.0, 1.0) * 255.0).astype(np.uint8)

@@ -74,6 +74,7 @@ def build_inputs(scene: Scene) -> SceneInputs:
     return SceneInputs(scene=scene, env=env, waves=build_waves(scene),
                        sun_direction=env.sun_direction,
                        sun_disc=not scene.sky.env_path and env.sun_direction is not None,
+                       sun_radiance=env.sun_radiance,
                        exposure=scene.sky.exposure)
 
 

@@ -105,7 +105,8 @@ def sky_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: float =
     sun_rgb = preetham.sun_radiance(sun_elevation_deg, turbidity) / KCD_PER_UNIT
     if disc:
         add_sun_disc(rad, k, sun, sun_rgb)
-    return PolarEnvMap(radiance=rad.astype(np.float32), k=k, sun_direction=sun)
+    return PolarEnvMap(radiance=rad.astype(np.float32), k=k, sun_direction=sun,
+                       sun_radiance=None if disc else np.asarray(sun_rgb, np.float32))
 
 
 def panorama_map(path: str | Path | np.ndarray, size: int = POLAR.size, rotate_deg: float = 0.0,

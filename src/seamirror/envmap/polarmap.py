@@ -22,6 +22,9 @@ class PolarEnvMap:
     k: float = POLAR.k
     sun_direction: np.ndarray | None = None  # unit vector to the sun (an HDRI's brightest spot)
     classic_rgba: np.ndarray | None = None  # (N, N, 4) uint8 as stored, read from an 8-bit file
+    # (3,) linear mean radiance of a sun disc that is NOT in the texels (map units): renderers
+    # draw it analytically; None when the disc is in the texels or there is no sun
+    sun_radiance: np.ndarray | None = None
 
     @property
     def size(self) -> int:

@@ -28,6 +28,9 @@ class SceneInputs:
     waves: WaveModel | None  # None: a calm, flat mirror
     sun_direction: np.ndarray | None  # unit vector to the sun, or None (no sun in the map)
     sun_disc: bool  # True: the sun is not in the map's texels; a pipeline draws it analytically
+    # (3,) linear mean radiance of that analytic disc, map units (before any dimming by the
+    # part below the horizon); None when unknown or when the disc is in the texels
+    sun_radiance: np.ndarray | None
     exposure: float  # linear multiplier applied before the tone curve
 
 

@@ -2,7 +2,7 @@
 
 import json
 import math
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 
 import numpy as np
 import pytest
@@ -50,7 +50,7 @@ def test_png_classic_form_with_sun_from_a_date(tmp_path):
     when = "2026-06-21T16:00:00Z"
     assert main(["envmap", "-o", str(out), "--size", "128", "--time", when, "--lat", "51.48",
                  "--lon", "0", "--preview", str(prev), "--exposure", "0.8"]) == 0
-    pos = sun_position(datetime(2026, 6, 21, 16, tzinfo=timezone.utc), 51.48, 0.0)
+    pos = sun_position(datetime(2026, 6, 21, 16, tzinfo=UTC), 51.48, 0.0)
     got, rgba = alpha_peak_direction(out, 128)
     texel = math.degrees(1.0 / (128 * mapping.POLAR.k))
     sun = mapping.direction(pos.azimuth, pos.elevation)
@@ -128,7 +128,7 @@ def test_sun_command(capsys):
     assert main(["sun", "--time", "2026-06-21T12:00:00Z", "--lat", "51.48", "--lon", "0",
                  "--json"]) == 0
     got = json.loads(capsys.readouterr().out)
-    pos = sun_position(datetime(2026, 6, 21, 12, tzinfo=timezone.utc), 51.48, 0.0)
+    pos = sun_position(datetime(2026, 6, 21, 12, tzinfo=UTC), 51.48, 0.0)
     assert set(got) == {"azimuth", "elevation"}
     assert got["azimuth"] == pytest.approx(pos.azimuth, abs=1e-5)
     assert got["elevation"] == pytest.approx(90 - 51.48 + 23.44, abs=0.1)  # solstice noon

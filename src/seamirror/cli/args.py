@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 from collections.abc import Callable
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 
 
 def _fail(msg: str) -> argparse.ArgumentTypeError:
@@ -88,4 +88,4 @@ def utc_datetime(text: str) -> datetime:
         raise _fail(f"must be an ISO-8601 time like 2026-06-21T12:00:00Z, not {text!r}") from None
     if when.tzinfo is None:
         raise _fail(f"needs a time zone (Z for UTC), not {text!r}")
-    return when.astimezone(timezone.utc)
+    return when.astimezone(UTC)

@@ -8,7 +8,7 @@ NOAA quotes about 0.01 deg for years 1800..2100 (valid far longer at reduced acc
 from __future__ import annotations
 
 import math
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from typing import NamedTuple
 
 from ..errors import SeamirrorError
@@ -22,7 +22,7 @@ class SunPosition(NamedTuple):
 def julian_day(when: datetime) -> float:
     """Julian day of a datetime; naive datetimes are taken as UTC."""
     if when.tzinfo is not None:
-        when = when.astimezone(timezone.utc).replace(tzinfo=None)
+        when = when.astimezone(UTC).replace(tzinfo=None)
     # 2000-01-01 12:00 UTC is JD 2451545.0; timedelta arithmetic avoids calendar formulas.
     delta = when - datetime(2000, 1, 1, 12, 0, 0)
     return 2451545.0 + delta.days + (delta.seconds + delta.microseconds * 1e-6) / 86400.0

@@ -7,11 +7,13 @@ import argparse
 import numpy as np
 
 from ..errors import SeamirrorError
-from ..output import write_png
-from .options import make_folder, output_folder
+from ..output import atomic_folder, write_png
+from .options import output_folder
 from .scene_args import add_scene_options, scene_from_args
 
-# (file stem, label, last pass, merged, sky): the framebuffer after each pass of DESIGN.md sec. 4
+SHEET = "passes_sheet.png"
+# (file stem, label, last pass, merged, sky): the framebuffer after each pass (the pass table of
+# docs/conventions.md)
 STEPS = (
     ("1_fresnel", "1  per-vertex Fresnel", 0, False, False),
     ("2_plus_bump", "2  + bump elevation (pass 1, GL_ADD)", 1, False, False),
@@ -68,9 +70,10 @@ def run(ns: argparse.Namespace) -> int:
             images.append(np.ascontiguousarray(frame[..., :3]))
     finally:
         session.close()
-    make_folder(out)
-    for (stem, *_), img in zip(STEPS, images, strict=True):
-        write_png(out / f"{stem}.png", img)
-    write_png(out / "passes_sheet.png", contact_sheet(images, [s[1] for s in STEPS]))
-    print(f"wrote {len(STEPS)} pass images and passes_sheet.png to {out}")
+    # the set appears whole or not at all; other files already in the folder are kept
+    with atomic_folder(out, replaces=[f"{s[0]}.png" for s in STEPS] + [SHEET]) as tmp:
+        for (stem, *_), img in zip(STEPS, images, strict=True):
+            write_png(tmp / f"{stem}.png", img)
+        write_png(tmp / SHEET, contact_sheet(images, [s[1] for s in STEPS]))
+    print(f"wrote {len(STEPS)} pass images and {SHEET} to {out}")
     return 0

@@ -19,13 +19,14 @@ import math
 import numpy as np
 
 from ..errors import SeamirrorError
-from ..output import write_atomic, write_exr
+from ..output import atomic_folder, write_exr
 from ..scene import Sea
 from ..waves.ocean import OceanWaves
 from . import args as A
-from .options import make_folder, output_folder
+from .options import output_folder
 
 MIN_SIZE, MAX_SIZE = 16, 4096
+OWNED = ("height_*.exr", "slope_*.exr", "waves.json")  # a folder's old set, replaced whole
 
 
 def add_parser(sub) -> None:
@@ -84,13 +85,15 @@ def run(args: argparse.Namespace) -> int:
         "tile": band.to_dict(),
         **model.summary(),
     }
-    make_folder(out)
-    for i, t in enumerate(times):
-        h, hx, hy = (np.flipud(f) for f in model.full_tile(t, args.tile, n))
-        write_exr(out / f"height_{i:04d}.exr", h, channels=("Y",))
-        write_exr(out / f"slope_{i:04d}.exr", np.stack([hx, hy], axis=-1), channels=("X", "Y"))
     text = json.dumps(summary, indent=2, default=_jsonable, allow_nan=False)
-    write_atomic(out / "waves.json", lambda tmp: tmp.write_text(text + "\n"))
+    # the set appears whole or not at all: an old set's frames never mix with the new one's
+    with atomic_folder(out, replaces=OWNED) as tmp:
+        for i, t in enumerate(times):
+            h, hx, hy = (np.flipud(f) for f in model.full_tile(t, args.tile, n))
+            write_exr(tmp / f"height_{i:04d}.exr", h, channels=("Y",))
+            write_exr(tmp / f"slope_{i:04d}.exr", np.stack([hx, hy], axis=-1),
+                      channels=("X", "Y"))
+        (tmp / "waves.json").write_text(text + "\n")
     print(f"wrote {len(times)} frame(s) of {n}x{n} over {args.tile:g} m to {out}: "
           f"mss {model.mss_total:.4f} (resolved {model.mss_resolved:.4f}, "
           f"residual {model.mss_residual:.4f})")

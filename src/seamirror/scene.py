@@ -95,8 +95,14 @@ class Sea:
     # deep-water body colour as a fraction of the sky's mean brightness (classic pass 6);
     # (0, 0, 0) leaves the seed's pure mirror
     water_albedo: tuple[float, float, float] = (0.05, 0.12, 0.17)
+    # seconds after which the sea repeats exactly (wave frequencies rounded to multiples of
+    # 2 pi / period: a looping clip); None leaves the deep-water dispersion as it is
+    period_s: float | None = None
 
     def validate(self) -> None:
+        if self.period_s is not None and not (math.isfinite(self.period_s)
+                                              and self.period_s > 0.0):
+            raise SeamirrorError(f"sea period must be > 0 s, not {self.period_s!r}")
         if not (0.0 <= self.wind_speed <= 40.0):
             raise SeamirrorError(f"wind speed must be in [0, 40] m/s, not {self.wind_speed!r}")
         if not math.isfinite(self.wind_direction_deg):
@@ -167,7 +173,10 @@ def load_scene(path: str | Path) -> Scene:
         for key, value in values.items():
             if key not in names:
                 raise SeamirrorError(f"unknown key {key!r} in [{table}] of {str(p)!r}")
-            setattr(part, key, _typed(value, getattr(part, key), f"[{table}] {key}", p))
+            default = getattr(part, key)
+            if default is None and "float" in str(part.__dataclass_fields__[key].type):
+                default = 0.0  # an optional number (sea period_s): read as a number
+            setattr(part, key, _typed(value, default, f"[{table}] {key}", p))
     return scene.validate()
 
 

@@ -54,18 +54,19 @@ def build_waves(scene: Scene) -> WaveModel | None:
     if scene.sea.calm:
         return None
     sea = scene.sea
-    return _ocean(sea.wind_speed, sea.wind_direction_deg, sea.seed)
+    return _ocean(sea.wind_speed, sea.wind_direction_deg, sea.seed, sea.period_s)
 
 
 @functools.lru_cache(maxsize=4)
-def _ocean(wind_speed: float, wind_direction_deg: float, seed: int) -> WaveModel:
+def _ocean(wind_speed: float, wind_direction_deg: float, seed: int,
+           period_s: float | None = None) -> WaveModel:
     # building the spectrum's lattice takes ~0.3 s; a model is immutable apart from its
     # per-time caches, so sessions of the same sea share one
     from .scene import Sea
     from .waves.ocean import OceanWaves
 
     return OceanWaves.from_sea(Sea(wind_speed=wind_speed, wind_direction_deg=wind_direction_deg,
-                                   seed=seed))
+                                   seed=seed), period=period_s)
 
 
 def build_inputs(scene: Scene) -> SceneInputs:
@@ -76,6 +77,40 @@ def build_inputs(scene: Scene) -> SceneInputs:
                        sun_disc=not scene.sky.env_path and env.sun_direction is not None,
                        sun_radiance=env.sun_radiance,
                        exposure=scene.sky.exposure)
+
+
+@dataclasses.dataclass(frozen=True)
+class PreparedPipeline:
+    """Everything but the GL objects of a pipeline for a scene (see :func:`prepare_pipeline`)."""
+
+    key: tuple  # pipeline_key of the scene it was made for
+    inputs: SceneInputs
+    kwargs: dict  # extra constructor arguments ({"prepared": ...} where the pipeline has one)
+
+
+def _pipeline_settings(scene: Scene) -> tuple:
+    # what a pipeline object is built from, apart from the inputs: the time, the debug view
+    # and the camera (other than its size) change per frame and rebuild nothing
+    r = scene.render
+    return (r.pipeline, r.merged, tuple(r.grid), r.samples, scene.camera.width,
+            scene.camera.height)
+
+
+def pipeline_key(scene: Scene) -> tuple:
+    """What a prepared pipeline depends on: the sun, sky, sea and pipeline settings."""
+    return (scene.sun, scene.sky, scene.sea, _pipeline_settings(scene))
+
+
+def prepare_pipeline(scene: Scene, inputs: SceneInputs | None = None) -> PreparedPipeline:
+    """The CPU work of (re)building ``scene``'s pipeline, without GL: safe on a worker thread.
+    ``inputs`` reuses inputs already built for the same sun, sky and sea."""
+    scene = scene.validate()
+    base = inputs if inputs is not None else build_inputs(scene)
+    base = dataclasses.replace(base, scene=scene)  # the pipeline reads its settings from here
+    cls = pipeline_class(scene.render.pipeline)
+    prepare = getattr(cls, "prepare", None)
+    kwargs = {"prepared": prepare(base)} if prepare is not None else {}
+    return PreparedPipeline(pipeline_key(scene), base, kwargs)
 
 
 def sea_mss(sea: Sea) -> float:
@@ -121,6 +156,26 @@ class Session:
         self.pipeline = new
         self.scene = dataclasses.replace(
             self.scene, render=dataclasses.replace(self.scene.render, pipeline=name))
+
+    def set_scene(self, scene: Scene, prepared: PreparedPipeline | None = None) -> None:
+        """Adopt ``scene`` (same image size), rebuilding only what its changes reach: a new sun,
+        sky or sea rebuilds the inputs (the cached builders reuse the part that did not change)
+        and the pipeline; new render settings rebuild the pipeline; camera and time are free.
+        ``prepared`` (from :func:`prepare_pipeline` on any thread) supplies the slow part."""
+        scene = scene.validate()
+        old = self.scene
+        if (scene.camera.width, scene.camera.height) != (old.camera.width, old.camera.height):
+            raise ValueError("a session's image size is fixed; start a new session")
+        same_inputs = (scene.sun, scene.sky, scene.sea) == (old.sun, old.sky, old.sea)
+        same_pipeline = same_inputs and _pipeline_settings(scene) == _pipeline_settings(old)
+        if not same_pipeline:
+            if prepared is None or prepared.key != pipeline_key(scene):
+                prepared = prepare_pipeline(scene, self.inputs if same_inputs else None)
+            new = pipeline_class(scene.render.pipeline)(self.ctx, prepared.inputs,
+                                                        **prepared.kwargs)
+            self.pipeline.release()
+            self.pipeline, self.inputs = new, prepared.inputs
+        self.scene = scene
 
     def move_camera(self, **changes) -> None:
         """Change eye, look_at or fov (the image size is fixed for a session)."""

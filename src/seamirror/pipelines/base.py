@@ -44,6 +44,10 @@ class Pipeline(Protocol):
 
     def __init__(self, ctx: moderngl.Context, inputs: SceneInputs) -> None: ...
 
+    # Optional: ``prepare(inputs) -> object`` (a staticmethod, CPU only, thread-safe) does the
+    # slow non-GL half of construction, and ``__init__(ctx, inputs, prepared=that)`` skips it;
+    # the viewer uses this to rebuild on a worker thread while the window keeps drawing.
+
     def draw(self, camera: Camera, t: float, debug_view: str | None = None,
              **options) -> np.ndarray:
         """(H, W, 4) uint8, row 0 at the top; ``options`` are the pipeline's own (classic:

@@ -43,14 +43,21 @@ class Pipeline:
     hdr = False
     debug_views = ("fresnel", "env", "etex", "normal", "bump")
 
-    def __init__(self, ctx: moderngl.Context, inputs: SceneInputs) -> None:
+    @staticmethod
+    def prepare(inputs: SceneInputs) -> tuple[np.ndarray, tuple[float, float, float]]:
+        """The CPU half of construction (no GL, safe on a worker thread): the 8-bit map with
+        its spread sun lobe (~0.3 s at 1024^2) and the water colour."""
+        env = inputs.env
+        env_rgba = to_classic_rgba(env, unresolved_mss(inputs.waves), inputs.exposure)
+        return env_rgba, water_colour(env_rgba, inputs.scene.sea.water_albedo, env.k)
+
+    def __init__(self, ctx: moderngl.Context, inputs: SceneInputs, prepared=None) -> None:
         from ..gl.classic import ClassicRenderer
 
         self.inputs = inputs
         scene = inputs.scene
         env = inputs.env
-        self.env_rgba = to_classic_rgba(env, unresolved_mss(inputs.waves), inputs.exposure)
-        self.water = water_colour(self.env_rgba, scene.sea.water_albedo, env.k)
+        self.env_rgba, self.water = prepared if prepared is not None else self.prepare(inputs)
         radius = math.radians(OPTICS.sun_diameter_deg) / 2
         self.sun_disc = (inputs.sun_direction, radius) if (
             inputs.sun_disc and inputs.sun_direction is not None) else None

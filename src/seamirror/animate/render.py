@@ -1,0 +1,57 @@
+"""Rendering a clip: one session, frames in order, each handed to a sink as soon as it is read
+back (the sink's thread encodes while the next frame renders)."""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import numpy as np
+
+from ..progress import Progress
+from ..scene import Scene
+from .clip import ClipTiming, FrameState, clip_scene, plan_frames
+from .path import CameraPath
+from .sinks import open_sink
+
+
+def frames(session, states: list[FrameState]) -> Iterator[np.ndarray]:
+    """The frames of ``states`` from ``session``: display uint8, or linear float for an HDR
+    pipeline. A new sun rebuilds the sky (``Session.set_scene``); a camera move is free."""
+    linear = session.pipeline.hdr
+    for state in states:
+        scene = session.scene
+        if state.sun != scene.sun:
+            session.set_scene(dataclasses.replace(scene, sun=state.sun))
+        if state.camera != session.camera:
+            cam = state.camera
+            session.move_camera(eye=cam.eye, look_at=cam.look_at, fov_deg=cam.fov_deg)
+        yield session.frame_linear(state.time) if linear else session.frame(state.time)
+
+
+def render_clip(scene: Scene, timing: ClipTiming, target: Path, path: CameraPath | None = None,
+                lat: float | None = None, lon: float | None = None, quiet: bool = False,
+                on_frame: Callable[[int], None] | None = None) -> dict:
+    """Render the clip into ``target`` (video file or folder) atomically; returns a summary."""
+    import time
+
+    from ..session import Session
+
+    scene = clip_scene(scene, timing.check())
+    states = plan_frames(scene, timing, path, lat, lon)  # every frame checked before any work
+    size = (scene.camera.width, scene.camera.height)
+    with Session(scene) as session:
+        hdr = session.pipeline.hdr
+        with open_sink(target, size, timing.fps, len(states), hdr) as sink, \
+                Progress(len(states), "frames", label="animate", quiet=quiet) as bar:
+            start = time.perf_counter()
+            for i, frame in enumerate(frames(session, states)):
+                sink.put(frame)
+                bar.advance()
+                if on_frame is not None:
+                    on_frame(i)
+        seconds = time.perf_counter() - start  # every frame rendered and encoded
+    return {"frames": len(states), "seconds": seconds, "fps": len(states) / seconds,
+            "width": size[0], "height": size[1], "hdr": hdr,
+            "period_s": scene.sea.period_s}

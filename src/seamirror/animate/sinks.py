@@ -1,0 +1,291 @@
+"""Where a clip's frames go: an ffmpeg video (.mp4, .webm, .gif) or a numbered image folder.
+
+Each sink writes on its own thread behind a bounded queue, so encoding overlaps rendering and at
+most ``QUEUE_DEPTH`` frames are ever held in memory. Output is atomic: frames go to a temporary
+file or folder beside the target, renamed over it only when the last frame is written; a failure
+or a cancel (KeyboardInterrupt, SIGTERM) removes the temporary and leaves the target untouched.
+"""
+
+from __future__ import annotations
+
+import os
+import queue
+import shutil
+import tempfile
+import threading
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import SeamirrorError
+
+QUEUE_DEPTH = 4  # frames in flight between the renderer and the writer thread
+VIDEO_SUFFIXES = (".mp4", ".webm", ".gif")
+
+
+@dataclass(frozen=True)
+class VideoFormat:
+    codec: str
+    pix_fmt: str
+    params: tuple[str, ...]  # ffmpeg output options
+    even: bool  # the pixel format subsamples chroma 2x2: width and height must be even
+
+
+# Fast presets: encoding must keep up with rendering on the same CPU (throughput >= 90 % of
+# render-only). x264 and libvpx are deterministic with these settings: same frames, same bytes.
+FORMATS = {
+    ".mp4": VideoFormat("libx264", "yuv420p",
+                        ("-preset", "veryfast", "-crf", "20", "-movflags", "+faststart"), True),
+    ".webm": VideoFormat("libvpx-vp9", "yuv420p",
+                         ("-deadline", "realtime", "-cpu-used", "8", "-row-mt", "1",
+                          "-b:v", "0", "-crf", "34"), True),
+    # one palette for the whole clip (ffmpeg buffers the frames for palettegen, we do not)
+    ".gif": VideoFormat("gif", "pal8",
+                        ("-filter_complex",
+                         "[0:v]split[a][b];[a]palettegen=stats_mode=full[p];"
+                         "[b][p]paletteuse=dither=bayer:bayer_scale=3", "-loop", "0"), False),
+}
+
+
+def output_kind(path: str) -> str:
+    """'video' or 'folder' for an ``-o`` value (a folder ends in / or has no suffix)."""
+    p = Path(path)
+    if path.endswith(("/", os.sep)) or p.is_dir() or p.suffix == "":
+        return "folder"
+    if p.suffix.lower() in VIDEO_SUFFIXES:
+        return "video"
+    raise SeamirrorError(f"-o must be a video ({', '.join(VIDEO_SUFFIXES)}) or a folder "
+                         f"ending in /, not {path!r}")
+
+
+def check_target(path: str, size: tuple[int, int]) -> Path:
+    """The output path, refused before any work: its parent must exist; a folder must be new
+    or empty (frames are never mixed with an older clip's); a video's size must suit it."""
+    target = Path(path)
+    parent = target.parent if str(target.parent) else Path(".")
+    if not parent.is_dir():
+        raise SeamirrorError(f"output folder does not exist: {str(parent)!r}")
+    if output_kind(path) == "folder":
+        if target.exists() and (not target.is_dir() or any(target.iterdir())):
+            raise SeamirrorError(f"output folder {path!r} must be new or empty")
+        return target
+    fmt = FORMATS[target.suffix.lower()]
+    if fmt.even and (size[0] % 2 or size[1] % 2):
+        raise SeamirrorError(f"{target.suffix} video needs an even width and height, not "
+                             f"{size[0]}x{size[1]}")
+    if target.is_dir():
+        raise SeamirrorError(f"output {path!r} is a folder, not a video file")
+    return target
+
+
+class _Writer:
+    """A thread that takes frames from a bounded queue and hands them to ``write``."""
+
+    _STOP, _ABORT = object(), object()
+
+    def __init__(self) -> None:
+        self._queue: queue.Queue = queue.Queue(maxsize=QUEUE_DEPTH)
+        self._error: BaseException | None = None
+        self._thread = threading.Thread(target=self._run, name="seamirror-writer", daemon=True)
+        self.written = 0
+
+    # the writer thread's side ------------------------------------------------------------
+    def start_writing(self) -> None: ...
+    def write(self, index: int, frame: np.ndarray) -> None: ...
+    def finish_writing(self) -> None: ...
+    def abort_writing(self) -> None: ...
+
+    def _run(self) -> None:
+        try:
+            self.start_writing()
+            while True:
+                item = self._queue.get()
+                if item is self._STOP:
+                    self.finish_writing()
+                    return
+                if item is self._ABORT:
+                    break
+                self.write(self.written, item)
+                self.written += 1
+        except BaseException as exc:  # noqa: BLE001 - reported on the main thread
+            self._error = exc
+        try:
+            self.abort_writing()
+        except Exception:  # noqa: BLE001 - the first error is the one reported
+            pass
+
+    # the main thread's side --------------------------------------------------------------
+    def put(self, frame: np.ndarray) -> None:
+        """Queue one frame; blocks while the queue is full; raises the writer's error."""
+        while True:
+            self._raise()
+            try:
+                self._queue.put(frame, timeout=0.1)
+                return
+            except queue.Full:
+                if not self._thread.is_alive():
+                    self._raise()
+                    raise SeamirrorError("the frame writer stopped unexpectedly") from None
+
+    def _raise(self) -> None:
+        if self._error is not None:
+            exc = self._error
+            if isinstance(exc, SeamirrorError):
+                raise exc
+            raise SeamirrorError(f"writing frames failed: {exc}") from exc
+
+    def _end(self, item) -> None:
+        while self._thread.is_alive():
+            try:
+                self._queue.put(item, timeout=0.1)
+                break
+            except queue.Full:
+                if item is self._ABORT:  # drop queued frames: nothing more is written
+                    try:
+                        self._queue.get_nowait()
+                    except queue.Empty:
+                        pass
+        self._thread.join()
+
+
+class Sink(_Writer):
+    """``with open_sink(...) as sink: sink.put(frame)``: the target appears on a clean exit."""
+
+    def __init__(self, target: Path) -> None:
+        super().__init__()
+        self.target = target
+
+    def __enter__(self) -> Sink:
+        self._make_temporary()
+        self._thread.start()
+        return self
+
+    def __exit__(self, kind, exc, tb) -> None:
+        try:
+            if kind is None:
+                self._end(self._STOP)
+                self._raise()
+                self._commit()
+            else:
+                self._end(self._ABORT)
+        finally:
+            self._discard()
+
+    def _make_temporary(self) -> None: ...
+    def _commit(self) -> None: ...
+    def _discard(self) -> None: ...
+
+
+class VideoSink(Sink):
+    """Raw RGB frames piped to ffmpeg (``imageio_ffmpeg.write_frames``)."""
+
+    def __init__(self, target: Path, size: tuple[int, int], fps: float) -> None:
+        super().__init__(target)
+        self.size, self.fps = size, fps
+        self.format = FORMATS[target.suffix.lower()]
+        self._tmp: Path | None = None
+        self._gen = None
+
+    def _make_temporary(self) -> None:
+        parent = self.target.parent if str(self.target.parent) else Path(".")
+        fd, name = tempfile.mkstemp(prefix=f".{self.target.stem}.", suffix=self.target.suffix,
+                                    dir=parent)
+        os.close(fd)
+        self._tmp = Path(name)
+
+    def start_writing(self) -> None:
+        try:
+            import imageio_ffmpeg
+        except ImportError:
+            raise SeamirrorError("video output needs imageio-ffmpeg: pip install "
+                                 "'seamirror[video]' (or write frames to a folder)") from None
+        from fractions import Fraction
+
+        fmt = self.format
+        self._gen = imageio_ffmpeg.write_frames(
+            str(self._tmp), self.size, fps=Fraction(self.fps).limit_denominator(1001),
+            codec=fmt.codec, pix_fmt_out=fmt.pix_fmt, quality=None, macro_block_size=1,
+            ffmpeg_log_level="error", output_params=list(fmt.params))
+        self._gen.send(None)
+
+    def write(self, index: int, frame: np.ndarray) -> None:
+        self._gen.send(np.ascontiguousarray(frame[..., :3]))
+
+    def finish_writing(self) -> None:
+        self._gen.close()  # waits for ffmpeg to finish the file
+        self._gen = None
+        if self._tmp.stat().st_size == 0:
+            raise SeamirrorError(f"ffmpeg wrote nothing for {str(self.target)!r}")
+
+    def abort_writing(self) -> None:
+        if self._gen is not None:
+            try:
+                self._gen.throw(KeyboardInterrupt)  # imageio-ffmpeg then kills ffmpeg at once
+            except (KeyboardInterrupt, StopIteration):
+                pass
+            self._gen = None
+
+    def _commit(self) -> None:
+        _publish(self._tmp, 0o666)
+        os.replace(self._tmp, self.target)
+
+    def _discard(self) -> None:
+        if self._tmp is not None and self._tmp.exists():
+            self._tmp.unlink()
+
+
+class FolderSink(Sink):
+    """Numbered images: ``frame_00000.png`` (8-bit sRGB) or ``.exr`` (linear float, HDR)."""
+
+    def __init__(self, target: Path, frames: int, hdr: bool) -> None:
+        super().__init__(target)
+        self.hdr = hdr
+        self.digits = max(5, len(str(frames - 1)))
+        self._tmp: Path | None = None
+
+    def name(self, index: int) -> str:
+        return f"frame_{index:0{self.digits}d}.{'exr' if self.hdr else 'png'}"
+
+    def _make_temporary(self) -> None:
+        parent = self.target.parent if str(self.target.parent) else Path(".")
+        self._tmp = Path(tempfile.mkdtemp(prefix=f".{self.target.name}.", dir=parent))
+
+    def write(self, index: int, frame: np.ndarray) -> None:
+        path = self._tmp / self.name(index)
+        if self.hdr:
+            from ..output import write_exr
+
+            write_exr(path, frame, channels=("R", "G", "B"))
+        else:
+            from PIL import Image
+
+            # compress_level 1: a third of the default's time for ~15 % more bytes, so the
+            # writer keeps up with the renderer
+            Image.fromarray(np.ascontiguousarray(frame[..., :3])).save(path, format="PNG",
+                                                                       compress_level=1)
+
+    def _commit(self) -> None:
+        if self.target.is_dir():
+            self.target.rmdir()  # empty (checked before any work)
+        _publish(self._tmp, 0o777)
+        os.replace(self._tmp, self.target)
+
+    def _discard(self) -> None:
+        if self._tmp is not None and self._tmp.exists():
+            shutil.rmtree(self._tmp)
+
+
+def _publish(path: Path, mode: int) -> None:
+    # mkstemp/mkdtemp make private (0600/0700) temporaries; the output gets the usual umask
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(path, mode & ~umask)
+
+
+def open_sink(target: Path, size: tuple[int, int], fps: float, frames: int,
+              hdr: bool) -> Sink:
+    """The sink for ``target`` (a video file or a folder, see :func:`output_kind`)."""
+    if output_kind(str(target)) == "folder" or (target.exists() and target.is_dir()):
+        return FolderSink(target, frames, hdr)
+    return VideoSink(target, size, fps)

@@ -13,8 +13,8 @@ from pathlib import Path
 
 from .errors import SeamirrorError
 
-DEBUG_VIEWS = ("fresnel", "env", "etex", "normal", "bump")
-PIPELINES = ("classic",)
+DEBUG_VIEWS = ("fresnel", "env", "etex", "normal", "bump", "sun", "variance")
+PIPELINES = ("classic", "modern")
 
 
 @dataclass

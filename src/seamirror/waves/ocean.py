@@ -13,6 +13,7 @@ f >= lambda / 2 (a coarse distant mesh never aliases it) and whole while f <= la
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -25,6 +26,15 @@ from .spectrum import WindSea
 from .synth import FIELDS, TileSynth
 
 _SEED_CASCADE, _SEED_BUMP, _SEED_EXPORT = 0, 1, 2  # independent random streams per use
+
+
+@dataclass
+class BandTile:
+    """One synthesised band at one time: named (n, n) float32 fields of a periodic tile."""
+
+    name: str  # "cascade0".. (coarsest first) or "bump"
+    tile_m: float  # tile edge, metres
+    fields: dict[str, np.ndarray]  # e.g. "h", "hx", "hy", "dx", "dy"
 
 
 class OceanWaves:
@@ -55,6 +65,9 @@ class OceanWaves:
         self.mss_resolved = self.mss_geometry + self.mss_bump
         self.mss_residual = self.residual.mss
         self.mss_total = self.mss_resolved + self.mss_residual
+        # the residual's mean square slope along and across the wind (they add up to it)
+        self.residual_split = (spectrum.band_slope_split(k_res) if spectrum is not None
+                               else (0.0, 0.0))
         self._tables: dict = {}
         self._tables_t: float | None = None
         self._full: dict = {}
@@ -120,6 +133,20 @@ class OceanWaves:
         return BumpTile(self._bump.fields(t, ("h",))[0], self.bump.tile_m)
 
     # -- beyond the protocol ---------------------------------------------------------------
+    def band_tiles(self, t: float, geometry: tuple[str, ...] = ("h", "hx", "hy", "dx", "dy"),
+                   bump: tuple[str, ...] = ("hx", "hy")) -> list[BandTile]:
+        """Every synthesised band at time t, level 0: the geometry cascades (coarsest first)
+        with fields ``geometry``, then the bump band with fields ``bump``. Arrays [j, i] at
+        x = i L/n, y = j L/n (row 0 south); displacements dx, dy before the choppiness."""
+        if self.flat:
+            return []
+        tiles = [BandTile(b.name, b.tile_m, dict(zip(geometry, s.fields(t, geometry),
+                                                     strict=True)))
+                 for b, s in zip(self.cascades, self._synths, strict=True)]
+        tiles.append(BandTile("bump", self.bump.tile_m,
+                              dict(zip(bump, self._bump.fields(t, bump), strict=True))))
+        return tiles
+
     def full_tile(self, t: float, tile_m: float, size: int) -> np.ndarray:
         """(3, size, size) float32 h, dh/dx, dh/dy of one periodic tile holding every lattice
         mode 0 < |k| < pi size / tile_m of the spectrum (its own random stream)."""

@@ -148,6 +148,27 @@ class WindSea:
         fk = self.f(k) * k  # F dk = F k dln k
         return float(np.trapezoid(fk, lk)), float(np.trapezoid(fk * k * k, lk))
 
+    def band_slope_split(self, k_lo: float, k_hi: float | None = None,
+                         points: int = 6000) -> tuple[float, float]:
+        """(mean square slope along the wind, across it) of the band k_lo <= |k| < k_hi.
+
+        Slope along a unit u is sum (k.u)^2 |c|^2, so the split follows E[cos^2 theta] of the
+        spreading at each k: for cos-2s spreading E[cos 2 theta] = s (s - 1) / ((s + 1)(s + 2))
+        (the moments of |cos(theta / 2)|^2s), E[cos^2] = (1 + E[cos 2 theta]) / 2. The two add
+        up to ``band_moments``' mss.
+        """
+        k_hi = self.params.k_max if k_hi is None else min(k_hi, self.params.k_max)
+        k_lo = max(k_lo, 1e-3 * self.k_p)
+        if k_hi <= k_lo:
+            return 0.0, 0.0
+        lk = np.linspace(math.log(k_lo), math.log(k_hi), points)
+        k = np.exp(lk)
+        s = np.maximum(self.spreading_s(k), 1e-9)
+        along = 0.5 * (1.0 + s * (s - 1.0) / ((s + 1.0) * (s + 2.0)))
+        slope = self.f(k) * k**3  # F k^2 dk = F k^3 dln k
+        return (float(np.trapezoid(slope * along, lk)),
+                float(np.trapezoid(slope * (1.0 - along), lk)))
+
     def hs(self) -> float:
         """Significant wave height 4 sqrt(m0), metres."""
         return 4.0 * math.sqrt(self.band_moments(0.0)[0])

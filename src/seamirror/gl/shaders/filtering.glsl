@@ -1,0 +1,18 @@
+// Footprint filtering of the modern sea (twin of shading/filtering.py).
+const float FOOTPRINT_ANISO = 4.0;  // twin of FILTERING.aniso
+
+// metres of sea one pixel covers: r alpha across the view, r alpha / |V_z| along it; the mip
+// level follows the larger of the across width and the along length / aniso (no anisotropic
+// filter on llvmpipe: a level from the along length alone would blur the far sea flat)
+float pixel_footprint(float r, float vz, float pixel_angle) {
+    float across = r * pixel_angle;
+    return max(across, across / max(abs(vz), 1.0e-6) / FOOTPRINT_ANISO);
+}
+
+// mip level of a polar map of n texels whose reflected rays spread with slope variance var
+// (per axis, wind frame) seen through a pixel of angle pixel_angle: a box of 2^lod texels has
+// the variance (2^lod)^2 / 12 of the reflected-angle spread (2 sigma per slope sigma)
+float sky_lod(vec2 var, float k, float n, float pixel_angle) {
+    float ang2 = 2.0 * (var.x + var.y) + pixel_angle * pixel_angle / 12.0;
+    return max(0.5 * log2(12.0 * ang2 * (k * n) * (k * n)), 0.0);
+}

@@ -1,0 +1,71 @@
+// The sun's glint on a sea of Gaussian facet slopes (twin of shading/glint.py): the Cox-Munk
+// density of the slopes that reflect the sun into the eye, exact Fresnel, Smith masking and
+// shadowing, the disc's size as extra slope covariance. Slopes are in the wind frame
+// (u = downwind, c = 90 degrees anticlockwise of it).
+#include "fresnel.glsl"
+
+const float PI = 3.14159265358979;
+const float DISC_STEP = 1.0e-3;  // radians: the finite difference of the facet slope over the disc
+
+// Abramowitz & Stegun 7.1.26 (|error| < 1.5e-7), x >= 0
+float erfc_pos(float x) {
+    float t = 1.0 / (1.0 + 0.3275911 * x);
+    float p = t * (0.254829592 + t * (-0.284496736 + t * (1.421413741
+                   + t * (-1.453152027 + t * 1.061405429))));
+    return p * exp(-x * x);
+}
+
+// Smith's Lambda for Gaussian slopes: (exp(-v^2) - v sqrt(pi) erfc(v)) / (2 v sqrt(pi))
+float smith_lambda(float v) {
+    if (v > 4.0) return 0.0;  // below 1e-8
+    v = max(v, 1.0e-4);
+    return max((exp(-v * v) - v * sqrt(PI) * erfc_pos(v)) / (2.0 * v * sqrt(PI)), 0.0);
+}
+
+// Lambda of direction w (mean plane z = 0) on slopes of variance var (wind frame)
+float lambda_of(vec3 w, vec2 wind, vec2 var) {
+    float rho = length(w.xy);
+    if (rho < 1.0e-6) return 0.0;  // straight down or up: nothing masks
+    vec2 a = vec2(dot(w.xy, wind), dot(w.xy, vec2(-wind.y, wind.x))) / rho;
+    float s2 = max(dot(a * a, var), 1.0e-12);
+    float mu = clamp(w.z, -1.0, 1.0);
+    return smith_lambda(mu / sqrt(2.0 * s2 * max(1.0 - mu * mu, 1.0e-12)));
+}
+
+// slope (wind frame) of the facet that reflects direction L into direction E
+vec2 facet_slope(vec3 L, vec3 E, vec2 wind) {
+    vec3 h = normalize(L + E);
+    vec2 z = -h.xy / h.z;
+    return vec2(dot(z, wind), dot(z, vec2(-wind.y, wind.x)));
+}
+
+// (xx, xy, yy) covariance of facet slopes over a uniform disc of angular radius r around L
+vec3 disc_covariance(vec3 L, vec3 E, vec2 wind, float r) {
+    vec3 e1 = cross(L, vec3(0.0, 0.0, 1.0));
+    e1 = length(e1) > 1.0e-6 ? normalize(e1) : vec3(1.0, 0.0, 0.0);
+    vec3 e2 = cross(L, e1);
+    vec2 z0 = facet_slope(L, E, wind);
+    vec2 j1 = (facet_slope(normalize(L + DISC_STEP * e1), E, wind) - z0) / DISC_STEP;
+    vec2 j2 = (facet_slope(normalize(L + DISC_STEP * e2), E, wind) - z0) / DISC_STEP;
+    float v = 0.25 * r * r;  // per-axis variance of a uniform disc
+    return v * vec3(j1.x * j1.x + j2.x * j2.x, j1.x * j1.y + j2.x * j2.y,
+                    j1.y * j1.y + j2.y * j2.y);
+}
+
+// Reflected sun radiance per unit sun radiance: E_sun F p / (4 E_z h_z^4 (1 + Lambda_L + Lambda_E))
+// with p the Gaussian of mean slope `mean` and covariance diag(var) + the disc's; Smith's
+// Lambda from the whole sea's slope variance `var_total`; `solid` the disc's solid angle.
+float sun_lobe(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 var_total, float r,
+               float solid, float ior) {
+    if (L.z <= 0.0 || E.z <= 0.0) return 0.0;
+    vec3 h = normalize(L + E);
+    vec2 d = facet_slope(L, E, wind) - mean;
+    vec3 c = disc_covariance(L, E, wind, r) + vec3(var.x, 0.0, var.y);
+    float det = max(c.x * c.z - c.y * c.y, 1.0e-30);
+    float q = (c.z * d.x * d.x - 2.0 * c.y * d.x * d.y + c.x * d.y * d.y) / det;
+    float p = exp(-0.5 * q) / (2.0 * PI * sqrt(det));
+    float f = fresnel(dot(h, L), ior);
+    float masking = 1.0 + lambda_of(L, wind, var_total) + lambda_of(E, wind, var_total);
+    float hz2 = h.z * h.z;
+    return solid * f * p / (4.0 * E.z * hz2 * hz2 * masking);
+}

@@ -1,0 +1,101 @@
+// The modern sea, per pixel, in linear radiance (map units): the slopes of every band from
+// mipmapped first and second moments (LEAN), the reflected sky filtered by the slope variance
+// the footprint removed, the sun's facet lobe of that variance, and (1 - F) W.
+// VIEW: 0 the radiance, else one debug quantity (scene.DEBUG_VIEWS index + 1).
+#include "polar.glsl"
+#include "glint.glsl"
+#include "filtering.glsl"
+
+#define MAX_BANDS 8
+#define VIEW_FINAL 0
+#define VIEW_FRESNEL 1
+#define VIEW_ENV 2
+#define VIEW_ETEX 3
+#define VIEW_NORMAL 4
+#define VIEW_SUN 6
+#define VIEW_VARIANCE 7
+
+uniform sampler2DArray u_moments;  // per cascade: (s_u, s_c, s_u^2, s_c^2), mipmapped
+uniform sampler2D u_bump_moments;  // the same for the bump band
+uniform int u_bands;               // geometry cascades in u_moments
+uniform vec2 u_band[MAX_BANDS];    // per cascade: (1 / tile metres, texels per metre)
+uniform vec2 u_bump;               // the same for the bump band (0, 0: none)
+uniform vec2 u_wind;               // downwind unit vector (x east, y north)
+uniform vec2 u_residual;           // slope variance beyond the bump band, along / across
+uniform vec2 u_var_total;          // the whole sea's slope variance (Smith masking)
+uniform sampler2D u_env;           // linear polar map, mipmapped
+uniform float u_k;
+uniform float u_env_size;
+uniform vec3 u_eye;
+uniform float u_pixel_angle;       // radians per pixel (vertical)
+uniform vec4 u_sun;                // unit direction to the sun, angular radius (0: no sun)
+uniform vec3 u_sun_radiance;       // the disc's radiance (0 where the map holds the sun)
+uniform float u_sun_solid;         // the disc's solid angle, sr
+uniform vec3 u_water;              // W: light from the water body, linear
+uniform float u_ior;
+
+struct Slopes {
+    vec2 mean;  // resolved slope at the pixel, wind frame
+    vec2 var;   // unresolved slope variance, along / across
+};
+
+Slopes sea_slopes(vec2 rest, float footprint) {
+    Slopes s;
+    s.mean = vec2(0.0);
+    s.var = u_residual;
+    for (int i = 0; i < u_bands; ++i) {
+        vec4 m = textureLod(u_moments, vec3(rest * u_band[i].x, float(i)),
+                            log2(footprint * u_band[i].y));
+        s.mean += m.xy;
+        s.var += max(m.zw - m.xy * m.xy, 0.0);
+    }
+    vec4 m = textureLod(u_bump_moments, rest * u_bump.x, log2(footprint * u_bump.y + 1e-30));
+    s.mean += m.xy;
+    s.var += max(m.zw - m.xy * m.xy, 0.0);
+    return s;
+}
+
+vec3 shade_sea(vec3 P, vec2 rest) {
+    vec3 ray = P - u_eye;
+    float r = length(ray);
+    vec3 V = ray / r;
+    vec3 E = -V;
+    Slopes s = sea_slopes(rest, pixel_footprint(r, V.z, u_pixel_angle));
+    vec2 c = vec2(-u_wind.y, u_wind.x);
+    vec2 slope = s.mean.x * u_wind + s.mean.y * c;  // world (dh/dx, dh/dy)
+    vec3 N = normalize(vec3(-slope, 1.0));
+    float cos_i = clamp(dot(E, N), 0.0, 1.0);
+    float F = fresnel(cos_i, u_ior);
+    vec3 R = reflect(V, N);
+    vec2 etex = polar_uv(R, u_k);
+    vec3 sky = textureLod(u_env, etex, sky_lod(s.var, u_k, u_env_size, u_pixel_angle)).rgb;
+    vec3 sun = vec3(0.0);
+    if (u_sun.w > 0.0) {
+        vec3 L = u_sun.xyz;
+        float lobe = sun_lobe(L, E, u_wind, s.mean, s.var, u_var_total, u_sun.w, u_sun_solid,
+                              u_ior);
+        // a mirror (no unresolved slopes) reflects the disc itself, edge antialiased as in the sky
+        float a = 2.0 * asin(min(0.5 * length(R - L), 1.0));
+        float mirror = F * clamp((u_sun.w - a) / u_pixel_angle + 0.5, 0.0, 1.0);
+        vec3 dc = disc_covariance(L, E, u_wind, u_sun.w);
+        float w = clamp((s.var.x + s.var.y) / max(dc.x + dc.z, 1.0e-30), 0.0, 1.0);
+        sun = u_sun_radiance * mix(mirror, lobe, w);
+    }
+#if VIEW == VIEW_FINAL
+    return F * sky + sun + (1.0 - F) * u_water;
+#elif VIEW == VIEW_FRESNEL
+    return vec3(F);
+#elif VIEW == VIEW_ENV
+    return sky;
+#elif VIEW == VIEW_ETEX
+    return vec3(etex, 0.0);
+#elif VIEW == VIEW_NORMAL
+    return N * 0.5 + 0.5;
+#elif VIEW == VIEW_SUN
+    return sun;
+#else
+    // total slope variance at the pixel (resolved^2 + unresolved), along / across, and the
+    // unresolved part alone
+    return vec3(s.mean * s.mean + s.var, s.var.x + s.var.y);
+#endif
+}

@@ -1,0 +1,118 @@
+"""The modern pipeline: per pixel, linear HDR, tone-mapped once on the GPU.
+
+Per frame the CPU only synthesises the wave bands at time t (FFT) and uploads them: the
+cascades' displacement (dx, dy, h) and every band's slope moments (s_u, s_c, s_u^2, s_c^2,
+wind frame). The GPU builds the projected grid, displaces it, and at every pixel reads the
+moments at the pixel's footprint: their mean is the resolved normal, E[s^2] - E[s]^2 plus the
+residual beyond the bump band is the unresolved slope variance that widens the sun's facet
+lobe and filters the sky lookup. The polar map is a float texture uploaded once.
+"""
+
+from __future__ import annotations
+
+import math
+
+import moderngl
+import numpy as np
+
+from ..constants import OPTICS
+from ..scene import Camera
+from ..sea.gpu_grid import GridFrame, grid_frame
+from ..shading.glint import disc_solid_angle
+from ..shading.moments import slope_moments
+from ..shading.water import water_radiance
+from .base import SceneInputs
+
+GEOMETRY_FIELDS = ("h", "hx", "hy", "dx", "dy")
+_FLAT = np.zeros((1, 1, 1, 4), np.float32)
+
+
+def band_arrays(waves, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[float], float]:
+    """The band textures' data at time t: (geometry (C, n, n, 4), cascade moments (C, n, n, 4),
+    bump moments (m, m, 4), cascade tile edges, bump tile edge); a calm sea gives empty ones."""
+    if waves is None or waves.flat:
+        return _FLAT, _FLAT, _FLAT[0], [], 0.0
+    tiles = waves.band_tiles(t, GEOMETRY_FIELDS)
+    cascades, bump = tiles[:-1], tiles[-1]
+    wind = waves.spectrum.downwind
+    geometry = np.stack([np.stack([b.fields["dx"], b.fields["dy"], b.fields["h"],
+                                   np.zeros_like(b.fields["h"])], -1) for b in cascades])
+    moments = np.stack([slope_moments(b.fields["hx"], b.fields["hy"], wind) for b in cascades])
+    bump_moments = slope_moments(bump.fields["hx"], bump.fields["hy"], wind)
+    return geometry, moments, bump_moments, [b.tile_m for b in cascades], bump.tile_m
+
+
+def wind_variances(waves) -> tuple[tuple[float, float], tuple[float, float], tuple[float, float]]:
+    """(downwind unit, residual variance along/across, whole sea's variance along/across)."""
+    if waves is None or waves.flat:
+        return (0.0, 1.0), (0.0, 0.0), (0.0, 0.0)
+    wind = tuple(float(c) for c in waves.spectrum.downwind)
+    res = tuple(float(v) for v in waves.residual_split)
+    # the whole sea: the spectrum's split scaled to the synthesised bands' total
+    along, across = waves.spectrum.band_slope_split(0.0)
+    scale = waves.mss_total / (along + across)
+    return wind, res, (along * scale, across * scale)
+
+
+class Pipeline:
+    name = "modern"
+    hdr = True
+    debug_views = ("fresnel", "env", "etex", "normal", "sun", "variance")
+
+    def __init__(self, ctx: moderngl.Context, inputs: SceneInputs) -> None:
+        from ..gl.modern import ModernRenderer
+
+        self.inputs = inputs
+        scene = inputs.scene
+        env = inputs.env
+        cam = scene.camera
+        self.renderer = ModernRenderer(ctx, cam.width, cam.height, env.radiance, env.k,
+                                       scene.render.grid)
+        radius = math.radians(OPTICS.sun_diameter_deg) / 2
+        sun = inputs.sun_direction
+        drawn = inputs.sun_disc and inputs.sun_radiance is not None and sun is not None
+        wind, residual, total = wind_variances(inputs.waves)
+        self.water = water_radiance(env.radiance, scene.sea.water_albedo, env.k)
+        self.shading = {
+            "u_sun": (*(float(c) for c in sun), radius) if drawn else (0.0, 0.0, 1.0, 0.0),
+            "u_sun_radiance": tuple(float(c) for c in inputs.sun_radiance) if drawn
+            else (0.0, 0.0, 0.0),
+            "u_sun_solid": disc_solid_angle(radius),
+            "u_water": tuple(float(c) for c in self.water),
+            "u_wind": wind, "u_residual": residual, "u_var_total": total,
+            "u_ior": OPTICS.water_ior,
+            "u_chop": float(getattr(inputs.waves, "choppiness", 0.0) or 0.0),
+        }
+        self.reach = 0.0 if inputs.waves is None else inputs.waves.max_displacement
+        self._t: float | None = None
+        if inputs.waves is None or inputs.waves.flat:
+            self._upload(0.0)
+
+    @property
+    def env_uploads(self) -> int:
+        return self.renderer.env_uploads
+
+    def _upload(self, t: float) -> None:
+        if self._t == t:
+            return
+        self.renderer.set_bands(*band_arrays(self.inputs.waves, t))
+        self._t = t
+
+    def grid(self, camera: Camera) -> GridFrame:
+        return grid_frame(camera, self.reach)
+
+    def _draw(self, camera: Camera, t: float, view: str | None, linear: bool) -> np.ndarray:
+        if self.inputs.waves is not None and not self.inputs.waves.flat:
+            self._upload(t)
+        return self.renderer.draw(camera, self.grid(camera), self.shading, view=view,
+                                  exposure=self.inputs.exposure, linear=linear)
+
+    def draw(self, camera: Camera, t: float, debug_view: str | None = None) -> np.ndarray:
+        return self._draw(camera, t, debug_view, linear=False)
+
+    def draw_linear(self, camera: Camera, t: float,
+                    debug_view: str | None = None) -> np.ndarray:
+        return self._draw(camera, t, debug_view, linear=True)
+
+    def release(self) -> None:
+        self.renderer.release()

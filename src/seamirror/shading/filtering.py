@@ -1,0 +1,35 @@
+"""Footprint filtering of the modern sea (NumPy twin of ``gl/shaders/filtering.glsl``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Filtering:
+    # The band tiles' mip level follows max(across width, along length / aniso) of a pixel's
+    # footprint on the sea. llvmpipe has no affordable anisotropic filter, and a level from the
+    # along length alone (up to 1/|V_z| times the width near the horizon) would blur the far sea
+    # flat; 4 keeps its texture while whatever the level removes still becomes slope variance.
+    aniso: float = 4.0
+
+
+FILTERING = Filtering()
+
+
+def pixel_footprint(r: np.ndarray, vz: np.ndarray, pixel_angle: float,
+                    aniso: float = FILTERING.aniso) -> np.ndarray:
+    """Metres of sea a pixel covers at distance r along a view ray of z component vz."""
+    across = np.asarray(r, np.float64) * pixel_angle
+    return np.maximum(across, across / np.maximum(np.abs(vz), 1e-6) / aniso)
+
+
+def sky_lod(var: np.ndarray, k: float, n: int, pixel_angle: float) -> np.ndarray:
+    """Mip level of an n-texel polar map for reflected rays of slope variance var (..., 2):
+    the reflected angle spreads 2 sigma per slope sigma; a box of 2^lod texels has variance
+    4^lod / 12; the pixel's own angle adds pixel_angle^2 / 12."""
+    var = np.asarray(var, np.float64)
+    ang2 = 2.0 * (var[..., 0] + var[..., 1]) + pixel_angle**2 / 12.0
+    return np.maximum(0.5 * np.log2(12.0 * ang2 * (k * n) ** 2), 0.0)

@@ -108,7 +108,7 @@ def test_the_sun_disc_has_its_angular_size(ctx):
 
 
 def test_pass_sequence_follows_the_blend_algebra(wavy):
-    wavy.scene.render.merged = False
+    wavy.set_render(merged=False)
     f0, f1, f2, f3, f4 = (wavy.frame(last_pass=p, sky=False).astype(int) for p in range(5))
     sea = f1[..., 3] > 0
     assert sea.mean() > 0.3
@@ -124,15 +124,15 @@ def test_pass_sequence_follows_the_blend_algebra(wavy):
 
 
 def test_merged_equals_unmerged_within_quantisation(wavy):
-    wavy.scene.render.merged = False
+    wavy.set_render(merged=False)
     unmerged = wavy.frame().astype(int)
-    wavy.scene.render.merged = True
+    wavy.set_render(merged=True)
     merged = wavy.frame().astype(int)
     assert np.abs(merged[..., :3] - unmerged[..., :3]).max() <= 2
 
 
 def test_a_calm_sea_cancels_the_emboss(calm):
-    calm.scene.render.merged = False
+    calm.set_render(merged=False)
     f0 = calm.frame(last_pass=0, sky=False).astype(int)
     f2 = calm.frame(last_pass=2, sky=False).astype(int)
     assert np.abs(f2 - f0).max() <= 1
@@ -198,7 +198,7 @@ def test_multisampling_smooths_edges_without_changing_the_picture(ctx):
     aa = Session(dataclasses.replace(scene(), render=RenderSettings(samples=4)), ctx)
     try:
         a, b = plain.frame(0.5).astype(int), aa.frame(0.5).astype(int)
-        aa.scene.render.merged = False
+        aa.set_render(merged=False)
         c = aa.frame(0.5).astype(int)
     finally:
         plain.close()

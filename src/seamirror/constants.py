@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 
@@ -11,6 +12,11 @@ class Optics:
     water_ior: float = 1.333
     # Angular diameter of the sun seen from Earth, degrees (mean value, 0.5332°).
     sun_diameter_deg: float = 0.533
+
+    @property
+    def sun_radius_rad(self) -> float:
+        """Angular radius of the sun disc, radians: the one source for every module."""
+        return math.radians(0.5 * self.sun_diameter_deg)
 
 
 @dataclass(frozen=True)
@@ -28,6 +34,32 @@ class Earth:
     g: float = 9.80665
 
 
+@dataclass(frozen=True)
+class Limits:
+    """What the tool accepts: inputs past these are refused with one line before any work."""
+
+    # Longest image edge, pixels (GL's usual maximum renderbuffer size).
+    image_edge: int = 16384
+    # Polar map edge, texels: 8192^2 x RGBA float is 1 GiB already.
+    map_size_min: int = 16
+    map_size_max: int = 8192
+    # Pixels an input image may declare before it is decoded (a 16384 x 8192 panorama; a
+    # 16384^2 PNG would take 4 GiB as float RGBA): checked from the header, never after reading.
+    input_pixels: int = 16384 * 8192
+    # Bytes of a scene file (TOML): a scene is a few hundred bytes.
+    scene_bytes: int = 1 << 20
+    # |x|, |y|, |z| of eye and look-at, metres: float32 vertex maths loses centimetres past this.
+    coordinate_m: float = 1e6
+    # Highest eye, metres: above this the sea's projected grid degenerates (the horizon is at
+    # the same depth as the sea under the eye).
+    eye_height_m: float = 1e5
+    # Narrowest vertical field of view, degrees: tan(fov/2) underflows the projection below this.
+    fov_min_deg: float = 0.01
+    # Largest |time| of wave animation, seconds: phases omega t lose all precision past this.
+    time_s: float = 1e6
+
+
 OPTICS = Optics()
+LIMITS = Limits()
 POLAR = PolarMap()
 EARTH = Earth()

@@ -8,9 +8,11 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .constants import LIMITS
 from .errors import SeamirrorError
 
 DEBUG_VIEWS = ("fresnel", "env", "etex", "normal", "bump")
@@ -26,17 +28,23 @@ class Camera:
     height: int = 720
 
     def validate(self) -> None:
+        check_fields(self, "camera")
+        lim = LIMITS.coordinate_m
         for name in ("eye", "look_at"):
             v = getattr(self, name)
-            if len(v) != 3 or not all(math.isfinite(c) for c in v):
-                raise SeamirrorError(f"camera {name} must be three finite numbers, not {v!r}")
-        if not (0.0 < self.fov_deg < 180.0) or not math.isfinite(self.fov_deg):
-            raise SeamirrorError(f"fov must be in (0, 180) degrees, not {self.fov_deg!r}")
-        if self.width <= 0 or self.height <= 0 or self.width > 16384 or self.height > 16384:
+            if not all(abs(c) <= lim for c in v):
+                raise SeamirrorError(
+                    f"camera {name} must be within {lim:g} m of the origin, not {v!r}")
+        if not (LIMITS.fov_min_deg <= self.fov_deg < 180.0):
+            raise SeamirrorError(f"fov must be in [{LIMITS.fov_min_deg:g}, 180) degrees, "
+                                 f"not {self.fov_deg!r}")
+        edge = LIMITS.image_edge
+        if not (1 <= self.width <= edge and 1 <= self.height <= edge):
             raise SeamirrorError(
-                f"size must be WxH with both in 1..16384, not {self.width}x{self.height}")
-        if self.eye[2] < 0.1:
-            raise SeamirrorError(f"eye must be >= 0.1 m above the sea, not z = {self.eye[2]!r}")
+                f"size must be WxH with both in 1..{edge}, not {self.width}x{self.height}")
+        if not (0.1 <= self.eye[2] <= LIMITS.eye_height_m):
+            raise SeamirrorError(f"eye must be 0.1..{LIMITS.eye_height_m:g} m above the sea, "
+                                 f"not z = {self.eye[2]!r}")
         fwd = [b - a for a, b in zip(self.eye, self.look_at, strict=True)]
         norm = math.sqrt(sum(c * c for c in fwd))
         if norm == 0.0:
@@ -53,8 +61,7 @@ class Sun:
     elevation_deg: float = 10.0  # above the horizon: late afternoon, glitter toward the eye
 
     def validate(self) -> None:
-        if not math.isfinite(self.azimuth_deg):
-            raise SeamirrorError(f"sun azimuth must be finite, not {self.azimuth_deg!r}")
+        check_fields(self, "sun")
         if not (-90.0 <= self.elevation_deg <= 90.0):
             raise SeamirrorError(
                 f"sun elevation must be in [-90, 90] degrees, not {self.elevation_deg!r}")
@@ -72,18 +79,26 @@ class Sky:
     below_blend_deg: float = 3.0  # width of the smooth blend just below the horizon
 
     def validate(self) -> None:
-        if not (16 <= self.map_size <= 8192):
-            raise SeamirrorError(f"map size must be in 16..8192, not {self.map_size!r}")
+        check_fields(self, "sky")
+        lo, hi = LIMITS.map_size_min, LIMITS.map_size_max
+        if not (lo <= self.map_size <= hi):
+            raise SeamirrorError(f"map size must be in {lo}..{hi}, not {self.map_size!r}")
         from .envmap.preetham import check_turbidity
 
         check_turbidity(self.turbidity)
-        if not (self.exposure > 0.0 and math.isfinite(self.exposure)):
-            raise SeamirrorError(f"exposure must be > 0, not {self.exposure!r}")
+        if not (0.0 < self.exposure <= 1e6):
+            raise SeamirrorError(f"exposure must be in (0, 1e6], not {self.exposure!r}")
         if not (0.0 <= self.below_strength <= 1.0):
             raise SeamirrorError(f"below strength must be in [0, 1], not {self.below_strength!r}")
         if not (0.0 <= self.below_saturation <= 1.0):
             raise SeamirrorError(
                 f"below saturation must be in [0, 1], not {self.below_saturation!r}")
+        if not all(0.0 <= c <= 1.0 for c in self.below_tint):
+            raise SeamirrorError(
+                f"below tint must be three numbers in [0, 1], not {self.below_tint!r}")
+        if not (0.0 <= self.below_blend_deg <= 90.0):
+            raise SeamirrorError(
+                f"below blend must be in [0, 90] degrees, not {self.below_blend_deg!r}")
 
 
 @dataclass
@@ -97,16 +112,17 @@ class Sea:
     water_albedo: tuple[float, float, float] = (0.05, 0.12, 0.17)
 
     def validate(self) -> None:
+        check_fields(self, "sea")
         if not (0.0 <= self.wind_speed <= 40.0):
             raise SeamirrorError(f"wind speed must be in [0, 40] m/s, not {self.wind_speed!r}")
         if not math.isfinite(self.wind_direction_deg):
             raise SeamirrorError(
                 f"wind direction must be finite, not {self.wind_direction_deg!r}")
-        if len(self.water_albedo) != 3 or not all(0.0 <= c <= 1.0 for c in self.water_albedo):
+        if not all(0.0 <= c <= 1.0 for c in self.water_albedo):
             raise SeamirrorError(
                 f"water albedo must be three numbers in [0, 1], not {self.water_albedo!r}")
-        if self.seed < 0:
-            raise SeamirrorError(f"seed must be >= 0, not {self.seed!r}")
+        if not (0 <= self.seed < 2**63):
+            raise SeamirrorError(f"seed must be in 0..2^63-1, not {self.seed!r}")
 
 
 @dataclass
@@ -119,17 +135,17 @@ class RenderSettings:
     samples: int = 1  # multisample antialiasing: 1 (off), 2, 4 or 8 samples a pixel
 
     def validate(self) -> None:
+        check_fields(self, "render")
         if self.pipeline not in PIPELINES:
             raise SeamirrorError(
                 f"pipeline must be one of {', '.join(PIPELINES)}, not {self.pipeline!r}")
         if self.debug_view is not None and self.debug_view not in DEBUG_VIEWS:
             raise SeamirrorError(
                 f"debug view must be one of {', '.join(DEBUG_VIEWS)}, not {self.debug_view!r}")
-        if not math.isfinite(self.time):
-            raise SeamirrorError(f"time must be finite, not {self.time!r}")
+        check_time(self.time)
         if self.samples not in (1, 2, 4, 8):
             raise SeamirrorError(f"samples must be 1, 2, 4 or 8, not {self.samples!r}")
-        if len(self.grid) != 2 or min(self.grid) < 2 or max(self.grid) > 2048:
+        if min(self.grid) < 2 or max(self.grid) > 2048:
             raise SeamirrorError(f"grid must be two sizes in 2..2048, not {self.grid!r}")
 
 
@@ -142,9 +158,78 @@ class Scene:
     render: RenderSettings = field(default_factory=RenderSettings)
 
     def validate(self) -> Scene:
-        for part in (self.camera, self.sun, self.sky, self.sea, self.render):
+        """Check every field (types, finiteness, ranges) in place; return the scene."""
+        for f in dataclasses.fields(self):
+            part = getattr(self, f.name)
+            kind = typing.get_type_hints(type(self))[f.name]
+            if not isinstance(part, kind):
+                raise SeamirrorError(f"scene {f.name} must be a {kind.__name__}, not {part!r}")
             part.validate()
         return self
+
+
+def check_time(t: object, what: str = "time") -> float:
+    """Seconds of wave animation as a float: finite and within LIMITS.time_s."""
+    if isinstance(t, bool) or not isinstance(t, (int, float)) and not _is_number(t):
+        raise SeamirrorError(f"{what} must be a number of seconds, not {t!r}")
+    value = float(t)  # type: ignore[arg-type]
+    if not (math.isfinite(value) and abs(value) <= LIMITS.time_s):
+        raise SeamirrorError(f"{what} must be finite and within +-{LIMITS.time_s:g} s, not {t!r}")
+    return value
+
+
+def _is_number(v: object) -> bool:
+    import numbers
+
+    return isinstance(v, numbers.Real) and not isinstance(v, bool)
+
+
+def _checked(value: object, hint: object, where: str) -> object:
+    """``value`` as the annotated type ``hint`` (ints widen to floats, lists to tuples, NumPy
+    scalars to Python ones), or a one-line error naming it. Every float must be finite."""
+    origin = typing.get_origin(hint)
+    if origin in (typing.Union, getattr(__import__("types"), "UnionType", None)):
+        args = typing.get_args(hint)
+        if value is None and type(None) in args:
+            return None
+        (inner,) = [a for a in args if a is not type(None)]
+        return _checked(value, inner, where)
+    if origin is tuple:
+        args = typing.get_args(hint)
+        if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") \
+                or len(value) != len(args):  # type: ignore[arg-type]
+            raise SeamirrorError(f"{where} must be {len(args)} numbers, not {value!r}")
+        return tuple(_checked(v, a, where) for v, a in zip(value, args, strict=True))  # type: ignore[call-overload]
+    if hint is bool:
+        if not isinstance(value, bool):
+            raise SeamirrorError(f"{where} must be true or false, not {value!r}")
+        return value
+    if hint is int:
+        import numbers
+
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+            raise SeamirrorError(f"{where} must be an integer, not {value!r}")
+        return int(value)
+    if hint is float:
+        if not _is_number(value):
+            raise SeamirrorError(f"{where} must be a number, not {value!r}")
+        f = float(value)  # type: ignore[arg-type]
+        if not math.isfinite(f):
+            raise SeamirrorError(f"{where} must be finite, not {value!r}")
+        return f
+    if hint is str:
+        if not isinstance(value, str):
+            raise SeamirrorError(f"{where} must be a string, not {value!r}")
+        return value
+    raise TypeError(f"no check for {hint!r}")  # a new field type: teach _checked about it
+
+
+def check_fields(part: object, table: str) -> None:
+    """Type-check and normalise every field of a scene part in place (see ``_checked``)."""
+    hints = typing.get_type_hints(type(part))
+    for f in dataclasses.fields(part):  # type: ignore[arg-type]
+        value = _checked(getattr(part, f.name), hints[f.name], f"[{table}] {f.name}")
+        object.__setattr__(part, f.name, value)
 
 
 def load_scene(path: str | Path) -> Scene:
@@ -152,12 +237,13 @@ def load_scene(path: str | Path) -> Scene:
     import tomllib
 
     p = Path(path)
+    text = read_small_text(p, "scene file", LIMITS.scene_bytes)
     try:
-        data = tomllib.loads(p.read_text())
-    except FileNotFoundError:
-        raise SeamirrorError(f"scene file not found: {str(p)!r}") from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
         raise SeamirrorError(f"scene file {str(p)!r} is not valid TOML: {exc}") from None
+    except RecursionError:
+        raise SeamirrorError(f"scene file {str(p)!r} is nested too deeply") from None
     scene = Scene()
     for table, values in data.items():
         if table not in {f.name for f in dataclasses.fields(Scene)} or not isinstance(values, dict):
@@ -169,6 +255,33 @@ def load_scene(path: str | Path) -> Scene:
                 raise SeamirrorError(f"unknown key {key!r} in [{table}] of {str(p)!r}")
             setattr(part, key, _typed(value, getattr(part, key), f"[{table}] {key}", p))
     return scene.validate()
+
+
+def read_small_text(path: Path, what: str, limit: int) -> str:
+    """The UTF-8 text of a regular file of at most ``limit`` bytes, or a one-line error (a
+    folder, a device like /dev/zero, a huge or binary file are refused before reading them)."""
+    import stat
+
+    try:
+        st = path.stat()
+        if not stat.S_ISREG(st.st_mode):
+            raise SeamirrorError(f"{what} {str(path)!r} is not a regular file")
+        if st.st_size > limit:
+            raise SeamirrorError(f"{what} {str(path)!r} is {st.st_size} bytes, more than "
+                                 f"{limit}")
+        with open(path, "rb") as f:
+            data = f.read(limit + 1)
+    except FileNotFoundError:
+        raise SeamirrorError(f"{what} not found: {str(path)!r}") from None
+    except OSError as exc:
+        raise SeamirrorError(f"cannot read {what} {str(path)!r}: {exc.strerror}") from None
+    if len(data) > limit:
+        raise SeamirrorError(f"{what} {str(path)!r} is more than {limit} bytes")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise SeamirrorError(f"{what} {str(path)!r} is not UTF-8 text: {exc.reason} at byte "
+                             f"{exc.start}") from None
 
 
 def _typed(value, default, where: str, path: Path):

@@ -6,6 +6,7 @@ eye or advancing time never rebuilds the environment map.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import functools
 
@@ -17,7 +18,7 @@ from .errors import SeamirrorError
 from .pipelines import pipeline_class
 from .pipelines.base import Pipeline, SceneInputs
 from .pipelines.classic import unresolved_mss, water_colour  # noqa: F401 - public helpers
-from .scene import Camera, Scene, Sea
+from .scene import Camera, Scene, Sea, check_time
 from .waves.model import WaveModel
 
 
@@ -84,21 +85,31 @@ def sea_mss(sea: Sea) -> float:
 
 
 class Session:
-    """Renders frames of one scene; change ``camera`` or the time freely between frames.
+    """Renders frames of one scene; change the camera or the time freely between frames.
 
     The session owns the scene's shared inputs (polar map, waves, sun) and one pipeline object
     that draws them (``scene.render.pipeline``); :meth:`set_pipeline` swaps the pipeline and
-    keeps the inputs.
+    keeps the inputs. The scene given is copied and validated: later changes to the caller's
+    object do nothing, and :attr:`scene` is a copy too. Changes go through the setters, which
+    validate them: :meth:`move_camera`, :meth:`set_time`, :meth:`set_render`, and
+    :meth:`set_scene` (or ``set_sun``/``set_sky``/``set_sea``), which rebuild what they change.
     """
 
     def __init__(self, scene: Scene, ctx=None):
         from .gl.context import get_context
 
-        self.scene = scene.validate()
+        if not isinstance(scene, Scene):
+            raise SeamirrorError(f"a Session needs a seamirror.Scene, not {scene!r}")
+        self._scene = copy.deepcopy(scene).validate()
         self.ctx = ctx or get_context()
-        self.inputs = build_inputs(self.scene)
-        self.pipeline: Pipeline = pipeline_class(self.scene.render.pipeline)(self.ctx,
-                                                                               self.inputs)
+        self.inputs = build_inputs(self._scene)
+        self.pipeline: Pipeline = pipeline_class(self._scene.render.pipeline)(self.ctx,
+                                                                                self.inputs)
+
+    @property
+    def scene(self) -> Scene:
+        """A copy of the session's scene: change it with the setters, not by assignment."""
+        return copy.deepcopy(self._scene)
 
     @property
     def env(self) -> PolarEnvMap:
@@ -110,7 +121,7 @@ class Session:
 
     @property
     def camera(self) -> Camera:
-        return self.scene.camera
+        return copy.deepcopy(self._scene.camera)
 
     def set_pipeline(self, name: str) -> None:
         """Draw with pipeline ``name`` from now on (the shared inputs are kept)."""
@@ -119,20 +130,65 @@ class Session:
         new = pipeline_class(name)(self.ctx, self.inputs)
         self.pipeline.release()
         self.pipeline = new
-        self.scene = dataclasses.replace(
-            self.scene, render=dataclasses.replace(self.scene.render, pipeline=name))
+        self._scene.render.pipeline = name  # the inputs' scene is this object: they agree
 
     def move_camera(self, **changes) -> None:
         """Change eye, look_at or fov (the image size is fixed for a session)."""
-        cam = dataclasses.replace(self.scene.camera, **changes)
-        if (cam.width, cam.height) != (self.camera.width, self.camera.height):
-            raise ValueError("a session's image size is fixed; start a new session")
+        cam = _replaced(self._scene.camera, changes, "camera")
+        if (cam.width, cam.height) != (self._scene.camera.width, self._scene.camera.height):
+            raise SeamirrorError("a session's image size is fixed; start a new session")
         cam.validate()
-        self.scene = dataclasses.replace(self.scene, camera=cam)
+        self._scene.camera = cam
+
+    def set_time(self, t: float) -> None:
+        """The default time of :meth:`frame`, seconds of wave animation."""
+        self._scene.render.time = check_time(t)
+
+    def set_render(self, **changes) -> None:
+        """Change render settings (debug_view, time, merged, grid, samples, pipeline)."""
+        settings = _replaced(self._scene.render, changes, "render")
+        settings.validate()
+        old = self._scene.render
+        self._scene.render = settings
+        if settings.samples != old.samples:  # the framebuffers depend on it
+            self._rebuild_pipeline(self._scene.render.pipeline)
+        elif settings.pipeline != old.pipeline:
+            self._scene.render.pipeline = old.pipeline
+            self.set_pipeline(settings.pipeline)
+
+    def set_scene(self, scene: Scene) -> None:
+        """Render ``scene`` from now on: its inputs (map, waves) and pipeline are rebuilt (the
+        built-in sky and sea are cached, so an unchanged part costs nothing)."""
+        if not isinstance(scene, Scene):
+            raise SeamirrorError(f"set_scene needs a seamirror.Scene, not {scene!r}")
+        new = copy.deepcopy(scene).validate()
+        inputs = build_inputs(new)
+        pipeline = pipeline_class(new.render.pipeline)(self.ctx, inputs)
+        self.pipeline.release()
+        self._scene, self.inputs, self.pipeline = new, inputs, pipeline
+
+    def set_sun(self, **changes) -> None:
+        self._set_part("sun", changes)
+
+    def set_sky(self, **changes) -> None:
+        self._set_part("sky", changes)
+
+    def set_sea(self, **changes) -> None:
+        self._set_part("sea", changes)
+
+    def _set_part(self, name: str, changes: dict) -> None:
+        scene = copy.deepcopy(self._scene)
+        setattr(scene, name, _replaced(getattr(scene, name), changes, name))
+        self.set_scene(scene)
+
+    def _rebuild_pipeline(self, name: str) -> None:
+        new = pipeline_class(name)(self.ctx, self.inputs)
+        self.pipeline.release()
+        self.pipeline = new
 
     def _view(self, t: float | None, debug_view: str | None) -> tuple[float, str | None]:
-        settings = self.scene.render
-        t = settings.time if t is None else t
+        settings = self._scene.render
+        t = settings.time if t is None else check_time(t)
         view = debug_view if debug_view is not None else settings.debug_view
         if view is not None and view not in self.pipeline.debug_views:
             raise SeamirrorError(f"the {self.pipeline.name} pipeline's debug views are "
@@ -145,13 +201,13 @@ class Session:
 
         ``options`` go to the pipeline (classic: ``last_pass``, ``sky``, ``merged``)."""
         t, view = self._view(t, debug_view)
-        return self.pipeline.draw(self.camera, t, view, **options)
+        return self.pipeline.draw(self._scene.camera, t, view, **options)
 
     def frame_linear(self, t: float | None = None, *,
                      debug_view: str | None = None) -> np.ndarray:
         """(H, W, 3) float32 linear radiance before exposure and tone mapping (HDR pipelines)."""
         t, view = self._view(t, debug_view)
-        return self.pipeline.draw_linear(self.camera, t, view)
+        return self.pipeline.draw_linear(self._scene.camera, t, view)
 
     def close(self) -> None:
         self.pipeline.release()
@@ -163,7 +219,17 @@ class Session:
         self.close()
 
 
+def _replaced(part, changes: dict, name: str):
+    """``dataclasses.replace`` with an unknown field a one-line error, not a TypeError."""
+    names = {f.name for f in dataclasses.fields(part)}
+    unknown = sorted(set(changes) - names)
+    if unknown:
+        raise SeamirrorError(f"{name} has no field {unknown[0]!r} (fields: "
+                             f"{', '.join(sorted(names))})")
+    return dataclasses.replace(part, **changes)
+
+
 def render(scene: Scene | None = None) -> np.ndarray:
     """Render one still: an (H, W, 3) uint8 array (sRGB-looking display values, row 0 on top)."""
-    with Session(scene if scene is not None else Scene()) as session:
+    with Session(scene if scene is not None else Scene()) as session:  # copies and validates
         return np.ascontiguousarray(session.frame()[..., :3])

@@ -42,6 +42,10 @@ def main(argv: list[str] | None = None) -> int:
     except SeamirrorError as exc:
         print(f"seamirror {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # an I/O failure no check foresaw: still one line, not a traceback
+        where = f": {exc.filename!r}" if exc.filename else ""
+        print(f"seamirror {args.command}: error: {exc.strerror or exc}{where}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

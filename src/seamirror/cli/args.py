@@ -7,6 +7,8 @@ import math
 from collections.abc import Callable
 from datetime import UTC, datetime
 
+from ..constants import LIMITS
+
 
 def _fail(msg: str) -> argparse.ArgumentTypeError:
     return argparse.ArgumentTypeError(msg)
@@ -19,6 +21,14 @@ def finite(text: str) -> float:
         raise _fail(f"not a number: {text!r}") from None
     if not math.isfinite(value):
         raise _fail(f"must be finite, not {text!r}")
+    return value
+
+
+def seconds(text: str) -> float:
+    """Seconds of wave animation: finite and within LIMITS.time_s."""
+    value = finite(text)
+    if abs(value) > LIMITS.time_s:
+        raise _fail(f"must be within +-{LIMITS.time_s:g} s, not {text!r}")
     return value
 
 
@@ -67,6 +77,8 @@ def vec3(text: str) -> tuple[float, float, float]:
         raise _fail(f"must be three numbers X,Y,Z, not {text!r}") from None
     if not all(math.isfinite(v) for v in values):
         raise _fail(f"must be finite, not {text!r}")
+    if not all(abs(v) <= LIMITS.coordinate_m for v in values):
+        raise _fail(f"must be within {LIMITS.coordinate_m:g} m of the origin, not {text!r}")
     return values  # type: ignore[return-value]
 
 
@@ -75,8 +87,9 @@ def size(text: str) -> tuple[int, int]:
         w, h = (int(p) for p in text.lower().split("x"))
     except ValueError:
         raise _fail(f"must be WxH with both > 0, not {text!r}") from None
-    if w <= 0 or h <= 0 or w > 16384 or h > 16384:
-        raise _fail(f"must be WxH with both in 1..16384, not {text!r}")
+    edge = LIMITS.image_edge
+    if w <= 0 or h <= 0 or w > edge or h > edge:
+        raise _fail(f"must be WxH with both in 1..{edge}, not {text!r}")
     return w, h
 
 
@@ -88,4 +101,7 @@ def utc_datetime(text: str) -> datetime:
         raise _fail(f"must be an ISO-8601 time like 2026-06-21T12:00:00Z, not {text!r}") from None
     if when.tzinfo is None:
         raise _fail(f"needs a time zone (Z for UTC), not {text!r}")
-    return when.astimezone(UTC)
+    try:
+        return when.astimezone(UTC)
+    except OverflowError:  # 0001-01-01T00:00+01:00 is before year 1 in UTC
+        raise _fail(f"is outside years 1..9999 in UTC: {text!r}") from None

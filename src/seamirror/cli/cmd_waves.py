@@ -20,7 +20,7 @@ import numpy as np
 
 from ..errors import SeamirrorError
 from ..output import atomic_folder, write_exr
-from ..scene import Sea
+from ..scene import Sea, check_time
 from ..waves.ocean import OceanWaves
 from . import args as A
 from .options import output_folder
@@ -39,17 +39,18 @@ def add_parser(sub) -> None:
     p.add_argument("--wind-direction", type=A.finite, default=Sea.wind_direction_deg,
                    help="where the wind blows FROM, degrees clockwise from north "
                         "(default %(default)s); waves travel the opposite way")
-    p.add_argument("--tile", type=A.ranged(0.0, 1e5, open_lo=True), default=64.0,
-                   help="edge of the exported tile, metres (default %(default)s)")
+    p.add_argument("--tile", type=A.ranged(0.01, 1e5), default=64.0,
+                   help="edge of the exported tile, metres, 0.01..1e5 (default %(default)s)")
     p.add_argument("--size", type=A.positive_int, default=256,
                    help=f"samples per tile edge, a power of two in {MIN_SIZE}..{MAX_SIZE} "
                         "(default %(default)s)")
-    p.add_argument("--time", type=A.finite, default=0.0,
+    p.add_argument("--time", type=A.seconds, default=0.0,
                    help="time of the first frame, seconds (default %(default)s)")
     p.add_argument("--frames", type=A.positive_int, default=1,
                    help="number of frames (default %(default)s)")
-    p.add_argument("--fps", type=A.ranged(0.0, 1e4, open_lo=True), default=30.0,
-                   help="frames per second: frame i is at time + i/fps (default %(default)s)")
+    p.add_argument("--fps", type=A.ranged(1e-3, 1e4), default=30.0,
+                   help="frames per second, 0.001..1e4: frame i is at time + i/fps "
+                        "(default %(default)s)")
     p.add_argument("--period", type=A.ranged(0.0, 1e6, open_lo=True), default=None,
                    help="loop period, seconds: frequencies are quantised to multiples of "
                         "2 pi/period so the sea at time + period equals the sea at time")
@@ -73,6 +74,7 @@ def run(args: argparse.Namespace) -> int:
     sea.validate()
     model = OceanWaves.from_sea(sea, period=args.period, fetch_km=args.fetch)
     times = [args.time + i / args.fps for i in range(args.frames)]
+    check_time(times[-1], "the last frame's time (--time + (--frames - 1) / --fps)")
     band = model.full_tile_band(args.tile, n)
     summary = {
         "wind_speed": args.wind, "wind_direction_deg": args.wind_direction,

@@ -6,6 +6,7 @@ import argparse
 import dataclasses
 from datetime import datetime
 
+from ..constants import LIMITS
 from ..scene import DEBUG_VIEWS, PIPELINES, Scene, Sun, load_scene
 from . import args as a
 from .options import add_sun_options, sun_from_args
@@ -14,9 +15,11 @@ from .options import add_sun_options, sun_from_args
 def time_or_date(text: str) -> float | datetime:
     """``--time``: seconds of wave animation, or an ISO-8601 UTC instant that places the sun."""
     try:
-        return a.finite(text)
-    except argparse.ArgumentTypeError:
+        float(text)
+    except ValueError:
         pass
+    else:
+        return a.seconds(text)
     try:
         when = datetime.fromisoformat(text.strip())
     except ValueError:
@@ -39,7 +42,7 @@ def add_scene_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--look-at", type=a.vec3, metavar="X,Y,Z",
                    help="point the camera looks at (default "
                    f"{','.join(map(str, d.camera.look_at))})")
-    p.add_argument("--fov", type=a.ranged(0, 180, open_lo=True, open_hi=True), metavar="DEG",
+    p.add_argument("--fov", type=a.ranged(LIMITS.fov_min_deg, 180, open_hi=True), metavar="DEG",
                    help=f"vertical field of view in degrees (default {d.camera.fov_deg:g})")
     p.add_argument("--time", type=time_or_date, metavar="SECONDS|UTC",
                    help="seconds of wave animation (default 0), or an ISO-8601 UTC time that "

@@ -8,6 +8,7 @@ one rendered.
 from __future__ import annotations
 
 import os
+import re
 
 import moderngl
 
@@ -16,6 +17,7 @@ from ..errors import SeamirrorError
 _CONTEXT: moderngl.Context | None = None
 _DEVICE_INDEX: int | None = None
 MAX_DEVICES = 8  # EGL devices tried before giving up
+INSTALL_HINT = "apt-get install libegl1 libgl1-mesa-dri"
 
 
 def _create(index: int | None) -> moderngl.Context:
@@ -30,16 +32,31 @@ def get_context() -> moderngl.Context:
     global _CONTEXT, _DEVICE_INDEX
     if _CONTEXT is not None:
         return _CONTEXT
-    pinned = os.environ.get("GLCONTEXT_DEVICE_INDEX")
-    candidates = [int(pinned)] if pinned not in (None, "") else [None, *range(1, MAX_DEVICES)]
-    errors = []
-    for index in candidates:
+    pinned = os.environ.get("GLCONTEXT_DEVICE_INDEX", "").strip()
+    if pinned and not (pinned.isdigit() and int(pinned) < 1024):
+        raise SeamirrorError(f"GLCONTEXT_DEVICE_INDEX must be an EGL device number like 0, "
+                             f"not {pinned!r}")
+    errors: list[str] = []
+    # the pinned device, or the default one and then the others EGL says exist
+    candidates: list[int | None] = [int(pinned)] if pinned else [None]
+    i = 0
+    while i < len(candidates):
+        index = candidates[i]
+        i += 1
         try:
             _CONTEXT, _DEVICE_INDEX = _create(index), (index or 0)
             return _CONTEXT
         except Exception as exc:  # noqa: BLE001 - every failure is reported together below
-            errors.append(f"device {index or 0}: {exc}")
-    raise SeamirrorError("no EGL device gave an OpenGL 3.3 context (" + "; ".join(errors) + ")")
+            reason = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+            if reason not in errors:
+                errors.append(reason)
+            if index is None and not pinned:
+                found = re.search(r"found (\d+) devices?", reason)
+                count = int(found.group(1)) if found else MAX_DEVICES
+                candidates += list(range(1, min(count, MAX_DEVICES)))
+    raise SeamirrorError(
+        f"no OpenGL 3.3 context through EGL ({'; '.join(errors)}): seamirror needs an EGL "
+        f"driver, Mesa's software one where there is no GPU (Debian/Ubuntu: {INSTALL_HINT})")
 
 
 def release_framebuffer(fbo: moderngl.Framebuffer) -> None:

@@ -1,4 +1,4 @@
-"""Reading equirectangular HDR panoramas (.hdr, .exr, any float image OpenImageIO reads).
+"""Reading equirectangular HDR panoramas (.hdr, .exr, the formats of ``imagefile.FORMATS``).
 
 Checked on the way in: 2:1, R, G, B found by channel name, finite and non-negative radiance.
 The layout convention is in ``hdri``'s docstring.
@@ -15,30 +15,14 @@ from ..errors import SeamirrorError
 
 def read_panorama(path: str | Path) -> np.ndarray:
     """The panorama as float32 (H, W, 3) linear RGB, checked: 2:1, finite, non-negative."""
-    import OpenImageIO as oiio
+    from ..imagefile import read_float
 
     p = Path(path)
-    if not p.is_file():
-        raise SeamirrorError(f"panorama file not found: {str(p)!r}")
-    inp = oiio.ImageInput.open(str(p))
-    if inp is None:
-        reason = oiio.geterror().strip().splitlines()
-        raise SeamirrorError(f"cannot read panorama {str(p)!r}: "
-                             f"{reason[0] if reason else 'unknown format'}")
-    try:
-        spec = inp.spec()
-        names = [str(n) for n in spec.channelnames]
-        data = inp.read_image(format="float")
-        err = inp.geterror().strip()
-    finally:
-        inp.close()
-    if not isinstance(data, np.ndarray) or data.size == 0:
-        reason = err.splitlines()[0] if err else "corrupt file"
-        raise SeamirrorError(f"cannot read panorama {str(p)!r}: {reason}")
-    data = data.reshape(spec.height, spec.width, spec.nchannels)
-    if spec.width != 2 * spec.height or spec.height < 4:
+    data, names, _ = read_float(p, "panorama")
+    height, width = data.shape[:2]
+    if width != 2 * height or height < 4:
         raise SeamirrorError(f"panorama {str(p)!r} must be 2:1 equirectangular (width = 2 x "
-                             f"height), not {spec.width}x{spec.height}")
+                             f"height), not {width}x{height}")
     idx = rgb_channels(names)
     # a view when R, G, B come first (the common case): copying 100 MB costs as much as reading
     rgb = data[..., :3] if idx == [0, 1, 2] else data[..., idx]

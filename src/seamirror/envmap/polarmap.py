@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..constants import POLAR
+from ..constants import LIMITS, POLAR
 from ..errors import SeamirrorError
 
 SUN_ATTRIBUTE = "seamirror:sun_direction"  # EXR metadata: "x y z" of the map's sun
@@ -40,33 +40,20 @@ def _check_map_array(data: np.ndarray, path: Path) -> None:
         raise SeamirrorError(f"environment map {str(path)!r} is too small: {data.shape[0]} px")
 
 
-def read_image(path: str | Path, attributes: dict | None = None) -> np.ndarray:
-    """Read any image OpenImageIO knows as float32 (H, W, C), row 0 at the top.
+def read_image(path: str | Path, attributes: dict | None = None,
+               max_pixels: int = LIMITS.input_pixels) -> np.ndarray:
+    """Read an image file (``imagefile.FORMATS``) as float32 (H, W, C), row 0 at the top.
 
     8-bit files come back as 0..1 values of the stored code (no colour-space conversion).
     ``attributes``, if given, receives the file's string metadata.
     """
-    import OpenImageIO as oiio
+    from ..imagefile import read_float
 
+    # a classic map's alpha is the sun, not coverage: never premultiplied
+    data, _, meta = read_float(path, "image", {"oiio:UnassociatedAlpha": 1}, max_pixels)
+    if attributes is not None:
+        attributes.update({k: v for k, v in meta.items() if isinstance(v, str)})
     p = Path(path)
-    if not p.is_file():
-        raise SeamirrorError(f"image file not found: {str(p)!r}")
-    config = oiio.ImageSpec()
-    config.attribute("oiio:UnassociatedAlpha", 1)  # a classic map's alpha is the sun, not coverage
-    inp = oiio.ImageInput.open(str(p), config)
-    if inp is None:
-        reason = oiio.geterror().strip() or "unknown format"
-        raise SeamirrorError(f"cannot read image {str(p)!r}: {reason}")
-    try:
-        if attributes is not None:
-            attributes.update({a.name: a.value for a in inp.spec().extra_attribs
-                               if isinstance(a.value, str)})
-        data = inp.read_image(format="float")
-        err = inp.geterror()
-    finally:
-        inp.close()
-    if data is None or not isinstance(data, np.ndarray) or data.size == 0:
-        raise SeamirrorError(f"cannot read image {str(p)!r}: {err.strip() or 'corrupt file'}")
     if data.ndim == 2:
         data = data[:, :, None]
     if not np.all(np.isfinite(data)):
@@ -82,7 +69,7 @@ def load_polar_map(path: str | Path) -> PolarEnvMap:
     """
     p = Path(path)
     meta: dict = {}
-    data = read_image(p, meta)
+    data = read_image(p, meta, max_pixels=LIMITS.map_size_max**2)
     if data.shape[2] == 1:
         data = np.repeat(data, 3, axis=2)
     _check_map_array(data, p)
@@ -109,7 +96,10 @@ def _sun_of(radiance: np.ndarray, meta: dict, path: Path) -> np.ndarray | None:
         d = np.array([float(c) for c in meta[SUN_ATTRIBUTE].split()])
     except ValueError:
         d = np.zeros(0)
-    if d.shape != (3,) or not np.all(np.isfinite(d)) or np.linalg.norm(d) == 0:
+    # envmap writes a unit vector to 9 decimals; anything else is a broken or foreign file
+    if d.shape != (3,) or not np.all(np.abs(d) <= 1.0 + 1e-6) \
+            or abs(float(np.linalg.norm(d)) - 1.0) > 1e-3:
         raise SeamirrorError(
-            f"environment map {str(path)!r} has a bad {SUN_ATTRIBUTE}: {meta[SUN_ATTRIBUTE]!r}")
+            f"environment map {str(path)!r} has a bad {SUN_ATTRIBUTE} (not a unit vector "
+            f"x y z): {meta[SUN_ATTRIBUTE]!r}")
     return d / np.linalg.norm(d)

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import SeamirrorError
 from . import args as a
-from .options import add_sun_options, check_output, sun_from_args
+from .options import add_sun_options, check_output, refuse_overwriting_inputs, sun_from_args
 
 
 def add_parser(sub) -> None:
@@ -56,6 +56,7 @@ def run(ns: argparse.Namespace) -> int:
     d = Scene()
     out = check_output(ns.output, (".exr", ".png"), "output")
     preview = check_output(ns.preview, (".png",), "preview") if ns.preview else None
+    refuse_overwriting_inputs([out] + ([preview] if preview else []), {"from": ns.panorama})
     size = build.check_size(ns.size)
     mss = _mss(ns) if out.suffix.lower() == ".png" else None  # checked before any work
     sun = sun_from_args(ns)

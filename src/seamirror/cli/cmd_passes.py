@@ -8,7 +8,7 @@ import numpy as np
 
 from ..errors import SeamirrorError
 from ..output import atomic_folder, write_png
-from .options import output_folder
+from .options import output_folder, refuse_overwriting_inputs
 from .scene_args import add_scene_options, scene_from_args
 
 SHEET = "passes_sheet.png"
@@ -59,6 +59,8 @@ def run(ns: argparse.Namespace) -> int:
 
     out = output_folder(ns.output)
     scene = scene_from_args(ns)
+    refuse_overwriting_inputs([out / f"{s[0]}.png" for s in STEPS] + [out / SHEET],
+                              {"scene": ns.scene, "env": scene.sky.env_path})
     if scene.render.debug_view:
         raise SeamirrorError(
             f"passes shows the real passes, not --debug-view {scene.render.debug_view!r}")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from ..output import write_png
-from .options import check_output
+from .options import check_output, refuse_overwriting_inputs
 from .scene_args import add_scene_options, scene_from_args
 
 
@@ -22,7 +22,9 @@ def run(ns: argparse.Namespace) -> int:
     from ..session import render
 
     out = check_output(ns.output, (".png",))
-    image = render(scene_from_args(ns))
+    scene = scene_from_args(ns)
+    refuse_overwriting_inputs([out], {"scene": ns.scene, "env": scene.sky.env_path})
+    image = render(scene)
     write_png(out, image)
     print(f"wrote {out} ({image.shape[1]}x{image.shape[0]})")
     return 0

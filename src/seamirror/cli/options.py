@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 from datetime import datetime
 from pathlib import Path
 
@@ -67,8 +68,31 @@ def output_folder(path: str) -> Path:
 
 
 def make_folder(out: Path) -> Path:
+    """Create ``out`` (prefer ``output.atomic_folder``, which makes a set appear whole)."""
     out.mkdir(exist_ok=True)
     return out
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    try:
+        return a.exists() and b.exists() and os.path.samefile(a, b) or \
+            a.resolve() == b.resolve()
+    except OSError:
+        return False
+
+
+def refuse_overwriting_inputs(outputs: list[Path], inputs: dict[str, str | None]) -> None:
+    """Refuse, before any work, to write an output over one of the inputs (or over another
+    output): the input would be destroyed by its own result."""
+    named = [(f"--{k.replace('_', '-')}", Path(v)) for k, v in inputs.items() if v]
+    for i, out in enumerate(outputs):
+        for flag, src in named:
+            if _same_file(out, src):
+                raise SeamirrorError(f"output {str(out)!r} is the input {flag} {str(src)!r}; "
+                                     "write somewhere else")
+        for other in outputs[i + 1:]:
+            if _same_file(out, other):
+                raise SeamirrorError(f"two outputs are the same file: {str(out)!r}")
 
 
 def check_output(path: str, suffixes: tuple[str, ...], what: str = "output") -> Path:

@@ -60,10 +60,16 @@ def get_context() -> moderngl.Context:
 
 
 def release_framebuffer(fbo: moderngl.Framebuffer) -> None:
-    """Release ``fbo`` after binding the default one: moderngl re-binds the framebuffer that was
-    current when it creates the next one, and a released name there is GL_INVALID_OPERATION."""
+    """Release ``fbo`` and its attachments (renderbuffers or textures made for it: releasing
+    only the framebuffer leaks their memory) after binding the default framebuffer: moderngl
+    re-binds the framebuffer that was current when it creates the next one, and a released name
+    there is GL_INVALID_OPERATION."""
+    attachments = [*fbo.color_attachments, fbo.depth_attachment]
     fbo.ctx.detect_framebuffer(0).use()
     fbo.release()
+    for obj in attachments:
+        if obj is not None:
+            obj.release()
 
 
 def describe() -> dict:

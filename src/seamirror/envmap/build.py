@@ -122,7 +122,7 @@ def panorama_map(path: str | Path | np.ndarray, size: int = POLAR.size, rotate_d
     if not math.isfinite(rotate_deg):
         raise SeamirrorError(f"rotation must be finite, not {rotate_deg!r}")
     pano = path if isinstance(path, np.ndarray) else hdri.read_panorama(path)
-    rad = hdri.resample(pano, n, k, rotate_deg)
+    rad = hdri.resample(pano, n, k, rotate_deg, mirror_ground=True)  # no ground in the band
     dirs = mapping.texel_directions(n, k)
     sun = hdri.find_sun(pano, rotate_deg)
     # with a sun in the panorama, the band mirrors the sky up to its 99th percentile luminance

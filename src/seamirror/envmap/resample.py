@@ -8,6 +8,15 @@ texel, toward the poles pixels of a row are merged up to the equator's width, an
 map are skipped. Where pixels are coarser than texels (magnification) the mean blends into a
 bilinear lookup that wraps u (no seam at the panorama's edge) and meets the pole's mean above
 the first row (no hole at the zenith).
+
+The horizon is a wall: the sky above it and the ground below never mix. Pyramid levels only
+pair rows on the same side of it, the sky's pixels and the ground's are splatted into separate
+grids (a texel above the horizon is the mean of the sky pixels in its footprint alone,
+renormalised, a texel below of the ground's), and the bilinear lookup clamps at the last row
+of its own side. Otherwise a tent footprint or a row pair straddling the horizon pulls a
+usually much darker, noisier ground into the sky texels there: a dotted dark line above the
+sea. ``mirror_ground`` fills the lower hemisphere with the mirrored sky instead of the ground
+(for maps whose band below is built from the sky anyway).
 """
 
 from __future__ import annotations
@@ -41,14 +50,33 @@ def downsample(pano: np.ndarray) -> np.ndarray:
 def pyramid_level(pano: np.ndarray, n: int, k: float) -> np.ndarray:
     """Halve the panorama while its pixels stay under half a polar texel; then its rows alone,
     once, if they stay under one texel (at the horizon texels are 1.6x longer radially than
-    tangentially, so rows may be coarser than columns)."""
+    tangentially, so rows may be coarser than columns).
+
+    Rows are halved only while their count is a multiple of 4: then each hemisphere has an
+    even count and no row pair straddles the horizon."""
     texel = 1.0 / (n * k)  # radians per texel, radially
-    while pano.shape[0] % 2 == 0 and pano.shape[1] % 2 == 0 and pano.shape[0] >= 8 \
+    while pano.shape[0] % 4 == 0 and pano.shape[1] % 2 == 0 and pano.shape[0] >= 8 \
             and 2 * math.pi / pano.shape[0] <= 0.5 * texel:
         pano = downsample(pano)
-    if pano.shape[0] % 2 == 0 and pano.shape[0] >= 8 and 2 * math.pi / pano.shape[0] <= texel:
+    if pano.shape[0] % 4 == 0 and pano.shape[0] >= 8 and 2 * math.pi / pano.shape[0] <= texel:
         pano = halve_rows(pano)
     return pano
+
+
+def hemisphere_rows(h: int) -> tuple[int, int]:
+    """(end of the sky rows, start of the ground rows): rows [0, a) lie above the horizon,
+    [b, h) below; with an odd h the middle row straddles it and belongs to neither."""
+    return h // 2, (h + 1) // 2
+
+
+def source_rows(h: int, mirror_ground: bool) -> np.ndarray:
+    """The panorama row each row's radiance is read from: itself, or with ``mirror_ground``
+    the sky row mirrored about the horizon for each ground row."""
+    rows = np.arange(h)
+    if mirror_ground:
+        below = rows >= hemisphere_rows(h)[1]
+        rows[below] = h - 1 - rows[below]
+    return rows
 
 
 def row_bands(h: int, w: int, n: int, k: float) -> list[tuple[int, int, int]]:
@@ -112,29 +140,36 @@ def _tent_decimate(grid: np.ndarray, axis: int, n: int) -> np.ndarray:
     return out
 
 
-def splat(pano: np.ndarray, n: int, k: float,
-          rotate_deg: float) -> tuple[np.ndarray, np.ndarray]:
-    """Area-weighted splat of every pixel: sums (n*n, 3) and weights (n*n,) per texel.
+def splat(pano: np.ndarray, n: int, k: float, rotate_deg: float,
+          mirror_ground: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Area-weighted splat of every pixel, each hemisphere on its own: sums (2, n*n, 3) and
+    weights (2, n*n) per texel, [0] of the pixels above the horizon, [1] of those below.
 
     Each pixel's radiance times solid angle is binned into a grid of half texels, which is
     then filtered with a tent of one texel radius and decimated to texels: a tent splat at
     4 bincounts per batch instead of 16. Out-of-map pixels fall in a border that is dropped.
+    The two hemispheres are two grids side by side in the same bincounts (no extra pass).
     """
     h, w, _ = pano.shape
     m = 2 * n + 4  # half-texel cells, with 2 border cells each side
-    grid = np.zeros((4, m * m))  # R, G, B sums and the weight
+    grid = np.zeros((4, 2 * m * m))  # R, G, B sums and the weight; sky grid, then ground grid
+    sky_end, ground_start = hemisphere_rows(h)
+    src = source_rows(h, mirror_ground)
     batch: list[tuple[np.ndarray, np.ndarray]] = []
 
     def flush() -> None:
         idx, vals = np.concatenate([b[0] for b in batch]), np.hstack([b[1] for b in batch])
         batch.clear()
         for q in range(4):
-            grid[q] += np.bincount(idx, vals[q], minlength=m * m)
+            grid[q] += np.bincount(idx, vals[q], minlength=2 * m * m)
 
     size = 0
     for j0, j1, f in row_bands(h, w, n, k):
         x, y, omega = band_geometry(h, w, j0, j1, f, n, k, rotate_deg)
-        px = pano[j0:j1]
+        rows = np.arange(j0, j1)
+        omega = omega * ((rows < sky_end) | (rows >= ground_start))  # a straddling row: none
+        grid_of_row = np.where(rows >= ground_start, m * m, 0)[:, None]
+        px = pano[j0:j1] if not mirror_ground or j1 <= ground_start else pano[src[j0:j1]]
         if f > 1:
             px = px.reshape(j1 - j0, w // f, f, 3).mean(axis=2)
         vals = np.empty((4, px.shape[0] * px.shape[1]))  # R, G, B times omega, and omega
@@ -142,48 +177,69 @@ def splat(pano: np.ndarray, n: int, k: float,
         vals[:3] = px.reshape(-1, 3).T * vals[3]
         cx = np.clip(np.floor(2.0 * x), -2, 2 * n + 1).astype(np.intp) + 2
         cy = np.clip(np.floor(2.0 * y), -2, 2 * n + 1).astype(np.intp) + 2
-        batch.append(((cy * m + cx).reshape(-1), vals))
+        batch.append(((cy * m + cx + grid_of_row).reshape(-1), vals))
         size += vals.shape[1]
         if size >= PIXELS_PER_BATCH:
             flush()
             size = 0
     if batch:
         flush()
-    g = grid.reshape(4, m, m).astype(np.float32)  # sums are done: float32 is ample to filter
-    tex = _tent_decimate(_tent_decimate(g, 1, n), 2, n).reshape(4, n * n)
-    return tex[:3].T, tex[3]
+    g = grid.reshape(4, 2, m, m).astype(np.float32)  # sums are done: float32 is ample
+    tex = _tent_decimate(_tent_decimate(g, 2, n), 3, n).reshape(4, 2, n * n)
+    return np.moveaxis(tex[:3], 0, -1), tex[3]
 
 
-def bilinear_lookup(pano: np.ndarray, dirs: np.ndarray, rotate_deg: float) -> np.ndarray:
+def bilinear_lookup(pano: np.ndarray, dirs: np.ndarray, rotate_deg: float,
+                    mirror_ground: bool = False) -> np.ndarray:
     """Bilinear panorama radiance in directions (..., 3).
 
     u wraps (no seam); above the first row's centre it blends into the pole's value (the
-    mean of that row, weighted alike by symmetry), so the zenith is no hole or smear.
+    mean of that row, weighted alike by symmetry), so the zenith is no hole or smear. Rows
+    are clamped to the direction's own side of the horizon (see the module docstring);
+    ``mirror_ground`` looks a direction below the horizon up at its mirror image above.
     """
     h, w, _ = pano.shape
     padded = np.concatenate([pano[:1].mean(axis=1, keepdims=True).repeat(w, axis=1), pano,
                              pano[-1:].mean(axis=1, keepdims=True).repeat(w, axis=1)])
+    if mirror_ground:
+        dirs = np.array(dirs, dtype=np.float64)
+        dirs[..., 2] = np.abs(dirs[..., 2])
     az, el = mapping.azimuth_elevation(dirs)
     x = (((az - rotate_deg) / 360.0 + 0.5) % 1.0) * w - 0.5
     y = (90.0 - el) / 180.0 * h - 0.5  # -0.5 at the zenith, h - 0.5 at the nadir
     # padded rows: 0 = pole (half a row from row 0), 1..h = the rows, h + 1 = other pole
     y = np.where(y < 0, 2 * (y + 0.5), np.where(y > h - 1, h + 2 * (y - h + 1), y + 1))
-    y = np.clip(y, 0.0, h + 1.0)
-    x0, y0 = np.floor(x).astype(np.intp), np.minimum(np.floor(y).astype(np.intp), h)
+    # Each side of the horizon reads only its own rows: between its last row's centre and the
+    # horizon (half a row) it extrapolates from its last two rows, within a factor 2 of the
+    # last row's value (a bright row above a dark one cannot drive it negative).
+    sky_end, ground_start = hemisphere_rows(h)  # padded: sky rows 1..sky_end, ground below
+    upper = el >= 0
+    y = np.clip(y, np.where(upper, 0.0, ground_start + 0.5), np.where(upper, sky_end + 0.5,
+                                                                      h + 1.0))
+    y0 = np.floor(y).astype(np.intp)
+    y0 = np.where(upper, np.minimum(y0, sky_end - 1), np.clip(y0, ground_start + 1, h))
+    x0 = np.floor(x).astype(np.intp)
     fx, fy = (x - x0)[..., None], (y - y0)[..., None]
     x0, x1 = x0 % w, (x0 + 1) % w
     top = padded[y0, x0] * (1 - fx) + padded[y0, x1] * fx
     bot = padded[y0 + 1, x0] * (1 - fx) + padded[y0 + 1, x1] * fx
-    return (top * (1 - fy) + bot * fy).astype(np.float32)
+    value = top * (1 - fy) + bot * fy
+    last = np.where(fy > 1, bot, top)  # the row nearest the horizon, where extrapolating
+    value = np.where((fy > 1) | (fy < 0), np.clip(value, 0.5 * last, 2.0 * last), value)
+    return value.astype(np.float32)
 
 
-def resample(pano: np.ndarray, n: int, k: float = POLAR.k, rotate_deg: float = 0.0) -> np.ndarray:
-    """The polar map (n, n, 3) float32 of a validated panorama (see the module docstring)."""
+def resample(pano: np.ndarray, n: int, k: float = POLAR.k, rotate_deg: float = 0.0,
+             mirror_ground: bool = False) -> np.ndarray:
+    """The polar map (n, n, 3) float32 of a validated panorama (see the module docstring);
+    ``mirror_ground``: the lower hemisphere holds the mirrored sky, not the ground."""
     pano = pyramid_level(pano, n, k)
     h, w, _ = pano.shape
-    acc, wsum = splat(pano, n, k, rotate_deg)
-    mean = (acc / np.maximum(wsum, 1e-30)[:, None]).reshape(n, n, 3)
     dirs = mapping.texel_directions(n, k)
+    acc2, wsum2 = splat(pano, n, k, rotate_deg, mirror_ground)
+    below = (dirs[..., 2] < 0).reshape(-1)  # each texel takes its own hemisphere's splat
+    acc, wsum = np.where(below[:, None], acc2[1], acc2[0]), np.where(below, wsum2[1], wsum2[0])
+    mean = (acc / np.maximum(wsum, 1e-30)[:, None]).reshape(n, n, 3)
     # pixels per texel along each axis (rows radially; columns, merged toward the poles to at
     # most 2 pi / w, tangentially): the tent mean alone from 1, bilinear alone at 0.5 or less
     theta = np.arccos(np.clip(dirs[..., 2], -1.0, 1.0))
@@ -195,5 +251,6 @@ def resample(pano: np.ndarray, n: int, k: float = POLAR.k, rotate_deg: float = 0
     out = mean * blend[..., None]
     if np.any(blend < 1.0):
         todo = blend < 1.0
-        out[todo] += (1.0 - blend[todo])[:, None] * bilinear_lookup(pano, dirs[todo], rotate_deg)
+        out[todo] += (1.0 - blend[todo])[:, None] * bilinear_lookup(pano, dirs[todo], rotate_deg,
+                                                                    mirror_ground)
     return out.astype(np.float32)

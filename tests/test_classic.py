@@ -71,14 +71,15 @@ def test_sky_view_puts_the_sun_where_the_camera_sees_it(ctx, tmp_path):
     cam = Camera(eye=(0, 0, 5.0), look_at=(100.0, 0.0, 5.0 + 100 * np.tan(np.radians(8))),
                  fov_deg=40, width=W, height=H)
     sky = tmp_path / "east.exr"
-    write_exr(sky, sky_map(90.0, 8.0, size=512).radiance)  # the disc is in this map's texels
+    # the disc is in this map's texels: loading takes it out, the sky pass draws it
+    write_exr(sky, sky_map(90.0, 8.0, size=512).radiance)
     sc = Scene(camera=cam, sea=Sea(calm=True))
     sc.sun.azimuth_deg, sc.sun.elevation_deg = 90.0, 8.0
     looked_up = Session(dataclasses.replace(sc, sky=dataclasses.replace(sc.sky,
                                                                         env_path=str(sky))), ctx)
     built_in = Session(sc, ctx)  # draws the disc analytically instead
     try:
-        views = [looked_up.frame(debug_view="env"), built_in.frame()]
+        views = [looked_up.frame(), built_in.frame()]
     finally:
         looked_up.close()
         built_in.close()

@@ -73,7 +73,8 @@ def build_inputs(scene: Scene) -> SceneInputs:
     env = build_environment(scene)
     return SceneInputs(scene=scene, env=env, waves=build_waves(scene),
                        sun_direction=env.sun_direction,
-                       sun_disc=not scene.sky.env_path and env.sun_direction is not None,
+                       # the built-in sky, and an HDR map whose sun was taken out of its texels
+                       sun_disc=env.sun_radiance is not None and env.sun_direction is not None,
                        sun_radiance=env.sun_radiance,
                        exposure=scene.sky.exposure)
 

@@ -28,7 +28,9 @@ def add_parser(sub) -> None:
     add_sun_options(p)
     p.add_argument("--from", dest="panorama", metavar="PANORAMA",
                    help="resample this equirectangular HDRI (.hdr, .exr; 2:1, centre column "
-                   "north) instead of the sky model; its brightest spot becomes the sun")
+                   "north) instead of the sky model; its sun (the brightest compact spot) is "
+                   "taken out and written back as a round 0.533 deg disc of the same energy "
+                   "(with --sun-*: at that direction)")
     p.add_argument("--rotate", type=a.finite, metavar="DEG",
                    help="with --from: turn the panorama about the vertical, clockwise (default 0)")
     p.add_argument("--exposure", type=a.ranged(0, 1e6, open_lo=True), default=1.0,
@@ -48,8 +50,9 @@ def add_parser(sub) -> None:
 
 def run(ns: argparse.Namespace) -> int:
     from ..envmap import build, mapping
-    from ..envmap.polarmap import SUN_ATTRIBUTE
+    from ..envmap.polarmap import SUN_ATTRIBUTE, SUN_RADIANCE_ATTRIBUTE
     from ..envmap.preetham import check_turbidity
+    from ..envmap.sunextract import with_disc
     from ..output import write_exr, write_png
     from ..scene import Scene
 
@@ -70,24 +73,30 @@ def run(ns: argparse.Namespace) -> int:
         _progress(f"resampling {ns.panorama} ({pano.shape[1]}x{pano.shape[0]}) into a "
                   f"{size}x{size} polar map")
         env = build.panorama_map(pano, size, ns.rotate or 0.0, below=d.sky)
-        if sun is not None:  # an explicit sun overrides the detected one
+        if sun is not None:  # an explicit sun overrides the detected one (its disc moves)
             env.sun_direction = mapping.direction(*sun)
     else:
         t = check_turbidity(ns.turbidity if ns.turbidity is not None else d.sky.turbidity)
         az, el = sun if sun is not None else (d.sun.azimuth_deg, d.sun.elevation_deg)
         _progress(f"building a {size}x{size} Preetham sky, turbidity {t:g}, "
                   f"sun azimuth {az:.2f} elevation {el:.2f}")
-        env = build.sky_map(az, el, turbidity=t, size=size, below=d.sky)
+        env = build.sky_map(az, el, turbidity=t, size=size, below=d.sky, disc=False)
+    # files hold the sun disc in their texels (any reader sees it); the EXR also names it in
+    # its metadata, so that load_polar_map takes exactly that disc out again
+    texels = with_disc(env)
     if out.suffix.lower() == ".png":
         from ..envmap.classic import to_classic_rgba
 
-        write_png(out, to_classic_rgba(env, mss, ns.exposure))
+        write_png(out, to_classic_rgba(texels, mss, ns.exposure))
     else:
-        sun = env.sun_direction
-        meta = {} if sun is None else {SUN_ATTRIBUTE: " ".join(f"{c:.9f}" for c in sun)}
-        write_exr(out, env.radiance, channels=("R", "G", "B"), attributes=meta)
+        sun, meta = env.sun_direction, {}
+        if sun is not None:
+            meta[SUN_ATTRIBUTE] = " ".join(f"{c:.9f}" for c in sun)
+            if env.sun_radiance is not None:
+                meta[SUN_RADIANCE_ATTRIBUTE] = " ".join(f"{c:.9g}" for c in env.sun_radiance)
+        write_exr(out, texels.radiance, channels=("R", "G", "B"), attributes=meta)
     if preview is not None:
-        write_png(preview, preview_image(env, ns.exposure))
+        write_png(preview, preview_image(texels, ns.exposure))
     print(f"wrote {out} ({size}x{size})" + (f" and {preview}" if preview else ""))
     return 0
 

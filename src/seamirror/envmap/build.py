@@ -115,19 +115,27 @@ def panorama_map(path: str | Path | np.ndarray, size: int = POLAR.size, rotate_d
 
     ``path`` may also be a panorama already read and checked by ``hdri.read_panorama``.
     ``below`` as for sky_map; the band replaces the panorama's own ground below the horizon.
+    A sun found in the panorama is taken out of it (``sunextract``) and comes back as
+    ``sun_direction`` and ``sun_radiance``: an analytic disc, not texels.
     """
     from . import hdri
+    from .sunextract import take_out_panorama_sun
 
     n = check_size(size)
     if not math.isfinite(rotate_deg):
         raise SeamirrorError(f"rotation must be finite, not {rotate_deg!r}")
     pano = path if isinstance(path, np.ndarray) else hdri.read_panorama(path)
+    sun = hdri.find_sun(pano, rotate_deg)
+    sun_rgb = None
+    if sun is not None:
+        pano, got = take_out_panorama_sun(pano, sun, rotate_deg)  # a copy when it takes any
+        if got is not None:
+            sun, sun_rgb = got.direction, got.radiance.astype(np.float32)
     rad = hdri.resample(pano, n, k, rotate_deg, mirror_ground=True)  # no ground in the band
     dirs = mapping.texel_directions(n, k)
-    sun = hdri.find_sun(pano, rotate_deg)
     # with a sun in the panorama, the band mirrors the sky up to its 99th percentile luminance
     source_max = None
     if sun is not None:
         source_max = float(np.percentile(rad[dirs[..., 2] > 0] @ LUMA, BAND_SOURCE_PERCENTILE))
     rad = apply_below(rad, k, below, dirs, source_max=source_max)
-    return PolarEnvMap(radiance=rad, k=k, sun_direction=sun)
+    return PolarEnvMap(radiance=rad, k=k, sun_direction=sun, sun_radiance=sun_rgb)

@@ -14,6 +14,9 @@ from ..constants import POLAR
 from ..errors import SeamirrorError
 
 SUN_ATTRIBUTE = "seamirror:sun_direction"  # EXR metadata: "x y z" of the map's sun
+# EXR metadata: "r g b" mean radiance of the sun disc the texels hold at SUN_ATTRIBUTE (written
+# by ``seamirror envmap``), so that a reader takes out exactly that disc
+SUN_RADIANCE_ATTRIBUTE = "seamirror:sun_radiance"
 
 
 @dataclass
@@ -78,7 +81,8 @@ def load_polar_map(path: str | Path) -> PolarEnvMap:
     """Load a polar map: 8-bit PNG (classic form, used as stored) or HDR/EXR (linear float).
 
     The sun of an HDR map is the one its metadata names (``seamirror envmap`` writes it), else
-    its brightest compact spot, else unknown (None).
+    its brightest compact spot, else unknown (None). That sun is taken out of the texels and
+    becomes ``sun_radiance``, an analytic disc (``sunextract.take_out_map_sun``).
     """
     p = Path(path)
     meta: dict = {}
@@ -97,19 +101,36 @@ def load_polar_map(path: str | Path) -> PolarEnvMap:
         return PolarEnvMap(radiance=srgb_decode(data[..., :3]).astype(np.float32),
                            classic_rgba=rgba)
     radiance = np.ascontiguousarray(data[..., :3], dtype=np.float32)
-    return PolarEnvMap(radiance=radiance, sun_direction=_sun_of(radiance, meta, p))
+    from .sunextract import take_out_map_sun
+
+    env = PolarEnvMap(radiance=radiance, sun_direction=_sun_of(radiance, meta, p))
+    known = _vector(meta, SUN_RADIANCE_ATTRIBUTE, p) if SUN_ATTRIBUTE in meta else None
+    if known is not None and np.any(known < 0):
+        raise SeamirrorError(f"environment map {str(p)!r} has a bad {SUN_RADIANCE_ATTRIBUTE}: "
+                             f"{meta[SUN_RADIANCE_ATTRIBUTE]!r}")
+    return take_out_map_sun(env, known)
+
+
+def _vector(meta: dict, name: str, path: Path) -> np.ndarray | None:
+    """The finite 3-vector of metadata ``name``, None when absent."""
+    if name not in meta:
+        return None
+    try:
+        d = np.array([float(c) for c in meta[name].split()])
+    except ValueError:
+        d = np.zeros(0)
+    if d.shape != (3,) or not np.all(np.isfinite(d)):
+        raise SeamirrorError(f"environment map {str(path)!r} has a bad {name}: {meta[name]!r}")
+    return d
 
 
 def _sun_of(radiance: np.ndarray, meta: dict, path: Path) -> np.ndarray | None:
     from .sunfind import find_map_sun
 
-    if SUN_ATTRIBUTE not in meta:
+    d = _vector(meta, SUN_ATTRIBUTE, path)
+    if d is None:
         return find_map_sun(radiance)
-    try:
-        d = np.array([float(c) for c in meta[SUN_ATTRIBUTE].split()])
-    except ValueError:
-        d = np.zeros(0)
-    if d.shape != (3,) or not np.all(np.isfinite(d)) or np.linalg.norm(d) == 0:
+    if np.linalg.norm(d) == 0:
         raise SeamirrorError(
             f"environment map {str(path)!r} has a bad {SUN_ATTRIBUTE}: {meta[SUN_ATTRIBUTE]!r}")
     return d / np.linalg.norm(d)

@@ -32,13 +32,14 @@ from . import mapping
 from .below import LUMA
 from .classic import SUN_RADIUS, angle_between, disc_visible_fraction
 from .polarmap import PolarEnvMap
+from .sunfind import SUN_SEARCH_DEG
 
 
 @dataclass(frozen=True)
 class Extraction:
     # Radius of the cap around the found direction searched for sun pixels, degrees (the
     # finder's own search radius: a sun and its bloom in an HDRI).
-    search_deg: float = 3.0
+    search_deg: float = SUN_SEARCH_DEG
     # Width of the annulus outside the cap whose median luminance is the local sky, degrees.
     ring_deg: float = 1.0
     # A pixel is the sun's when it is brighter than this many times the local sky: a sun is

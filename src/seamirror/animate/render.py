@@ -13,13 +13,13 @@ from ..progress import Progress
 from ..scene import Scene
 from .clip import ClipTiming, FrameState, clip_scene, plan_frames
 from .path import CameraPath
-from .sinks import open_sink
+from .sinks import FolderSink, open_sink
 
 
-def frames(session, states: list[FrameState]) -> Iterator[np.ndarray]:
-    """The frames of ``states`` from ``session``: display uint8, or linear float for an HDR
-    pipeline. A new sun rebuilds the sky (``Session.set_scene``); a camera move is free."""
-    linear = session.pipeline.hdr
+def frames(session, states: list[FrameState], linear: bool = False) -> Iterator[np.ndarray]:
+    """The frames of ``states`` from ``session``: display (H, W, 4) uint8, or with ``linear``
+    (H, W, 3) float radiance. A new sun rebuilds the sky (``Session.set_scene``); a camera move
+    is free."""
     for state in states:
         scene = session.scene
         if state.sun != scene.sun:
@@ -45,13 +45,18 @@ def render_clip(scene: Scene, timing: ClipTiming, target: Path, path: CameraPath
         hdr = session.pipeline.hdr
         with open_sink(target, size, timing.fps, len(states), hdr) as sink, \
                 Progress(len(states), "frames", label="animate", quiet=quiet) as bar:
-            start = time.perf_counter()
-            for i, frame in enumerate(frames(session, states)):
+            linear = isinstance(sink, FolderSink) and hdr  # EXR frames; videos are display
+            start = first = time.perf_counter()
+            for i, frame in enumerate(frames(session, states, linear)):
                 sink.put(frame)
                 bar.advance()
+                if i == 0:  # the first frame holds one-off work (shader compiles, caches)
+                    first = time.perf_counter()
                 if on_frame is not None:
                     on_frame(i)
-        seconds = time.perf_counter() - start  # every frame rendered and encoded
-    return {"frames": len(states), "seconds": seconds, "fps": len(states) / seconds,
+        end = time.perf_counter()  # every frame rendered and encoded, the file complete
+    n = len(states)
+    steady = (n - 1) / (end - first) if n > 1 else n / (end - start)
+    return {"frames": n, "seconds": end - start, "fps": steady,
             "width": size[0], "height": size[1], "hdr": hdr,
             "period_s": scene.sea.period_s}

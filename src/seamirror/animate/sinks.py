@@ -30,6 +30,9 @@ class VideoFormat:
     pix_fmt: str
     params: tuple[str, ...]  # ffmpeg output options
     even: bool  # the pixel format subsamples chroma 2x2: width and height must be even
+    # True: pipe the RGBA bytes as read back (no copy; ffmpeg drops alpha converting to YUV).
+    # False: RGB only, as a GIF palette would read the classic alpha (F) as transparency
+    rgba: bool = True
 
 
 # Fast presets: encoding must keep up with rendering on the same CPU (throughput >= 90 % of
@@ -44,7 +47,8 @@ FORMATS = {
     ".gif": VideoFormat("gif", "pal8",
                         ("-filter_complex",
                          "[0:v]split[a][b];[a]palettegen=stats_mode=full[p];"
-                         "[b][p]paletteuse=dither=bayer:bayer_scale=3", "-loop", "0"), False),
+                         "[b][p]paletteuse=dither=bayer:bayer_scale=3", "-loop", "0"), False,
+                        rgba=False),
 }
 
 
@@ -205,12 +209,13 @@ class VideoSink(Sink):
         fmt = self.format
         self._gen = imageio_ffmpeg.write_frames(
             str(self._tmp), self.size, fps=Fraction(self.fps).limit_denominator(1001),
-            codec=fmt.codec, pix_fmt_out=fmt.pix_fmt, quality=None, macro_block_size=1,
+            pix_fmt_in="rgba" if fmt.rgba else "rgb24", codec=fmt.codec,
+            pix_fmt_out=fmt.pix_fmt, quality=None, macro_block_size=1,
             ffmpeg_log_level="error", output_params=list(fmt.params))
         self._gen.send(None)
 
     def write(self, index: int, frame: np.ndarray) -> None:
-        self._gen.send(np.ascontiguousarray(frame[..., :3]))
+        self._gen.send(np.ascontiguousarray(frame if self.format.rgba else frame[..., :3]))
 
     def finish_writing(self) -> None:
         self._gen.close()  # waits for ffmpeg to finish the file

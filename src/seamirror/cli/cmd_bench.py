@@ -22,6 +22,9 @@ def add_parser(sub) -> None:
                    "work up to each pass and the sky")
     p.add_argument("--frames-only", action="store_true",
                    help="skip the CPU figures (environment maps, wave synthesis)")
+    p.add_argument("--animate", action="store_true",
+                   help="also time 'animate' (render + readback + mp4 encoding) against "
+                   "render-only at 640x360 and 1280x720")
     add_scene_options(p)
     p.set_defaults(func=run)
 
@@ -31,6 +34,10 @@ def run(ns: argparse.Namespace) -> int:
 
     report = run_all(scene_from_args(ns), ns.frames, with_extras=not ns.frames_only,
                      with_breakdown=ns.breakdown)
+    if ns.animate:
+        from ..animate.bench_animate import time_animate
+
+        report["animate"] = time_animate(scene_from_args(ns), ns.frames)
     if ns.json:
         print(json.dumps(report, indent=2))
         return 0
@@ -42,6 +49,10 @@ def run(ns: argparse.Namespace) -> int:
     for row in report.get("breakdown", []):
         delta = f"  (+{row['delta_ms']:.2f})" if "delta_ms" in row else ""
         print(f"{row['step']:>44}  median {row['ms_median']:8.2f} ms{delta}")
+    for row in report.get("animate", []):
+        print(f"{'animate ' + row['pipeline']:>18} {row['width']}x{row['height']} "
+              f"{row['format']}  {row['animate_fps']:6.2f} frames/s  render-only "
+              f"{row['render_fps']:6.2f} fps  ({100 * row['ratio']:.0f} %)")
     for extra in report.get("extras", []):
         target = f"  (target < {extra['target_ms']:g} ms)" if extra.get("target_ms") else ""
         print(f"{extra['name']:>44}  median {extra['ms_median']:8.2f} ms{target}")

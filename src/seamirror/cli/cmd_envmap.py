@@ -43,6 +43,8 @@ def add_parser(sub) -> None:
     p.add_argument("--preview", metavar="PNG",
                    help="also write a tone-mapped picture of the map with the horizon ring, the "
                    "sun and N/E/S/W marked")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress bar (it is drawn only on a terminal anyway)")
     p.set_defaults(func=run)
 
 
@@ -69,7 +71,9 @@ def run(ns: argparse.Namespace) -> int:
         pano = read_panorama(ns.panorama)  # checked before anything is said or written
         _progress(f"resampling {ns.panorama} ({pano.shape[1]}x{pano.shape[0]}) into a "
                   f"{size}x{size} polar map")
-        env = build.panorama_map(pano, size, ns.rotate or 0.0, below=d.sky)
+        with _Bar("row bands", ns.quiet) as bar:
+            env = build.panorama_map(pano, size, ns.rotate or 0.0, below=d.sky,
+                                     on_progress=bar)
         if sun is not None:  # an explicit sun overrides the detected one
             env.sun_direction = mapping.direction(*sun)
     else:
@@ -77,7 +81,8 @@ def run(ns: argparse.Namespace) -> int:
         az, el = sun if sun is not None else (d.sun.azimuth_deg, d.sun.elevation_deg)
         _progress(f"building a {size}x{size} Preetham sky, turbidity {t:g}, "
                   f"sun azimuth {az:.2f} elevation {el:.2f}")
-        env = build.sky_map(az, el, turbidity=t, size=size, below=d.sky)
+        with _Bar("rows", ns.quiet) as bar:
+            env = build.sky_map(az, el, turbidity=t, size=size, below=d.sky, on_progress=bar)
     if out.suffix.lower() == ".png":
         from ..envmap.classic import to_classic_rgba
 
@@ -132,6 +137,28 @@ def preview_image(env, exposure: float) -> np.ndarray:
         draw.ellipse([x - m, y - m, x + m, y + m], outline=(255, 0, 255) if up else (0, 255, 255),
                      width=line)
     return np.asarray(img, dtype=np.uint8)
+
+
+class _Bar:
+    """An ``on_progress(done, total)`` callback drawing a terminal progress bar."""
+
+    def __init__(self, unit: str, quiet: bool) -> None:
+        self.unit, self.quiet = unit, quiet
+        self.bar = None
+
+    def __call__(self, done: int, total: int) -> None:
+        from ..progress import Progress
+
+        if self.bar is None:
+            self.bar = Progress(total, self.unit, label="envmap", quiet=self.quiet)
+        self.bar.advance(done - self.bar.done)
+
+    def __enter__(self) -> _Bar:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.bar is not None:
+            self.bar.close()
 
 
 def _progress(message: str) -> None:

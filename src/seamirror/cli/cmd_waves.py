@@ -20,6 +20,7 @@ import numpy as np
 
 from ..errors import SeamirrorError
 from ..output import write_atomic, write_exr
+from ..progress import Progress
 from ..scene import Sea
 from ..waves.ocean import OceanWaves
 from . import args as A
@@ -57,6 +58,8 @@ def add_parser(sub) -> None:
     p.add_argument("--fetch", type=A.ranged(0.0, 1e5, open_lo=True), default=None,
                    help="fetch, km (JONSWAP fetch laws); omitted: fully developed sea "
                         "(Pierson-Moskowitz)")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress bar (it is drawn only on a terminal anyway)")
     p.set_defaults(func=run)
 
 
@@ -85,10 +88,13 @@ def run(args: argparse.Namespace) -> int:
         **model.summary(),
     }
     make_folder(out)
-    for i, t in enumerate(times):
-        h, hx, hy = (np.flipud(f) for f in model.full_tile(t, args.tile, n))
-        write_exr(out / f"height_{i:04d}.exr", h, channels=("Y",))
-        write_exr(out / f"slope_{i:04d}.exr", np.stack([hx, hy], axis=-1), channels=("X", "Y"))
+    with Progress(len(times), "frames", label="waves", quiet=args.quiet) as bar:
+        for i, t in enumerate(times):
+            h, hx, hy = (np.flipud(f) for f in model.full_tile(t, args.tile, n))
+            write_exr(out / f"height_{i:04d}.exr", h, channels=("Y",))
+            write_exr(out / f"slope_{i:04d}.exr", np.stack([hx, hy], axis=-1),
+                      channels=("X", "Y"))
+            bar.advance()
     text = json.dumps(summary, indent=2, default=_jsonable, allow_nan=False)
     write_atomic(out / "waves.json", lambda tmp: tmp.write_text(text + "\n"))
     print(f"wrote {len(times)} frame(s) of {n}x{n} over {args.tile:g} m to {out}: "

@@ -7,6 +7,7 @@ Map radiance unit: 1.0 = KCD_PER_UNIT kcd/m^2 of luminance, chosen so that expos
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -24,6 +25,11 @@ KCD_PER_UNIT = 20.0
 DISC_SUPERSAMPLE = 16
 # A panorama with a sun: the band mirrors its sky clamped to this percentile of luminance.
 BAND_SOURCE_PERCENTILE = 99.0
+# Rows of texels per sky-model step: bounds the temporaries and paces a progress bar.
+SKY_ROWS_PER_STEP = 256
+
+# on_progress(done, total): called as work finishes (rows of a sky, bands of a panorama)
+ProgressFn = Callable[[int, int], None]
 
 
 def check_size(size: int) -> int:
@@ -82,7 +88,7 @@ def add_sun_disc(radiance: np.ndarray, k: float, sun_dir: np.ndarray,
 
 def sky_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: float = 3.0,
             size: int = POLAR.size, below=None, k: float = POLAR.k,
-            disc: bool = True) -> PolarEnvMap:
+            disc: bool = True, on_progress: ProgressFn | None = None) -> PolarEnvMap:
     """The Preetham clear sky with the sun disc, in the polar layout, below band filled in.
 
     ``below``: a scene.Sky (its below_* fields), a below.BelowParams, or None for defaults.
@@ -100,7 +106,13 @@ def sky_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: float =
     preetham.check_turbidity(turbidity)
     sun = mapping.direction(sun_azimuth_deg, sun_elevation_deg)
     dirs = mapping.texel_directions(n, k)
-    rad = preetham.sky_radiance(dirs, sun, turbidity) * np.float32(1.0 / KCD_PER_UNIT)
+    rows = []  # the model is per direction: row blocks give the same values as one call
+    for r0 in range(0, n, SKY_ROWS_PER_STEP):
+        block = dirs[r0:r0 + SKY_ROWS_PER_STEP]
+        rows.append(preetham.sky_radiance(block, sun, turbidity) * np.float32(1.0 / KCD_PER_UNIT))
+        if on_progress is not None:
+            on_progress(min(r0 + SKY_ROWS_PER_STEP, n), n)
+    rad = np.concatenate(rows)
     rad = apply_below(rad, k, below, dirs)  # before the disc: the band mirrors sky, not sun
     sun_rgb = preetham.sun_radiance(sun_elevation_deg, turbidity) / KCD_PER_UNIT
     if disc:
@@ -110,7 +122,8 @@ def sky_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: float =
 
 
 def panorama_map(path: str | Path | np.ndarray, size: int = POLAR.size, rotate_deg: float = 0.0,
-                 below=None, k: float = POLAR.k) -> PolarEnvMap:
+                 below=None, k: float = POLAR.k,
+                 on_progress: ProgressFn | None = None) -> PolarEnvMap:
     """An equirectangular HDRI resampled into the polar layout (see ``hdri``), band applied.
 
     ``path`` may also be a panorama already read and checked by ``hdri.read_panorama``.
@@ -122,7 +135,7 @@ def panorama_map(path: str | Path | np.ndarray, size: int = POLAR.size, rotate_d
     if not math.isfinite(rotate_deg):
         raise SeamirrorError(f"rotation must be finite, not {rotate_deg!r}")
     pano = path if isinstance(path, np.ndarray) else hdri.read_panorama(path)
-    rad = hdri.resample(pano, n, k, rotate_deg)
+    rad = hdri.resample(pano, n, k, rotate_deg, on_progress=on_progress)
     dirs = mapping.texel_directions(n, k)
     sun = hdri.find_sun(pano, rotate_deg)
     # with a sun in the panorama, the band mirrors the sky up to its 99th percentile luminance

@@ -112,8 +112,8 @@ def _tent_decimate(grid: np.ndarray, axis: int, n: int) -> np.ndarray:
     return out
 
 
-def splat(pano: np.ndarray, n: int, k: float,
-          rotate_deg: float) -> tuple[np.ndarray, np.ndarray]:
+def splat(pano: np.ndarray, n: int, k: float, rotate_deg: float,
+          on_progress=None) -> tuple[np.ndarray, np.ndarray]:
     """Area-weighted splat of every pixel: sums (n*n, 3) and weights (n*n,) per texel.
 
     Each pixel's radiance times solid angle is binned into a grid of half texels, which is
@@ -132,7 +132,8 @@ def splat(pano: np.ndarray, n: int, k: float,
             grid[q] += np.bincount(idx, vals[q], minlength=m * m)
 
     size = 0
-    for j0, j1, f in row_bands(h, w, n, k):
+    bands = row_bands(h, w, n, k)
+    for done, (j0, j1, f) in enumerate(bands, start=1):
         x, y, omega = band_geometry(h, w, j0, j1, f, n, k, rotate_deg)
         px = pano[j0:j1]
         if f > 1:
@@ -147,6 +148,8 @@ def splat(pano: np.ndarray, n: int, k: float,
         if size >= PIXELS_PER_BATCH:
             flush()
             size = 0
+        if on_progress is not None:  # on_progress(done, total): bands of rows splatted
+            on_progress(done, len(bands))
     if batch:
         flush()
     g = grid.reshape(4, m, m).astype(np.float32)  # sums are done: float32 is ample to filter
@@ -177,11 +180,12 @@ def bilinear_lookup(pano: np.ndarray, dirs: np.ndarray, rotate_deg: float) -> np
     return (top * (1 - fy) + bot * fy).astype(np.float32)
 
 
-def resample(pano: np.ndarray, n: int, k: float = POLAR.k, rotate_deg: float = 0.0) -> np.ndarray:
+def resample(pano: np.ndarray, n: int, k: float = POLAR.k, rotate_deg: float = 0.0,
+             on_progress=None) -> np.ndarray:
     """The polar map (n, n, 3) float32 of a validated panorama (see the module docstring)."""
     pano = pyramid_level(pano, n, k)
     h, w, _ = pano.shape
-    acc, wsum = splat(pano, n, k, rotate_deg)
+    acc, wsum = splat(pano, n, k, rotate_deg, on_progress)
     mean = (acc / np.maximum(wsum, 1e-30)[:, None]).reshape(n, n, 3)
     dirs = mapping.texel_directions(n, k)
     # pixels per texel along each axis (rows radially; columns, merged toward the poles to at

@@ -3,7 +3,7 @@ properties (keys hit, straight lines kept, continuous velocity), path files, fra
 
 from __future__ import annotations
 
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 
 import numpy as np
 import pytest
@@ -107,7 +107,7 @@ def test_a_timelapse_follows_the_real_sun(tmp_path):
                                       'end = "2026-06-21T18:00:00Z"\n'))
     states = plan_frames(Scene(), ClipTiming(1.0, 5.0), path, lat=45.0, lon=-3.0)
     for state, hour in ((states[0], 6), (states[-1], 18), (states[2], 12)):
-        want = sun_position(datetime(2026, 6, 21, hour, tzinfo=timezone.utc), 45.0, -3.0)
+        want = sun_position(datetime(2026, 6, 21, hour, tzinfo=UTC), 45.0, -3.0)
         assert state.sun.azimuth_deg == pytest.approx(want.azimuth)
         assert state.sun.elevation_deg == pytest.approx(want.elevation)
     with pytest.raises(SeamirrorError, match="--lat and --lon"):
@@ -122,7 +122,7 @@ def test_a_timelapse_follows_the_real_sun(tmp_path):
     ("[camera]\nfov = 3\n", "unknown table"),
     ("[timelapse]\nstart = \"2026-06-21T06:00:00\"\nend = \"2026-06-21T07:00:00Z\"\n",
      "time zone"),
-    ("[[key]]\nt = 0\neye = [0, 0, 6]\n[[key]]\nt = 1\neye = [0, 0, 0.01]\n", "0.1 m"),
+    ("[[key]]\nt = 0\neye = [0, 0, 6]\n[[key]]\nt = 1\neye = [0, 0, 0.01]\n", r"0\.1\.\.100000 m"),
 ])
 def test_bad_paths_name_the_value(tmp_path, text, message):
     with pytest.raises(SeamirrorError, match=message):

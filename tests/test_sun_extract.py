@@ -117,7 +117,7 @@ def test_a_bad_sun_radiance_label_is_refused(tmp_path):
 
     rad = sky_map(10.0, 30.0, size=64).radiance
     for bad in ("1 2", "1 nan 3", "1 -2 3"):
-        write_exr(tmp_path / "b.exr", rad, attributes={SUN_ATTRIBUTE: "0 0.5 0.8",
+        write_exr(tmp_path / "b.exr", rad, attributes={SUN_ATTRIBUTE: "0 0.6 0.8",
                                                        SUN_RADIANCE_ATTRIBUTE: bad})
         with pytest.raises(SeamirrorError, match=SUN_RADIANCE_ATTRIBUTE):
             load_polar_map(tmp_path / "b.exr")

@@ -168,26 +168,6 @@ class Session:
         self.pipeline = new
         self._scene.render.pipeline = name  # the inputs' scene is this object: they agree
 
-    def set_scene(self, scene: Scene, prepared: PreparedPipeline | None = None) -> None:
-        """Adopt ``scene`` (same image size), rebuilding only what its changes reach: a new sun,
-        sky or sea rebuilds the inputs (the cached builders reuse the part that did not change)
-        and the pipeline; new render settings rebuild the pipeline; camera and time are free.
-        ``prepared`` (from :func:`prepare_pipeline` on any thread) supplies the slow part."""
-        scene = scene.validate()
-        old = self.scene
-        if (scene.camera.width, scene.camera.height) != (old.camera.width, old.camera.height):
-            raise ValueError("a session's image size is fixed; start a new session")
-        same_inputs = (scene.sun, scene.sky, scene.sea) == (old.sun, old.sky, old.sea)
-        same_pipeline = same_inputs and _pipeline_settings(scene) == _pipeline_settings(old)
-        if not same_pipeline:
-            if prepared is None or prepared.key != pipeline_key(scene):
-                prepared = prepare_pipeline(scene, self.inputs if same_inputs else None)
-            new = pipeline_class(scene.render.pipeline)(self.ctx, prepared.inputs,
-                                                        **prepared.kwargs)
-            self.pipeline.release()
-            self.pipeline, self.inputs = new, prepared.inputs
-        self.scene = scene
-
     def move_camera(self, **changes) -> None:
         """Change eye, look_at or fov (the image size is fixed for a session)."""
         cam = _replaced(self._scene.camera, changes, "camera")
@@ -212,16 +192,27 @@ class Session:
             self._scene.render.pipeline = old.pipeline
             self.set_pipeline(settings.pipeline)
 
-    def set_scene(self, scene: Scene) -> None:
-        """Render ``scene`` from now on: its inputs (map, waves) and pipeline are rebuilt (the
-        built-in sky and sea are cached, so an unchanged part costs nothing)."""
+    def set_scene(self, scene: Scene, prepared: PreparedPipeline | None = None) -> None:
+        """Render ``scene`` (copied, validated, same image size) from now on, rebuilding only
+        what its changes reach: a new sun, sky or sea rebuilds the inputs (the cached builders
+        reuse the part that did not change) and the pipeline; new render settings rebuild the
+        pipeline; camera and time are free. ``prepared`` (from :func:`prepare_pipeline` on any
+        thread) supplies the slow part."""
         if not isinstance(scene, Scene):
             raise SeamirrorError(f"set_scene needs a seamirror.Scene, not {scene!r}")
         new = copy.deepcopy(scene).validate()
-        inputs = build_inputs(new)
-        pipeline = pipeline_class(new.render.pipeline)(self.ctx, inputs)
-        self.pipeline.release()
-        self._scene, self.inputs, self.pipeline = new, inputs, pipeline
+        old = self._scene
+        if (new.camera.width, new.camera.height) != (old.camera.width, old.camera.height):
+            raise SeamirrorError("a session's image size is fixed; start a new session")
+        same_inputs = (new.sun, new.sky, new.sea) == (old.sun, old.sky, old.sea)
+        if not (same_inputs and _pipeline_settings(new) == _pipeline_settings(old)):
+            if prepared is None or prepared.key != pipeline_key(new):
+                prepared = prepare_pipeline(new, self.inputs if same_inputs else None)
+            pipeline = pipeline_class(new.render.pipeline)(self.ctx, prepared.inputs,
+                                                           **prepared.kwargs)
+            self.pipeline.release()
+            self.pipeline, self.inputs = pipeline, prepared.inputs
+        self._scene = new
 
     def set_sun(self, **changes) -> None:
         self._set_part("sun", changes)

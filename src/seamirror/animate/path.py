@@ -29,12 +29,12 @@ Sun azimuths are interpolated as numbers: to cross north go from 350 to 370, not
 from __future__ import annotations
 
 import math
+import tomllib
 from dataclasses import dataclass
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
-import tomllib
 
 from ..errors import SeamirrorError
 
@@ -196,7 +196,7 @@ def _timelapse(table, where: str) -> Timelapse:
         if when.tzinfo is None:
             raise SeamirrorError(f"[timelapse] {name} in {where!r} needs a time zone (Z for "
                                  f"UTC), not {value!r}")
-        instants.append(when.astimezone(timezone.utc))
+        instants.append(when.astimezone(UTC))
     if instants[1] <= instants[0]:
         raise SeamirrorError(f"[timelapse] in {where!r} must end after it starts, not "
                              f"{instants[0].isoformat()} .. {instants[1].isoformat()}")

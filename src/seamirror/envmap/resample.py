@@ -141,7 +141,7 @@ def _tent_decimate(grid: np.ndarray, axis: int, n: int) -> np.ndarray:
 
 
 def splat(pano: np.ndarray, n: int, k: float, rotate_deg: float,
-          mirror_ground: bool = False) -> tuple[np.ndarray, np.ndarray]:
+          mirror_ground: bool = False, on_progress=None) -> tuple[np.ndarray, np.ndarray]:
     """Area-weighted splat of every pixel, each hemisphere on its own: sums (2, n*n, 3) and
     weights (2, n*n) per texel, [0] of the pixels above the horizon, [1] of those below.
 
@@ -164,7 +164,8 @@ def splat(pano: np.ndarray, n: int, k: float, rotate_deg: float,
             grid[q] += np.bincount(idx, vals[q], minlength=2 * m * m)
 
     size = 0
-    for j0, j1, f in row_bands(h, w, n, k):
+    bands = row_bands(h, w, n, k)
+    for done, (j0, j1, f) in enumerate(bands, start=1):
         x, y, omega = band_geometry(h, w, j0, j1, f, n, k, rotate_deg)
         rows = np.arange(j0, j1)
         omega = omega * ((rows < sky_end) | (rows >= ground_start))  # a straddling row: none
@@ -182,6 +183,8 @@ def splat(pano: np.ndarray, n: int, k: float, rotate_deg: float,
         if size >= PIXELS_PER_BATCH:
             flush()
             size = 0
+        if on_progress is not None:  # on_progress(done, total): bands of rows splatted
+            on_progress(done, len(bands))
     if batch:
         flush()
     g = grid.reshape(4, 2, m, m).astype(np.float32)  # sums are done: float32 is ample
@@ -230,13 +233,13 @@ def bilinear_lookup(pano: np.ndarray, dirs: np.ndarray, rotate_deg: float,
 
 
 def resample(pano: np.ndarray, n: int, k: float = POLAR.k, rotate_deg: float = 0.0,
-             mirror_ground: bool = False) -> np.ndarray:
+             mirror_ground: bool = False, on_progress=None) -> np.ndarray:
     """The polar map (n, n, 3) float32 of a validated panorama (see the module docstring);
     ``mirror_ground``: the lower hemisphere holds the mirrored sky, not the ground."""
     pano = pyramid_level(pano, n, k)
     h, w, _ = pano.shape
     dirs = mapping.texel_directions(n, k)
-    acc2, wsum2 = splat(pano, n, k, rotate_deg, mirror_ground)
+    acc2, wsum2 = splat(pano, n, k, rotate_deg, mirror_ground, on_progress)
     below = (dirs[..., 2] < 0).reshape(-1)  # each texel takes its own hemisphere's splat
     acc, wsum = np.where(below[:, None], acc2[1], acc2[0]), np.where(below, wsum2[1], wsum2[0])
     mean = (acc / np.maximum(wsum, 1e-30)[:, None]).reshape(n, n, 3)

@@ -80,12 +80,20 @@ def extras() -> list[dict]:
              "ms_median": round(model["frame_ms"], 3), "target_ms": None}]
 
 
-def run_all(scene: Scene, frames: int, with_extras: bool = True,
-            with_breakdown: bool = False) -> dict:
+def realtime_pipelines() -> list[str]:
+    """The pipelines bench times: all but the offline ones (``realtime = False``: the
+    reference takes minutes a frame; ``compare`` times it instead)."""
+    from .pipelines import pipeline_class
     from .scene import PIPELINES
 
+    return [p for p in PIPELINES if getattr(pipeline_class(p), "realtime", True)]
+
+
+def run_all(scene: Scene, frames: int, with_extras: bool = True,
+            with_breakdown: bool = False) -> dict:
     results = [time_pipeline(dataclasses.replace(
-        scene, render=dataclasses.replace(scene.render, pipeline=p)), frames) for p in PIPELINES]
+        scene, render=dataclasses.replace(scene.render, pipeline=p)), frames)
+        for p in realtime_pipelines()]
     report = {"results": results, "machine": machine()}
     if with_extras:
         report["extras"] = extras()

@@ -13,8 +13,8 @@ from pathlib import Path
 
 from .errors import SeamirrorError
 
-DEBUG_VIEWS = ("fresnel", "env", "etex", "normal", "bump")
-PIPELINES = ("classic",)
+DEBUG_VIEWS = ("fresnel", "env", "etex", "normal", "bump", "sun")
+PIPELINES = ("classic", "reference")
 
 
 @dataclass
@@ -117,6 +117,7 @@ class RenderSettings:
     merged: bool = True  # classic: passes 3 and 4 as one (DST_ALPHA, SRC_ALPHA) pass
     grid: tuple[int, int] = (128, 96)  # projected sea grid, vertices across x down
     samples: int = 1  # multisample antialiasing: 1 (off), 2, 4 or 8 samples a pixel
+    spp: int = 64  # reference: stratified jittered rays a pixel (box filter)
 
     def validate(self) -> None:
         if self.pipeline not in PIPELINES:
@@ -129,6 +130,8 @@ class RenderSettings:
             raise SeamirrorError(f"time must be finite, not {self.time!r}")
         if self.samples not in (1, 2, 4, 8):
             raise SeamirrorError(f"samples must be 1, 2, 4 or 8, not {self.samples!r}")
+        if not (1 <= self.spp <= 65536):
+            raise SeamirrorError(f"spp must be in 1..65536, not {self.spp!r}")
         if len(self.grid) != 2 or min(self.grid) < 2 or max(self.grid) > 2048:
             raise SeamirrorError(f"grid must be two sizes in 2..2048, not {self.grid!r}")
 

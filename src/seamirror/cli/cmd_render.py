@@ -10,19 +10,33 @@ from .scene_args import add_scene_options, scene_from_args
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("render", help="render a still image (PNG)",
-                       description="Render one still of the scene to an 8-bit PNG.")
+    p = sub.add_parser("render", help="render a still image (PNG, or EXR from an HDR pipeline)",
+                       description="Render one still of the scene to an 8-bit PNG, or the "
+                       "linear radiance of an HDR pipeline (reference) to an EXR.")
     p.add_argument("-o", "--output", default="ocean.png", metavar="FILE",
-                   help="output PNG (default ocean.png); written only when complete")
+                   help="output PNG or EXR (default ocean.png); written only when complete")
     add_scene_options(p)
     p.set_defaults(func=run)
 
 
 def run(ns: argparse.Namespace) -> int:
-    from ..session import render
+    from ..session import Session, render
 
-    out = check_output(ns.output, (".png",))
-    image = render(scene_from_args(ns))
-    write_png(out, image)
+    out = check_output(ns.output, (".png", ".exr"))
+    scene = scene_from_args(ns)
+    if out.suffix.lower() == ".exr":
+        from ..errors import SeamirrorError
+        from ..output import write_exr
+        from ..pipelines import pipeline_class
+
+        if not pipeline_class(scene.render.pipeline).hdr:
+            raise SeamirrorError(f"the {scene.render.pipeline} pipeline is 8-bit: write a PNG, "
+                                 f"or use an HDR pipeline for {ns.output!r}")
+        with Session(scene) as session:
+            image = session.frame_linear()
+        write_exr(out, image, ("R", "G", "B"))
+    else:
+        image = render(scene)
+        write_png(out, image)
     print(f"wrote {out} ({image.shape[1]}x{image.shape[0]})")
     return 0

@@ -62,6 +62,8 @@ def add_scene_options(p: argparse.ArgumentParser) -> None:
                    f"{'x'.join(map(str, d.render.grid))})")
     p.add_argument("--samples", type=int, choices=(1, 2, 4, 8),
                    help="multisample antialiasing, samples a pixel (default 1: off)")
+    p.add_argument("--spp", type=a.positive_int, metavar="N",
+                   help=f"reference: rays a pixel, stratified, jittered (default {d.render.spp})")
     p.add_argument("--unmerged", action="store_true",
                    help="classic: draw environment and sun as two passes instead of one merged")
     p.add_argument("--debug-view", choices=DEBUG_VIEWS,
@@ -84,6 +86,6 @@ def scene_from_args(ns: argparse.Namespace) -> Scene:
     sea = _set(scene.sea, wind_speed=ns.wind, wind_direction_deg=ns.wind_direction,
                seed=ns.seed, calm=True if ns.calm else None)
     render = _set(scene.render, pipeline=ns.pipeline, time=seconds, grid=ns.grid,
-                  samples=ns.samples,
+                  samples=ns.samples, spp=getattr(ns, "spp", None),
                   debug_view=ns.debug_view, merged=False if ns.unmerged else None)
     return Scene(cam, sun, sky, sea, render).validate()

@@ -1,0 +1,266 @@
+// The reference: one stratified, jittered sample per pixel per draw, traced against every mode
+// of the sea (NumPy twin of the surface: reference/surface.py; of the shading:
+// reference/shading.py). Draws accumulate with additive blending into float targets.
+#include "polar.glsl"
+#include "fresnel.glsl"
+
+#define MAX_BANDS 8
+
+uniform sampler2DArray u_geo;  // layer 2c: (h, dx, dy, hx); 2c + 1: (hy, dxx, dyy, dxy)
+uniform sampler2D u_bump;      // (h, hx, hy)
+uniform sampler2D u_env;       // linear polar map, RGB32F, GL order
+uniform int u_ncas;
+uniform float u_tile[MAX_BANDS];
+uniform float u_half[MAX_BANDS];  // half a texel in texture units: texel i sits at x = i L / m
+uniform int u_has_bump;
+uniform float u_bump_tile;
+uniform float u_bump_half;
+uniform float u_chop;
+uniform int u_chop_iter;
+// step bounds per band, sorted by 2A / L ascending (the order in which bands saturate)
+uniform int u_nb;
+uniform float u_two_a[MAX_BANDS];
+uniform float u_lip[MAX_BANDS];
+uniform float u_hmax;
+uniform int u_max_steps;
+uniform int u_max_steps2;  // the same for reflected rays (out of steps: not hit)
+uniform vec2 u_relax;  // x: within x eps of the surface, steps grow y times
+uniform int u_bisect;
+uniform vec2 u_eps;  // "near the surface": within eps.x + eps.y * t of it (metres)
+
+uniform float u_k;
+uniform float u_ior;
+uniform vec3 u_sun;      // unit direction to the sun
+uniform vec3 u_sun_rad;  // mean radiance of the analytic disc (0: none, or in the texels)
+uniform float u_sun_cos; // cos of the disc's angular radius
+uniform float u_sun_omega;  // the disc's solid angle
+uniform float u_sigma2;  // residual slope variance per axis (0: a perfect mirror facet)
+uniform float u_disc_sigma2;  // the disc's own spread in slope space, per axis
+uniform vec3 u_water;    // W: light from the water body
+uniform int u_secondary; // 1: reflected rays are traced against the sea too
+
+uniform vec3 u_eye;
+uniform vec3 u_fwd;
+uniform vec3 u_right;
+uniform vec3 u_up;
+uniform vec2 u_tan;      // tan of the half field of view, x and y
+uniform vec2 u_size;
+uniform int u_sample;
+uniform ivec2 u_strata;  // nx, ny: sample i sits in stratum (i % nx, i / nx)
+uniform uint u_seed;
+uniform int u_jitter;    // 0: every sample through the pixel centre (tests)
+
+layout(location = 0) out vec4 o_rad;  // radiance, alpha 1 (the sample count)
+layout(location = 1) out vec4 o_sun;  // the sun's reflected radiance; alpha the hit distance
+
+uint pcg(uint v) {
+    uint state = v * 747796405u + 2891336453u;
+    uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+uint g_rng;
+float rnd() {
+    g_rng = pcg(g_rng);
+    return float(g_rng >> 8u) * (1.0 / 16777216.0);
+}
+
+vec4 geo(vec2 xy, int c, int half_) {
+    return texture(u_geo, vec3(xy / u_tile[c] + u_half[c], float(2 * c + half_)));
+}
+
+// height over world point xy; x0: the rest point whose choppy displacement lands there
+float height(vec2 xy, out vec2 x0) {
+    x0 = xy;
+    float h = 0.0;
+    for (int it = 0; it <= u_chop_iter; ++it) {
+        vec2 d = vec2(0.0);
+        h = 0.0;
+        for (int c = 0; c < u_ncas; ++c) {
+            vec3 t = geo(x0, c, 0).xyz;
+            h += t.x;
+            d += t.yz;
+        }
+        if (it == u_chop_iter || u_chop == 0.0) break;
+        x0 = xy - u_chop * d;
+    }
+    if (u_has_bump == 1) h += texture(u_bump, xy / u_bump_tile + u_bump_half).x;
+    return h;
+}
+
+vec3 normal_at(vec2 xy, vec2 x0) {
+    float hx = 0.0, hy = 0.0, dxx = 0.0, dyy = 0.0, dxy = 0.0;
+    for (int c = 0; c < u_ncas; ++c) {
+        vec4 a = geo(x0, c, 0);
+        vec4 b = geo(x0, c, 1);
+        hx += a.w;
+        hy += b.x;
+        dxx += b.y;
+        dyy += b.z;
+        dxy += b.w;
+    }
+    dxx *= u_chop;
+    dyy *= u_chop;
+    dxy *= u_chop;
+    vec3 n = vec3(dxy * hy - hx * (1.0 + dyy), hx * dxy - (1.0 + dxx) * hy,
+                  (1.0 + dxx) * (1.0 + dyy) - dxy * dxy);
+    vec2 g = -n.xy / n.z;
+    if (u_has_bump == 1) g += texture(u_bump, xy / u_bump_tile + u_bump_half).yz;
+    return normalize(vec3(-g, 1.0));
+}
+
+// the longest step along a ray (vertical rate dz < 0, horizontal rate q) that provably stays
+// above the surface from a point f above it: band c changes by at most min(2 A_c, L_c q s)
+float safe_step(float f, float dz, float q) {
+    float lin = 0.0;
+    for (int c = 0; c < u_nb; ++c) lin += u_lip[c];
+    float sat = 0.0;
+    float best = 0.0;
+    for (int j = 0; j <= u_nb; ++j) {
+        float rate = -dz + lin * q;
+        if (rate > 0.0) best = max(best, (f - sat) / rate);
+        if (j < u_nb) {
+            sat += u_two_a[j];
+            lin -= u_lip[j];
+        }
+    }
+    return best;
+}
+
+// first hit of o + t d with the sea (t < 0: none); x0 of the hit point returned. Steps of
+// safe_step never cross the surface; within u_relax.x eps of it they grow u_relax.y times until
+// one lands below, and that step is bisected (u_bisect halvings) back to the crossing.
+float march(vec3 o, vec3 d, float t_max, int steps, float eps_scale, out vec2 x0) {
+    x0 = o.xy;
+    if (d.z >= 0.0 && o.z >= u_hmax) return -1.0;
+    float t = 0.0;
+    if (o.z > u_hmax) t = (o.z - u_hmax) / -d.z;  // the slab above every crest
+    float q = length(d.xy);
+    float t_prev = t;
+    for (int i = 0; i < steps; ++i) {
+        vec3 p = o + t * d;
+        if (p.z > u_hmax && d.z >= 0.0) return -1.0;
+        if (t > t_max) return -1.0;
+        float f = p.z - height(p.xy, x0);
+        float eps = eps_scale * (u_eps.x + u_eps.y * t);
+        if (f < 0.0 && i > 0) {
+            float a = t_prev, b = t;
+            for (int k = 0; k < u_bisect; ++k) {
+                float mid = 0.5 * (a + b);
+                vec3 pm = o + mid * d;
+                if (pm.z - height(pm.xy, x0) > 0.0) a = mid; else b = mid;
+            }
+            t = 0.5 * (a + b);
+            vec3 pm = o + t * d;
+            height(pm.xy, x0);
+            return t;
+        }
+        // close to the surface the safe step creeps: stride on (at least as far as from eps
+        // above) until a step lands below, then bisect; f < 0 on the first step: underwater
+        if (f < 0.0) return t;
+        float s = f < u_relax.x * eps ? u_relax.y * safe_step(max(f, eps), d.z, q)
+                                      : safe_step(f, d.z, q);
+        t_prev = t;
+        t += s;
+    }
+    return d.z < 0.0 ? t : -1.0;  // out of steps: a downward ray is nearly there
+}
+
+vec3 env(vec3 d) {
+    vec2 uv = polar_uv(d, u_k) - 0.5;
+    float r = length(uv);
+    if (r > 0.499) uv *= 0.499 / r;  // beyond the inscribed circle: its edge
+    return texture(u_env, uv + 0.5).rgb;
+}
+
+vec3 sun_disc(vec3 d) {
+    return dot(d, u_sun) >= u_sun_cos ? u_sun_rad : vec3(0.0);
+}
+
+// erfc(x), x >= 0 (Abramowitz & Stegun 7.1.26, |error| < 1.5e-7)
+float erfc_pos(float x) {
+    float t = 1.0 / (1.0 + 0.3275911 * x);
+    float poly = t * (0.254829592 + t * (-0.284496736 + t * (1.421413741
+                 + t * (-1.453152027 + t * 1.061405429))));
+    return poly * exp(-x * x);
+}
+
+// Smith's Lambda for Gaussian slopes of variance s2 per axis, at cosine mu from the normal
+float smith_lambda(float mu, float s2) {
+    float v = mu / sqrt(2.0 * s2 * max(1.0 - mu * mu, 1e-12));
+    if (v > 10.0) return 0.0;
+    return (exp(-v * v) - v * 1.7724539 * erfc_pos(v)) / (2.0 * v * 1.7724539);
+}
+
+void frame_of(vec3 n, out vec3 t1, out vec3 t2) {
+    vec3 a = abs(n.z) < 0.999 ? vec3(0.0, 0.0, 1.0) : vec3(1.0, 0.0, 0.0);
+    t1 = normalize(cross(a, n));
+    t2 = cross(n, t1);
+}
+
+void main() {
+    ivec2 pix = ivec2(gl_FragCoord.xy);
+    g_rng = pcg(uint(pix.x) * 7919u + uint(pix.y) * 104729u + u_seed)
+            ^ pcg(uint(u_sample) * 2654435761u + 12345u);
+    vec2 j = vec2(0.5);
+    if (u_jitter == 1) {
+        vec2 cell = vec2(float(u_sample % u_strata.x), float(u_sample / u_strata.x));
+        j = (cell + vec2(rnd(), rnd())) / vec2(u_strata);
+    }
+    vec2 ndc = (vec2(pix) + j) / u_size * 2.0 - 1.0;  // y grows up; the readback flips rows
+    vec3 d = normalize(u_fwd + ndc.x * u_tan.x * u_right + ndc.y * u_tan.y * u_up);
+
+    vec2 x0;
+    float t = march(u_eye, d, 1.0e7, u_max_steps, 1.0, x0);
+    if (t < 0.0) {
+        o_rad = vec4(env(d) + sun_disc(d), 1.0);
+        o_sun = vec4(0.0);
+        return;
+    }
+    vec3 p = u_eye + t * d;
+    vec3 n = normal_at(p.xy, x0);
+    float c = dot(-d, n);
+    float f = fresnel(c, u_ior);
+
+    // the residual's facet: a slope drawn from its Gaussian, about the resolved normal
+    vec3 t1, t2;
+    frame_of(n, t1, t2);
+    vec3 m = n;
+    if (u_sigma2 > 0.0) {
+        float u1 = max(rnd(), 1e-7), u2 = rnd();
+        vec2 z = sqrt(-2.0 * u_sigma2 * log(u1)) * vec2(cos(6.2831853 * u2), sin(6.2831853 * u2));
+        vec3 mm = normalize(n - z.x * t1 - z.y * t2);
+        if (dot(-d, mm) > 0.0) m = mm;
+    }
+    vec3 r = reflect(d, m);
+    float fm = fresnel(dot(-d, m), u_ior);
+    vec3 sky;
+    vec3 sun = vec3(0.0);
+    if (r.z < 0.0) {
+        sky = env(r);  // the map below the horizon is the band for rays back into the sea
+    } else {
+        vec2 x1;
+        float off = max(u_eps.x + u_eps.y * t, 1e-3) * 4.0;
+        bool again = u_secondary == 1 && march(p + off * n, r, 1.0e5, u_max_steps2, 4.0, x1) >= 0.0;
+        sky = again ? env(vec3(r.xy, -r.z)) : env(r);
+        if (!again && u_sigma2 == 0.0) sun = fm * sun_disc(r);  // a mirror: the disc itself
+    }
+    if (u_sigma2 > 0.0 && u_sun.z > 0.0) {
+        // Cox-Munk: E F(h.s) p(zeta) / (4 cos theta_v cos^4 beta) in the resolved facet's
+        // frame, shadowed and masked by Smith's (1 + Lambda_V + Lambda_L) (Bruneton et al.)
+        vec3 e = -d;
+        vec3 h = normalize(u_sun + e);
+        float cb = dot(h, n), cv = dot(e, n);
+        if (cb > 0.0 && cv > 0.0 && dot(u_sun, n) > 0.0) {
+            vec2 z = vec2(dot(h, t1), dot(h, t2)) / cb;
+            float s2 = u_sigma2 + u_disc_sigma2;
+            float p_z = exp(-dot(z, z) / (2.0 * s2)) / (6.2831853 * s2);
+            sun = u_sun_rad * u_sun_omega * fresnel(dot(h, u_sun), u_ior) * p_z
+                  / (4.0 * cv * cb * cb * cb * cb
+                     * (1.0 + smith_lambda(cv, s2) + smith_lambda(dot(u_sun, n), s2)));
+        }
+    }
+    vec3 total = fm * sky + sun + (1.0 - f) * u_water;
+    o_rad = vec4(total, 1.0);
+    o_sun = vec4(sun, t);
+}

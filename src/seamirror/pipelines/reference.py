@@ -1,0 +1,78 @@
+"""The reference pipeline: the slow ground truth every other pipeline is measured against.
+
+Linear HDR radiance from ``spp`` stratified, jittered rays a pixel (box filter), traced against
+every mode of the sea at the frame's time (``reference.surface``, ``reference.tracer``): exact
+Fresnel at the hit normal, the sky by direction from the linear polar map, the built-in sky's
+sun as its true 0.533-degree disc, the unresolved residual slopes as a Cox-Munk facet lobe, and
+(1 - F) W from the water body. ``draw`` tone-maps with the one tone map (``tonemap``);
+``draw_linear`` gives the radiance; the ``sun`` debug view is the sun's reflection alone.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import moderngl
+import numpy as np
+
+from ..errors import SeamirrorError
+from ..progress import Progress
+from ..reference.surface import ocean_surface
+from ..reference.tracer import Tracer, linear_water
+from ..scene import Camera
+from ..tonemap import to_uint8, tone_map
+from .base import SceneInputs
+
+SEED = 0  # the sample pattern: fixed, so the same scene gives the same bytes
+
+
+class Pipeline:
+    name = "reference"
+    hdr = True
+    realtime = False  # minutes a frame: bench leaves it out, compare times it
+    debug_views = ("sun",)
+
+    def __init__(self, ctx: moderngl.Context, inputs: SceneInputs) -> None:
+        self.inputs = inputs
+        scene, env = inputs.scene, inputs.env
+        waves = inputs.waves
+        if waves is not None and not hasattr(waves, "_synths"):
+            raise SeamirrorError("the reference pipeline traces the spectral sea "
+                                 f"(OceanWaves), not a {type(waves).__name__}")
+        self.water = linear_water(env.radiance, scene.sea.water_albedo, env.k)
+        sun_radiance = inputs.sun_radiance if inputs.sun_disc else None
+        cam = scene.camera
+        self.tracer = Tracer(ctx, cam.width, cam.height, env, inputs.sun_direction,
+                             sun_radiance, self.water)
+        self.spp = scene.render.spp
+        self.quiet = False  # True: no progress bar even on a terminal
+        self._surface_t: float | None = None
+        self._last: tuple | None = None  # (key, radiance, sun): draw and draw_linear share it
+
+    def trace(self, camera: Camera, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """(radiance, sun radiance), (H, W, 3) float32 linear, rows from the top."""
+        key = (dataclasses.astuple(camera), float(t), self.spp)
+        if self._last is not None and self._last[0] == key:
+            return self._last[1], self._last[2]
+        if self._surface_t != t:
+            self.tracer.set_surface(ocean_surface(self.inputs.waves, t))
+            self._surface_t = t
+        with Progress(self.spp, "samples", "reference", quiet=self.quiet) as bar:
+            rad, sun, _ = self.tracer.render(camera, self.spp, seed=SEED, progress=bar)
+        self._last = (key, rad, sun)
+        return rad, sun
+
+    def draw_linear(self, camera: Camera, t: float,
+                    debug_view: str | None = None) -> np.ndarray:
+        rad, sun = self.trace(camera, t)
+        return sun if debug_view == "sun" else rad
+
+    def draw(self, camera: Camera, t: float, debug_view: str | None = None) -> np.ndarray:
+        lin = self.draw_linear(camera, t, debug_view)
+        # a debug view is linear (value x 255, no tone map); the image goes through the tone map
+        rgb = to_uint8(lin) if debug_view else to_uint8(tone_map(lin, self.inputs.exposure))
+        alpha = np.full(rgb.shape[:2] + (1,), 255, np.uint8)
+        return np.concatenate([rgb, alpha], axis=2)
+
+    def release(self) -> None:
+        self.tracer.release()

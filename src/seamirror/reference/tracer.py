@@ -1,0 +1,216 @@
+"""The reference's GL side: the surface and the sky as float textures, one full-screen draw per
+sample (all pixels at once), accumulated in float targets with additive blending."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from ..camera import basis
+from ..constants import OPTICS
+from ..envmap.polarmap import PolarEnvMap
+from ..gl.context import release_framebuffer
+from ..gl.shaders import source
+from ..progress import Progress
+from ..scene import Camera
+from .surface import Surface
+
+MAX_BANDS = 8  # the shader's arrays: up to 7 cascades and the bump
+
+
+@dataclass(frozen=True)
+class TraceParams:
+    # March steps before a downward ray is taken as hit where it is (it converges from above).
+    max_steps: int = 400
+    # The same for reflected rays, which start on the surface and climb away from it; out of
+    # steps, they count as reaching the sky.
+    max_steps_reflected: int = 32
+    # A hit once the ray is within eps0 + eps1 * distance of the surface (metres): 0.5 mm near
+    # the eye, 1 cm at 100 m, far below a pixel's footprint at this resolution.
+    eps0: float = 5.0e-4
+    eps1: float = 1.0e-4
+    # Within relax_within * eps of the surface the safe step (which only creeps there, by the
+    # steepest slope anywhere) grows relax_factor times; a step that lands below the surface
+    # is bisected back to the crossing, so what is missed is a crest poking less than
+    # (relax_factor - 1) * relax_within * eps above the ray.
+    relax_within: float = 20.0
+    relax_factor: float = 4.0
+    bisect: int = 8
+    # Reflected rays are traced against the sea as well (the below-horizon band where they hit).
+    secondary: bool = True
+
+
+TRACE = TraceParams()
+
+
+def strata(spp: int) -> tuple[int, int]:
+    """(nx, ny) with nx * ny = spp, as square as spp allows (nx the largest divisor <= sqrt)."""
+    nx = int(math.isqrt(spp))
+    while spp % nx:
+        nx -= 1
+    return nx, spp // nx
+
+
+def linear_water(radiance: np.ndarray, albedo, k: float) -> np.ndarray:
+    """W = albedo x the cosine-weighted mean radiance of the sky above the horizon (linear):
+    the classic pipeline's water colour, in radiance instead of display values."""
+    from ..envmap.mapping import texel_directions, texel_solid_angle
+
+    n = radiance.shape[0]
+    d = texel_directions(n, k)
+    w = texel_solid_angle(n, k) * np.clip(d[..., 2], 0.0, None)
+    mean = (radiance.astype(np.float64) * w[..., None]).sum(axis=(0, 1)) / w.sum()
+    return np.asarray(albedo, np.float64) * mean
+
+
+class Tracer:
+    """Traces W x H images of one sky; ``set_surface`` gives it the sea of one time."""
+
+    def __init__(self, ctx: moderngl.Context, width: int, height: int, env: PolarEnvMap,
+                 sun_direction: np.ndarray | None, sun_radiance: np.ndarray | None,
+                 water: np.ndarray, ior: float = OPTICS.water_ior,
+                 params: TraceParams = TRACE) -> None:
+        self.ctx, self.size, self.params = ctx, (width, height), params
+        self.prog = ctx.program(vertex_shader=source("fullscreen.vert"),
+                                fragment_shader=source("reference.frag"))
+        self.vao = ctx.vertex_array(self.prog, [])
+        self.targets = [ctx.texture((width, height), 4, dtype="f4") for _ in range(2)]
+        self.fbo = ctx.framebuffer(color_attachments=self.targets)
+        rad = np.ascontiguousarray(np.flipud(env.radiance), dtype=np.float32)
+        self.env = ctx.texture((env.size, env.size), 3, rad.tobytes(), dtype="f4")
+        self.env.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        self.env.repeat_x = self.env.repeat_y = False
+        self._geo = self._bump = None
+        radius = math.radians(OPTICS.sun_diameter_deg) / 2
+        sun_on = sun_direction is not None and sun_radiance is not None
+        s = np.asarray(sun_direction if sun_direction is not None else (0, 0, -1), float)
+        self._set("u_sun", tuple(s / np.linalg.norm(s)))
+        self._set("u_sun_rad", tuple(np.asarray(sun_radiance, float)) if sun_on else (0, 0, 0))
+        self._set("u_sun_cos", math.cos(radius))
+        self._set("u_sun_omega", 2 * math.pi * (1 - math.cos(radius)))
+        # a uniform disc of slope radius R/2 has variance (R/2)^2 / 4 per axis
+        self._set("u_disc_sigma2", (radius / 2) ** 2 / 4)
+        self._set("u_k", env.k)
+        self._set("u_ior", ior)
+        self._set("u_water", tuple(float(c) for c in water))
+        self._set("u_max_steps", params.max_steps)
+        self._set("u_max_steps2", params.max_steps_reflected)
+        self._set("u_eps", (params.eps0, params.eps1))
+        self._set("u_relax", (params.relax_within, params.relax_factor))
+        self._set("u_bisect", params.bisect)
+        self._set("u_secondary", int(params.secondary))
+        self._set("u_size", (float(width), float(height)))
+        self.surface: Surface | None = None
+
+    def _set(self, name: str, value) -> None:
+        if name in self.prog:
+            self.prog[name].value = value
+
+    def _set_array(self, name: str, values) -> None:
+        if name in self.prog:
+            a = np.zeros(MAX_BANDS, np.float32)
+            a[:len(values)] = values
+            self.prog[name].write(a.tobytes())
+
+    def set_surface(self, surface: Surface) -> None:
+        """Upload the sea of one time (every band's exact samples) and its step bounds."""
+        ctx = self.ctx
+        for tex in (self._geo, self._bump):
+            if tex is not None:
+                tex.release()
+        geo = surface.geometry
+        if len(geo) > MAX_BANDS - 1:
+            raise ValueError(f"at most {MAX_BANDS - 1} geometry bands, not {len(geo)}")
+        if geo:
+            m = geo[0].size
+            if any(b.size != m for b in geo):
+                raise ValueError("geometry bands must share one grid size")
+            layers = np.stack([np.stack([b.fields[..., :4], b.fields[..., 4:8]]) for b in geo])
+            data = np.ascontiguousarray(layers.reshape(-1, m, m, 4), np.float32)
+            self._geo = ctx.texture_array((m, m, data.shape[0]), 4, data.tobytes(), dtype="f4")
+        else:
+            self._geo = ctx.texture_array((1, 1, 2), 4, np.zeros(8, np.float32).tobytes(),
+                                          dtype="f4")
+        if surface.bump is not None:
+            b = surface.bump
+            data = np.ascontiguousarray(b.fields[..., :3], np.float32)
+            self._bump = ctx.texture((b.size, b.size), 3, data.tobytes(), dtype="f4")
+        else:
+            self._bump = ctx.texture((1, 1), 3, np.zeros(3, np.float32).tobytes(), dtype="f4")
+        for tex in (self._geo, self._bump):
+            tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            tex.repeat_x = tex.repeat_y = True
+        self._set("u_ncas", len(geo))
+        self._set_array("u_tile", [b.tile_m for b in geo])
+        self._set_array("u_half", [0.5 / b.size for b in geo])
+        self._set("u_has_bump", int(surface.bump is not None))
+        if surface.bump is not None:
+            self._set("u_bump_tile", surface.bump.tile_m)
+            self._set("u_bump_half", 0.5 / surface.bump.size)
+        self._set("u_chop", float(surface.choppiness))
+        self._set("u_chop_iter", int(surface.chop_iterations))
+        two_a, lip = surface.lipschitz_bounds()
+        keep = two_a > 0
+        two_a, lip = two_a[keep], lip[keep]
+        with np.errstate(divide="ignore"):
+            order = np.argsort(np.where(lip > 0, two_a / np.maximum(lip, 1e-300), np.inf))
+        self._set("u_nb", int(len(order)))
+        self._set_array("u_two_a", two_a[order])
+        self._set_array("u_lip", lip[order])
+        self._set("u_hmax", surface.max_height)
+        self._set("u_sigma2", surface.mss_residual / 2)
+        self.surface = surface
+
+    def render(self, camera: Camera, spp: int, seed: int = 0, jitter: bool = True,
+               progress: Progress | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(radiance (H, W, 3), sun (H, W, 3), mean hit distance (H, W)), rows from the top:
+        the mean of ``spp`` stratified jittered samples per pixel (a box filter)."""
+        if self.surface is None:
+            raise RuntimeError("set_surface first")
+        if (camera.width, camera.height) != self.size:
+            raise ValueError(f"camera is {camera.width}x{camera.height}, tracer {self.size}")
+        f, r, u = basis(camera)
+        ty = math.tan(math.radians(camera.fov_deg) / 2)
+        for name, v in (("u_eye", camera.eye), ("u_fwd", f), ("u_right", r), ("u_up", u)):
+            self._set(name, tuple(float(c) for c in v))
+        self._set("u_tan", (ty * camera.width / camera.height, ty))
+        self._set("u_strata", strata(spp))
+        self._set("u_seed", int(seed) & 0xFFFFFFFF)
+        self._set("u_jitter", int(jitter))
+        self._geo.use(0)
+        self._bump.use(1)
+        self.env.use(2)
+        self._set("u_geo", 0)
+        self._set("u_bump", 1)
+        self._set("u_env", 2)
+        ctx = self.ctx
+        self.fbo.use()
+        self.fbo.viewport = (0, 0, *self.size)
+        self.fbo.clear(0.0, 0.0, 0.0, 0.0)
+        ctx.enable(moderngl.BLEND)
+        ctx.blend_equation = moderngl.FUNC_ADD
+        ctx.blend_func = (moderngl.ONE, moderngl.ONE)
+        try:
+            for i in range(spp):
+                self._set("u_sample", i)
+                self.vao.render(moderngl.TRIANGLES, vertices=3)
+                if progress is not None:
+                    ctx.finish()
+                    progress.advance()
+        finally:
+            ctx.disable(moderngl.BLEND)
+            ctx.blend_func = moderngl.DEFAULT_BLENDING
+        w, h = self.size
+        out = [np.flipud(np.frombuffer(self.fbo.read(attachment=a, components=4, dtype="f4"),
+                                       np.float32).reshape(h, w, 4)) / spp for a in (0, 1)]
+        return (np.ascontiguousarray(out[0][..., :3]), np.ascontiguousarray(out[1][..., :3]),
+                np.ascontiguousarray(out[1][..., 3]))
+
+    def release(self) -> None:
+        for obj in (self._geo, self._bump, self.env, self.vao, self.prog, *self.targets):
+            if obj is not None:
+                obj.release()
+        release_framebuffer(self.fbo)

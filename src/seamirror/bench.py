@@ -66,9 +66,11 @@ def machine() -> dict:
             "gl": describe()}
 
 
-def extras() -> list[dict]:
-    """CPU-side figures: building environment maps and synthesising waves."""
+def extras(scene: Scene | None = None) -> list[dict]:
+    """CPU-side figures: building environment maps, synthesising waves, and the sphere map the
+    spheremap baseline rebuilds whenever the view changes."""
     from .envmap.bench_maps import time_maps
+    from .pipelines.spheremap import time_rebuild
     from .waves.bench_waves import time_model, time_synthesis
 
     synth = time_synthesis()
@@ -77,7 +79,8 @@ def extras() -> list[dict]:
             {"name": f"waves synthesis {synth['size']}^2 (h, hx, hy)",
              "ms_median": round(synth["median_ms"], 3), "target_ms": 5.0},
             {"name": f"waves geometry {model['vertices']} vertices + bump tile",
-             "ms_median": round(model["frame_ms"], 3), "target_ms": None}]
+             "ms_median": round(model["frame_ms"], 3), "target_ms": None},
+            time_rebuild(scene if scene is not None else Scene())]
 
 
 def realtime_pipelines() -> list[str]:
@@ -96,7 +99,7 @@ def run_all(scene: Scene, frames: int, with_extras: bool = True,
         for p in realtime_pipelines()]
     report = {"results": results, "machine": machine()}
     if with_extras:
-        report["extras"] = extras()
+        report["extras"] = extras(scene)
     if with_breakdown:
         report["breakdown"] = breakdown(scene, max(5, frames // 2))
     return report

@@ -14,7 +14,7 @@ from pathlib import Path
 from .errors import SeamirrorError
 
 DEBUG_VIEWS = ("fresnel", "env", "etex", "normal", "bump", "sun")
-PIPELINES = ("classic", "reference")
+PIPELINES = ("classic", "reference", "phong", "spheremap")
 
 
 @dataclass

@@ -1,0 +1,82 @@
+"""A plain 8-bit mesh renderer for the single-pass baselines (phong, spheremap): one program
+draws the projected-grid sea, then the sky is drawn from the polar map where no sea was."""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from ..constants import POLAR
+from ..sea.frame import SeaFrame
+from .context import release_framebuffer
+from .shaders import source
+from .textures import polar_texture
+
+
+class MeshRenderer:
+    """GL objects for one baseline: its sea program, the sky pass, an RGBA8 framebuffer."""
+
+    def __init__(self, ctx: moderngl.Context, width: int, height: int, env_rgba: np.ndarray,
+                 vertex: str, fragment: str, k: float = POLAR.k) -> None:
+        self.ctx, self.size, self.k = ctx, (width, height), k
+        self.fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer((width, height), 4)],
+                                   depth_attachment=ctx.depth_renderbuffer((width, height)))
+        self.prog = ctx.program(vertex_shader=source(vertex), fragment_shader=source(fragment))
+        self.sky = ctx.program(vertex_shader=source("sky.vert"),
+                               fragment_shader=source("sky.frag"))
+        self._sky_vao = ctx.vertex_array(self.sky, [])
+        self.env = polar_texture(ctx, env_rgba)
+        self.env_uploads = 1  # the world-space map: uploaded once, never per view
+        self._vbo = self._ibo = self._vao = None
+
+    def set_uniforms(self, **values) -> None:
+        """Set the sea program's uniforms (names the linker dropped are skipped)."""
+        for name, value in values.items():
+            if name in self.prog:
+                self.prog[name].value = value
+
+    def _set_sea(self, frame: SeaFrame) -> None:
+        data = np.hstack([frame.positions, frame.normals]).astype(np.float32)
+        for obj in (self._vao, self._vbo, self._ibo):
+            if obj is not None:
+                obj.release()
+        self._vbo = self.ctx.buffer(data.tobytes())
+        self._ibo = self.ctx.buffer(frame.indices.tobytes())
+        self._vao = self.ctx.vertex_array(self.prog, [(self._vbo, "3f 3f", "in_pos", "in_normal")],
+                                          index_buffer=self._ibo)
+
+    def draw(self, frame: SeaFrame, mvp: np.ndarray, sun_disc=None) -> np.ndarray:
+        """Sea then sky; (H, W, 4) uint8, row 0 at the top. ``sun_disc`` = (direction,
+        angular radius) draws the sun in the sky analytically."""
+        ctx = self.ctx
+        self.fbo.use()
+        ctx.viewport = (0, 0, *self.size)
+        self.fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.disable(moderngl.BLEND)
+        ctx.depth_mask, ctx.depth_func = True, "<"
+        if len(frame.indices):
+            self._set_sea(frame)
+            self.prog["u_mvp"].write(mvp.T.astype(np.float32).tobytes())
+            self._vao.render(moderngl.TRIANGLES, len(frame.indices))
+        self.env.use(1)
+        self.sky["u_k"].value = self.k
+        self.sky["u_env"].value = 1
+        self.sky["u_show"].value = 1
+        self.sky["u_sun"].value = (0.0, 0.0, 1.0, 0.0) if sun_disc is None else (
+            *(float(c) for c in sun_disc[0]), float(sun_disc[1]))
+        self.sky["u_inv_vp"].write(np.linalg.inv(mvp).T.astype(np.float32).tobytes())
+        ctx.depth_mask = False
+        self._sky_vao.render(moderngl.TRIANGLES, vertices=3)
+        ctx.depth_mask = True
+        ctx.disable(moderngl.DEPTH_TEST)
+        w, h = self.size
+        data = self.fbo.read(components=4)
+        return np.flipud(np.frombuffer(data, dtype=np.uint8).reshape(h, w, 4))
+
+    def release(self) -> None:
+        for obj in (self._vao, self._vbo, self._ibo, self._sky_vao, self.sky, self.prog,
+                    self.env):
+            if obj is not None:
+                obj.release()
+        release_framebuffer(self.fbo)

@@ -1,0 +1,82 @@
+"""The seed's starting point, the "poor way": per-vertex Phong water (1998) on the same
+projected-grid wave mesh, a blue diffuse and a specular sun highlight, no Fresnel and no
+environment. The sky behind it is the polar map, as for every pipeline."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from ..camera import view_projection
+from ..constants import OPTICS
+from ..envmap.classic import to_classic_rgba
+from ..errors import SeamirrorError
+from ..scene import Camera
+from ..sea.frame import sea_frame
+from .base import SceneInputs
+
+
+@dataclass(frozen=True)
+class PhongMaterial:
+    # display values 0..1 (the 8-bit framebuffer of the time); a deep blue-green sea
+    ambient: tuple[float, float, float] = (0.02, 0.05, 0.09)
+    diffuse: tuple[float, float, float] = (0.04, 0.13, 0.24)
+    # the highlight: a warm white sun, sharp as the Phong water of flight simulators was
+    specular: tuple[float, float, float] = (1.0, 0.93, 0.8)
+    shininess: float = 60.0
+
+
+PHONG = PhongMaterial()
+
+
+def phong_colour(pos: np.ndarray, normal: np.ndarray, eye, sun: np.ndarray, light: float,
+                 m: PhongMaterial = PHONG) -> np.ndarray:
+    """NumPy twin of phong.vert: (N, 3) display colours of points with unit normals."""
+    n = normal / np.linalg.norm(normal, axis=-1, keepdims=True)
+    e = np.asarray(eye, float) - pos
+    e /= np.linalg.norm(e, axis=-1, keepdims=True)
+    nl = np.sum(n * sun, axis=-1)
+    r = 2 * nl[..., None] * n - sun  # reflect(-sun, n)
+    diffuse = np.maximum(nl, 0.0)
+    spec = np.where(diffuse > 0, np.maximum(np.sum(r * e, axis=-1), 0.0) ** m.shininess, 0.0)
+    c = (np.asarray(m.ambient) + light * (np.asarray(m.diffuse) * diffuse[..., None]
+                                          + np.asarray(m.specular) * spec[..., None]))
+    return np.clip(c, 0.0, 1.0)
+
+
+class Pipeline:
+    name = "phong"
+    hdr = False
+    debug_views: tuple[str, ...] = ()
+
+    def __init__(self, ctx: moderngl.Context, inputs: SceneInputs) -> None:
+        from ..gl.mesh_renderer import MeshRenderer
+
+        self.inputs = inputs
+        cam = inputs.scene.camera
+        env_rgba = to_classic_rgba(inputs.env, 0.0, inputs.exposure)
+        self.renderer = MeshRenderer(ctx, cam.width, cam.height, env_rgba, "phong.vert",
+                                     "phong.frag", k=inputs.env.k)
+        sun = inputs.sun_direction if inputs.sun_direction is not None else np.array([0, 0, -1.])
+        self.sun = np.asarray(sun, float) / np.linalg.norm(sun)
+        self.light = 1.0 if self.sun[2] > 0 else 0.0
+        self.renderer.set_uniforms(u_sun=tuple(self.sun), u_light=self.light,
+                                   u_ambient=PHONG.ambient, u_diffuse=PHONG.diffuse,
+                                   u_specular=PHONG.specular, u_shininess=PHONG.shininess)
+        radius = math.radians(OPTICS.sun_diameter_deg) / 2
+        self.sun_disc = (self.sun, radius) if (inputs.sun_disc and self.light) else None
+
+    def draw(self, camera: Camera, t: float, debug_view: str | None = None) -> np.ndarray:
+        frame = sea_frame(camera, self.inputs.scene.render.grid, self.inputs.waves, t)
+        self.renderer.set_uniforms(u_eye=tuple(float(c) for c in camera.eye))
+        return self.renderer.draw(frame, view_projection(camera), self.sun_disc)
+
+    def draw_linear(self, camera: Camera, t: float,
+                    debug_view: str | None = None) -> np.ndarray:
+        raise SeamirrorError("the phong pipeline is 8-bit and has no linear image")
+
+    def release(self) -> None:
+        self.renderer.release()

@@ -99,7 +99,9 @@ def test_the_sun_disc_has_its_angular_size(ctx):
     sc.sun.azimuth_deg, sc.sun.elevation_deg = 0.0, 30.0
     s = Session(sc, ctx)
     try:
-        white = (s.frame()[..., :3].min(axis=-1) >= 250).sum()
+        # the disc shows its transmitted colour in the filmic shoulder (~ 245, 241, 232 at 30
+        # degrees), the sky around it ~ 158
+        white = (s.frame()[..., :3].min(axis=-1) >= 225).sum()
     finally:
         s.close()
     px = H / 4.0  # pixels per degree

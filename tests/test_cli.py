@@ -189,15 +189,16 @@ def test_an_unlabelled_hdr_map_finds_its_own_sun(tmp_path):
 def test_render_accepts_what_envmap_writes(tmp_path, capsys, suffix):
     env = tmp_path / f"sky{suffix}"
     assert run(capsys, "envmap", "-o", str(env), "--size", "128", "--sun-elevation", "35",
-               "--sun-azimuth", "0", "--exposure", "0.6")[0] == 0  # render's default exposure
+               "--sun-azimuth", "0", "--exposure", "14")[0] == 0  # one fixed EV100 for both
     out = tmp_path / "o.png"
-    code, _, err = run(capsys, "render", "-o", str(out), *SMALL, "--env", str(env))
+    code, _, err = run(capsys, "render", "-o", str(out), *SMALL, "--env", str(env),
+                       "--exposure", "14")
     assert code == 0, err
     scene = tmp_path / "s.toml"
     scene.write_text("[sky]\nmap_size = 128\n")
     default = tmp_path / "d.png"
     assert run(capsys, "render", "-o", str(default), *SMALL, "--sun-elevation", "35",
-               "--sun-azimuth", "0", "--scene", str(scene))[0] == 0
+               "--sun-azimuth", "0", "--scene", str(scene), "--exposure", "14")[0] == 0
     a = np.asarray(Image.open(out)).astype(int)
     b = np.asarray(Image.open(default)).astype(int)
     # the built-in sky and the file hold the same map: the same image, up to 8-bit rounding

@@ -49,7 +49,7 @@ def test_png_classic_form_with_sun_from_a_date(tmp_path):
     out, prev = tmp_path / "sky.png", tmp_path / "preview.png"
     when = "2026-06-21T16:00:00Z"
     assert main(["envmap", "-o", str(out), "--size", "128", "--time", when, "--lat", "51.48",
-                 "--lon", "0", "--preview", str(prev), "--exposure", "0.8"]) == 0
+                 "--lon", "0", "--preview", str(prev), "--exposure", "13"]) == 0
     pos = sun_position(datetime(2026, 6, 21, 16, tzinfo=timezone.utc), 51.48, 0.0)
     got, rgba = alpha_peak_direction(out, 128)
     texel = math.degrees(1.0 / (128 * mapping.POLAR.k))

@@ -14,6 +14,7 @@ from pathlib import Path
 from .errors import SeamirrorError
 
 DEBUG_VIEWS = ("fresnel", "env", "etex", "normal", "bump")
+SKY_MODELS = ("atmosphere", "preetham")
 PIPELINES = ("classic",)
 
 
@@ -64,8 +65,19 @@ class Sun:
 class Sky:
     env_path: str | None = None  # a polar map file (PNG, HDR, EXR) instead of the built-in sky
     map_size: int = 1024  # edge of the generated polar map, texels
-    turbidity: float = 3.0  # Preetham haze: 2 = very clear, 3 = clear day, 6+ = hazy
-    exposure: float = 0.6  # multiplies linear radiance before the classic 8-bit tone curve
+    # the built-in sky: "atmosphere" (physically based, day to night) or "preetham" (1999)
+    model: str = "atmosphere"
+    turbidity: float = 3.0  # haze: 2 = very clear, 3 = clear day, 6+ = hazy (both models)
+    # "auto" (metered from the camera's view) or a fixed EV100 (e.g. 15 = sunny day)
+    exposure: str | float = "auto"
+    # an ISO-8601 instant (e.g. "2026-06-21T18:00:00Z") and a place: they put the moon (and
+    # the stars) in the atmosphere sky; None = no moon. The [sun] table stays as given (the
+    # CLI's --time/--lat/--lon set both from the same instant)
+    time_utc: str | None = None
+    latitude_deg: float = 0.0  # degrees north
+    longitude_deg: float = 0.0  # degrees east
+    moon: bool = True  # with time_utc: draw the moon (its light, its disc, its glitter)
+    stars: bool = True  # with time_utc: draw the catalogue's stars at night
     below_strength: float = 0.35  # brightness of the below-horizon grey reflection band
     below_saturation: float = 0.25  # 0 = fully grey, 1 = the mirrored sky's own colours
     below_tint: tuple[float, float, float] = (0.85, 0.95, 1.0)  # linear RGB multiplier
@@ -77,13 +89,40 @@ class Sky:
         from .envmap.preetham import check_turbidity
 
         check_turbidity(self.turbidity)
-        if not (self.exposure > 0.0 and math.isfinite(self.exposure)):
-            raise SeamirrorError(f"exposure must be > 0, not {self.exposure!r}")
+        if self.model not in SKY_MODELS:
+            raise SeamirrorError(
+                f"sky model must be one of {', '.join(SKY_MODELS)}, not {self.model!r}")
+        from .exposure import check_exposure
+
+        self.exposure = check_exposure(self.exposure)
+        if self.time_utc is not None:
+            parse_utc(self.time_utc)
+        from .envmap.sunpos import check_latlon
+
+        check_latlon(self.latitude_deg, self.longitude_deg)
         if not (0.0 <= self.below_strength <= 1.0):
             raise SeamirrorError(f"below strength must be in [0, 1], not {self.below_strength!r}")
         if not (0.0 <= self.below_saturation <= 1.0):
             raise SeamirrorError(
                 f"below saturation must be in [0, 1], not {self.below_saturation!r}")
+
+
+def parse_utc(text: str):
+    """An ISO-8601 instant with a time zone ("Z" for UTC), or "now": an aware UTC datetime."""
+    from datetime import datetime, timezone
+
+    if not isinstance(text, str):
+        raise SeamirrorError(f"time must be an ISO-8601 string, not {text!r}")
+    if text.strip().lower() == "now":
+        return datetime.now(timezone.utc)
+    try:
+        when = datetime.fromisoformat(text.strip().replace("z", "Z"))
+    except ValueError:
+        raise SeamirrorError(
+            f"time must be ISO-8601 like 2026-06-21T12:00:00Z, not {text!r}") from None
+    if when.tzinfo is None:
+        raise SeamirrorError(f"time needs a time zone (Z for UTC), not {text!r}")
+    return when.astimezone(timezone.utc)
 
 
 @dataclass
@@ -167,6 +206,12 @@ def load_scene(path: str | Path) -> Scene:
         for key, value in values.items():
             if key not in names:
                 raise SeamirrorError(f"unknown key {key!r} in [{table}] of {str(p)!r}")
+            if (table, key) == ("sky", "exposure"):  # "auto" or a number
+                if isinstance(value, bool) or not isinstance(value, (str, int, float)):
+                    raise SeamirrorError(f"[sky] exposure in {str(p)!r} must be \"auto\" or "
+                                         f"an EV100 number, not {value!r}")
+                setattr(part, key, value if isinstance(value, str) else float(value))
+                continue
             setattr(part, key, _typed(value, getattr(part, key), f"[{table}] {key}", p))
     return scene.validate()
 
@@ -192,6 +237,6 @@ def _typed(value, default, where: str, path: Path):
         if not isinstance(value, list) or len(value) != len(default):
             raise bad(f"a list of {len(default)} numbers")
         return tuple(_typed(v, d, where, path) for v, d in zip(value, default, strict=True))
-    if not isinstance(value, str):  # the optional strings: env_path, debug_view, pipeline
+    if not isinstance(value, str):  # the strings: env_path, debug_view, pipeline, model, ...
         raise bad("a string")
     return value

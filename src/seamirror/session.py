@@ -31,8 +31,37 @@ def build_environment(scene: Scene) -> PolarEnvMap:
         return env
     sky = scene.sky
     below = (sky.below_strength, sky.below_saturation, tuple(sky.below_tint), sky.below_blend_deg)
-    return _sky(scene.sun.azimuth_deg, scene.sun.elevation_deg, sky.turbidity, sky.map_size,
-                below)
+    if sky.model == "preetham":
+        return _sky(scene.sun.azimuth_deg, scene.sun.elevation_deg, sky.turbidity,
+                    sky.map_size, below)
+    place = None
+    if sky.time_utc is not None:
+        from .scene import parse_utc
+
+        place = (parse_utc(sky.time_utc), sky.latitude_deg, sky.longitude_deg, sky.moon,
+                 sky.stars)
+    return _atmosphere(scene.sun.azimuth_deg, scene.sun.elevation_deg, sky.turbidity,
+                       sky.map_size, below, place)
+
+
+@functools.lru_cache(maxsize=4)
+def _atmosphere(azimuth: float, elevation: float, turbidity: float, size: int, below: tuple,
+                place: tuple | None) -> PolarEnvMap:
+    # the physically based sky, without the sun's disc in its texels (drawn analytically);
+    # ``place``: (UTC datetime, lat, lon, moon?, stars?) or None (no moon, no stars)
+    from .envmap.below import BelowParams
+    from .envmap.moon import moon_position
+    from .envmap.sky_atmosphere import atmosphere_map
+
+    moon = stars = None
+    when, lat, lon = None, 0.0, 0.0
+    if place is not None:
+        when, lat, lon, want_moon, stars = place
+        moon = moon_position(when, lat, lon) if want_moon else None
+    env = atmosphere_map(azimuth, elevation, turbidity, size=size, below=BelowParams(*below),
+                         moon=moon, when=when, stars=False, lat_deg=lat, lon_deg=lon)
+    env.radiance.flags.writeable = False
+    return env
 
 
 @functools.lru_cache(maxsize=4)
@@ -68,14 +97,29 @@ def _ocean(wind_speed: float, wind_direction_deg: float, seed: int) -> WaveModel
                                    seed=seed))
 
 
+def scene_exposure(scene: Scene, env: PolarEnvMap) -> float:
+    """The scene's EV100: its fixed value, or metered from its camera's view of ``env``."""
+    from .exposure import check_exposure, meter
+
+    value = check_exposure(scene.sky.exposure)
+    if value == "auto":
+        return meter(env, scene.camera, scene.sea.water_albedo)
+    return float(value)
+
+
 def build_inputs(scene: Scene) -> SceneInputs:
-    """The view-independent inputs every pipeline of ``scene`` shares."""
+    """The view-independent inputs every pipeline of ``scene`` shares (auto exposure is
+    metered once, from the scene's camera)."""
+    from .exposure import multiplier
+
     env = build_environment(scene)
+    ev = scene_exposure(scene, env)
     return SceneInputs(scene=scene, env=env, waves=build_waves(scene),
                        sun_direction=env.sun_direction,
                        sun_disc=not scene.sky.env_path and env.sun_direction is not None,
                        sun_radiance=env.sun_radiance,
-                       exposure=scene.sky.exposure)
+                       exposure=multiplier(ev), ev100=ev,
+                       disc_radius=env.disc_radius)
 
 
 def sea_mss(sea: Sea) -> float:

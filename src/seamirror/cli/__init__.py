@@ -9,7 +9,7 @@ import sys
 from ..errors import SeamirrorError
 
 # Subcommand modules in help order; each defines add_parser(subparsers) that sets func(args)->int.
-COMMANDS = ("render", "passes", "envmap", "sun", "waves", "bench")
+COMMANDS = ("render", "passes", "envmap", "sun", "moon", "waves", "bench")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -25,6 +25,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="Render a sea as a rippled Fresnel mirror of a world-space polar "
         "environment map (the SGI technique of 1998, and beyond).",
     )
+    from .. import __version__
+
+    parser.add_argument("--version", action="version", version=f"seamirror {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in COMMANDS:
         importlib.import_module(f"{__name__}.cmd_{name}").add_parser(sub)

@@ -81,11 +81,26 @@ def size(text: str) -> tuple[int, int]:
 
 
 def utc_datetime(text: str) -> datetime:
-    """An ISO-8601 instant with a time zone (Z for UTC), returned as an aware UTC datetime."""
+    """An ISO-8601 instant with a time zone (Z for UTC), or ``now`` (the current UTC time),
+    returned as an aware UTC datetime."""
+    if text.strip().lower() == "now":
+        return datetime.now(timezone.utc)
     try:
         when = datetime.fromisoformat(text.strip().replace("z", "Z"))
     except ValueError:
-        raise _fail(f"must be an ISO-8601 time like 2026-06-21T12:00:00Z, not {text!r}") from None
+        raise _fail(f"must be 'now' or an ISO-8601 time like 2026-06-21T12:00:00Z, "
+                    f"not {text!r}") from None
     if when.tzinfo is None:
         raise _fail(f"needs a time zone (Z for UTC), not {text!r}")
     return when.astimezone(timezone.utc)
+
+
+def exposure(text: str) -> str | float:
+    """``--exposure``: ``auto`` or an EV100 number."""
+    from ..errors import SeamirrorError
+    from ..exposure import check_exposure
+
+    try:
+        return check_exposure(text)
+    except SeamirrorError as exc:
+        raise _fail(str(exc).replace("exposure ", "", 1)) from None

@@ -22,18 +22,20 @@ def add_parser(sub) -> None:
                    help="output map, .exr (linear HDR) or .png (classic RGBA)")
     p.add_argument("--size", type=a.positive_int, default=1024, metavar="N",
                    help="map edge in texels, 16..8192 (default 1024)")
-    p.add_argument("--time", type=a.utc_datetime, metavar="ISO",
-                   help="place the sun for this ISO-8601 instant (with --lat and --lon), "
-                   "e.g. 2026-06-21T12:00:00Z")
+    p.add_argument("--time", type=a.utc_datetime, metavar="ISO|now",
+                   help="place the sun (and, for the atmosphere sky, the moon and the stars) "
+                   "for this ISO-8601 instant with --lat and --lon, e.g. 2026-06-21T12:00:00Z")
+    p.add_argument("--sky", choices=("atmosphere", "preetham"), dest="sky_model",
+                   default="atmosphere", help="sky model (default atmosphere)")
     add_sun_options(p)
     p.add_argument("--from", dest="panorama", metavar="PANORAMA",
                    help="resample this equirectangular HDRI (.hdr, .exr; 2:1, centre column "
                    "north) instead of the sky model; its brightest spot becomes the sun")
     p.add_argument("--rotate", type=a.finite, metavar="DEG",
                    help="with --from: turn the panorama about the vertical, clockwise (default 0)")
-    p.add_argument("--exposure", type=a.ranged(0, 1e6, open_lo=True), default=1.0,
-                   help="exposure before the tone curve, for .png output and --preview "
-                   "(default 1)")
+    p.add_argument("--exposure", type=a.exposure, default="auto", metavar="auto|EV",
+                   help="EV100 for .png output and --preview: 'auto' (default) meters the "
+                   "default camera's view of the map; stored in the EXR's metadata")
     p.add_argument("--wind", type=a.ranged(0, 40), metavar="M/S",
                    help="the sea the .png is for: its unresolved ripples (bump tile + residual "
                    "slopes) spread the sun term in alpha, as render does (default: the default "
@@ -48,7 +50,7 @@ def add_parser(sub) -> None:
 
 def run(ns: argparse.Namespace) -> int:
     from ..envmap import build, mapping
-    from ..envmap.polarmap import SUN_ATTRIBUTE
+    from ..envmap.polarmap import EV_ATTRIBUTE, SUN_ATTRIBUTE
     from ..envmap.preetham import check_turbidity
     from ..output import write_exr, write_png
     from ..scene import Scene
@@ -75,20 +77,35 @@ def run(ns: argparse.Namespace) -> int:
     else:
         t = check_turbidity(ns.turbidity if ns.turbidity is not None else d.sky.turbidity)
         az, el = sun if sun is not None else (d.sun.azimuth_deg, d.sun.elevation_deg)
-        _progress(f"building a {size}x{size} Preetham sky, turbidity {t:g}, "
+        name = "Preetham" if ns.sky_model == "preetham" else "atmosphere"
+        _progress(f"building a {size}x{size} {name} sky, turbidity {t:g}, "
                   f"sun azimuth {az:.2f} elevation {el:.2f}")
-        env = build.sky_map(az, el, turbidity=t, size=size, below=d.sky)
+        if ns.sky_model == "preetham":
+            env = build.sky_map(az, el, turbidity=t, size=size, below=d.sky)
+        else:
+            from ..envmap.sky_atmosphere import atmosphere_map
+
+            when = ns.time if ns.lat is not None else None
+            env = atmosphere_map(az, el, t, size=size, below=d.sky, when=when,
+                                 stars=False, lat_deg=ns.lat or 0.0,
+                                 lon_deg=ns.lon or 0.0, disc=True)
+    from ..exposure import meter, multiplier
+
+    ev = meter(env, d.camera, d.sea.water_albedo) if ns.exposure == "auto" else ns.exposure
     if out.suffix.lower() == ".png":
         from ..envmap.classic import to_classic_rgba
 
-        write_png(out, to_classic_rgba(env, mss, ns.exposure))
+        write_png(out, to_classic_rgba(env, mss, multiplier(ev)))
     else:
         sun = env.sun_direction
         meta = {} if sun is None else {SUN_ATTRIBUTE: " ".join(f"{c:.9f}" for c in sun)}
+        meta[EV_ATTRIBUTE] = f"{ev:.4f}"
         write_exr(out, env.radiance, channels=("R", "G", "B"), attributes=meta)
     if preview is not None:
-        write_png(preview, preview_image(env, ns.exposure))
-    print(f"wrote {out} ({size}x{size})" + (f" and {preview}" if preview else ""))
+        write_png(preview, preview_image(env, multiplier(ev)))
+    how = "auto" if ns.exposure == "auto" else "fixed"
+    print(f"wrote {out} ({size}x{size})" + (f" and {preview}" if preview else "")
+          + f", EV100 {ev:.2f} ({how})")
     return 0
 
 

@@ -19,10 +19,16 @@ def add_parser(sub) -> None:
 
 
 def run(ns: argparse.Namespace) -> int:
-    from ..session import render
+    import numpy as np
+
+    from ..session import Session
 
     out = check_output(ns.output, (".png",))
-    image = render(scene_from_args(ns))
+    scene = scene_from_args(ns)
+    with Session(scene) as session:
+        image = np.ascontiguousarray(session.frame()[..., :3])
+        ev = session.inputs.ev100
     write_png(out, image)
-    print(f"wrote {out} ({image.shape[1]}x{image.shape[0]})")
+    how = "auto" if scene.sky.exposure == "auto" else "fixed"
+    print(f"wrote {out} ({image.shape[1]}x{image.shape[0]}), EV100 {ev:.2f} ({how})")
     return 0

@@ -6,7 +6,7 @@ import argparse
 import dataclasses
 from datetime import datetime
 
-from ..scene import DEBUG_VIEWS, PIPELINES, Scene, Sun, load_scene
+from ..scene import DEBUG_VIEWS, PIPELINES, SKY_MODELS, Scene, Sun, load_scene
 from . import args as a
 from .options import add_sun_options, sun_from_args
 
@@ -17,11 +17,14 @@ def time_or_date(text: str) -> float | datetime:
         return a.finite(text)
     except argparse.ArgumentTypeError:
         pass
+    if text.strip().lower() == "now":
+        return a.utc_datetime(text)
     try:
         when = datetime.fromisoformat(text.strip())
     except ValueError:
         raise argparse.ArgumentTypeError(
-            f"must be seconds or an ISO-8601 time like 2026-06-21T12:00:00Z, not {text!r}"
+            f"must be seconds, 'now' or an ISO-8601 time like 2026-06-21T12:00:00Z, "
+            f"not {text!r}"
         ) from None
     return a.utc_datetime(when.isoformat())  # refuses a time without a zone
 
@@ -41,15 +44,18 @@ def add_scene_options(p: argparse.ArgumentParser) -> None:
                    f"{','.join(map(str, d.camera.look_at))})")
     p.add_argument("--fov", type=a.ranged(0, 180, open_lo=True, open_hi=True), metavar="DEG",
                    help=f"vertical field of view in degrees (default {d.camera.fov_deg:g})")
-    p.add_argument("--time", type=time_or_date, metavar="SECONDS|UTC",
-                   help="seconds of wave animation (default 0), or an ISO-8601 UTC time that "
-                   "places the sun together with --lat and --lon")
+    p.add_argument("--time", type=time_or_date, metavar="SECONDS|UTC|now",
+                   help="seconds of wave animation (default 0), or an ISO-8601 UTC time (or "
+                   "'now') that places the sun, the moon and the stars with --lat and --lon")
     add_sun_options(p)
     p.add_argument("--env", metavar="FILE", help="use this polar environment map (PNG, HDR, EXR, "
                    "e.g. written by 'seamirror envmap') instead of the built-in sky")
-    p.add_argument("--exposure", type=a.ranged(0, 1e6, open_lo=True),
-                   help="exposure of the HDR sky before the 8-bit tone curve "
-                   f"(default {d.sky.exposure:g})")
+    p.add_argument("--sky", choices=SKY_MODELS, dest="sky_model",
+                   help=f"built-in sky model (default {d.sky.model}: physically based, "
+                   "noon to night; preetham: the 1999 analytic daylight sky)")
+    p.add_argument("--exposure", type=a.exposure, metavar="auto|EV",
+                   help="'auto' (default: metered from the view, like a camera) or a fixed "
+                   "EV100 (e.g. 15 sunny day, 9 sunset, 0 twilight, -3 full moon)")
     p.add_argument("--calm", action="store_true", help="a flat sea: no geometric waves, no bumps")
     p.add_argument("--wind", type=a.ranged(0, 40), metavar="M/S",
                    help=f"wind speed at 10 m (default {d.sea.wind_speed:g})")
@@ -80,7 +86,11 @@ def scene_from_args(ns: argparse.Namespace) -> Scene:
     seconds = ns.time if isinstance(ns.time, float) else None
     asked = sun_from_args(ns)
     sun = scene.sun if asked is None else Sun(azimuth_deg=asked[0], elevation_deg=asked[1])
-    sky = _set(scene.sky, env_path=ns.env, turbidity=ns.turbidity, exposure=ns.exposure)
+    sky = _set(scene.sky, env_path=ns.env, turbidity=ns.turbidity, exposure=ns.exposure,
+               model=ns.sky_model)
+    if isinstance(ns.time, datetime) and ns.lat is not None and ns.lon is not None:
+        sky = dataclasses.replace(sky, time_utc=ns.time.isoformat(), latitude_deg=ns.lat,
+                                  longitude_deg=ns.lon)
     sea = _set(scene.sea, wind_speed=ns.wind, wind_direction_deg=ns.wind_direction,
                seed=ns.seed, calm=True if ns.calm else None)
     render = _set(scene.render, pipeline=ns.pipeline, time=seconds, grid=ns.grid,

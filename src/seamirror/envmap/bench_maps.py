@@ -39,9 +39,10 @@ def time_maps(runs: int = 3, with_file: bool = True) -> list[dict]:
     from ..scene import Scene
 
     d = Scene()  # the default scene's sun and haze
-    out = [{"name": f"envmap sky {MAP_SIZE}^2", "target_ms": 500.0,
+    out = [{"name": f"envmap preetham {MAP_SIZE}^2", "target_ms": 500.0,
             **_median_ms(lambda: build.sky_map(d.sun.azimuth_deg, d.sun.elevation_deg,
                                                d.sky.turbidity, size=MAP_SIZE), runs)}]
+    out += time_atmosphere(runs)
     pano = synthetic_panorama()
     label = f"envmap hdri {PANORAMA[0]}x{PANORAMA[1]} -> {MAP_SIZE}^2"
     out.append({"name": label, "target_ms": 2000.0,
@@ -55,3 +56,29 @@ def time_maps(runs: int = 3, with_file: bool = True) -> list[dict]:
             out.append({"name": label + " incl. EXR read", "target_ms": None,
                         **_median_ms(lambda: build.panorama_map(path, MAP_SIZE), runs)})
     return out
+
+
+def time_atmosphere(runs: int = 3) -> list[dict]:
+    """The physically based sky: a 1024^2 map for a new sun each run (the per-map sky-view
+    table included; the transmittance and multiple-scattering tables cached), and the one-off
+    precomputation of those tables (no disk cache)."""
+    import time
+
+    from ..scene import Scene
+    from . import atmosphere, sky_atmosphere
+
+    d = Scene()
+    t = d.sky.turbidity
+    atmosphere.atmosphere(t)  # tables built or read once, as in any session
+
+    def build_one() -> None:
+        sky_atmosphere._sky_view.cache_clear()  # a new sun elevation: a new sky-view table
+        sky_atmosphere.atmosphere_map(d.sun.azimuth_deg, d.sun.elevation_deg, t, size=MAP_SIZE)
+
+    rows = [{"name": f"envmap atmosphere {MAP_SIZE}^2", "target_ms": 1000.0,
+             **_median_ms(build_one, runs)}]
+    start = time.perf_counter()
+    atmosphere.Atmosphere(t).precompute(use_disk=False)
+    rows.append({"name": "atmosphere tables (one-off, then cached)", "target_ms": None,
+                 "ms_median": round(1000.0 * (time.perf_counter() - start), 1), "runs": 1})
+    return rows

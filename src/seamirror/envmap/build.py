@@ -73,9 +73,10 @@ def disc_coverage(n: int, k: float, sun_dir: np.ndarray, radius: float = SUN_RAD
 
 
 def add_sun_disc(radiance: np.ndarray, k: float, sun_dir: np.ndarray,
-                 sun_rgb: np.ndarray) -> None:
-    """Add a disc of radiance sun_rgb so that sum(texel * solid angle) is the disc's energy."""
-    rows, cols, omega, texel_omega = disc_coverage(radiance.shape[0], k, sun_dir)
+                 sun_rgb: np.ndarray, radius: float = SUN_RADIUS) -> None:
+    """Add a disc of radiance sun_rgb so that sum(texel * solid angle) is the disc's energy
+    (``radius``: its angular radius, radians; the moon's disc too)."""
+    rows, cols, omega, texel_omega = disc_coverage(radiance.shape[0], k, sun_dir, radius)
     if len(rows):  # fraction of each texel's solid angle inside the disc, times the radiance
         radiance[rows, cols] += (omega / texel_omega)[:, None] * sun_rgb[None, :]
 

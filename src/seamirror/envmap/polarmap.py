@@ -14,6 +14,7 @@ from ..constants import POLAR
 from ..errors import SeamirrorError
 
 SUN_ATTRIBUTE = "seamirror:sun_direction"  # EXR metadata: "x y z" of the map's sun
+EV_ATTRIBUTE = "seamirror:ev100"  # EXR metadata: the exposure (EV100) chosen for the image
 
 
 @dataclass
@@ -25,6 +26,9 @@ class PolarEnvMap:
     # (3,) linear mean radiance of a sun disc that is NOT in the texels (map units): renderers
     # draw it analytically; None when the disc is in the texels or there is no sun
     sun_radiance: np.ndarray | None = None
+    # angular radius (radians) of that analytic disc: None = the sun's (0.2665 deg); the
+    # atmosphere sky sets it, and at night its "sun" is the moon (0.245..0.279 deg)
+    disc_radius: float | None = None
 
     @property
     def size(self) -> int:

@@ -176,7 +176,7 @@ class ClassicRenderer:
         ``last_pass`` stops after that pass (for the seed's image sequence; 0 draws the
         per-vertex Fresnel alone); ``debug_view`` replaces the passes by one linear quantity.
         ``water`` is the water-body colour W of pass 6 (all zero: no pass 6). ``sun_disc``
-        (unit direction, angular radius) draws the sun in the sky analytically.
+        (unit direction, angular radius[, display RGB]) draws the sun in the sky analytically.
         """
         ctx = self.ctx
         self.fbo.use()
@@ -195,6 +195,8 @@ class ClassicRenderer:
             disc = (0.0, 0.0, 1.0, 0.0) if sun_disc is None or debug_view else (
                 *(float(c) for c in sun_disc[0]), float(sun_disc[1]))
             self.sky["u_sun"].value = disc
+            colour = sun_disc[2] if sun_disc is not None and len(sun_disc) > 2 else (1.0,) * 3
+            self.sky["u_sun_rgb"].value = tuple(float(c) for c in colour)
             self._draw_screen(self.sky, mvp, "<")
         ctx.depth_mask, ctx.depth_func = True, "<"
         if self.resolved is not None:

@@ -31,7 +31,11 @@ class SceneInputs:
     # (3,) linear mean radiance of that analytic disc, map units (before any dimming by the
     # part below the horizon); None when unknown or when the disc is in the texels
     sun_radiance: np.ndarray | None
-    exposure: float  # linear multiplier applied before the tone curve
+    exposure: float  # linear multiplier applied before the tone curve (exposure.multiplier)
+    ev100: float | None = None  # the EV100 that multiplier stands for (fixed or metered)
+    # angular radius (radians) of the analytic disc: None = the sun's; at night the
+    # atmosphere sky's disc is the moon's
+    disc_radius: float | None = None
 
 
 class Pipeline(Protocol):

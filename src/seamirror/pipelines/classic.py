@@ -18,6 +18,10 @@ from ..sea.frame import mean_square_slope, sea_frame
 from ..waves.model import WaveModel
 from .base import SceneInputs
 
+# Exposed radiance at which a disc's brightest channel is held (filmic(2) ~ 0.91): beyond it
+# only the disc's hue is shown.
+DISC_SHOULDER = 2.0
+
 
 def water_colour(env_rgba: np.ndarray, albedo, k: float) -> tuple[float, float, float]:
     """W = albedo x the cosine-weighted mean display colour of the sky above the horizon: light
@@ -38,6 +42,23 @@ def unresolved_mss(waves: WaveModel | None) -> float:
     return waves.mss_residual + mean_square_slope(waves.bump_tile(0.0))
 
 
+def disc_colour(inputs: SceneInputs) -> tuple[float, float, float]:
+    """Display colour of the analytic disc: its exposed radiance x through the tone map, but
+    once it saturates (brightest channel x_max > DISC_SHOULDER) as x * DISC_SHOULDER / x_max,
+    so its hue survives the clip: a low sun is orange-red, a high one near white (its
+    channels all sit in the curve's shoulder), rather than every disc clipping to white or
+    yellow; white when its radiance is unknown."""
+    from ..tonemap import tone_map
+
+    if inputs.sun_radiance is None:
+        return (1.0, 1.0, 1.0)
+    x = np.maximum(np.asarray(inputs.sun_radiance, np.float64) * inputs.exposure, 0.0)
+    peak = float(x.max())
+    if peak > DISC_SHOULDER:
+        x = x * (DISC_SHOULDER / peak)
+    return tuple(float(c) for c in np.clip(tone_map(x), 0.0, 1.0))
+
+
 class Pipeline:
     name = "classic"
     hdr = False
@@ -51,8 +72,8 @@ class Pipeline:
         env = inputs.env
         self.env_rgba = to_classic_rgba(env, unresolved_mss(inputs.waves), inputs.exposure)
         self.water = water_colour(self.env_rgba, scene.sea.water_albedo, env.k)
-        radius = math.radians(OPTICS.sun_diameter_deg) / 2
-        self.sun_disc = (inputs.sun_direction, radius) if (
+        radius = inputs.disc_radius or math.radians(OPTICS.sun_diameter_deg) / 2
+        self.sun_disc = (inputs.sun_direction, radius, disc_colour(inputs)) if (
             inputs.sun_disc and inputs.sun_direction is not None) else None
         cam = scene.camera
         self.renderer = ClassicRenderer(ctx, cam.width, cam.height, self.env_rgba, k=env.k,

@@ -7,6 +7,7 @@ uniform sampler2D u_env;
 uniform float u_k;
 uniform int u_show;  // 1: the map's RGB (final image, env debug view); 0: black (other views)
 uniform vec4 u_sun;  // xyz: unit direction of a sun disc drawn here, w: its angular radius (0: none)
+uniform vec3 u_sun_rgb;  // its display colour (white unless the atmosphere dims it)
 
 out vec4 frag;
 
@@ -17,7 +18,7 @@ void main() {
         // the chord |d - s| = 2 sin(a / 2) is well conditioned where acos(d . s) is not
         float a = 2.0 * asin(0.5 * length(d - u_sun.xyz));
         float cover = clamp((u_sun.w - a) / max(fwidth(a), 1e-7) + 0.5, 0.0, 1.0);
-        rgb = mix(rgb, vec3(1.0), cover);  // the disc saturates the 8-bit tone curve
+        rgb = mix(rgb, max(rgb, u_sun_rgb), cover);  // the disc never darkens the sky behind
     }
     frag = vec4(u_show == 1 ? rgb : vec3(0.0), 0.0);
 }

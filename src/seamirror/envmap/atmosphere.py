@@ -1,0 +1,436 @@
+"""A physically based clear sky: Rayleigh + Mie (aerosol) scattering, ozone absorption, a round
+Earth and multiple scattering, spectral (16 bins, 400..700 nm), after Hillaire (2020, "A
+Scalable and Production Ready Sky and Atmosphere Rendering Technique", EGSR).
+
+Three precomputed tables, as in that paper:
+1. **Transmittance** T(r, mu) to the top of the atmosphere, stored as the three optical-depth
+   integrals (air, aerosol, ozone densities along the ray; Bruneton & Neyret 2008's
+   parameterisation), so every wavelength comes from one table.
+2. **Multiple scattering** Psi_ms(r, mu_s): the second-order light an isotropic point receives,
+   summed as a geometric series with the transfer factor f_ms (Hillaire's eq. 5-9), spectral;
+   its sphere integral uses 64 Fibonacci directions; the sea below reflects ``ground_albedo``.
+3. **Sky view** L(elevation, azimuth from the sun) for one sun elevation, ray-marched from the
+   observer (single scattering with the Earth's shadow, plus Psi_ms), converted from spectra to
+   linear sRGB, then looked up per map texel. Tables 1-2 are cached in memory and on disk
+   (``cache_dir()``); table 3 is built per map (a few tenths of a second).
+
+Aerosol from turbidity T, as Preetham et al. (1999) relate them: Angstrom
+beta = 0.04608 T - 0.04586 and alpha = 1.3, i.e. a vertical aerosol optical depth
+tau_a(lambda) = beta (lambda / 1 um)^-alpha in a layer of scale height 1.2 km.
+Units: spectral radiance W m^-2 sr^-1 nm^-1, luminance cd/m^2; the sun's spectrum is ASTM
+G-173's, so its luminous irradiance is the solar luminous constant (133 klx on our bins).
+Geometric (unrefracted) directions throughout, like ``sunpos``.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import math
+import os
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import atmosphere_tables as tables
+
+# bump when the tables' meaning changes: old cache files are then ignored
+CACHE_VERSION = 1
+
+
+@dataclass(frozen=True)
+class AtmosphereParams:
+    earth_radius_m: float = 6_360_000.0  # Bruneton's and Hillaire's planet
+    top_radius_m: float = 6_460_000.0  # 100 km of atmosphere (above it: nothing that scatters)
+    # Rayleigh scattering at sea level, per metre, times lambda^4 (lambda in um): 1.36e-5 /m at
+    # 550 nm (Bruneton 2017's value from Penndorf's refractive index, King factor included)
+    rayleigh_coefficient: float = 1.24062e-6
+    rayleigh_scale_height_m: float = 8000.0
+    mie_scale_height_m: float = 1200.0  # continental aerosol in the boundary layer
+    angstrom_alpha: float = 1.3  # wavelength exponent of the aerosol optical depth (Preetham)
+    mie_single_scattering_albedo: float = 0.9  # scattering / extinction of the aerosol
+    mie_g: float = 0.8  # asymmetry of the Cornette-Shanks phase function
+    ozone_column_du: float = 300.0  # total ozone, Dobson units (mid-latitude mean)
+    ozone_peak_m: float = 25_000.0  # ozone density: a tent peaking here ...
+    ozone_half_width_m: float = 15_000.0  # ... falling to zero this far above and below
+    ground_albedo: float = 0.06  # the sea's diffuse reflectance seen by multiple scattering
+    observer_height_m: float = 10.0  # eye above sea level (the sky hardly changes below 100 m)
+
+    def angstrom_beta(self, turbidity: float) -> float:
+        return max(0.04608365822050 * turbidity - 0.04586025928522, 0.0)
+
+
+DEFAULT = AtmosphereParams()
+# molecules per m^2 in one Dobson unit
+DOBSON_M2 = 2.6867e20
+
+
+@dataclass(frozen=True)
+class TableSizes:
+    # transmittance table: mu (Bruneton's distance parameter) x r, and samples along each ray
+    trans_mu: int = 256
+    trans_r: int = 64
+    trans_steps: int = 1024
+    # multiple scattering table: mu_s x altitude; sphere directions and steps per direction
+    ms_mu: int = 64
+    ms_r: int = 32
+    ms_dirs: int = 64
+    ms_steps: int = 24
+    # sky view: elevation (denser toward the horizon) x azimuth from the sun (denser toward it)
+    view_el: int = 64
+    view_az: int = 64
+    view_steps: int = 32
+
+
+SIZES = TableSizes()
+# Psi_ms below this is taken as this (for its logarithm): 1e-12 of its daylight value
+MS_FLOOR = 1e-14
+
+
+@dataclass(frozen=True)
+class NightSky:
+    # natural night-sky luminance at the zenith (airglow, zodiacal light, unresolved stars):
+    # about 21.9 V mag/arcsec^2 at a dark site, ~1.7e-4 cd/m^2 (Garstang 1986, Krisciunas 1997)
+    zenith_cd_m2: float = 1.7e-4
+    airglow_height_m: float = 100_000.0  # the emitting layer: brighter toward the horizon
+    max_horizon_gain: float = 3.0  # van Rhijn's factor, capped (extinction dims the horizon)
+
+
+NIGHT = NightSky()
+
+
+def _density(h: np.ndarray, p: AtmosphereParams) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Relative densities (air, aerosol, ozone) at altitude h (m): 1 at their peaks."""
+    h = np.maximum(h, 0.0)
+    air = np.exp(-h / p.rayleigh_scale_height_m)
+    aerosol = np.exp(-h / p.mie_scale_height_m)
+    ozone = np.maximum(0.0, 1.0 - np.abs(h - p.ozone_peak_m) / p.ozone_half_width_m)
+    return air, aerosol, ozone
+
+
+def distance_to_top(r, mu, p: AtmosphereParams = DEFAULT):
+    """Distance along a ray from radius r with cosine mu (to the zenith) to the top sphere."""
+    disc = r * r * (mu * mu - 1.0) + p.top_radius_m ** 2
+    return np.maximum(-r * mu + np.sqrt(np.maximum(disc, 0.0)), 0.0)
+
+
+def distance_to_ground(r, mu, p: AtmosphereParams = DEFAULT):
+    """Distance to the Earth's surface, or inf where the ray misses it."""
+    disc = r * r * (mu * mu - 1.0) + p.earth_radius_m ** 2
+    d = -r * mu - np.sqrt(np.maximum(disc, 0.0))
+    return np.where((disc >= 0.0) & (mu < 0.0) & (d >= 0.0), d, np.inf)
+
+
+def disc_fraction_above(elevation: np.ndarray, radius: float) -> np.ndarray:
+    """Fraction of a disc of angular radius ``radius`` above a horizon, centre at ``elevation``
+    (radians; vectorised twin of classic.disc_visible_fraction)."""
+    h = np.clip(np.asarray(elevation) / radius, -1.0, 1.0)
+    return (np.arccos(-h) + h * np.sqrt(1.0 - h * h)) / np.pi
+
+
+class Atmosphere:
+    """The spectral coefficients of one atmosphere (one turbidity) and its cached tables."""
+
+    def __init__(self, turbidity: float, params: AtmosphereParams = DEFAULT,
+                 sizes: TableSizes = SIZES):
+        self.turbidity = float(turbidity)
+        self.p = p = params
+        self.sizes = sizes
+        lam_um = tables.WAVELENGTHS_NM / 1000.0
+        self.rayleigh = p.rayleigh_coefficient * lam_um ** -4  # scattering = extinction, /m
+        tau_a = p.angstrom_beta(turbidity) * lam_um ** -p.angstrom_alpha
+        self.mie_ext = tau_a / p.mie_scale_height_m  # sea-level aerosol extinction, /m
+        self.mie_sca = self.mie_ext * p.mie_single_scattering_albedo
+        peak = p.ozone_column_du * DOBSON_M2 / p.ozone_half_width_m  # molecules / m^3
+        self.ozone = tables.OZONE_CROSS_SECTION * peak  # absorption at the ozone peak, /m
+        self.solar = tables.SOLAR_IRRADIANCE  # W m^-2 nm^-1
+        self.h_top = math.sqrt(p.top_radius_m ** 2 - p.earth_radius_m ** 2)
+        self.r_obs = p.earth_radius_m + p.observer_height_m
+        self.depth_lut = self.depth32 = None
+        self.ms_lut = self.log_ms = None
+
+    # ---- keys and caching -------------------------------------------------------------------
+    def key(self) -> str:
+        text = repr((CACHE_VERSION, round(self.turbidity, 9), asdict(self.p), asdict(self.sizes)))
+        return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+    def precompute(self, use_disk: bool = True) -> Atmosphere:
+        """Build (or read from the disk cache) the transmittance and multiple-scattering
+        tables."""
+        if self.depth_lut is not None:
+            return self
+        path = cache_dir() / f"atmosphere-v{CACHE_VERSION}-{self.key()}.npz" if use_disk else None
+        if path is not None and path.is_file():
+            try:
+                with np.load(path) as data:
+                    depth, ms = data["depth"], data["ms"]
+                if depth.shape == (self.sizes.trans_r, self.sizes.trans_mu, 3) and \
+                        ms.shape == (self.sizes.ms_r, self.sizes.ms_mu, tables.BIN_COUNT) and \
+                        np.all(np.isfinite(depth)) and np.all(np.isfinite(ms)):
+                    self.depth_lut, self.ms_lut = depth, ms
+                    self._finish()
+                    return self
+            except (OSError, ValueError, KeyError):
+                pass  # a damaged cache file is rebuilt below
+        self.depth_lut = self._build_depth_lut()
+        self.depth32 = self.depth_lut.astype(np.float32)
+        self.ms_lut = self._build_ms_lut()
+        if path is not None:
+            _save_cache(path, depth=self.depth_lut, ms=self.ms_lut)
+        self._finish()
+        return self
+
+    def _finish(self) -> None:
+        # float32 copies for the per-map work (the tables' own error is far larger)
+        self.depth32 = self.depth_lut.astype(np.float32)
+        self.log_ms = np.log(np.maximum(self.ms_lut, MS_FLOOR)).astype(np.float32)
+
+    # ---- optical depth and transmittance -----------------------------------------------------
+    def _depth_coords(self, r, mu):
+        """Bruneton's (x_mu, x_r) in [0, 1] of rays that do not hit the ground; rays below
+        the horizon are clamped to the grazing ray."""
+        p = self.p
+        r = np.clip(r, p.earth_radius_m, p.top_radius_m)
+        rho = np.sqrt(np.maximum(r * r - p.earth_radius_m ** 2, 0.0))
+        mu_h = -rho / r
+        d = distance_to_top(r, np.maximum(mu, mu_h), p)
+        d_min, d_max = p.top_radius_m - r, rho + self.h_top
+        x_mu = (d - d_min) / np.maximum(d_max - d_min, 1e-9)
+        return np.clip(x_mu, 0.0, 1.0), rho / self.h_top
+
+    def _build_depth_lut(self) -> np.ndarray:
+        p, s = self.p, self.sizes
+        x_mu = np.linspace(0.0, 1.0, s.trans_mu)
+        x_r = np.linspace(0.0, 1.0, s.trans_r)
+        rho = self.h_top * x_r[:, None]
+        r = np.sqrt(rho * rho + p.earth_radius_m ** 2)
+        d_min, d_max = p.top_radius_m - r, rho + self.h_top
+        d = d_min + x_mu[None, :] * (d_max - d_min)
+        mu = np.where(d > 0, (self.h_top ** 2 - rho * rho - d * d) / np.maximum(2 * r * d, 1e-9),
+                      1.0)
+        mu = np.clip(mu, -1.0, 1.0)
+        out = np.zeros((s.trans_r, s.trans_mu, 3))
+        dt = d / s.trans_steps
+        for i in range(s.trans_steps):  # midpoint rule along each ray
+            t = (i + 0.5) * dt
+            h = np.sqrt(r * r + t * t + 2 * r * mu * t) - p.earth_radius_m
+            for c, rho_c in enumerate(_density(h, p)):
+                out[..., c] += rho_c * dt
+        return out
+
+    def optical_depth(self, r, mu) -> np.ndarray:
+        """(..., 3) density integrals (air, aerosol, ozone), metres, from (r, mu) to the top."""
+        x_mu, x_r = self._depth_coords(np.asarray(r, float), np.asarray(mu, float))
+        return _bilinear(self.depth32, x_r, x_mu)
+
+    def extinction(self, depth: np.ndarray) -> np.ndarray:
+        """Spectral optical thickness (..., BIN_COUNT) of density integrals (..., 3)."""
+        return (depth[..., 0:1] * self.rayleigh + depth[..., 1:2] * self.mie_ext
+                + depth[..., 2:3] * self.ozone)
+
+    def sun_transmittance(self, r, mu_s) -> np.ndarray:
+        """Spectral transmittance (..., BIN_COUNT) toward the sun from (r, mu_s), times the
+        fraction of the disc above that point's horizon (the Earth's shadow, no refraction)."""
+        r, mu_s = np.asarray(r, float), np.asarray(mu_s, float)
+        t = np.exp(-self.extinction(self.optical_depth(r, mu_s)))
+        dip = np.arccos(np.clip(self.p.earth_radius_m / np.maximum(r, self.p.earth_radius_m),
+                                -1.0, 1.0))
+        elev = np.arcsin(np.clip(mu_s, -1.0, 1.0)) + dip
+        return t * disc_fraction_above(elev, SUN_RADIUS)[..., None]
+
+    # ---- multiple scattering ----------------------------------------------------------------
+    def _ms_coords(self, r, mu_s):
+        p = self.p
+        x_r = (np.clip(r, p.earth_radius_m, p.top_radius_m) - p.earth_radius_m) / (
+            p.top_radius_m - p.earth_radius_m)
+        return 0.5 * (np.clip(mu_s, -1.0, 1.0) + 1.0), x_r
+
+    def _build_ms_lut(self) -> np.ndarray:
+        p, s = self.p, self.sizes
+        dirs = fibonacci_sphere(s.ms_dirs)  # (D, 3)
+        mu_s = np.linspace(-1.0, 1.0, s.ms_mu)
+        alt = np.linspace(0.0, p.top_radius_m - p.earth_radius_m, s.ms_r)
+        alt[0] = 1.0  # just above the ground
+        out = np.zeros((s.ms_r, s.ms_mu, tables.BIN_COUNT))
+        for ir, h0 in enumerate(alt):
+            r0 = p.earth_radius_m + h0
+            mu = dirs[:, 2]
+            t_max = np.minimum(distance_to_ground(r0, mu, p), distance_to_top(r0, mu, p))
+            hits = np.isfinite(distance_to_ground(r0, mu, p))
+            dt = t_max / s.ms_steps  # (D,)
+            t = (np.arange(s.ms_steps) + 0.5)[None, :] * dt[:, None]  # (D, S)
+            # sample positions with the observer at (0, 0, r0): sun in the x-z plane
+            px, py, pz = t * dirs[:, 0:1], t * dirs[:, 1:2], r0 + t * dirs[:, 2:3]
+            rs = np.sqrt(px * px + py * py + pz * pz)
+            air, aer, _ = _density(rs - p.earth_radius_m, p)
+            dens = np.stack(_density(rs - p.earth_radius_m, p), axis=-1) * dt[:, None, None]
+            # optical depth from the observer to each midpoint (cumulative minus half a step)
+            depth = np.cumsum(dens, axis=1) - 0.5 * dens
+            t_view = np.exp(-self.extinction(depth))  # (D, S, L)
+            sca = air[..., None] * self.rayleigh + aer[..., None] * self.mie_sca  # (D, S, L)
+            # ground point of the rays that hit the sea
+            tg = np.where(hits, t_max, 0.0)
+            gx, gy, gz = tg * dirs[:, 0], tg * dirs[:, 1], r0 + tg * dirs[:, 2]
+            gr = np.sqrt(gx * gx + gy * gy + gz * gz)
+            dens_all = dens.sum(axis=1)
+            t_ground = np.exp(-self.extinction(dens_all))  # (D, L)
+            f_ms = (sca * t_view * dt[:, None, None]).sum(axis=1).mean(axis=0)  # (L,)
+            for im, m in enumerate(mu_s):
+                sun = np.array([math.sqrt(max(0.0, 1 - m * m)), 0.0, m])
+                mu_at = (px * sun[0] + pz * sun[2]) / rs
+                t_sun = self.sun_transmittance(rs, mu_at)  # (D, S, L)
+                scattered = (sca * t_view * t_sun * dt[:, None, None]).sum(axis=1) / (4 * np.pi)
+                mu_g = (gx * sun[0] + gz * sun[2]) / gr
+                ground = (t_ground * self.sun_transmittance(gr, mu_g)
+                          * (np.maximum(mu_g, 0.0) * p.ground_albedo / np.pi)[:, None])
+                ground = np.where(hits[:, None], ground, 0.0)
+                l2 = (scattered + ground).mean(axis=0)  # (L,)
+                out[ir, im] = l2 / (1.0 - f_ms)
+        return out
+
+    def multiple_scattering(self, r, mu_s) -> np.ndarray:
+        """Psi_ms (..., BIN_COUNT): multiply by the scattering coefficient and the sun's
+        irradiance to get the radiance scattered two or more times toward any direction."""
+        x_mu, x_r = self._ms_coords(np.asarray(r, float), np.asarray(mu_s, float))
+        # in log space: in twilight Psi falls by decades between neighbouring mu_s rows, where
+        # a linear blend would let the brighter row dominate
+        return np.exp(_bilinear(self.log_ms, x_r, x_mu))
+
+    # ---- the sky seen from the observer -----------------------------------------------------
+    def sky_view(self, sun_elevation_deg: float) -> np.ndarray:
+        """Sky radiance as linear sRGB cd/m^2 (view_el, view_az, 3) for a sun of unit top-of-
+        atmosphere spectrum (the sun's): row i at elevation 90 deg * (i / (N-1))^2, column j
+        at azimuth 180 deg * (j / (N-1))^2 from the sun's. Night-sky glow not included."""
+        self.precompute()
+        p, s = self.p, self.sizes
+        el = 0.5 * np.pi * np.linspace(0.0, 1.0, s.view_el) ** 2
+        az = np.pi * np.linspace(0.0, 1.0, s.view_az) ** 2
+        es = math.radians(sun_elevation_deg)
+        sun = np.array([math.cos(es), 0.0, math.sin(es)])
+        ce, se = np.cos(el)[:, None], np.sin(el)[:, None]
+        dx, dy = ce * np.cos(az)[None, :], ce * np.sin(az)[None, :]
+        dz = np.broadcast_to(se, dx.shape)
+        cos_gamma = dx * sun[0] + dz * sun[2]  # scattering angle cosine
+        r0 = self.r_obs
+        t_max = distance_to_top(r0, dz, p)
+        edge = (np.arange(s.view_steps + 1) / s.view_steps) ** 2  # denser near the eye
+        seg = t_max[..., None] * edge  # (E, A, S+1)
+        dt = np.diff(seg, axis=-1)
+        t = 0.5 * (seg[..., 1:] + seg[..., :-1])
+        px, py, pz = t * dx[..., None], t * dy[..., None], r0 + t * dz[..., None]
+        rs = np.sqrt(px * px + py * py + pz * pz)
+        air, aer, oz = _density(rs - p.earth_radius_m, p)
+        dens = np.stack([air, aer, oz], axis=-1) * dt[..., None]
+        depth = np.cumsum(dens, axis=-2) - 0.5 * dens
+        t_view = np.exp(-self.extinction(depth))  # (E, A, S, L)
+        mu_s = (px * sun[0] + pz * sun[2]) / rs
+        t_sun = self.sun_transmittance(rs, mu_s)
+        ray_sca = air[..., None] * self.rayleigh
+        mie_sca = aer[..., None] * self.mie_sca
+        cg = cos_gamma[..., None, None]
+        single = (ray_sca * rayleigh_phase(cg) + mie_sca * cornette_shanks(cg, p.mie_g)) * t_sun
+        multi = (ray_sca + mie_sca) * self.multiple_scattering(rs, mu_s)
+        spectrum = ((single + multi) * t_view * dt[..., None]).sum(axis=-2) * self.solar
+        return tables.spectrum_to_srgb(spectrum)
+
+    def night_glow(self) -> np.ndarray:
+        """Natural night-sky radiance, linear sRGB cd/m^2 (view_el, 3): a flat (sun-coloured)
+        glow of NIGHT.zenith_cd_m2 at the zenith, brighter toward the horizon by van Rhijn's
+        factor for an emitting layer (capped), dimmed by the air below it."""
+        self.precompute()
+        s, p = self.sizes, self.p
+        el = 0.5 * np.pi * np.linspace(0.0, 1.0, s.view_el) ** 2
+        ratio = p.earth_radius_m / (p.earth_radius_m + NIGHT.airglow_height_m)
+        gain = np.minimum(1.0 / np.sqrt(1.0 - (ratio * np.cos(el)) ** 2), NIGHT.max_horizon_gain)
+        t = np.exp(-self.extinction(self.optical_depth(self.r_obs, np.sin(el))))
+        t_zen = np.exp(-self.extinction(self.optical_depth(self.r_obs, 1.0)))
+        colour = tables.spectrum_to_srgb(self.solar * t / t_zen)  # (E, 3)
+        lum = tables.spectrum_luminance(self.solar)
+        return NIGHT.zenith_cd_m2 * gain[:, None] * colour / lum
+
+    def sun_disc_radiance(self, elevation_deg: float) -> np.ndarray:
+        """Linear sRGB radiance of the sun's disc (3,), cd/m^2, seen from the observer: the
+        top-of-atmosphere spectrum over the disc's solid angle, times the transmittance."""
+        self.precompute()
+        mu = math.sin(math.radians(elevation_deg))
+        t = np.exp(-self.extinction(self.optical_depth(self.r_obs, mu)))
+        return tables.spectrum_to_srgb(self.solar * t) / sun_solid_angle()
+
+    def transmittance_rgb(self, elevation_deg: float) -> np.ndarray:
+        """Transmittance of a white source at that elevation, in linear sRGB terms (3,)."""
+        self.precompute()
+        mu = math.sin(math.radians(elevation_deg))
+        t = np.exp(-self.extinction(self.optical_depth(self.r_obs, mu)))
+        return tables.spectrum_to_srgb(self.solar * t) / tables.spectrum_to_srgb(self.solar)
+
+
+# ---- helpers ----------------------------------------------------------------------------------
+SUN_RADIUS = math.radians(0.5 * 0.533)  # as constants.OPTICS.sun_diameter_deg
+
+
+def sun_solid_angle(radius: float = SUN_RADIUS) -> float:
+    return 2.0 * math.pi * (1.0 - math.cos(radius))
+
+
+def rayleigh_phase(cos_gamma):
+    return 3.0 / (16.0 * np.pi) * (1.0 + cos_gamma * cos_gamma)
+
+
+def cornette_shanks(cos_gamma, g: float):
+    """Cornette & Shanks (1992) phase function (normalised over the sphere)."""
+    k = 3.0 / (8.0 * np.pi) * (1.0 - g * g) / (2.0 + g * g)
+    return k * (1.0 + cos_gamma * cos_gamma) / (1.0 + g * g - 2.0 * g * cos_gamma) ** 1.5
+
+
+def fibonacci_sphere(n: int) -> np.ndarray:
+    """n nearly uniform unit vectors (the golden-angle spiral), each standing for 4 pi / n sr."""
+    i = np.arange(n) + 0.5
+    z = 1.0 - 2.0 * i / n
+    phi = np.pi * (3.0 - math.sqrt(5.0)) * i
+    rr = np.sqrt(1.0 - z * z)
+    return np.stack([rr * np.cos(phi), rr * np.sin(phi), z], axis=-1)
+
+
+def _bilinear(table: np.ndarray, x_row, x_col) -> np.ndarray:
+    """Bilinear samples of table (R, C, K) at fractional coordinates in [0, 1] (grid points at
+    the ends), returned as (..., K)."""
+    nr, nc = table.shape[:2]
+    fr = np.clip(np.asarray(x_row, float), 0.0, 1.0) * (nr - 1)
+    fc = np.clip(np.asarray(x_col, float), 0.0, 1.0) * (nc - 1)
+    r0 = np.minimum(fr.astype(np.intp), nr - 2)
+    c0 = np.minimum(fc.astype(np.intp), nc - 2)
+    dtype = table.dtype
+    wr, wc = (fr - r0)[..., None].astype(dtype), (fc - c0)[..., None].astype(dtype)
+    top = table[r0, c0] * (1 - wc) + table[r0, c0 + 1] * wc
+    bottom = table[r0 + 1, c0] * (1 - wc) + table[r0 + 1, c0 + 1] * wc
+    return top * (1 - wr) + bottom * wr
+
+
+def cache_dir() -> Path:
+    """Where precomputed tables live: $SEAMIRROR_CACHE_DIR, else the user's cache folder
+    ($XDG_CACHE_HOME or ~/.cache) / seamirror."""
+    env = os.environ.get("SEAMIRROR_CACHE_DIR")
+    if env:
+        return Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "seamirror"
+
+
+def _save_cache(path: Path, **arrays) -> None:
+    """Write the tables atomically; a cache that cannot be written is only slower, not an
+    error."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        with open(tmp, "wb") as fh:
+            np.savez(fh, **arrays)
+        os.replace(tmp, path)
+    except OSError:
+        pass
+
+
+@functools.lru_cache(maxsize=8)
+def atmosphere(turbidity: float) -> Atmosphere:
+    """The atmosphere of this turbidity with its tables built or read from the cache."""
+    return Atmosphere(turbidity).precompute()

@@ -1,0 +1,158 @@
+"""The physically based sky (``atmosphere``) as a finished polar map: sun, moon, night glow.
+
+Per map: one sky-view table for the sun (skipped below SUN_NEGLIGIBLE_DEG) and one for the moon
+when it is up, looked up per texel at (elevation, azimuth from the light); plus the natural
+night-sky glow and, optionally, the stars; then the below-horizon band. Units: map 1.0 =
+KCD_PER_UNIT kcd/m^2, as every map.
+
+The analytic disc (``PolarEnvMap.sun_direction`` / ``sun_radiance`` / ``disc_radius``) is the
+sun while any of it is above the horizon, else the moon while it is up: renderers draw one
+disc and one glitter. The other one, when up, is painted into the texels (a daytime moon; the
+sun never needs it since it outshines the moon). The moon's disc is drawn whole with its mean
+radiance (illuminance over the disc's solid angle), so its light is right though its crescent
+shape is not shown.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from datetime import datetime
+
+import numpy as np
+
+from ..constants import POLAR
+from ..errors import SeamirrorError
+from . import atmosphere_tables as tables
+from .atmosphere import SUN_RADIUS, atmosphere
+from .below import apply_below
+from .build import KCD_PER_UNIT, add_sun_disc, check_size
+from .mapping import direction, texel_directions
+from .moon import MoonPosition, moon_position
+from .polarmap import PolarEnvMap
+
+# Below this sun elevation its scattered light is under 1 % of the night glow: not computed.
+SUN_NEGLIGIBLE_DEG = -20.0
+# The moon lights the sky while it is higher than this (its twilight is negligible).
+MOON_MIN_ELEVATION_DEG = -2.0
+CD_PER_UNIT = KCD_PER_UNIT * 1000.0
+
+
+@functools.lru_cache(maxsize=4)
+def _texel_coords(n: int, k: float):
+    """Texel directions (n, n, 3); the upper-hemisphere mask; for every texel the sky-view row
+    index and weight (texels below the horizon get the horizon's: the below band's bilinear
+    samples at the horizon then never mix in black) and its azimuth (radians, float32)."""
+    from .atmosphere import SIZES
+
+    d = texel_directions(n, k)
+    up = d[..., 2] >= 0.0
+    du = d.reshape(-1, 3)
+    el = np.arcsin(np.clip(du[:, 2], 0.0, 1.0))
+    row = np.sqrt(el / (0.5 * np.pi)) * (SIZES.view_el - 1)  # the table's rows: el ~ v^2
+    r0 = np.minimum(row.astype(np.intp), SIZES.view_el - 2)
+    wr = (row - r0).astype(np.float32)[:, None]
+    az = np.arctan2(du[:, 0], du[:, 1]).astype(np.float32)
+    for a in (d, up, r0, wr, az):
+        a.flags.writeable = False
+    return d, up, r0, wr, az
+
+
+def _lookup(table: np.ndarray, coords, light_az_deg: float) -> np.ndarray:
+    """Bilinear sky-view samples (n * n, 3) of every texel for a light at this azimuth."""
+    _, _, r0, wr, az = coords
+    nc = table.shape[1]
+    rel = np.abs((az - np.float32(math.radians(light_az_deg)) + np.float32(np.pi))
+                 % np.float32(2 * np.pi) - np.float32(np.pi))
+    col = np.sqrt(rel * np.float32(1 / np.pi)) * np.float32(nc - 1)
+    c0 = np.minimum(col.astype(np.intp), nc - 2)
+    wc = (col - c0)[:, None]
+    flat = table.reshape(-1, 3)
+    base = r0 * nc + c0
+    top = np.take(flat, base, axis=0) * (1 - wc) + np.take(flat, base + 1, axis=0) * wc
+    bottom = (np.take(flat, base + nc, axis=0) * (1 - wc)
+              + np.take(flat, base + nc + 1, axis=0) * wc)
+    return top * (1 - wr) + bottom * wr
+
+
+@functools.lru_cache(maxsize=16)
+def _sky_view(turbidity: float, elevation_deg: float | None) -> np.ndarray:
+    """The sky-view table (float32 cd/m^2) of a light of the sun's spectrum at this elevation,
+    with the night glow added (None: the glow alone)."""
+    atm = atmosphere(turbidity)
+    glow = atm.night_glow()[:, None, :]
+    if elevation_deg is None:
+        table = np.broadcast_to(glow, (glow.shape[0], atm.sizes.view_az, 3))
+    else:
+        table = atm.sky_view(elevation_deg) + glow
+    table = np.ascontiguousarray(table, dtype=np.float32)
+    table.flags.writeable = False
+    return table
+
+
+def moon_disc_radiance(turbidity: float, moon: MoonPosition) -> np.ndarray:
+    """Linear sRGB mean radiance (3,) of the moon's disc seen from the sea, cd/m^2: its
+    illuminance (sun-coloured) over its solid angle, times the atmosphere's transmittance."""
+    atm = atmosphere(turbidity)
+    omega = 2.0 * math.pi * (1.0 - math.cos(math.radians(moon.angular_radius_deg)))
+    white = tables.spectrum_to_srgb(atm.solar) / tables.spectrum_luminance(atm.solar)
+    return moon.illuminance_lx * white * atm.transmittance_rgb(moon.elevation) / omega
+
+
+def atmosphere_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: float = 3.0,
+                   size: int = POLAR.size, below=None, k: float = POLAR.k,
+                   moon: MoonPosition | None = None, when: datetime | None = None,
+                   stars: bool = False, lat_deg: float = 0.0,
+                   lon_deg: float = 0.0, disc: bool = False) -> PolarEnvMap:
+    """The clear-sky atmosphere for this sun (and moon), polar layout, below band filled in.
+
+    ``moon``: a ``moon.MoonPosition``, or None with ``when`` (and lat/lon) to place it, or
+    neither for no moon. ``stars``: add the catalogue's stars (needs ``when``).
+    ``disc=True`` paints the analytic disc (sun or moon) into the texels too, for a map file
+    that stands alone (``sun_radiance`` is then None, as for ``build.sky_map``).
+    """
+    from .preetham import check_turbidity
+
+    n = check_size(size)
+    for name, v in (("azimuth", sun_azimuth_deg), ("elevation", sun_elevation_deg)):
+        if not math.isfinite(v):
+            raise SeamirrorError(f"sun {name} must be finite, not {v!r}")
+    if not -90.0 <= sun_elevation_deg <= 90.0:
+        raise SeamirrorError(f"sun elevation must be in [-90, 90], not {sun_elevation_deg!r}")
+    t = check_turbidity(turbidity)
+    if moon is None and when is not None:
+        moon = moon_position(when, lat_deg, lon_deg)
+    atm = atmosphere(t)
+    coords = _texel_coords(n, k)
+    dirs = coords[0]
+    sun_el = round(sun_elevation_deg, 6) if sun_elevation_deg > SUN_NEGLIGIBLE_DEG else None
+    light = _lookup(_sky_view(t, sun_el), coords, sun_azimuth_deg)  # night glow included
+    moon_up = moon is not None and moon.elevation > MOON_MIN_ELEVATION_DEG
+    if moon_up:
+        scale = np.float32(moon.illuminance_lx / tables.spectrum_luminance(atm.solar))
+        moon_sky = _lookup(_sky_view(t, round(moon.elevation, 6)), coords, moon.azimuth)
+        light += scale * (moon_sky - _sky_view(t, None)[0, 0])  # the glow only once
+    rad = (np.maximum(light, 0.0) * np.float32(1.0 / CD_PER_UNIT)).reshape(n, n, 3)
+    if stars and when is not None:
+        from .stars import add_stars
+
+        add_stars(rad, k, when, lat_deg, lon_deg, atm)
+    rad = apply_below(rad, k, below, dirs)
+    sun = direction(sun_azimuth_deg, sun_elevation_deg)
+    sun_rgb = atm.sun_disc_radiance(sun_elevation_deg) / CD_PER_UNIT
+    shown = dict(sun_direction=sun, sun_radiance=np.maximum(sun_rgb, 0.0).astype(np.float32),
+                 disc_radius=SUN_RADIUS)
+    if moon_up:
+        moon_dir = direction(moon.azimuth, moon.elevation)
+        moon_rgb = np.maximum(moon_disc_radiance(t, moon), 0.0) / CD_PER_UNIT
+        moon_r = math.radians(moon.angular_radius_deg)
+        if sun_elevation_deg > -math.degrees(SUN_RADIUS):  # a daytime moon, in the texels
+            add_sun_disc(rad, k, moon_dir, moon_rgb, radius=moon_r)
+        else:  # the night's analytic disc is the moon
+            shown = dict(sun_direction=moon_dir, sun_radiance=moon_rgb.astype(np.float32),
+                         disc_radius=moon_r)
+    if disc:
+        add_sun_disc(rad, k, shown["sun_direction"], shown["sun_radiance"],
+                     radius=shown["disc_radius"])
+        shown["sun_radiance"] = None
+    return PolarEnvMap(radiance=rad.astype(np.float32, copy=False), k=k, **shown)

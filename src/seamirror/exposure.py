@@ -1,0 +1,175 @@
+"""Exposure like a camera's: EV100, a deterministic auto-exposure meter, and smoothing for
+animations (NumPy only, no GL).
+
+A scene's exposure is ``"auto"`` or an EV100 number. The linear multiplier the pipelines apply
+before ``tonemap.tone_map`` (map value 1.0 = MAP_CD_PER_UNIT cd/m^2) is
+
+    multiplier(EV) = CALIBRATION * MAP_CD_PER_UNIT / (1.2 * 2^EV)
+
+where 1.2 * 2^EV (cd/m^2) is the luminance that saturates an ISO 100 sensor at that EV
+(ISO 12232 saturation speed: 78 / (S q), q = 0.65), and CALIBRATION shifts the filmic curve
+so that a frame metered to mid grey is shown at mid grey (see ``ExposureConstants``).
+
+**Auto** meters the frame the camera sees: luminance along a grid of view rays, sky rays read
+from the polar map, sea rays approximated by a flat sea (Fresnel F times the mirrored sky plus
+(1 - F) times the water body's light), then the log-average L_avg (a camera's average metering;
+the sun's and moon's discs and glitter are left out, like the specular highlights a meter
+ignores). EV = log2(L_avg * 100 / K) with K = 12.5 (ISO 2720's reflected-light calibration),
+plus a night compensation: below NIGHT_START_CD_M2 the exposure is held back by
+NIGHT_EV_PER_DECADE per decade of darkness (capped), so twilight and moonlight look darker than
+noon, as they do to the eye, while staying readable.
+
+**Animations** use :class:`Adapter`: EV follows the metered target exponentially in EV (log
+luminance) with a time constant, so a sunset darkens smoothly and one bright frame cannot pump.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .envmap.polarmap import PolarEnvMap
+from .errors import SeamirrorError
+from .scene import Camera
+
+MAP_CD_PER_UNIT = 20_000.0  # map value 1.0, cd/m^2 (envmap.build.KCD_PER_UNIT)
+LUMA = np.array([0.2126, 0.7152, 0.0722])
+
+
+@dataclass(frozen=True)
+class ExposureConstants:
+    iso: float = 100.0  # EV100: sensor speed the EV refers to
+    meter_k: float = 12.5  # reflected-light meter calibration constant (ISO 2720, cd s/m^2)
+    saturation: float = 1.2  # 78 / (S q) with q = 0.65: 2^EV * 1.2 cd/m^2 saturates at ISO 100
+    # Multiplies the multiplier: a luminance metered as average (EV from meter_k) lands at
+    # x = CALIBRATION * K / (1.2 S) = 0.104 * CALIBRATION before the filmic curve; 2.0 puts it
+    # at x ~ 0.21, ~ 0.48 sRGB (mid grey 118/255), and keeps the default scene near the fixed
+    # exposure of 0.6 it had before metering (auto gives ~ 0.5 there).
+    calibration: float = 2.0
+    night_start_cd_m2: float = 30.0  # darker frames than this get the night compensation
+    night_ev_per_decade: float = 0.6  # EV held back per decade of mean luminance below it
+    night_max_ev: float = 2.4  # at most (a full-moon night: ~ 0.01 cd/m^2, ~ 2 EV)
+    meter_grid: tuple[int, int] = (64, 36)  # view rays across x down
+    ev_min: float = -12.0  # accepted range of a fixed EV
+    ev_max: float = 24.0
+    floor_cd_m2: float = 1e-7  # luminance floor of the log average (a black texel)
+
+
+EXPOSURE = ExposureConstants()
+
+
+def check_exposure(value) -> str | float:
+    """``"auto"`` or a finite EV100 in the accepted range (numbers given as text accepted)."""
+    if isinstance(value, str):
+        text = value.strip().lower()
+        if text == "auto":
+            return "auto"
+        try:
+            value = float(text)
+        except ValueError:
+            raise SeamirrorError(f"exposure must be 'auto' or an EV100 number, "
+                                 f"not {value!r}") from None
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise SeamirrorError(f"exposure must be 'auto' or an EV100 number, not {value!r}")
+    v = float(value)
+    if not (math.isfinite(v) and EXPOSURE.ev_min <= v <= EXPOSURE.ev_max):
+        raise SeamirrorError(f"exposure EV100 must be in [{EXPOSURE.ev_min:g}, "
+                             f"{EXPOSURE.ev_max:g}], not {value!r}")
+    return v
+
+
+def multiplier(ev100: float, c: ExposureConstants = EXPOSURE) -> float:
+    """The linear factor on map values (1.0 = 20 kcd/m^2) for this EV100."""
+    return c.calibration * MAP_CD_PER_UNIT / (c.saturation * 2.0 ** ev100)
+
+
+def ev_from_multiplier(mult: float, c: ExposureConstants = EXPOSURE) -> float:
+    """Inverse of :func:`multiplier`."""
+    return math.log2(c.calibration * MAP_CD_PER_UNIT / (c.saturation * mult))
+
+
+def ev_for_luminance(mean_cd_m2: float, c: ExposureConstants = EXPOSURE) -> float:
+    """EV100 of an average-metered frame of log-average luminance ``mean_cd_m2``, with the
+    night compensation."""
+    lum = max(mean_cd_m2, c.floor_cd_m2)
+    ev = math.log2(lum * c.iso / c.meter_k)
+    decades = max(0.0, math.log10(c.night_start_cd_m2 / lum))
+    return ev + min(c.night_max_ev, c.night_ev_per_decade * decades)
+
+
+def _sample_map(env: PolarEnvMap, dirs: np.ndarray) -> np.ndarray:
+    from .envmap.below import sample_bilinear
+    from .envmap.mapping import polar_uv
+
+    return sample_bilinear(env.radiance, polar_uv(dirs, env.k)) @ LUMA
+
+
+def view_luminance(env: PolarEnvMap, camera: Camera,
+                   water_albedo=(0.05, 0.12, 0.17),
+                   c: ExposureConstants = EXPOSURE) -> np.ndarray:
+    """Luminance (cd/m^2) along the meter's grid of view rays (rows, cols): the sky from the
+    map; the sea as a flat mirror F * L(mirrored) + (1 - F) * W, with W the water body's light
+    = albedo luminance x the sky's irradiance / pi (as the classic water pass)."""
+    from .camera import ndc_rays
+    from .envmap.mapping import texel_directions, texel_solid_angle
+    from .vertex.fresnel import fresnel
+
+    cols, rows = c.meter_grid
+    x = (np.arange(cols) + 0.5) / cols * 2.0 - 1.0
+    y = 1.0 - (np.arange(rows) + 0.5) / rows * 2.0
+    d = ndc_rays(camera, *np.meshgrid(x, y))
+    d = d / np.linalg.norm(d, axis=-1, keepdims=True)
+    sea = d[..., 2] < 0.0
+    lum = np.empty(d.shape[:2])
+    lum[~sea] = _sample_map(env, d[~sea])
+    if sea.any():
+        n = min(env.size, 128)
+        step = env.size // n
+        small = env.radiance[::step, ::step][:n, :n] @ LUMA
+        td = texel_directions(small.shape[0], env.k)
+        w = texel_solid_angle(small.shape[0], env.k) * np.clip(td[..., 2], 0.0, None)
+        sky_mean = float((small * w).sum() / w.sum())  # irradiance / pi
+        body = float(np.asarray(water_albedo, float) @ LUMA) * sky_mean
+        ds = d[sea]
+        f = fresnel(np.clip(-ds[:, 2], 0.0, 1.0))
+        lum[sea] = f * _sample_map(env, ds * np.array([1.0, 1.0, -1.0])) + (1.0 - f) * body
+    return lum * MAP_CD_PER_UNIT
+
+
+def meter(env: PolarEnvMap, camera: Camera, water_albedo=(0.05, 0.12, 0.17),
+          c: ExposureConstants = EXPOSURE) -> float:
+    """Auto exposure: the EV100 of the frame ``camera`` sees of this map (deterministic)."""
+    lum = view_luminance(env, camera, water_albedo, c)
+    mean = float(np.exp(np.mean(np.log(np.maximum(lum, c.floor_cd_m2)))))
+    return ev_for_luminance(mean, c)
+
+
+class Adapter:
+    """Auto exposure over an animation: EV approaches each frame's metered target as
+    EV += (target - EV) (1 - exp(-dt / tau)), i.e. exponentially in log luminance.
+
+    ``tau_s``: time constant, seconds (0.7 s: a camera's gentle adaptation; a long time-lapse
+    may pass the frame interval as dt). The first update takes the target as is.
+
+        adapter = Adapter()
+        for i, scene in enumerate(frames):
+            ev = adapter.update(meter(env_i, camera_i), dt=1 / fps)
+            mult = multiplier(ev)
+    """
+
+    def __init__(self, tau_s: float = 0.7):
+        if not (tau_s >= 0.0 and math.isfinite(tau_s)):
+            raise SeamirrorError(f"adaptation time constant must be >= 0 s, not {tau_s!r}")
+        self.tau_s = float(tau_s)
+        self.ev: float | None = None
+
+    def update(self, target_ev: float, dt: float) -> float:
+        """The EV to use for the next frame, ``dt`` seconds after the previous one."""
+        if self.ev is None or self.tau_s == 0.0:
+            self.ev = float(target_ev)
+        else:
+            a = 1.0 - math.exp(-max(dt, 0.0) / self.tau_s)
+            self.ev += (float(target_ev) - self.ev) * a
+        return self.ev

@@ -1,0 +1,107 @@
+"""The moon: position and phase against an independent ephemeris (PyEphem), its brightness
+against published photometry, the command, and the moon in the atmosphere's map."""
+
+from __future__ import annotations
+
+import json
+import math
+import random
+from datetime import datetime, timedelta, timezone
+
+import numpy as np
+import pytest
+
+from seamirror.cli import main
+from seamirror.envmap import mapping
+from seamirror.envmap.moon import moon_illuminance_lx, moon_position
+
+LUMA = np.array([0.2126, 0.7152, 0.0722])
+FULL_MOON_NIGHT = (datetime(2026, 7, 30, 0, 0, tzinfo=timezone.utc), 43.3, 5.4)
+
+
+def _separation_deg(az1, el1, az2, el2) -> float:
+    a = mapping.direction(az1, el1)
+    b = mapping.direction(az2, el2)
+    return math.degrees(2 * math.asin(min(1.0, np.linalg.norm(a - b) / 2)))
+
+
+def test_position_and_phase_match_pyephem():
+    ephem = pytest.importorskip("ephem")
+    rng = random.Random(11)
+    for _ in range(20):
+        when = datetime(1990, 1, 1, tzinfo=timezone.utc) + timedelta(
+            seconds=rng.uniform(0, 70 * 365.25 * 86400))
+        lat, lon = rng.uniform(-80, 80), rng.uniform(-180, 180)
+        m = moon_position(when, lat, lon)
+        obs = ephem.Observer()
+        obs.lat, obs.lon = str(lat), str(lon)
+        obs.date = ephem.Date(when.replace(tzinfo=None))
+        obs.pressure = 0  # geometric: no refraction, like ours
+        obs.elevation = 0
+        ref = ephem.Moon(obs)
+        sep = _separation_deg(m.azimuth, m.elevation, math.degrees(ref.az), math.degrees(ref.alt))
+        assert sep < 0.2, (when, lat, lon, sep)
+        assert abs(m.illuminated_fraction - ref.moon_phase) < 0.02
+        assert m.angular_radius_deg == pytest.approx(math.degrees(ref.radius), abs=0.002)
+
+
+def test_apparent_size_and_distance():
+    when = FULL_MOON_NIGHT[0]
+    m = moon_position(when, *FULL_MOON_NIGHT[1:])
+    assert 0.24 < m.angular_radius_deg < 0.28
+    assert 356_000 < m.distance_km < 407_000
+
+
+def test_brightness_follows_the_phase():
+    full = moon_illuminance_lx(0.0, 384_400.0)
+    assert 0.25 < full < 0.35  # ~ 0.3 lx: full moon at the top of the atmosphere
+    quarter = moon_illuminance_lx(90.0, 384_400.0)
+    assert 0.07 < quarter / full < 0.12  # a quarter moon is ~ 1/10 of full (opposition surge)
+    assert moon_illuminance_lx(0.0, 360_000.0) > full  # perigee: brighter by (d0/d)^2
+    m = moon_position(*FULL_MOON_NIGHT)
+    assert m.illuminated_fraction > 0.99 and not m.waxing
+
+
+def test_moon_command(capsys):
+    when, lat, lon = FULL_MOON_NIGHT
+    assert main(["moon", "--time", when.isoformat(), "--lat", str(lat), "--lon", str(lon),
+                 "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    ref = moon_position(when, lat, lon)
+    assert data["azimuth"] == pytest.approx(ref.azimuth, abs=1e-5)
+    assert data["illuminated_fraction"] == pytest.approx(ref.illuminated_fraction, abs=1e-5)
+    assert main(["moon", "--time", "now", "--lat", "0", "--lon", "0"]) == 0
+    assert "lit" in capsys.readouterr().out
+    for bad, word in ((["--time", "2026-01-01T00:00:00", "--lat", "0"], "zone"),
+                      (["--time", "now", "--lat", "95"], "--lat")):
+        with pytest.raises(SystemExit) as exc:
+            main(["moon", *bad, "--lon", "0"])
+        assert exc.value.code == 2
+        assert word in capsys.readouterr().err
+
+
+def test_a_full_moon_night_has_the_moon_as_its_disc():
+    from seamirror.envmap.sky_atmosphere import atmosphere_map
+    from seamirror.envmap.sunpos import sun_position
+
+    when, lat, lon = FULL_MOON_NIGHT
+    sun = sun_position(when, lat, lon)
+    assert sun.elevation < -18
+    env = atmosphere_map(sun.azimuth, sun.elevation, 3.0, size=128, when=when, lat_deg=lat,
+                         lon_deg=lon)
+    m = moon_position(when, lat, lon)
+    assert np.allclose(env.sun_direction, mapping.direction(m.azimuth, m.elevation))
+    assert env.disc_radius == pytest.approx(math.radians(m.angular_radius_deg))
+    # its light on a surface facing it: the top-of-atmosphere illuminance dimmed by an air
+    # mass of ~2.2 at 27 degrees (tau ~ 0.35 at 550 nm): 0.26 lx -> ~ 0.12 lx
+    omega = 2 * math.pi * (1 - math.cos(env.disc_radius))
+    e = float(env.sun_radiance @ LUMA) * 20_000 * omega
+    assert 0.08 < e < 0.2
+    # the moonlit sky is brighter than a moonless one, and blue at the zenith away from it
+    dark = atmosphere_map(sun.azimuth, sun.elevation, 3.0, size=128)
+    zen = mapping.polar_uv(np.array([0.0, 0.0, 1.0]))
+    from seamirror.envmap.below import sample_bilinear
+
+    lit_z = sample_bilinear(env.radiance, zen)
+    assert float(lit_z @ LUMA) > 5 * float(sample_bilinear(dark.radiance, zen) @ LUMA)
+    assert lit_z[2] > lit_z[0]

@@ -25,6 +25,11 @@ def maps():
     return {el: atmosphere_map(0.0, el, 3.0, size=N) for el in (60, 30, 15, 0, -4, -6, -12)}
 
 
+@pytest.fixture(scope="module")
+def clearer():  # turbidity 2.5: CIE type 12 is the clear sky of low turbidity
+    return {el: atmosphere_map(0.0, el, 2.5, size=N) for el in (60, 30, 15)}
+
+
 def horizontal_illuminance(env) -> float:
     """Global horizontal illuminance (lux) of a map: the sky's L cos(theta) over the upper
     hemisphere plus the analytic disc's direct light (radiance x solid angle x sin(el))."""
@@ -65,9 +70,10 @@ def cie_clear_sky(zenith, chi, zenith_sun, a=-1.0, b=-0.32, c=10.0, d=-3.0, e=0.
     return ind(chi) * grad(zenith) / (ind(zenith_sun) * grad(0.0))
 
 
+@pytest.mark.parametrize("turbidity", [2.5, 3.0])
 @pytest.mark.parametrize("el", [15, 30, 60])
-def test_daylight_shape_follows_the_cie_clear_sky(maps, el):
-    env = maps[el]
+def test_daylight_shape_follows_the_cie_clear_sky(maps, clearer, el, turbidity):
+    env = (maps if turbidity == 3.0 else clearer)[el]
     az, alt = np.meshgrid(np.arange(0, 360, 10.0), np.arange(5, 90, 5.0))
     dirs = mapping.direction(az, alt)
     lum = sample_bilinear(env.radiance, mapping.polar_uv(dirs)) @ LUMA
@@ -124,8 +130,12 @@ def test_vertical_optical_depths_match_closed_forms():
     tau_aerosol = depth[1] * a.mie_ext[i550]
     beta = 0.04608365822050 * 3.0 - 0.04586025928522  # Preetham's Angstrom beta at T = 3
     assert tau_aerosol == pytest.approx(beta * lam ** -1.3, rel=3e-3)
-    # Rayleigh optical depth at 560 nm: 0.0089 lambda^-4.09 (Bodhaine et al. 1999's fit ~ 0.090)
-    assert depth[0] * a.rayleigh[i550] == pytest.approx(0.0089 * lam ** -4.09, rel=0.1)
+    # Rayleigh optical depth across the spectrum against Hansen & Travis (1974, eq. 2.29),
+    # an independent fit (the model uses Bodhaine et al. 1999's)
+    for i, lam_nm in enumerate(atm.tables.WAVELENGTHS_NM):
+        x = lam_nm / 1000
+        tau = 0.008569 * x ** -4 * (1 + 0.0113 * x ** -2 + 0.00013 * x ** -4)
+        assert depth[0] * a.rayleigh[i] == pytest.approx(tau, rel=0.03), lam_nm
     # 300 Dobson units of ozone absorb tau ~ 0.03 at 560 nm (Chappuis band)
     assert 0.02 < depth[2] * a.ozone[i550] < 0.04
 

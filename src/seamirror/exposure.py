@@ -15,9 +15,10 @@ from the polar map, sea rays approximated by a flat sea (Fresnel F times the mir
 (1 - F) times the water body's light), then the log-average L_avg (a camera's average metering;
 the sun's and moon's discs and glitter are left out, like the specular highlights a meter
 ignores). EV = log2(L_avg * 100 / K) with K = 12.5 (ISO 2720's reflected-light calibration),
-plus a night compensation: below NIGHT_START_CD_M2 the exposure is held back by
-NIGHT_EV_PER_DECADE per decade of darkness (capped), so twilight and moonlight look darker than
-noon, as they do to the eye, while staying readable.
+plus a night compensation: below ``night_start_cd_m2`` the exposure is held back by
+``night_ev_per_decade`` per decade of darkness, faster below a full moon's frame (capped), so
+twilight and moonlight look darker than noon, as they do to the eye, while staying readable,
+and a moonless night looks dark.
 
 **Animations** use :class:`Adapter`: EV follows the metered target exponentially in EV (log
 luminance) with a time constant, so a sunset darkens smoothly and one bright frame cannot pump.
@@ -50,7 +51,11 @@ class ExposureConstants:
     calibration: float = 2.0
     night_start_cd_m2: float = 30.0  # darker frames than this get the night compensation
     night_ev_per_decade: float = 0.6  # EV held back per decade of mean luminance below it
-    night_max_ev: float = 2.4  # at most (a full-moon night: ~ 0.01 cd/m^2, ~ 2 EV)
+    # below a full moon's frame (~ 0.01 cd/m^2, ~ 2 EV held back) it grows faster, so that a
+    # moonless night (~ 2e-4 cd/m^2, the natural sky glow) is dark: ~ 4.3 EV held back
+    deep_night_cd_m2: float = 0.01
+    deep_ev_per_decade: float = 1.2
+    night_max_ev: float = 5.0  # at most
     meter_grid: tuple[int, int] = (64, 36)  # view rays across x down
     ev_min: float = -12.0  # accepted range of a fixed EV
     ev_max: float = 24.0
@@ -96,7 +101,9 @@ def ev_for_luminance(mean_cd_m2: float, c: ExposureConstants = EXPOSURE) -> floa
     lum = max(mean_cd_m2, c.floor_cd_m2)
     ev = math.log2(lum * c.iso / c.meter_k)
     decades = max(0.0, math.log10(c.night_start_cd_m2 / lum))
-    return ev + min(c.night_max_ev, c.night_ev_per_decade * decades)
+    deep = max(0.0, math.log10(c.deep_night_cd_m2 / lum))
+    comp = c.night_ev_per_decade * (decades - deep) + c.deep_ev_per_decade * deep
+    return ev + min(c.night_max_ev, comp)
 
 
 def _sample_map(env: PolarEnvMap, dirs: np.ndarray) -> np.ndarray:

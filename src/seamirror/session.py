@@ -59,7 +59,7 @@ def _atmosphere(azimuth: float, elevation: float, turbidity: float, size: int, b
         when, lat, lon, want_moon, stars = place
         moon = moon_position(when, lat, lon) if want_moon else None
     env = atmosphere_map(azimuth, elevation, turbidity, size=size, below=BelowParams(*below),
-                         moon=moon, when=when, stars=False, lat_deg=lat, lon_deg=lon)
+                         moon=moon, when=when, stars=bool(stars), lat_deg=lat, lon_deg=lon)
     env.radiance.flags.writeable = False
     return env
 

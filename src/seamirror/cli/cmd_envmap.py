@@ -87,7 +87,7 @@ def run(ns: argparse.Namespace) -> int:
 
             when = ns.time if ns.lat is not None else None
             env = atmosphere_map(az, el, t, size=size, below=d.sky, when=when,
-                                 stars=False, lat_deg=ns.lat or 0.0,
+                                 stars=True, lat_deg=ns.lat or 0.0,
                                  lon_deg=ns.lon or 0.0, disc=True)
     from ..exposure import meter, multiplier
 

@@ -36,16 +36,15 @@ import numpy as np
 from . import atmosphere_tables as tables
 
 # bump when the tables' meaning changes: old cache files are then ignored
-CACHE_VERSION = 1
+CACHE_VERSION = 2
 
 
 @dataclass(frozen=True)
 class AtmosphereParams:
     earth_radius_m: float = 6_360_000.0  # Bruneton's and Hillaire's planet
     top_radius_m: float = 6_460_000.0  # 100 km of atmosphere (above it: nothing that scatters)
-    # Rayleigh scattering at sea level, per metre, times lambda^4 (lambda in um): 1.36e-5 /m at
-    # 550 nm (Bruneton 2017's value from Penndorf's refractive index, King factor included)
-    rayleigh_coefficient: float = 1.24062e-6
+    # Rayleigh scattering: the vertical optical depth of Bodhaine et al. (1999, eq. 30: sea
+    # level, 1013.25 hPa; 0.0973 at 550 nm) spread over an exponential layer of this height
     rayleigh_scale_height_m: float = 8000.0
     mie_scale_height_m: float = 1200.0  # continental aerosol in the boundary layer
     angstrom_alpha: float = 1.3  # wavelength exponent of the aerosol optical depth (Preetham)
@@ -138,7 +137,9 @@ class Atmosphere:
         self.p = p = params
         self.sizes = sizes
         lam_um = tables.WAVELENGTHS_NM / 1000.0
-        self.rayleigh = p.rayleigh_coefficient * lam_um ** -4  # scattering = extinction, /m
+        column = p.rayleigh_scale_height_m * (1.0 - math.exp(
+            -(p.top_radius_m - p.earth_radius_m) / p.rayleigh_scale_height_m))
+        self.rayleigh = rayleigh_optical_depth(lam_um) / column  # sea level, /m (no absorption)
         tau_a = p.angstrom_beta(turbidity) * lam_um ** -p.angstrom_alpha
         self.mie_ext = tau_a / p.mie_scale_height_m  # sea-level aerosol extinction, /m
         self.mie_sca = self.mie_ext * p.mie_single_scattering_albedo
@@ -371,6 +372,14 @@ SUN_RADIUS = math.radians(0.5 * 0.533)  # as constants.OPTICS.sun_diameter_deg
 
 def sun_solid_angle(radius: float = SUN_RADIUS) -> float:
     return 2.0 * math.pi * (1.0 - math.cos(radius))
+
+
+def rayleigh_optical_depth(lam_um):
+    """Vertical Rayleigh optical depth of the standard atmosphere at sea level (Bodhaine, Wood,
+    Dutton & Slusser 1999, eq. 30), wavelength in micrometres."""
+    x2 = np.asarray(lam_um, float) ** 2
+    return 0.0021520 * (1.0455996 - 341.29061 / x2 - 0.90230850 * x2) / (
+        1.0 + 0.0027059889 / x2 - 85.968563 * x2)
 
 
 def rayleigh_phase(cos_gamma):

@@ -149,6 +149,15 @@ def _nutation(t: float) -> tuple[float, float]:
     return dpsi, eps0 + deps
 
 
+def sidereal_time_deg(jd: float, dpsi: float = 0.0, eps: float = 23.44) -> float:
+    """Greenwich sidereal time (degrees) at UT Julian day jd (Meeus eq. 12.4): apparent with
+    the nutation in longitude ``dpsi`` and obliquity ``eps`` (degrees), mean when dpsi = 0."""
+    t = (jd - 2451545.0) / 36525.0
+    gmst = (280.46061837 + 360.98564736629 * (jd - 2451545.0) + 0.000387933 * t * t
+            - t ** 3 / 38710000.0)
+    return (gmst + dpsi * math.cos(math.radians(eps))) % 360.0
+
+
 def moon_illuminance_lx(phase_angle_deg: float, distance_km: float) -> float:
     """Krisciunas & Schaefer's lunar illuminance at the top of the atmosphere, lux."""
     a = abs(phase_angle_deg)
@@ -168,12 +177,7 @@ def moon_position(when: datetime, lat_deg: float, lon_deg: float) -> MoonPositio
     lr, br, er = math.radians(lam_app), math.radians(beta), math.radians(eps)
     ra = math.atan2(math.sin(lr) * math.cos(er) - math.tan(br) * math.sin(er), math.cos(lr))
     dec = math.asin(math.sin(br) * math.cos(er) + math.cos(br) * math.sin(er) * math.sin(lr))
-    # apparent sidereal time at Greenwich (chapter 12), then the local hour angle
-    t_ut = (jd - 2451545.0) / 36525.0
-    gmst = (280.46061837 + 360.98564736629 * (jd - 2451545.0) + 0.000387933 * t_ut ** 2
-            - t_ut ** 3 / 38710000.0)
-    gast = gmst + dpsi * math.cos(er)
-    h = math.radians((gast + lon_deg) % 360.0) - ra
+    h = math.radians((sidereal_time_deg(jd, dpsi, eps) + lon_deg) % 360.0) - ra
     phi = math.radians(lat_deg)
     # geocentric vector in the observer's east, north, up frame, then minus the observer
     east = -math.cos(dec) * math.sin(h)

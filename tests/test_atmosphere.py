@@ -180,3 +180,18 @@ def test_bad_input_names_the_value():
         atmosphere_map(0.0, 95.0)
     with pytest.raises(SeamirrorError, match="turbidity"):
         atmosphere_map(0.0, 30.0, turbidity=50.0)
+
+
+def test_grazing_optical_depth_is_chapmans():
+    # a horizontal ray from sea level through an exponential layer: H sqrt(pi x / 2)
+    # (1 + 1 / (8 x)) with x = R / H (Chapman's grazing incidence, asymptotic in x)
+    a = atm.atmosphere(3.0)
+    p = a.p
+    depth = a.optical_depth(p.earth_radius_m, 0.0)
+    for c, h in ((0, p.rayleigh_scale_height_m), (1, p.mie_scale_height_m)):
+        x = p.earth_radius_m / h
+        assert depth[c] == pytest.approx(h * math.sqrt(math.pi * x / 2) * (1 + 1 / (8 * x)),
+                                         rel=0.01)
+    # and at 60 degrees from the zenith the flat-Earth secant law holds to ~0.2 %
+    slant = a.optical_depth(p.earth_radius_m, 0.5)
+    assert slant[0] == pytest.approx(2 * p.rayleigh_scale_height_m, rel=0.005)

@@ -105,3 +105,24 @@ def test_a_full_moon_night_has_the_moon_as_its_disc():
     lit_z = sample_bilinear(env.radiance, zen)
     assert float(lit_z @ LUMA) > 5 * float(sample_bilinear(dark.radiance, zen) @ LUMA)
     assert lit_z[2] > lit_z[0]
+
+
+def test_a_daytime_moon_is_painted_into_the_texels():
+    from seamirror.envmap.sky_atmosphere import atmosphere_map
+    from seamirror.envmap.sunpos import sun_position
+
+    when, lat, lon = datetime(2026, 8, 4, 7, 0, tzinfo=timezone.utc), 43.3, 5.4  # gibbous
+    sun, m = sun_position(when, lat, lon), moon_position(when, lat, lon)
+    assert sun.elevation > 20 and m.elevation > 30
+    n = 512
+    with_moon = atmosphere_map(sun.azimuth, sun.elevation, 3.0, size=n, when=when,
+                               lat_deg=lat, lon_deg=lon)
+    without = atmosphere_map(sun.azimuth, sun.elevation, 3.0, size=n)
+    # the analytic disc stays the sun's
+    assert np.allclose(with_moon.sun_direction, mapping.direction(sun.azimuth, sun.elevation))
+    d = mapping.texel_directions(n)
+    near = d @ mapping.direction(m.azimuth, m.elevation) > math.cos(math.radians(1.5))
+    extra = ((with_moon.radiance - without.radiance) @ LUMA * mapping.texel_solid_angle(n))
+    e = float(extra[near].sum()) * 20_000  # lux on a surface facing the moon
+    # its top-of-atmosphere illuminance through an air mass of ~1.65 (tau ~ 0.35 at 550 nm)
+    assert 0.45 * m.illuminance_lx < e < 0.75 * m.illuminance_lx

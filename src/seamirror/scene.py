@@ -212,6 +212,8 @@ def load_scene(path: str | Path) -> Scene:
                                          f"an EV100 number, not {value!r}")
                 setattr(part, key, value if isinstance(value, str) else float(value))
                 continue
+            if (table, key) == ("sky", "time_utc") and hasattr(value, "isoformat"):
+                value = value.isoformat()  # a bare TOML date-time; parse_utc wants its zone
             setattr(part, key, _typed(value, getattr(part, key), f"[{table}] {key}", p))
     return scene.validate()
 

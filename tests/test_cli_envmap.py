@@ -49,7 +49,7 @@ def test_png_classic_form_with_sun_from_a_date(tmp_path):
     out, prev = tmp_path / "sky.png", tmp_path / "preview.png"
     when = "2026-06-21T16:00:00Z"
     assert main(["envmap", "-o", str(out), "--size", "128", "--time", when, "--lat", "51.48",
-                 "--lon", "0", "--preview", str(prev), "--exposure", "0.8"]) == 0
+                 "--lon", "0", "--preview", str(prev), "--exposure", "13"]) == 0
     pos = sun_position(datetime(2026, 6, 21, 16, tzinfo=UTC), 51.48, 0.0)
     got, rgba = alpha_peak_direction(out, 128)
     texel = math.degrees(1.0 / (128 * mapping.POLAR.k))
@@ -84,11 +84,13 @@ def test_from_a_panorama(tmp_path):
     write_exr(src, pano)
     out = tmp_path / "map.png"
     assert main(["envmap", "-o", str(out), "--from", str(src), "--rotate", "90",
-                 "--size", "64"]) == 0
+                 "--size", "64", "--exposure", "12"]) == 0
     got, rgba = alpha_peak_direction(out, 64)
     assert math.degrees(math.acos(min(1.0, float(got @ mapping.direction(90.0, 40.0))))) < 5
-    # RGB is the tone-mapped panorama away from the sun: zenith 0.3
-    assert abs(int(rgba[32, 32, 1]) - round(float(tone_map(0.3)) * 255)) <= 2
+    # RGB is the tone-mapped panorama away from the sun: zenith 0.3, at EV100 12
+    from seamirror.exposure import multiplier
+
+    assert abs(int(rgba[32, 32, 1]) - round(float(tone_map(0.3, multiplier(12.0))) * 255)) <= 2
 
 
 def bad_cases(tmp_path):

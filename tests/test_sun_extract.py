@@ -103,7 +103,7 @@ def test_a_labelled_map_gives_back_exactly_its_disc(tmp_path, capsys):
 
     out = tmp_path / "sky.exr"
     assert main(["envmap", "-o", str(out), "--size", "128", "--sun-elevation", "40",
-                 "--sun-azimuth", "200", "--turbidity", "2.5"]) == 0
+                 "--sun-azimuth", "200", "--turbidity", "2.5", "--sky", "preetham"]) == 0
     env = load_polar_map(out)
     truth = (preetham.sun_radiance(40.0, 2.5) / KCD_PER_UNIT).astype(np.float32)
     assert np.array_equal(env.sun_radiance, truth)
@@ -168,7 +168,8 @@ def test_round_trip_through_envmap_and_render_keeps_the_sun(tmp_path, capsys):
                  "--fov", "4"])
     assert code == 0
     img = np.asarray(Image.open(out))[..., :3].astype(int)
-    white = img.min(axis=-1) >= 250
+    # the disc saturates at the tone curve's shoulder (~240 in every channel; the sky ~150)
+    white = img.min(axis=-1) >= 225
     px = h / 4.0  # pixels per degree
     disc = math.pi * (math.degrees(SUN_RADIUS) * px) ** 2
     assert disc * 0.8 < white.sum() < disc * 1.25

@@ -82,7 +82,8 @@ def _render_like(shot: dict, out: Path) -> np.ndarray:
             "--look-at", ",".join(map(repr, cam["look_at"])), "--fov", repr(cam["fov_deg"]),
             "--sun-azimuth", repr(shot["sun"]["azimuth_deg"]),
             "--sun-elevation", repr(shot["sun"]["elevation_deg"]),
-            "--wind", repr(shot["wind"]), "--pipeline", shot["pipeline"]]
+            "--wind", repr(shot["wind"]), "--pipeline", shot["pipeline"],
+            "--exposure", repr(shot["ev100"])]
     if shot["debug_view"]:
         args += ["--debug-view", shot["debug_view"]]
     assert main(args) == 0

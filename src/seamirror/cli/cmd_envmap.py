@@ -22,9 +22,11 @@ def add_parser(sub) -> None:
                    help="output map, .exr (linear HDR) or .png (classic RGBA)")
     p.add_argument("--size", type=a.positive_int, default=1024, metavar="N",
                    help="map edge in texels, 16..8192 (default 1024)")
-    p.add_argument("--time", type=a.utc_datetime, metavar="ISO",
-                   help="place the sun for this ISO-8601 instant (with --lat and --lon), "
-                   "e.g. 2026-06-21T12:00:00Z")
+    p.add_argument("--time", type=a.utc_datetime, metavar="ISO|now",
+                   help="place the sun (and, for the atmosphere sky, the moon and the stars) "
+                   "for this ISO-8601 instant with --lat and --lon, e.g. 2026-06-21T12:00:00Z")
+    p.add_argument("--sky", choices=("atmosphere", "preetham"), dest="sky_model",
+                   default="atmosphere", help="sky model (default atmosphere)")
     add_sun_options(p)
     p.add_argument("--from", dest="panorama", metavar="PANORAMA",
                    help="resample this equirectangular HDRI (.hdr, .exr; 2:1, centre column "
@@ -33,9 +35,9 @@ def add_parser(sub) -> None:
                    "(with --sun-*: at that direction)")
     p.add_argument("--rotate", type=a.finite, metavar="DEG",
                    help="with --from: turn the panorama about the vertical, clockwise (default 0)")
-    p.add_argument("--exposure", type=a.ranged(0, 1e6, open_lo=True), default=1.0,
-                   help="exposure before the tone curve, for .png output and --preview "
-                   "(default 1)")
+    p.add_argument("--exposure", type=a.exposure, default="auto", metavar="auto|EV",
+                   help="EV100 for .png output and --preview: 'auto' (default) meters the "
+                   "default camera's view of the map; stored in the EXR's metadata")
     p.add_argument("--wind", type=a.ranged(0, 40), metavar="M/S",
                    help="the sea the .png is for: its unresolved ripples (bump tile + residual "
                    "slopes) spread the sun term in alpha, as render does (default: the default "
@@ -52,7 +54,7 @@ def add_parser(sub) -> None:
 
 def run(ns: argparse.Namespace) -> int:
     from ..envmap import build, mapping
-    from ..envmap.polarmap import SUN_ATTRIBUTE, SUN_RADIANCE_ATTRIBUTE
+    from ..envmap.polarmap import EV_ATTRIBUTE, SUN_ATTRIBUTE, SUN_RADIANCE_ATTRIBUTE
     from ..envmap.preetham import check_turbidity
     from ..envmap.sunextract import with_disc
     from ..output import write_exr, write_png
@@ -83,28 +85,43 @@ def run(ns: argparse.Namespace) -> int:
     else:
         t = check_turbidity(ns.turbidity if ns.turbidity is not None else d.sky.turbidity)
         az, el = sun if sun is not None else (d.sun.azimuth_deg, d.sun.elevation_deg)
-        _progress(f"building a {size}x{size} Preetham sky, turbidity {t:g}, "
+        name = "Preetham" if ns.sky_model == "preetham" else "atmosphere"
+        _progress(f"building a {size}x{size} {name} sky, turbidity {t:g}, "
                   f"sun azimuth {az:.2f} elevation {el:.2f}")
         with _Bar("rows", ns.quiet) as bar:
-            env = build.sky_map(az, el, turbidity=t, size=size, below=d.sky, disc=False,
-                                on_progress=bar)
+            if ns.sky_model == "preetham":
+                env = build.sky_map(az, el, turbidity=t, size=size, below=d.sky, disc=False,
+                                    on_progress=bar)
+            else:
+                from ..envmap.sky_atmosphere import atmosphere_map
+
+                when = ns.time if ns.lat is not None else None
+                env = atmosphere_map(az, el, t, size=size, below=d.sky, when=when,
+                                     stars=True, lat_deg=ns.lat or 0.0,
+                                     lon_deg=ns.lon or 0.0, disc=False)
+                bar(size, size)
+    from ..exposure import meter, multiplier
+
+    ev = meter(env, d.camera, d.sea.water_albedo) if ns.exposure == "auto" else ns.exposure
     # files hold the sun disc in their texels (any reader sees it); the EXR also names it in
     # its metadata, so that load_polar_map takes exactly that disc out again
     texels = with_disc(env)
     if out.suffix.lower() == ".png":
         from ..envmap.classic import to_classic_rgba
 
-        write_png(out, to_classic_rgba(texels, mss, ns.exposure))
+        write_png(out, to_classic_rgba(texels, mss, multiplier(ev)))
     else:
-        sun, meta = env.sun_direction, {}
+        sun, meta = env.sun_direction, {EV_ATTRIBUTE: f"{ev:.4f}"}
         if sun is not None:
             meta[SUN_ATTRIBUTE] = " ".join(f"{c:.9f}" for c in sun)
             if env.sun_radiance is not None:
                 meta[SUN_RADIANCE_ATTRIBUTE] = " ".join(f"{c:.9g}" for c in env.sun_radiance)
         write_exr(out, texels.radiance, channels=("R", "G", "B"), attributes=meta)
     if preview is not None:
-        write_png(preview, preview_image(texels, ns.exposure))
-    print(f"wrote {out} ({size}x{size})" + (f" and {preview}" if preview else ""))
+        write_png(preview, preview_image(texels, multiplier(ev)))
+    how = "auto" if ns.exposure == "auto" else "fixed"
+    print(f"wrote {out} ({size}x{size})" + (f" and {preview}" if preview else "")
+          + f", EV100 {ev:.2f} ({how})")
     return 0
 
 

@@ -20,24 +20,31 @@ def add_parser(sub) -> None:
 
 
 def run(ns: argparse.Namespace) -> int:
-    from ..session import Session, render
+    import numpy as np
+
+    from ..session import Session
 
     out = check_output(ns.output, (".png", ".exr"))
     scene = scene_from_args(ns)
     refuse_overwriting_inputs([out], {"scene": ns.scene, "env": scene.sky.env_path})
-    if out.suffix.lower() == ".exr":
+    exr = out.suffix.lower() == ".exr"
+    if exr:
         from ..errors import SeamirrorError
-        from ..output import write_exr
         from ..pipelines import pipeline_class
 
         if not pipeline_class(scene.render.pipeline).hdr:
             raise SeamirrorError(f"the {scene.render.pipeline} pipeline is 8-bit: write a PNG, "
                                  f"or use an HDR pipeline for {ns.output!r}")
-        with Session(scene) as session:
-            image = session.frame_linear()
-        write_exr(out, image, ("R", "G", "B"))
+    with Session(scene) as session:
+        image = session.frame_linear() if exr else np.ascontiguousarray(session.frame()[..., :3])
+        ev = session.inputs.ev100
+    if exr:
+        from ..envmap.polarmap import EV_ATTRIBUTE
+        from ..output import write_exr
+
+        write_exr(out, image, ("R", "G", "B"), attributes={EV_ATTRIBUTE: f"{ev:.4f}"})
     else:
-        image = render(scene)
         write_png(out, image)
-    print(f"wrote {out} ({image.shape[1]}x{image.shape[0]})")
+    how = "auto" if scene.sky.exposure == "auto" else "fixed"
+    print(f"wrote {out} ({image.shape[1]}x{image.shape[0]}), EV100 {ev:.2f} ({how})")
     return 0

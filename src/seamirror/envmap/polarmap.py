@@ -17,6 +17,7 @@ SUN_ATTRIBUTE = "seamirror:sun_direction"  # EXR metadata: "x y z" of the map's 
 # EXR metadata: "r g b" mean radiance of the sun disc the texels hold at SUN_ATTRIBUTE (written
 # by ``seamirror envmap``), so that a reader takes out exactly that disc
 SUN_RADIANCE_ATTRIBUTE = "seamirror:sun_radiance"
+EV_ATTRIBUTE = "seamirror:ev100"  # EXR metadata: the exposure (EV100) chosen for the image
 
 
 @dataclass
@@ -28,6 +29,9 @@ class PolarEnvMap:
     # (3,) linear mean radiance of a sun disc that is NOT in the texels (map units): renderers
     # draw it analytically; None when the disc is in the texels or there is no sun
     sun_radiance: np.ndarray | None = None
+    # angular radius (radians) of that analytic disc: None = the sun's (0.2665 deg); the
+    # atmosphere sky sets it, and at night its "sun" is the moon (0.245..0.279 deg)
+    disc_radius: float | None = None
 
     @property
     def size(self) -> int:

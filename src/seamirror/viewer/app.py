@@ -366,7 +366,9 @@ class Viewer:
                 "camera": {"eye": list(cam.eye), "look_at": list(cam.look_at),
                            "fov_deg": cam.fov_deg, "size": [cam.width, cam.height]},
                 "sun": {"azimuth_deg": s.sun.azimuth_deg, "elevation_deg": s.sun.elevation_deg},
-                "wind": s.sea.wind_speed}
+                "wind": s.sea.wind_speed,
+                # auto exposure is metered when the sky is built, from the camera of that time
+                "ev100": self.session.inputs.ev100}
 
     def report(self) -> dict:
         ms = self.frame_ms[1:] or self.frame_ms  # the first frame holds one-off start-up work

@@ -158,7 +158,8 @@ def test_gl_problems_are_one_line_with_a_hint(tmp_path, env, expected):
     ("camera", "fov_deg", 1e-300), ("camera", "eye", (1e30, 0.0, 6.0)),
     ("camera", "eye", (0.0, 0.0, 1e6)), ("sea", "calm", "false"), ("sea", "seed", 1.5),
     ("sea", "seed", True), ("sky", "below_tint", (math.nan, 1.0, 1.0)),
-    ("sky", "below_blend_deg", math.inf), ("sky", "exposure", "bright"), ("sun", "azimuth_deg", None),
+    ("sky", "below_blend_deg", math.inf), ("sky", "exposure", "bright"),
+    ("sun", "azimuth_deg", None),
     ("render", "time", 1e308), ("render", "grid", (8.5, 6)), ("render", "debug_view", "x"),
     ("render", "merged", 1), ("sky", "env_path", 3),
 ])

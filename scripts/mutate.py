@@ -1,0 +1,203 @@
+#!/usr/bin/env python3
+"""A small mutation sweep: inject plausible bugs one at a time and check the tests notice.
+
+Each mutant replaces one exact snippet of one source file (a sign, a constant, a dropped
+weight, a swapped axis), runs the tests most likely to notice (or the whole suite with --full)
+under a timeout, and always restores the file. A mutant is *caught* when the tests fail; the
+score is caught/total. A survivor is a bug today's tests would not see: write a test for it.
+
+    .venv/bin/python scripts/mutate.py               # every mutant, its own tests (~3 min)
+    .venv/bin/python scripts/mutate.py --full        # every mutant against the whole suite
+    .venv/bin/python scripts/mutate.py -k jonswap    # mutants whose description matches
+    .venv/bin/python scripts/mutate.py --list
+
+It refuses to start on a dirty source tree (a crash mid-mutant could otherwise lose work), and
+restores the file on Ctrl-C too.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SRC = ROOT / "src" / "seamirror"
+
+
+@dataclass(frozen=True)
+class Mutant:
+    file: str  # relative to src/seamirror
+    original: str  # must occur exactly once in the file
+    mutated: str
+    description: str
+    tests: tuple[str, ...]  # test files (relative to tests/) most likely to catch it
+
+
+M = Mutant
+MUTANTS = [
+    # -- the survivors the sweep of issue 9 found -------------------------------------------
+    M("waves/synth.py", "w = np.maximum(1.0, np.round(w / w0)) * w0", "w = w",
+      "period: frequency quantisation removed (t % period alone)",
+      ("test_period_wrap.py", "test_waves_tiles.py")),
+    M("output.py", "            yield tmp_path\n", "            yield target\n",
+      "atomic_path writes the target directly", ("test_output.py", "test_cli_folders.py")),
+    M("envmap/preetham.py", "[0.11693, -0.21196, 0.06052, 0.25886]",
+      "[0.11693, -0.21196, 0.06052, 0.27886]", "Preetham zenith x constant",
+      ("test_preetham.py", "test_preetham_chromaticity.py")),
+    M("envmap/preetham.py", "(-0.0950, 0.0092)", "(-0.0950, 0.0192)",
+      "Preetham Perez y coefficient B", ("test_preetham.py", "test_preetham_chromaticity.py")),
+    M("waves/params.py", "gamma: float = 3.3", "gamma: float = 1.0",
+      "JONSWAP without peak enhancement", ("test_waves_spectrum.py",
+                                           "test_spectrum_closed_forms.py")),
+    M("waves/spectrum.py", "np.where(w <= wp, p.sigma_low, p.sigma_high)",
+      "np.where(w <= wp, p.sigma_high, p.sigma_low)", "JONSWAP widths swapped",
+      ("test_waves_spectrum.py", "test_spectrum_closed_forms.py")),
+    M("waves/params.py", "s_high_exp: float = -2.5", "s_high_exp: float = -1.5",
+      "Mitsuyasu exponent above the peak", ("test_waves_spectrum.py",
+                                            "test_spectrum_closed_forms.py")),
+    M("envmap/resample.py",
+      "omega = (2 * math.pi * f / w) * (math.pi / h) * np.cos(np.radians(el))",
+      "omega = (2 * math.pi * f / w) * (math.pi / h) * np.ones_like(el)",
+      "HDRI pixel solid angle without cos(elevation)",
+      ("test_hdri.py", "test_solid_angle_weights.py")),
+    M("pipelines/classic.py", "w = texel_solid_angle(n, k) * np.clip(d[..., 2], 0.0, None)",
+      "w = texel_solid_angle(n, k) * (d[..., 2] > 0)", "water colour without the cosine weight",
+      ("test_classic.py", "test_solid_angle_weights.py")),
+    # -- more of the same kinds: constants, signs, axes, weights --------------------------
+    M("constants.py", "k: float = 0.29", "k: float = 0.30", "polar map radius constant",
+      ("test_mapping.py", "test_shaders_and_mesh.py")),
+    M("envmap/mapping.py", "phi = np.arctan2(d[..., 1], d[..., 0])",
+      "phi = np.arctan2(d[..., 0], d[..., 1])", "polar map: x and y swapped",
+      ("test_mapping.py", "test_sky_map.py")),
+    M("constants.py", "water_ior: float = 1.333", "water_ior: float = 1.5",
+      "index of refraction of water", ("test_fresnel.py", "test_classic.py")),
+    M("vertex/fresnel.py", "return np.sqrt(n * n - 1.0 + c * c)",
+      "return np.sqrt(n * n - 1.0 + c)", "Fresnel g term", ("test_fresnel.py",)),
+    M("gl/shaders/fresnel.glsl", "float b = (c * (g + c) - 1.0) / (c * (g - c) + 1.0);",
+      "float b = (c * (g + c) - 1.0) / (c * (g - c) - 1.0);", "GLSL Fresnel sign",
+      ("test_fresnel.py", "test_classic.py")),
+    M("constants.py", "sun_diameter_deg: float = 0.533", "sun_diameter_deg: float = 0.6",
+      "sun diameter", ("test_classic.py", "test_preetham.py", "test_sky_map.py")),
+    M("constants.py", "g: float = 9.80665", "g: float = 9.0", "gravity",
+      ("test_waves_spectrum.py", "test_waves_tiles.py")),
+    M("tonemap.py", "1.055 * np.power(a, 1.0 / 2.4) - 0.055",
+      "1.055 * np.power(a, 1.0 / 2.2) - 0.055", "sRGB gamma exponent",
+      ("test_classic_map.py", "test_sky_map.py")),
+    M("envmap/sunpos.py", "azimuth = math.degrees(math.atan2(east, north)) % 360.0",
+      "azimuth = math.degrees(math.atan2(north, east)) % 360.0", "sun azimuth axes swapped",
+      ("test_sunpos.py",)),
+    M("envmap/sunpos.py",
+      "hour_angle = math.radians((minutes + eot + 4.0 * lon_deg) / 4.0 - 180.0)",
+      "hour_angle = math.radians((minutes - eot + 4.0 * lon_deg) / 4.0 - 180.0)",
+      "equation of time sign", ("test_sunpos.py",)),
+    M("envmap/preetham.py", "- 0.2155 * turbidity + 2.4192", "- 0.2155 * turbidity + 2.5192",
+      "Preetham zenith luminance constant", ("test_preetham.py",)),
+    M("envmap/below.py", "w = smoothstep(depth / p.blend_deg) if",
+      "w = (depth / p.blend_deg) if",
+      "below band: linear instead of smoothstep blend", ("test_below.py",)),
+    M("envmap/resample.py",
+      "w = np.cos(np.radians(90.0 - 180.0 * (np.arange(h) + 0.5) / h)).astype(np.float32)",
+      "w = np.ones(h, np.float32)", "HDRI pyramid rows without cos(elevation)",
+      ("test_hdri.py", "test_solid_angle_weights.py")),
+    M("camera.py", "r = np.cross(f, (0.0, 0.0, 1.0))", "r = np.cross((0.0, 0.0, 1.0), f)",
+      "camera right vector flipped", ("test_classic.py", "test_shaders_and_mesh.py")),
+    M("waves/spectrum.py", "return np.sqrt(self.g * k * (1.0 + (k / self.params.k_m) ** 2))",
+      "return np.sqrt(self.g * k * (1.0 + (k / self.params.k_m)))", "capillary dispersion term",
+      ("test_waves_spectrum.py", "test_waves_tiles.py")),
+    M("waves/spectrum.py", "az = math.radians(wind_direction_deg + 180.0)",
+      "az = math.radians(wind_direction_deg)", "waves travel into the wind",
+      ("test_waves_tiles.py", "test_waves_spectrum.py")),
+    M("output.py", "            os.chmod(tmp_path, new_file_mode())\n", "",
+      "outputs keep mkstemp's 0600", ("test_output.py",)),
+    M("output.py", "    spec.attribute(\"DateTime\", EXR_DATETIME)\n", "",
+      "EXR stamped with the time of writing", ("test_output.py",)),
+    M("gl/context.py",
+      "    for obj in attachments:\n        if obj is not None:\n            obj.release()\n",
+      "", "framebuffer attachments leaked", ("test_gl_release.py",)),
+    M("imagefile.py", "        if w * h > max_pixels:", "        if w * h > max_pixels * 4:",
+      "declared image size not checked", ("test_bad_input.py",)),
+    M("scene.py", "        if not math.isfinite(f):", "        if False:",
+      "NaN accepted in scene fields", ("test_bad_input.py",)),
+]
+
+
+def _run_tests(tests: list[str], timeout: float) -> tuple[bool, str]:
+    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests]
+    try:
+        # no bytecode: a .pyc keyed on a one-second mtime and the size could outlive a mutant
+        env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "1"}
+        proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout,
+                              env=env)
+    except subprocess.TimeoutExpired:
+        return False, "timeout"  # a hang is a failure the tests noticed
+    tail = (proc.stdout.strip().splitlines() or [""])[-1]
+    return proc.returncode == 0, tail
+
+
+def _dirty() -> bool:
+    out = subprocess.run(["git", "status", "--porcelain", "--", "src"], cwd=ROOT,
+                         capture_output=True, text=True)
+    return out.returncode == 0 and bool(out.stdout.strip())
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--full", action="store_true", help="run the whole suite for each mutant")
+    ap.add_argument("-k", default="", help="only mutants whose description contains this")
+    ap.add_argument("--timeout", type=float, default=300.0, help="seconds per mutant")
+    ap.add_argument("--list", action="store_true", help="list the mutants and exit")
+    ap.add_argument("--allow-dirty", action="store_true",
+                    help="run even with uncommitted changes under src/")
+    ns = ap.parse_args(argv)
+    chosen = [m for m in MUTANTS if ns.k.lower() in m.description.lower()]
+    if ns.list:
+        for m in chosen:
+            print(f"{m.file:24} {m.description}")
+        return 0
+    if _dirty() and not ns.allow_dirty:
+        print("mutate: src/ has uncommitted changes; commit them or pass --allow-dirty",
+              file=sys.stderr)
+        return 2
+    for m in chosen:  # check every snippet before touching anything
+        n = (SRC / m.file).read_text().count(m.original)
+        if n != 1:
+            print(f"mutate: {m.file}: the snippet of {m.description!r} occurs {n} times",
+                  file=sys.stderr)
+            return 2
+    tests_of = {m: ["tests"] if ns.full else [f"tests/{t}" for t in m.tests] for m in chosen}
+    baseline = sorted({t for ts in tests_of.values() for t in ts})
+    ok, tail = _run_tests(baseline, ns.timeout * 2)
+    if not ok:
+        print(f"mutate: the tests fail without any mutant ({tail})", file=sys.stderr)
+        return 2
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(130))
+    caught, survivors = 0, []
+    for i, m in enumerate(chosen, 1):
+        path = SRC / m.file
+        original = path.read_text()
+        start = time.monotonic()
+        try:
+            path.write_text(original.replace(m.original, m.mutated))
+            passed, tail = _run_tests(tests_of[m], ns.timeout)
+        finally:
+            path.write_text(original)
+        verdict = "SURVIVED" if passed else "caught"
+        caught += not passed
+        if passed:
+            survivors.append(m)
+        print(f"[{i:2}/{len(chosen)}] {verdict:8} {m.description}  ({m.file}, "
+              f"{time.monotonic() - start:.0f} s: {tail})", flush=True)
+    print(f"score: {caught}/{len(chosen)} caught")
+    for m in survivors:
+        print(f"  survivor: {m.description} ({m.file})")
+    return 0 if not survivors else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -171,7 +171,8 @@ def test_time_animates_the_sea(wavy):
 def test_session_refuses_a_new_image_size(wavy):
     with pytest.raises(ValueError):
         wavy.move_camera(width=64)
-    assert dataclasses.is_dataclass(wavy.camera)
+    assert (wavy.camera.width, wavy.camera.height) == (wavy.scene.camera.width,
+                                                        wavy.scene.camera.height)
 
 
 def test_the_first_frame_of_a_session_is_like_any_other(wavy):

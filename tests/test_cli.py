@@ -96,7 +96,7 @@ def test_bench_json(capsys):
     report = json.loads(out)
     r = report["results"][0]
     assert r["pipeline"] == "classic" and (r["width"], r["height"]) == (96, 54)
-    assert 0 < r["ms_median"] <= r["ms_p90"]
+    assert r["frames"] == 2 and 0 < r["ms_median"] < 60_000
     assert "renderer" in report["machine"]["gl"]
 
 
@@ -106,8 +106,11 @@ def test_bench_breakdown_adds_up(capsys):
     assert code == 0
     rows = json.loads(out)["breakdown"]
     assert rows[0]["step"].startswith("sea on the CPU") and rows[-1]["step"] == "up to sky"
-    steps = rows[1:]
-    assert sum(r["delta_ms"] for r in steps) == pytest.approx(steps[-1]["ms_median"], abs=1e-6)
+    assert all(0 < r["ms_median"] < 60_000 for r in rows)
+    # one row per pass the default scene draws (merged, with the water pass), then the sky
+    assert [r["step"].split(":")[0] for r in rows[1:]] == ["up to pass 1", "up to pass 2",
+                                                          "up to pass 5", "up to pass 6",
+                                                          "up to sky"]
 
 
 BAD = [

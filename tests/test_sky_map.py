@@ -44,7 +44,7 @@ def test_disc_coverage_touches_only_texels_near_the_sun(n):
     sun = mapping.direction(45.0, 30.0)
     rows, cols, omega, _ = disc_coverage(n, mapping.POLAR.k, sun)
     assert omega.sum() == pytest.approx(preetham.sun_disc_solid_angle(), rel=1e-6)
-    uv = np.stack([(cols + 0.5) / n, 1.0 - (rows + 0.5) / n], axis=-1)  # DESIGN's layout
+    uv = np.stack([(cols + 0.5) / n, 1.0 - (rows + 0.5) / n], axis=-1)  # conventions.md
     centres = mapping.polar_dir(uv)
     assert np.allclose(centres, mapping.texel_directions(n)[rows, cols])
     reach = math.radians(0.2665) + 1.5 / (n * mapping.POLAR.k)  # radius + a texel's diagonal

@@ -7,6 +7,7 @@ import sys
 
 import numpy as np
 
+from ..constants import LIMITS
 from ..errors import SeamirrorError
 from . import args as a
 from .options import add_sun_options, check_output, refuse_overwriting_inputs, sun_from_args
@@ -21,7 +22,8 @@ def add_parser(sub) -> None:
     p.add_argument("-o", "--output", required=True, metavar="FILE",
                    help="output map, .exr (linear HDR) or .png (classic RGBA)")
     p.add_argument("--size", type=a.positive_int, default=1024, metavar="N",
-                   help="map edge in texels, 16..8192 (default 1024)")
+                   help=f"map edge in texels, {LIMITS.map_size_min}..{LIMITS.map_size_max} "
+                   "(default 1024)")
     p.add_argument("--time", type=a.utc_datetime, metavar="ISO",
                    help="place the sun for this ISO-8601 instant (with --lat and --lon), "
                    "e.g. 2026-06-21T12:00:00Z")

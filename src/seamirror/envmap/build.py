@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..constants import POLAR
+from ..constants import LIMITS, POLAR
 from ..errors import SeamirrorError
 from . import mapping, preetham
 from .below import LUMA, apply_below
@@ -27,8 +27,9 @@ BAND_SOURCE_PERCENTILE = 99.0
 
 
 def check_size(size: int) -> int:
-    if not (isinstance(size, (int, np.integer)) and 16 <= size <= 8192):
-        raise SeamirrorError(f"map size must be an integer in 16..8192, not {size!r}")
+    lo, hi = LIMITS.map_size_min, LIMITS.map_size_max
+    if not (isinstance(size, (int, np.integer)) and lo <= size <= hi):
+        raise SeamirrorError(f"map size must be an integer in {lo}..{hi}, not {size!r}")
     return int(size)
 
 

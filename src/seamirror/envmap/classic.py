@@ -1,8 +1,8 @@
 """The classic 8-bit RGBA map (RGB env, alpha sun), tone-mapped by ``seamirror.tonemap``.
 
-The classic pipeline (DESIGN section 4) needs an 8-bit texture whose RGB is the environment
-and whose alpha is the "bright light source" term, so that glBlendFunc(DST_ALPHA, SRC_ALPHA)
-gives F*Env + F*Sun. Everything here is NumPy only.
+The classic pipeline (the passes of docs/conventions.md) needs an 8-bit texture whose RGB is
+the environment and whose alpha is the "bright light source" term, so that
+glBlendFunc(DST_ALPHA, SRC_ALPHA) gives F*Env + F*Sun. Everything here is NumPy only.
 """
 
 from __future__ import annotations
@@ -15,8 +15,8 @@ from ..constants import OPTICS
 from ..tonemap import filmic, srgb_decode, srgb_encode, to_uint8, tone_map  # noqa: F401
 from .polarmap import PolarEnvMap
 
-# Angular radius of the sun disc, radians (half of OPTICS.sun_diameter_deg).
-SUN_RADIUS = math.radians(0.5 * OPTICS.sun_diameter_deg)
+# Angular radius of the sun disc, radians (kept as a name for the modules that import it).
+SUN_RADIUS = OPTICS.sun_radius_rad
 
 
 def glint_sigma(mss: float) -> float:

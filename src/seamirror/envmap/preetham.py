@@ -146,8 +146,8 @@ def air_mass(zenith_deg: float) -> float:
 
 
 def sun_disc_solid_angle() -> float:
-    """Solid angle of the sun disc, sr: 2 pi (1 - cos R), R = half of 0.533 degrees."""
-    return 2.0 * math.pi * (1.0 - math.cos(math.radians(0.5 * OPTICS.sun_diameter_deg)))
+    """Solid angle of the sun disc, sr: 2 pi (1 - cos R), R = OPTICS.sun_radius_rad."""
+    return 2.0 * math.pi * (1.0 - math.cos(OPTICS.sun_radius_rad))
 
 
 def sun_transmittance(elevation_deg: float, turbidity: float) -> np.ndarray:

@@ -3,8 +3,6 @@ environment, alpha sun lobe), the per-vertex sea on the CPU, and the passes of `
 
 from __future__ import annotations
 
-import math
-
 import moderngl
 import numpy as np
 
@@ -51,7 +49,7 @@ class Pipeline:
         env = inputs.env
         self.env_rgba = to_classic_rgba(env, unresolved_mss(inputs.waves), inputs.exposure)
         self.water = water_colour(self.env_rgba, scene.sea.water_albedo, env.k)
-        radius = math.radians(OPTICS.sun_diameter_deg) / 2
+        radius = OPTICS.sun_radius_rad
         self.sun_disc = (inputs.sun_direction, radius) if (
             inputs.sun_disc and inputs.sun_direction is not None) else None
         cam = scene.camera

@@ -10,8 +10,8 @@ import pytest
 from seamirror import Camera, RenderSettings, Scene, Sea, Session
 from seamirror.camera import pixel_rays, view_projection
 from seamirror.envmap.mapping import direction, polar_uv
+from seamirror.testing.vertex_stage import reflect
 from seamirror.vertex.fresnel import fresnel
-from seamirror.vertex.stage import reflect
 
 W, H = 192, 108
 

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from gltwin import evaluate
-from seamirror.vertex.fresnel import fresnel, fresnel_dcos, fresnel_polarised, schlick
+from seamirror.testing.fresnel import fresnel_polarised, schlick
+from seamirror.vertex.fresnel import fresnel, fresnel_dcos
 
 N = 1.333
 

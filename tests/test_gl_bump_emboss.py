@@ -10,8 +10,8 @@ from seamirror.gl.classic import ClassicRenderer
 from seamirror.gl.textures import quantise
 from seamirror.sea.frame import SeaFrame
 from seamirror.sea.mesh import grid_indices, projected_grid
-from seamirror.vertex.stage import Emboss, vertex_stage
-from seamirror.waves.sines import default_sines
+from seamirror.testing.sines import default_sines
+from seamirror.testing.vertex_stage import Emboss, vertex_stage
 
 W, H = 160, 120
 CAM = Camera(eye=(0.3, -0.2, 2.0), look_at=(0.5, 3.0, 0.0), fov_deg=40, width=W, height=H)

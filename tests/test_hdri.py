@@ -1,4 +1,5 @@
-"""HDRI import: layout convention, energy, anti-aliasing, the sun, bad files."""
+"""HDRI import: layout convention, energy, anti-aliasing, the sun, bad files, through the path
+production takes (``build.panorama_map``)."""
 
 import math
 
@@ -6,8 +7,18 @@ import numpy as np
 import pytest
 
 from seamirror.envmap import hdri, mapping
+from seamirror.envmap.below import BelowParams
+from seamirror.envmap.build import panorama_map
 from seamirror.errors import SeamirrorError
 from seamirror.output import write_exr
+
+# the band as the plain mirror: below-horizon texels show the panorama's sky at (x, y, -z)
+MIRROR = BelowParams(strength=1.0, saturation=1.0, tint=(1.0, 1.0, 1.0), blend_deg=0.0)
+
+
+def polar(path, n, rotate_deg=0.0):
+    """The panorama as production resamples it (``build.panorama_map``), band = mirror."""
+    return panorama_map(path, n, rotate_deg, below=MIRROR)
 
 
 def pixel_dirs(h, w):
@@ -36,7 +47,7 @@ def decode(rad):
 def test_texels_decode_to_their_own_direction(tmp_path, h, n, rotate):
     path = tmp_path / "dirs.exr"
     write_exr(path, 0.5 + 0.5 * pixel_dirs(h, 2 * h))
-    env = hdri.import_panorama(path, n, rotate_deg=rotate)
+    env = polar(path, n, rotate_deg=rotate)
     assert env.radiance.shape == (n, n, 3) and env.radiance.dtype == np.float32
     want = mapping.texel_directions(n)
     # a rotation about Z by +rotate: texel at azimuth a shows the panorama's a - rotate
@@ -45,7 +56,8 @@ def test_texels_decode_to_their_own_direction(tmp_path, h, n, rotate):
     got = decode(env.radiance) @ rot  # turned back by +rotate in azimuth
     err = np.degrees(np.arccos(np.clip((got * want).sum(-1), -1, 1)))
     texel = math.degrees(1.0 / (n * mapping.POLAR.k))
-    assert err[inside(n)].max() < 0.5 * texel  # zenith, the u = 0 seam (south) and horizon
+    sky = inside(n) & (want[..., 2] > 0)  # below the horizon the map holds the band
+    assert err[sky].max() < 0.5 * texel  # zenith, the u = 0 seam (south) and horizon
     centre = slice(n // 2 - 1, n // 2 + 1)
     assert np.all(np.isfinite(env.radiance)) and err[centre, centre].max() < 0.5 * texel
 
@@ -59,7 +71,7 @@ def test_upper_hemisphere_energy_is_preserved(tmp_path):
     pano[(d @ mapping.direction(200.0, 30.0)) > math.cos(math.radians(1.5))] = 400.0  # a sun
     path = tmp_path / "e.exr"
     write_exr(path, pano)
-    env = hdri.import_panorama(path, n)
+    env = polar(path, n)
     upper = mapping.texel_directions(n)[..., 2] > 0
     got = (env.radiance * mapping.texel_solid_angle(n)[..., None])[upper].sum(0)
     want = (pano * pixel_omega(h, 2 * h)[..., None])[: h // 2].sum((0, 1))
@@ -77,7 +89,7 @@ def test_a_panorama_8x_finer_than_the_map_does_not_alias(tmp_path, pattern):
     pano = np.repeat(pano[..., None], 3, axis=2).astype(np.float32)
     path = tmp_path / "hf.exr"
     write_exr(path, pano)
-    rad = hdri.import_panorama(path, n).radiance[inside(n)]
+    rad = polar(path, n).radiance[inside(n)]
     assert np.abs(rad - 1.0).max() < 0.05
     # the test has teeth: point sampling the same panorama aliases badly
     naive = hdri.bilinear_lookup(pano, mapping.texel_directions(n)[inside(n)], 0.0)
@@ -95,7 +107,7 @@ def test_sun_is_found(tmp_path, az, el, rotate):
     pano[(d @ mapping.direction(az + 90, 20.0)) > math.cos(math.radians(5))] = 3.0  # bright cloud
     path = tmp_path / "sun.exr"
     write_exr(path, pano)
-    env = hdri.import_panorama(path, 64, rotate_deg=rotate)
+    env = polar(path, 64, rotate_deg=rotate)
     want = mapping.direction(az + rotate, el)
     assert math.degrees(math.acos(min(1.0, float(env.sun_direction @ want)))) < 0.1
 
@@ -104,7 +116,7 @@ def test_no_sun_in_an_overcast_panorama(tmp_path):
     d = pixel_dirs(128, 256)
     path = tmp_path / "grey.exr"
     write_exr(path, np.repeat(1.0 + 0.5 * d[..., 2:3], 3, axis=2))
-    assert hdri.import_panorama(path, 32).sun_direction is None
+    assert polar(path, 32).sun_direction is None
 
 
 def test_channels_are_found_by_name():
@@ -117,7 +129,7 @@ def test_channel_order_survives_a_file(tmp_path):
     path = tmp_path / "rgb.exr"
     write_exr(path, np.broadcast_to(np.float32([3.0, 2.0, 1.0, 1.0]), (32, 64, 4)),
               channels=("R", "G", "B", "A"))
-    rad = hdri.import_panorama(path, 16).radiance
+    rad = polar(path, 16).radiance
     assert np.allclose(rad[8, 8], [3.0, 2.0, 1.0], rtol=1e-4)
 
 
@@ -142,7 +154,7 @@ def bad_files(tmp_path):
 def test_bad_files_raise(tmp_path):
     for name, needle in bad_files(tmp_path).items():
         with pytest.raises(SeamirrorError) as info:
-            hdri.import_panorama(tmp_path / name, 32)
+            polar(tmp_path / name, 32)
         msg = str(info.value)
         assert needle in msg.lower() and "\n" not in msg, msg
 
@@ -177,7 +189,7 @@ def test_radiance_hdr_file(tmp_path):
     assert out.open(path, oiio.ImageSpec(64, 32, 3, "float"))
     assert out.write_image(data)
     out.close()
-    rad = hdri.import_panorama(path, 16).radiance
+    rad = polar(path, 16).radiance
     assert np.allclose(rad, [4.0, 2.0, 0.5], rtol=0.02)  # RGBE keeps ~1% precision
 
 

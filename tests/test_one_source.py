@@ -29,3 +29,13 @@ def test_no_module_cites_a_document_outside_the_repository():
         if f.suffix in (".py", ".glsl", ".vert", ".frag") and f.name != "test_one_source.py":
             assert "DESIGN" not in f.read_text(), f
     assert (root / "docs" / "conventions.md").exists()
+
+
+def test_production_never_imports_the_reference_code():
+    for f in SRC.rglob("*.py"):
+        rel = f.relative_to(SRC)
+        if rel.parts[0] == "testing" or rel.as_posix() in ("vertex/stage.py", "waves/sines.py"):
+            continue  # the reference package itself, and the aliases of its old names
+        text = f.read_text()
+        assert "testing" not in [w.strip(".") for w in re.findall(r"from ([\w.]+) import", text)
+                                 for w in w.split(".")], rel

@@ -7,7 +7,7 @@ from seamirror.camera import pixel_rays, view_projection
 from seamirror.gl.shaders import compose, source
 from seamirror.scene import Camera
 from seamirror.sea.mesh import grid_indices, projected_grid
-from seamirror.waves.sines import default_sines
+from seamirror.testing.sines import default_sines
 
 
 def test_unknown_include_and_define_fail_loudly():

@@ -6,8 +6,8 @@ import pytest
 
 from gltwin import evaluate
 from seamirror.envmap.mapping import polar_uv
+from seamirror.testing.vertex_stage import Emboss, vertex_stage
 from seamirror.vertex.fresnel import fresnel
-from seamirror.vertex.stage import Emboss, vertex_stage
 
 
 def base_surface(n, seed):

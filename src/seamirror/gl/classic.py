@@ -18,7 +18,7 @@ from ..constants import OPTICS, POLAR
 from ..errors import SeamirrorError
 from ..scene import DEBUG_VIEWS
 from ..sea.frame import SeaFrame
-from ..vertex.stage import Emboss
+from ..vertex.emboss import Emboss
 from .context import release_framebuffer
 from .shaders import source
 from .textures import bump_texture, polar_texture, update_bump

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..scene import Camera
-from ..vertex.stage import Emboss
+from ..vertex.emboss import Emboss
 from ..waves.model import BumpTile, WaveModel
 from .mesh import grid_indices, projected_grid
 

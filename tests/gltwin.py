@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from seamirror.gl.context import release_framebuffer
-from seamirror.gl.shaders import compose
+from seamirror.gl.shaders import compose, program
 
 _VERT = """
 in vec4 in_a;
@@ -42,8 +42,8 @@ def evaluate(ctx, body: str, a: np.ndarray, b: np.ndarray | None = None,
     width = min(n, 256)
     height = -(-n // width)
     vert = _VERT.replace("vec4 evaluate", prelude + "\nvec4 evaluate")
-    prog = ctx.program(vertex_shader=compose(vert, {"BODY": body, "HEIGHT": height}),
-                       fragment_shader=compose(_FRAG))
+    prog = program(ctx, vertex_shader=compose(vert, {"BODY": body, "HEIGHT": height}),
+                   fragment_shader=compose(_FRAG))
     prog["u_width"].value = width
     for name, value in (uniforms or {}).items():
         if name in prog:  # the linker drops uniforms the body does not need

@@ -20,7 +20,7 @@ from ..scene import DEBUG_VIEWS
 from ..sea.frame import SeaFrame
 from ..vertex.emboss import Emboss
 from .context import release_framebuffer
-from .shaders import source
+from .shaders import program, source
 from .textures import bump_texture, polar_texture, update_bump
 
 PASS_NAMES = {
@@ -70,13 +70,13 @@ class ClassicRenderer:
         self.resolved = None if ms == 0 else ctx.framebuffer(
             color_attachments=[ctx.renderbuffer((width, height), 4)])
         vert = source("sea.vert")
-        self.passes = {p: ctx.program(vertex_shader=vert,
-                                      fragment_shader=source("classic.frag", {"PASS": p}))
+        self.passes = {p: program(ctx, vertex_shader=vert,
+                                  fragment_shader=source("classic.frag", {"PASS": p}))
                        for p in MESH_PASSES}
-        self.debug = ctx.program(vertex_shader=vert, fragment_shader=source("debug.frag"))
+        self.debug = program(ctx, vertex_shader=vert, fragment_shader=source("debug.frag"))
         screen = source("sky.vert")
-        self.sky = ctx.program(vertex_shader=screen, fragment_shader=source("sky.frag"))
-        self.water = ctx.program(vertex_shader=screen, fragment_shader=source("water.frag"))
+        self.sky = program(ctx, vertex_shader=screen, fragment_shader=source("sky.frag"))
+        self.water = program(ctx, vertex_shader=screen, fragment_shader=source("water.frag"))
         self._screen_vaos = {id(p): ctx.vertex_array(p, []) for p in (self.sky, self.water)}
         self.env = polar_texture(ctx, env_rgba)
         self.env_uploads = 1  # counted so tests can prove moving the eye never re-uploads

@@ -1,5 +1,13 @@
 """Shader sources are files in ``shaders/``; ``#include "name.glsl"`` and ``${NAME}`` defines
-compose them. An unknown include or define fails loudly instead of compiling something else."""
+compose them. An unknown include or define fails loudly instead of compiling something else.
+
+Compile errors point at the file and line: every file's text is preceded by ``#line`` directives
+whose source-string number is the file's index, and whose line number is index * LINE_STRIDE +
+the line in that file (Mesa ignores the source-string number but keeps the line number, so the
+file is recoverable from either). :func:`program` compiles and rewrites the driver's
+``0:10012(5)`` into ``polar.glsl:12(5)``. A multi-line ``${NAME}`` value shifts the lines after
+it within its own file.
+"""
 
 from __future__ import annotations
 
@@ -7,8 +15,16 @@ import re
 from functools import cache
 from importlib import resources
 
+import moderngl
+
 _INCLUDE = re.compile(r'^\s*#include\s+"([\w.]+)"\s*$', re.MULTILINE)
 _DEFINE = re.compile(r"\$\{(\w+)\}")
+LINE_STRIDE = 100_000  # a file's lines are numbered index * LINE_STRIDE + line
+_FILES: list[str] = ["<text>"]  # index -> name; 0 is text given to compose()
+
+
+class ShaderError(RuntimeError):
+    """A shader failed to compile or link; the message names files and lines."""
 
 
 @cache
@@ -19,21 +35,44 @@ def _read(name: str) -> str:
     return path.read_text()
 
 
+def _index(name: str) -> int:
+    if name not in _FILES:
+        _FILES.append(name)
+    return _FILES.index(name)
+
+
+def _with_lines(text: str, name: str, seen: tuple[str, ...]) -> str:
+    """``text`` of file ``name`` with includes expanded and ``#line`` directives around them."""
+    idx = _index(name)
+    out = [f"#line {idx * LINE_STRIDE + 1} {idx}"]
+    for number, line in enumerate(text.split("\n"), 1):
+        m = _INCLUDE.match(line)
+        if m:
+            out.append(_expand(m.group(1), (*seen, name)))
+            out.append(f"#line {idx * LINE_STRIDE + number + 1} {idx}")
+        else:
+            out.append(line)
+    return "\n".join(out)
+
+
 def _expand(name: str, seen: tuple[str, ...]) -> str:
     if name in seen:
         raise ValueError(f"shader include cycle: {' -> '.join((*seen, name))}")
-    return _INCLUDE.sub(lambda m: _expand(m.group(1), (*seen, name)), _read(name))
+    return _with_lines(_read(name), name, seen)
 
 
 def source(name: str, defines: dict[str, object] | None = None) -> str:
     """The full text of shader ``name`` with includes expanded and ``${NAME}`` substituted."""
-    return compose(_expand(name, ()), defines, name)
+    return _finish(_expand(name, ()), defines, name)
 
 
 def compose(text: str, defines: dict[str, object] | None = None, name: str = "<text>") -> str:
     """Expand includes and defines in shader ``text`` (a harness of tests, or a file's text)."""
+    return _finish(_with_lines(text, name, ()), defines, name)
+
+
+def _finish(text: str, defines: dict[str, object] | None, name: str) -> str:
     defines = defines or {}
-    text = _INCLUDE.sub(lambda m: _expand(m.group(1), (name,)), text)
 
     def sub(m: re.Match) -> str:
         if m.group(1) not in defines:
@@ -41,3 +80,29 @@ def compose(text: str, defines: dict[str, object] | None = None, name: str = "<t
         return str(defines[m.group(1)])
 
     return "#version 330 core\n" + _DEFINE.sub(sub, text)
+
+
+def _where(string: int, line: int) -> str:
+    idx, local = (line // LINE_STRIDE, line % LINE_STRIDE) if line >= LINE_STRIDE else (
+        string, line)
+    name = _FILES[idx] if 0 <= idx < len(_FILES) else f"<source {idx}>"
+    return f"{name}:{local}"
+
+
+def locate_errors(log: str) -> str:
+    """A driver's compile log with ``S:L(C)`` (Mesa) and ``S(L)`` (NVIDIA) positions replaced
+    by ``file:line``."""
+    log = re.sub(r"\b(\d+):(\d+)\((\d+)\)",
+                 lambda m: f"{_where(int(m[1]), int(m[2]))}({m[3]})", log)
+    return re.sub(r"^(\d+)\((\d+)\)", lambda m: _where(int(m[1]), int(m[2])), log,
+                  flags=re.MULTILINE)
+
+
+def program(ctx: moderngl.Context, vertex_shader: str, fragment_shader: str | None = None,
+            **kwargs) -> moderngl.Program:
+    """``ctx.program`` whose compile errors name the shader file and line."""
+    try:
+        return ctx.program(vertex_shader=vertex_shader, fragment_shader=fragment_shader,
+                           **kwargs)
+    except moderngl.Error as exc:
+        raise ShaderError(locate_errors(str(exc))) from None

@@ -28,13 +28,15 @@ def breakdown(scene: Scene, frames: int = 20) -> list[dict]:
     the same frame, each read back), the sky last. Medians in ms; deltas are each step's cost."""
     from .camera import view_projection
     from .gl.classic import PASS_NAMES, pass_sequence
+    from .pipelines.classic import Pipeline as ClassicPipeline
     from .session import Session
 
-    rows = []
+    rows: list[dict] = []
     classic = dataclasses.replace(scene, render=dataclasses.replace(scene.render,
                                                                      pipeline="classic"))
     with Session(classic) as s:
         p, t0 = s.pipeline, scene.render.time
+        assert isinstance(p, ClassicPipeline)  # the breakdown times the classic passes
         sea_ms = summary(time_ms(lambda i: p.sea(s.camera, t0 + i / 30.0), frames))["ms_median"]
         rows.append({"step": "sea on the CPU (grid, waves, bump tile)", "ms_median": sea_ms})
         sea = p.sea(s.camera, t0)
@@ -50,7 +52,7 @@ def breakdown(scene: Scene, frames: int = 20) -> list[dict]:
         steps = [(p, False) for p in pass_sequence(scene.render.merged, water, None)]
         for last, sky in [*steps, (None, True)]:
             total = draw(last, sky)
-            name = "sky" if sky else f"pass {last}: {PASS_NAMES[last]}"
+            name = "sky" if sky or last is None else f"pass {last}: {PASS_NAMES[last]}"
             rows.append({"step": f"up to {name}", "ms_median": total,
                          "delta_ms": round(total - before, 3)})
             before = total

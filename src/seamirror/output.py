@@ -63,9 +63,9 @@ def clean_stale(folder: str | os.PathLike) -> list[Path]:
     (on a folder shared between machines over a network a live process elsewhere could match:
     such folders are not supported).
     """
-    removed = []
+    removed: list[Path] = []
     try:
-        entries = list(os.scandir(folder))
+        entries = list(os.scandir(os.fspath(folder)))
     except OSError:
         return removed
     for entry in entries:

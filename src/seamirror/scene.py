@@ -11,6 +11,7 @@ import math
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from .constants import LIMITS
 from .errors import SeamirrorError
@@ -184,7 +185,7 @@ def _is_number(v: object) -> bool:
     return isinstance(v, numbers.Real) and not isinstance(v, bool)
 
 
-def _checked(value: object, hint: object, where: str) -> object:
+def _checked(value: Any, hint: Any, where: str) -> Any:
     """``value`` as the annotated type ``hint`` (ints widen to floats, lists to tuples, NumPy
     scalars to Python ones), or a one-line error naming it. Every float must be finite."""
     origin = typing.get_origin(hint)
@@ -197,9 +198,9 @@ def _checked(value: object, hint: object, where: str) -> object:
     if origin is tuple:
         args = typing.get_args(hint)
         if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") \
-                or len(value) != len(args):  # type: ignore[arg-type]
+                or len(value) != len(args):
             raise SeamirrorError(f"{where} must be {len(args)} numbers, not {value!r}")
-        return tuple(_checked(v, a, where) for v, a in zip(value, args, strict=True))  # type: ignore[call-overload]
+        return tuple(_checked(v, a, where) for v, a in zip(value, args, strict=True))
     if hint is bool:
         if not isinstance(value, bool):
             raise SeamirrorError(f"{where} must be true or false, not {value!r}")
@@ -213,7 +214,7 @@ def _checked(value: object, hint: object, where: str) -> object:
     if hint is float:
         if not _is_number(value):
             raise SeamirrorError(f"{where} must be a number, not {value!r}")
-        f = float(value)  # type: ignore[arg-type]
+        f = float(value)
         if not math.isfinite(f):
             raise SeamirrorError(f"{where} must be finite, not {value!r}")
         return f

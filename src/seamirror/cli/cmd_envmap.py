@@ -84,10 +84,11 @@ def run(ns: argparse.Namespace) -> int:
     if out.suffix.lower() == ".png":
         from ..envmap.classic import to_classic_rgba
 
+        assert mss is not None  # computed above for every .png output
         write_png(out, to_classic_rgba(env, mss, ns.exposure))
     else:
-        sun = env.sun_direction
-        meta = {} if sun is None else {SUN_ATTRIBUTE: " ".join(f"{c:.9f}" for c in sun)}
+        found = env.sun_direction
+        meta = {} if found is None else {SUN_ATTRIBUTE: " ".join(f"{c:.9f}" for c in found)}
         write_exr(out, env.radiance, channels=("R", "G", "B"), attributes=meta)
     if preview is not None:
         write_png(preview, preview_image(env, ns.exposure))

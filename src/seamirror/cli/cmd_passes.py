@@ -49,7 +49,7 @@ def contact_sheet(images: list[np.ndarray], labels: list[str], columns: int = 3)
     draw = ImageDraw.Draw(sheet)
     for i, (img, label) in enumerate(zip(images, labels, strict=True)):
         x, y = (i % columns) * tw, (i // columns) * (th + cap)
-        sheet.paste(Image.fromarray(img).resize((tw, th), Image.LANCZOS), (x, y + cap))
+        sheet.paste(Image.fromarray(img).resize((tw, th), Image.Resampling.LANCZOS), (x, y + cap))
         draw.text((x + 6, y + 5), label, fill=(235, 235, 235))
     return np.asarray(sheet)
 

@@ -33,7 +33,11 @@ class BelowParams:
     def from_sky(cls, sky) -> BelowParams:
         """The band parameters of a ``scene.Sky`` (its below_* fields)."""
         return cls(float(sky.below_strength), float(sky.below_saturation),
-                   tuple(float(c) for c in sky.below_tint), float(sky.below_blend_deg))
+                   _rgb(sky.below_tint), float(sky.below_blend_deg))
+
+
+def _rgb(v) -> tuple[float, float, float]:
+    return float(v[0]), float(v[1]), float(v[2])
 
 
 def as_params(below) -> BelowParams:

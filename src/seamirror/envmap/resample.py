@@ -13,6 +13,7 @@ the first row (no hole at the zenith).
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -105,7 +106,7 @@ _TENT = (0.25, 0.75, 0.75, 0.25)
 def _tent_decimate(grid: np.ndarray, axis: int, n: int) -> np.ndarray:
     """Filter a padded half-texel grid (2 n + 4 cells) with _TENT along axis, keep n texels."""
     take = [slice(None)] * grid.ndim
-    out = 0.0
+    out: Any = 0.0  # becomes an array on the first term
     for i, wt in enumerate(_TENT):
         take[axis] = slice(1 + i, 1 + i + 2 * n, 2)
         out = out + wt * grid[tuple(take)]

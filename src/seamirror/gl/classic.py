@@ -11,6 +11,8 @@ The sky is drawn last at the far plane so it fills only what the sea left empty.
 
 from __future__ import annotations
 
+from typing import Any, cast
+
 import moderngl
 import numpy as np
 
@@ -34,7 +36,7 @@ PASS_NAMES = {
 }
 MESH_PASSES = (0, 1, 2, 3, 4, 5)
 M = moderngl
-BLENDS = {  # (equation, func): None disables blending (replace)
+BLENDS: dict[int, Any] = {  # (equation, func): None disables blending (replace)
     0: None,
     1: None,
     2: (M.FUNC_REVERSE_SUBTRACT, (M.ONE, M.ONE)),  # dst - src
@@ -43,6 +45,17 @@ BLENDS = {  # (equation, func): None disables blending (replace)
     5: (M.FUNC_ADD, (M.DST_ALPHA, M.SRC_ALPHA, M.ZERO, M.ONE)),  # alpha keeps F for pass 6
     6: (M.FUNC_ADD, (M.ONE_MINUS_DST_ALPHA, M.ONE, M.ZERO, M.ONE)),
 }
+
+
+def _uniform(prog: moderngl.Program, name: str) -> moderngl.Uniform:
+    """``prog[name]`` as the Uniform it is (moderngl types members as a union of four kinds)."""
+    return cast(moderngl.Uniform, prog[name])
+
+
+def _depth(ctx: moderngl.Context, mask: bool, func: str) -> None:
+    """Depth writes and test; moderngl's type stub lacks ``depth_mask``, a real property."""
+    gl: Any = ctx
+    gl.depth_mask, gl.depth_func = mask, func
 
 
 def pass_sequence(merged: bool, water: bool, last_pass: int | None) -> list[int]:
@@ -81,7 +94,8 @@ class ClassicRenderer:
         self.env = polar_texture(ctx, env_rgba)
         self.env_uploads = 1  # counted so tests can prove moving the eye never re-uploads
         self.bump: moderngl.Texture | None = None
-        self._vbo = self._ibo = None
+        self._vbo: moderngl.Buffer | None = None
+        self._ibo: moderngl.Buffer | None = None
         self._vaos: dict[int, moderngl.VertexArray] = {}
         self._index_count = 0
 
@@ -126,10 +140,10 @@ class ClassicRenderer:
         # the linker drops uniforms a pass does not use, so set only those that remain
         values = {"u_eye": tuple(float(c) for c in eye), "u_k": self.k, "u_ior": self.ior,
                   "u_emboss": emboss.as_vec4(), "u_bump": 0, "u_env": 1}
-        prog["u_mvp"].write(mvp.T.astype(np.float32).tobytes())  # GL is column-major
+        _uniform(prog, "u_mvp").write(mvp.T.astype(np.float32).tobytes())  # column-major
         for name, value in values.items():
             if name in prog:
-                prog[name].value = value
+                _uniform(prog, name).value = value
 
     def _blend(self, p: int) -> None:
         ctx = self.ctx
@@ -146,26 +160,27 @@ class ClassicRenderer:
     def _draw_sea(self, frame: SeaFrame, mvp, eye, sequence: list[int], water, debug_view):
         ctx = self.ctx
         self._set_sea(frame)
+        assert self.bump is not None  # _set_sea made it
         self.bump.use(0)
-        ctx.depth_mask, ctx.depth_func = True, "<"
+        _depth(ctx, True, "<")
         if debug_view is not None:
-            self.debug["u_view"].value = DEBUG_VIEWS.index(debug_view)
+            _uniform(self.debug, "u_view").value = DEBUG_VIEWS.index(debug_view)
             self._draw_mesh(self.debug, frame, mvp, eye)
         for i, p in enumerate(sequence):
             self._blend(p)
             if p == 6:
-                self.water["u_water"].value = tuple(float(c) for c in water)
+                _uniform(self.water, "u_water").value = tuple(float(c) for c in water)
                 self._draw_screen(self.water, mvp, ">")
             else:
                 self._draw_mesh(self.passes[p], frame, mvp, eye)
             if i == 0:  # later passes redraw exactly the visible surface
-                ctx.depth_mask, ctx.depth_func = False, "<="
+                _depth(ctx, False, "<=")
         ctx.disable(moderngl.BLEND)
 
     def _draw_screen(self, prog: moderngl.Program, mvp: np.ndarray, depth_func: str) -> None:
-        self.ctx.depth_mask, self.ctx.depth_func = False, depth_func
+        _depth(self.ctx, False, depth_func)
         if "u_inv_vp" in prog:
-            prog["u_inv_vp"].write(np.linalg.inv(mvp).T.astype(np.float32).tobytes())
+            _uniform(prog, "u_inv_vp").write(np.linalg.inv(mvp).T.astype(np.float32).tobytes())
         self._screen_vaos[id(prog)].render(moderngl.TRIANGLES, vertices=3)
 
     def draw(self, frame: SeaFrame | None, mvp: np.ndarray, eye, *, merged: bool = True,
@@ -190,14 +205,14 @@ class ClassicRenderer:
         if frame is not None and len(frame.indices):
             self._draw_sea(frame, mvp, eye, sequence, water, debug_view)
         if sky:
-            self.sky["u_k"].value = self.k
-            self.sky["u_env"].value = 1
-            self.sky["u_show"].value = int(debug_view in (None, "env"))
+            _uniform(self.sky, "u_k").value = self.k
+            _uniform(self.sky, "u_env").value = 1
+            _uniform(self.sky, "u_show").value = int(debug_view in (None, "env"))
             disc = (0.0, 0.0, 1.0, 0.0) if sun_disc is None or debug_view else (
                 *(float(c) for c in sun_disc[0]), float(sun_disc[1]))
-            self.sky["u_sun"].value = disc
+            _uniform(self.sky, "u_sun").value = disc
             self._draw_screen(self.sky, mvp, "<")
-        ctx.depth_mask, ctx.depth_func = True, "<"
+        _depth(ctx, True, "<")
         if self.resolved is not None:
             ctx.copy_framebuffer(self.resolved, self.fbo)
         data = (self.resolved or self.fbo).read(components=4)

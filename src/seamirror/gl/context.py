@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import re
+from typing import Any
 
 import moderngl
 
@@ -22,7 +23,8 @@ INSTALL_HINT = "apt-get install libegl1 libgl1-mesa-dri"
 
 def _create(index: int | None) -> moderngl.Context:
     kwargs = {} if index is None else {"device_index": index}
-    ctx = moderngl.create_standalone_context(backend="egl", require=330, **kwargs)
+    create: Any = moderngl.create_standalone_context  # its stub types backend as a dict
+    ctx = create(backend="egl", require=330, **kwargs)
     ctx.finish()  # a device that fails to initialise usually fails here
     return ctx
 

@@ -25,7 +25,8 @@ def water_colour(env_rgba: np.ndarray, albedo, k: float) -> tuple[float, float, 
     d = texel_directions(n, k)
     w = texel_solid_angle(n, k) * np.clip(d[..., 2], 0.0, None)
     mean = (env_rgba[..., :3] / 255.0 * w[..., None]).sum(axis=(0, 1)) / w.sum()
-    return tuple(float(c) for c in np.clip(np.asarray(albedo) * mean, 0.0, 1.0))
+    r, g, b = (float(c) for c in np.clip(np.asarray(albedo) * mean, 0.0, 1.0))
+    return r, g, b
 
 
 def unresolved_mss(waves: WaveModel | None) -> float:

@@ -27,7 +27,11 @@ class BumpTile:
 
 class WaveModel(Protocol):
     mss_residual: float  # mean square slope of bands finer than anything rendered
-    max_displacement: float  # metres a vertex may move (sizes the mesh's margin off screen)
+
+    @property
+    def max_displacement(self) -> float:
+        """Metres a vertex may move (sizes the mesh's margin off screen)."""
+        ...
 
     def geometry(self, xy: np.ndarray, t: float,
                  footprint: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:

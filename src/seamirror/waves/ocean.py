@@ -71,6 +71,8 @@ class OceanWaves:
         return cls(spectrum, sea.seed, period, split_m, choppiness, params)
 
     def _synth(self, band: Band, seed: tuple[int, ...]) -> TileSynth:
+        # only synthesised bands of a wind sea get here (the residual has no tile)
+        assert self.spectrum is not None and band.tile_m is not None and band.size is not None
         s = TileSynth(self.spectrum, band.tile_m, band.size, band.k_lo, band.k_hi, seed,
                       self.period)
         band.variance, band.mss, band.modes = s.variance, s.mss, s.modes
@@ -84,7 +86,9 @@ class OceanWaves:
     def max_displacement(self) -> float:
         """How far a vertex moves, metres, for sizing the mesh's margin: 2 sigma of height
         (Hs / 2) vertically and as much again times the choppiness sideways."""
-        return 0.0 if self.flat else 0.5 * self.spectrum.hs() * (1.0 + abs(self.choppiness))
+        if self.spectrum is None:
+            return 0.0
+        return 0.5 * self.spectrum.hs() * (1.0 + abs(self.choppiness))
 
     # -- the WaveModel protocol ------------------------------------------------------------
     def geometry(self, xy: np.ndarray, t: float,
@@ -115,15 +119,17 @@ class OceanWaves:
 
     def bump_tile(self, t: float) -> BumpTile:
         """The bump band at time t, [j, i] at x = i L/n, y = j L/n (row 0 south), metres."""
+        size, tile = self.bump.size, self.bump.tile_m
+        assert size is not None and tile is not None  # the bump band always has a tile
         if self.flat:
-            return BumpTile(np.zeros((self.bump.size,) * 2, np.float32), self.bump.tile_m)
-        return BumpTile(self._bump.fields(t, ("h",))[0], self.bump.tile_m)
+            return BumpTile(np.zeros((size, size), np.float32), tile)
+        return BumpTile(self._bump.fields(t, ("h",))[0], tile)
 
     # -- beyond the protocol ---------------------------------------------------------------
     def full_tile(self, t: float, tile_m: float, size: int) -> np.ndarray:
         """(3, size, size) float32 h, dh/dx, dh/dy of one periodic tile holding every lattice
         mode 0 < |k| < pi size / tile_m of the spectrum (its own random stream)."""
-        if self.flat:
+        if self.spectrum is None:
             return np.zeros((3, size, size), np.float32)
         key = (tile_m, size)
         if key not in self._full:

@@ -55,7 +55,7 @@ class WindSea:
             wp_fetch = 2 * math.pi * p.fp_coef * (g / u) * x**p.fp_exp
         # a fetch long enough to bring the peak below the PM peak is fully developed
         self.fully_developed = wp_fetch is None or wp_fetch <= wp_pm
-        if self.fully_developed:
+        if self.fully_developed or wp_fetch is None:
             self.omega_p, self.alpha, self.gamma = wp_pm, p.pm_alpha, 1.0
         else:
             self.omega_p, self.alpha, self.gamma = wp_fetch, p.alpha_coef * x**p.alpha_exp, p.gamma

@@ -29,11 +29,13 @@ def test_passes_failing_part_way_leave_no_folder(tmp_path, capsys, monkeypatch):
     import seamirror.cli.cmd_passes as cmd
 
     monkeypatch.setattr(cmd, "write_png", _failing_after(6, cmd.write_png))
+    scene = tmp_path / "small.toml"
+    scene.write_text("[sky]\nmap_size = 64\n")
     out = tmp_path / "passes"
-    assert main(["passes", "-o", str(out), *SMALL]) == 2
+    assert main(["passes", "-o", str(out), *SMALL, "--scene", str(scene)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "No space left" in err
-    assert os.listdir(tmp_path) == []
+    assert os.listdir(tmp_path) == ["small.toml"]
 
 
 def test_waves_failing_part_way_keep_the_old_set(tmp_path, capsys, monkeypatch):

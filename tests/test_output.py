@@ -202,3 +202,14 @@ def test_exr_bytes_do_not_depend_on_the_time_of_writing(tmp_path):
     time.sleep(1.1)  # OpenImageIO's DateTime has one-second resolution
     write_exr(tmp_path / "b.exr", data, channels=("R", "G", "B"))
     assert (tmp_path / "a.exr").read_bytes() == (tmp_path / "b.exr").read_bytes()
+
+
+def test_a_non_utf8_output_name_is_written(tmp_path):
+    name = os.fsdecode(b"mer-\xe9t\xe9.exr")
+    try:
+        (tmp_path / name).write_bytes(b"")
+    except (OSError, UnicodeEncodeError):
+        pytest.skip("this file system refuses non-UTF-8 names")
+    write_exr(tmp_path / name, np.zeros((4, 4), np.float32))  # OpenImageIO takes UTF-8 only
+    write_png(tmp_path / os.fsdecode(b"\xff.png"), np.zeros((2, 2), np.uint8))
+    assert (tmp_path / name).stat().st_size > 100 and not _leftovers(tmp_path)

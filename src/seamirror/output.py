@@ -108,8 +108,8 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
         raise SeamirrorError(f"output {str(target)!r} is a folder, not a file")
     clean_stale(folder)
     try:  # the suffix stays last: writers pick the format by it
-        fd, tmp = tempfile.mkstemp(prefix=f"{TMP_PREFIX}{os.getpid()}-{target.stem}.",
-                                   suffix=target.suffix, dir=folder)
+        fd, tmp = tempfile.mkstemp(prefix=f"{TMP_PREFIX}{os.getpid()}-{_safe(target.stem)}.",
+                                   suffix=_safe(target.suffix), dir=folder)
     except OSError as exc:
         raise _io_error(target, exc) from None
     os.close(fd)
@@ -124,6 +124,12 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     finally:
         with contextlib.suppress(OSError):
             tmp_path.unlink()
+
+
+def _safe(name: str) -> str:
+    """``name`` in ASCII letters, digits and ``._-``: a temporary's name must reach libraries
+    that take UTF-8 only (OpenImageIO), whatever bytes the target's name holds."""
+    return re.sub(r"[^A-Za-z0-9._-]", "_", name)
 
 
 def _exchange(a: Path, b: Path) -> bool:
@@ -169,7 +175,7 @@ def atomic_folder(path: str | os.PathLike, replaces: Iterable[str] = ()) -> Iter
         raise SeamirrorError(f"output must be a folder, not the file {str(path)!r}")
     clean_stale(parent)
     try:
-        tmp = Path(tempfile.mkdtemp(prefix=f"{TMP_PREFIX}{os.getpid()}-{target.name}.",
+        tmp = Path(tempfile.mkdtemp(prefix=f"{TMP_PREFIX}{os.getpid()}-{_safe(target.name)}.",
                                     dir=parent))
     except OSError as exc:
         raise _io_error(target, exc) from None

@@ -72,9 +72,9 @@ def run(args: argparse.Namespace) -> int:
         raise SeamirrorError(f"--frames must be <= 100000, not {args.frames!r}")
     sea = Sea(wind_speed=args.wind, wind_direction_deg=args.wind_direction, seed=args.seed)
     sea.validate()
-    model = OceanWaves.from_sea(sea, period=args.period, fetch_km=args.fetch)
     times = [args.time + i / args.fps for i in range(args.frames)]
     check_time(times[-1], "the last frame's time (--time + (--frames - 1) / --fps)")
+    model = OceanWaves.from_sea(sea, period=args.period, fetch_km=args.fetch)
     band = model.full_tile_band(args.tile, n)
     summary = {
         "wind_speed": args.wind, "wind_direction_deg": args.wind_direction,

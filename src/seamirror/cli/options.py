@@ -98,6 +98,8 @@ def refuse_overwriting_inputs(outputs: list[Path], inputs: dict[str, str | None]
 def check_output(path: str, suffixes: tuple[str, ...], what: str = "output") -> Path:
     """The output path, refused before any work if its suffix or folder is wrong."""
     out = Path(path)
+    if out.is_dir():
+        raise SeamirrorError(f"{what} {path!r} is a folder, not a file")
     if out.suffix.lower() not in suffixes:
         raise SeamirrorError(f"{what} must end in {' or '.join(suffixes)}, not {path!r}")
     folder = out.parent if str(out.parent) else Path(".")

@@ -197,3 +197,15 @@ def test_a_session_refuses_bad_times_views_and_fields():
             s.move_camera(fov_deg=0.0)
         with pytest.raises(SeamirrorError, match="samples"):
             s.set_render(samples=3)
+
+
+@pytest.mark.parametrize("when", OVERFLOW_TIMES)
+def test_api_sun_position_refuses_times_outside_utc_years(when):
+    from datetime import datetime
+
+    from seamirror.envmap.sunpos import sun_position
+
+    with pytest.raises(SeamirrorError, match="years 1..9999"):
+        sun_position(datetime.fromisoformat(when), 0.0, 0.0)
+    with pytest.raises(SeamirrorError, match="datetime"):
+        sun_position("2026-06-21T12:00:00Z", 0.0, 0.0)  # type: ignore[arg-type]

@@ -21,8 +21,13 @@ class SunPosition(NamedTuple):
 
 def julian_day(when: datetime) -> float:
     """Julian day of a datetime; naive datetimes are taken as UTC."""
+    if not isinstance(when, datetime):
+        raise SeamirrorError(f"the time must be a datetime, not {when!r}")
     if when.tzinfo is not None:
-        when = when.astimezone(UTC).replace(tzinfo=None)
+        try:
+            when = when.astimezone(UTC).replace(tzinfo=None)
+        except OverflowError:  # 0001-01-01T00:00+01:00 is before year 1 in UTC
+            raise SeamirrorError(f"{when.isoformat()} is outside years 1..9999 in UTC") from None
     # 2000-01-01 12:00 UTC is JD 2451545.0; timedelta arithmetic avoids calendar formulas.
     delta = when - datetime(2000, 1, 1, 12, 0, 0)
     return 2451545.0 + delta.days + (delta.seconds + delta.microseconds * 1e-6) / 86400.0

@@ -10,8 +10,8 @@ import pytest
 from seamirror import Camera, RenderSettings, Scene, Sea, Session
 from seamirror.camera import pixel_rays, view_projection
 from seamirror.envmap.mapping import direction, polar_uv
+from seamirror.testing.vertex_stage import reflect
 from seamirror.vertex.fresnel import fresnel
-from seamirror.vertex.stage import reflect
 
 W, H = 192, 108
 
@@ -174,7 +174,8 @@ def test_time_animates_the_sea(wavy):
 def test_session_refuses_a_new_image_size(wavy):
     with pytest.raises(ValueError):
         wavy.move_camera(width=64)
-    assert dataclasses.is_dataclass(wavy.camera)
+    assert (wavy.camera.width, wavy.camera.height) == (wavy.scene.camera.width,
+                                                        wavy.scene.camera.height)
 
 
 def test_the_first_frame_of_a_session_is_like_any_other(wavy):

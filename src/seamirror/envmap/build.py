@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..constants import POLAR
+from ..constants import LIMITS, POLAR
 from ..errors import SeamirrorError
 from . import mapping, preetham
 from .below import LUMA, apply_below
@@ -33,8 +33,9 @@ ProgressFn = Callable[[int, int], None]
 
 
 def check_size(size: int) -> int:
-    if not (isinstance(size, (int, np.integer)) and 16 <= size <= 8192):
-        raise SeamirrorError(f"map size must be an integer in 16..8192, not {size!r}")
+    lo, hi = LIMITS.map_size_min, LIMITS.map_size_max
+    if not (isinstance(size, (int, np.integer)) and lo <= size <= hi):
+        raise SeamirrorError(f"map size must be an integer in {lo}..{hi}, not {size!r}")
     return int(size)
 
 

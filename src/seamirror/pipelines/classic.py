@@ -3,8 +3,6 @@ environment, alpha sun lobe), the per-vertex sea on the CPU, and the passes of `
 
 from __future__ import annotations
 
-import math
-
 import moderngl
 import numpy as np
 
@@ -31,7 +29,8 @@ def water_colour(env_rgba: np.ndarray, albedo, k: float) -> tuple[float, float, 
     d = texel_directions(n, k)
     w = texel_solid_angle(n, k) * np.clip(d[..., 2], 0.0, None)
     mean = (env_rgba[..., :3] / 255.0 * w[..., None]).sum(axis=(0, 1)) / w.sum()
-    return tuple(float(c) for c in np.clip(np.asarray(albedo) * mean, 0.0, 1.0))
+    r, g, b = (float(c) for c in np.clip(np.asarray(albedo) * mean, 0.0, 1.0))
+    return r, g, b
 
 
 def unresolved_mss(waves: WaveModel | None) -> float:
@@ -79,7 +78,7 @@ class Pipeline:
         scene = inputs.scene
         env = inputs.env
         self.env_rgba, self.water = prepared if prepared is not None else self.prepare(inputs)
-        radius = inputs.disc_radius or math.radians(OPTICS.sun_diameter_deg) / 2
+        radius = inputs.disc_radius or OPTICS.sun_radius_rad
         self.sun_disc = (inputs.sun_direction, radius, disc_colour(inputs)) if (
             inputs.sun_disc and inputs.sun_direction is not None) else None
         cam = scene.camera

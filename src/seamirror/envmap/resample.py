@@ -29,6 +29,9 @@ from ..constants import POLAR
 from . import mapping
 
 ROWS_PER_CHUNK = 128  # panorama rows per geometry band
+# Texels within this many texels of the horizon ring are summed per hemisphere (their tent
+# footprint, +-1 texel square, reaches at most sqrt(2) texels across the ring).
+HORIZON_MARGIN = 2.0
 PIXELS_PER_BATCH = 4_000_000  # pixels splatted at once (bounds the temporary memory)
 
 
@@ -142,33 +145,39 @@ def _tent_decimate(grid: np.ndarray, axis: int, n: int) -> np.ndarray:
 
 def splat(pano: np.ndarray, n: int, k: float, rotate_deg: float,
           mirror_ground: bool = False) -> tuple[np.ndarray, np.ndarray]:
-    """Area-weighted splat of every pixel, each hemisphere on its own: sums (2, n*n, 3) and
-    weights (2, n*n) per texel, [0] of the pixels above the horizon, [1] of those below.
+    """Area-weighted splat of every pixel: sums (n*n, 3) and weights (n*n,) per texel, each
+    texel of its own hemisphere's pixels only (above or below the horizon, by its centre).
 
     Each pixel's radiance times solid angle is binned into a grid of half texels, which is
     then filtered with a tent of one texel radius and decimated to texels: a tent splat at
     4 bincounts per batch instead of 16. Out-of-map pixels fall in a border that is dropped.
-    The two hemispheres are two grids side by side in the same bincounts (no extra pass).
+    Sky pixels land inside the horizon ring and ground pixels outside it, so only texels
+    whose footprint reaches across the ring see both: the ground's pixels near the horizon
+    (a few rows) are also binned on their own, and those texels are summed again from their
+    own hemisphere's cells alone.
     """
     h, w, _ = pano.shape
     m = 2 * n + 4  # half-texel cells, with 2 border cells each side
-    grid = np.zeros((4, 2 * m * m))  # R, G, B sums and the weight; sky grid, then ground grid
+    grid = np.zeros((4, m * m))  # R, G, B sums and the weight
     sky_end, ground_start = hemisphere_rows(h)
     src = source_rows(h, mirror_ground)
+    # ground rows that can reach a cell of a ring texel's footprint (pixel centres within
+    # HORIZON_MARGIN + 1.5 texels of the ring, plus a cell): binned again, apart
+    near_el = -math.degrees((HORIZON_MARGIN + 3.0) / (n * k))
     batch: list[tuple[np.ndarray, np.ndarray]] = []
+    near: list[tuple[np.ndarray, np.ndarray]] = []
 
     def flush() -> None:
         idx, vals = np.concatenate([b[0] for b in batch]), np.hstack([b[1] for b in batch])
         batch.clear()
         for q in range(4):
-            grid[q] += np.bincount(idx, vals[q], minlength=2 * m * m)
+            grid[q] += np.bincount(idx, vals[q], minlength=m * m)
 
     size = 0
     for j0, j1, f in row_bands(h, w, n, k):
         x, y, omega = band_geometry(h, w, j0, j1, f, n, k, rotate_deg)
         rows = np.arange(j0, j1)
         omega = omega * ((rows < sky_end) | (rows >= ground_start))  # a straddling row: none
-        grid_of_row = np.where(rows >= ground_start, m * m, 0)[:, None]
         px = pano[j0:j1] if not mirror_ground or j1 <= ground_start else pano[src[j0:j1]]
         if f > 1:
             px = px.reshape(j1 - j0, w // f, f, 3).mean(axis=2)
@@ -177,16 +186,40 @@ def splat(pano: np.ndarray, n: int, k: float, rotate_deg: float,
         vals[:3] = px.reshape(-1, 3).T * vals[3]
         cx = np.clip(np.floor(2.0 * x), -2, 2 * n + 1).astype(np.intp) + 2
         cy = np.clip(np.floor(2.0 * y), -2, 2 * n + 1).astype(np.intp) + 2
-        batch.append(((cy * m + cx + grid_of_row).reshape(-1), vals))
+        idx = (cy * m + cx).reshape(-1)
+        batch.append((idx, vals))
+        el = 90.0 - 180.0 * (rows + 0.5) / h
+        close = np.repeat((rows >= ground_start) & (el >= near_el), px.shape[1])
+        if close.any():
+            near.append((idx[close], vals[:, close]))
         size += vals.shape[1]
         if size >= PIXELS_PER_BATCH:
             flush()
             size = 0
     if batch:
         flush()
-    g = grid.reshape(4, 2, m, m).astype(np.float32)  # sums are done: float32 is ample
-    tex = _tent_decimate(_tent_decimate(g, 2, n), 3, n).reshape(4, 2, n * n)
-    return np.moveaxis(tex[:3], 0, -1), tex[3]
+    tex = _tent_decimate(_tent_decimate(grid.reshape(4, m, m).astype(np.float32), 1, n), 2, n)
+    tex = tex.reshape(4, n * n)  # sums are done: float32 is ample to filter
+    # a footprint (+-1 texel, a square) meets cells of both hemispheres only within sqrt(2)
+    # texels of the horizon ring; there tex[t] = sum of TENT[a] TENT[b] cell[1+a+2 row, 1+b+2 col]
+    uv = mapping.texel_uv(n)
+    radius = (np.hypot(uv[..., 0] - 0.5, uv[..., 1] - 0.5) * n).reshape(-1)
+    horizon = mapping.horizon_radius(k) * n
+    ring = np.flatnonzero(np.abs(radius - horizon) <= HORIZON_MARGIN)
+    below = (radius[ring] > horizon)[None, :]
+    rows, cols = np.divmod(ring, n)
+    ground = np.zeros((4, 0))
+    if near:
+        idx, vals = np.concatenate([b[0] for b in near]), np.hstack([b[1] for b in near])
+        ground = np.stack([np.bincount(idx, v, minlength=m * m) for v in vals])
+    sums = np.zeros((4, len(ring)))
+    for a, wa in enumerate(_TENT):
+        for b, wb in enumerate(_TENT):
+            cell = (1 + a + 2 * rows) * m + 1 + b + 2 * cols
+            low = ground[:, cell] if near else np.zeros((4, len(ring)))
+            sums += wa * wb * np.where(below, low, grid[:, cell] - low)
+    tex[:, ring] = sums
+    return tex[:3].T, tex[3]
 
 
 def bilinear_lookup(pano: np.ndarray, dirs: np.ndarray, rotate_deg: float,
@@ -236,9 +269,7 @@ def resample(pano: np.ndarray, n: int, k: float = POLAR.k, rotate_deg: float = 0
     pano = pyramid_level(pano, n, k)
     h, w, _ = pano.shape
     dirs = mapping.texel_directions(n, k)
-    acc2, wsum2 = splat(pano, n, k, rotate_deg, mirror_ground)
-    below = (dirs[..., 2] < 0).reshape(-1)  # each texel takes its own hemisphere's splat
-    acc, wsum = np.where(below[:, None], acc2[1], acc2[0]), np.where(below, wsum2[1], wsum2[0])
+    acc, wsum = splat(pano, n, k, rotate_deg, mirror_ground)
     mean = (acc / np.maximum(wsum, 1e-30)[:, None]).reshape(n, n, 3)
     # pixels per texel along each axis (rows radially; columns, merged toward the poles to at
     # most 2 pi / w, tangentially): the tent mean alone from 1, bilinear alone at 0.5 or less

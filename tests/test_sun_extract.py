@@ -189,3 +189,30 @@ def test_a_classic_png_map_keeps_its_own_sun(tmp_path, capsys):
     scene = dataclasses.replace(scene, sky=dataclasses.replace(scene.sky, env_path=str(png)))
     inputs = build_inputs(scene)
     assert inputs.sun_radiance is None and not inputs.sun_disc
+
+
+@pytest.mark.parametrize("el", [0.1, -0.1])
+def test_a_sun_cut_by_the_horizon_keeps_its_centre_and_radiance(el):
+    """Only the part above the horizon is in the sky: its centroid lies above the disc's
+    centre, which is recovered (a setting sun is drawn where it is, as bright as it is)."""
+    from seamirror.envmap.classic import disc_visible_fraction
+
+    h = 2048  # pixels of 0.09 deg: the segment is sampled finely enough to judge
+    z = np.sin(np.radians(90.0 - 180.0 * (np.arange(h) + 0.5) / h))
+    pano = np.empty((h, 2 * h, 3), np.float32)
+    pano[:] = ((0.5 + 0.3 * z[:, None]) * np.array([0.6, 0.8, 1.0]))[:, None, :]
+    rows = slice(h // 2 - 8, h // 2 + 8)  # the sun's rows, +-0.7 deg about the horizon
+    az = ((np.arange(2 * h) + 0.5) / (2 * h) - 0.5) * 360.0
+    el_rows = 90.0 - 180.0 * (np.arange(h)[rows] + 0.5) / h
+    d = mapping.direction(*np.broadcast_arrays(az[None, :], el_rows[:, None]))
+    sun = d @ mapping.direction(60.0, el) > math.cos(SUN_RADIUS)
+    band = pano[rows]  # a view: painting it paints the panorama
+    band[sun] += SUN_RGB.astype(np.float32)
+    omega = (2 * math.pi / (2 * h)) * (math.pi / h) * np.cos(np.radians(el_rows))
+    seen = SUN_RGB * np.broadcast_to(omega[:, None], sun.shape)[sun & (d[..., 2] > 0)].sum()
+    env = panorama_map(pano, 64)
+    visible = disc_visible_fraction(math.asin(env.sun_direction[2]))
+    np.testing.assert_allclose(env.sun_radiance * DISC * visible, seen, rtol=0.02)
+    assert math.degrees(float(angle_between(env.sun_direction, mapping.direction(60.0, el)))) \
+        < 0.05
+    assert visible == pytest.approx(disc_visible_fraction(math.radians(el)), abs=0.05)

@@ -5,8 +5,8 @@ texel-shaped spot that no renderer can turn into a round disc or a correct glint
 pixels (the over-bright region around the found direction) are replaced by the sky around
 them, and the energy taken out becomes a disc of the sun's true size (0.533 deg):
 ``sun_radiance`` = removed energy / (disc solid angle x the part of the disc above the horizon),
-``sun_direction`` = the centroid of the removed energy. Renderers draw that disc analytically,
-as they do the built-in sky's.
+``sun_direction`` = the centroid of the removed energy (lowered to the disc's centre where the
+horizon cuts the disc). Renderers draw that disc analytically, as they do the built-in sky's.
 
 The region: pixels within ``SEARCH_DEG`` of the sun, above the horizon, brighter than
 ``EXCESS`` x the local sky (the median luminance of the annulus just outside the search cap),
@@ -103,9 +103,35 @@ def take_out(dirs: np.ndarray, rgb: np.ndarray, omega: np.ndarray, centre: np.nd
         return None
     centroid = (dirs[region] * weight[:, None]).sum(axis=0)
     centroid /= np.linalg.norm(centroid)
-    visible = disc_visible_fraction(math.asin(float(np.clip(centroid[2], -1.0, 1.0))))
+    centre = disc_centre(centroid)
+    visible = disc_visible_fraction(math.asin(float(np.clip(centre[2], -1.0, 1.0))))
     return TakenOut(rgb=out, radiance=energy / (DISC_OMEGA * max(visible, 1e-6)),
-                    direction=centroid, energy=energy)
+                    direction=centre, energy=energy)
+
+
+def segment_centroid_height(e: float, radius: float = SUN_RADIUS) -> float:
+    """Elevation of the centroid of the part above the horizon of a disc centred at
+    elevation e (radians; small angles: a flat circular segment)."""
+    t = min(max(-e, -radius), radius)  # the horizon, measured from the centre, upward
+    area = radius * radius * math.acos(t / radius) - t * math.sqrt(radius * radius - t * t)
+    moment = 2.0 / 3.0 * (radius * radius - t * t) ** 1.5  # integral of y over y > t
+    return e + moment / area if area > 0 else 0.0
+
+
+def disc_centre(centroid: np.ndarray, radius: float = SUN_RADIUS) -> np.ndarray:
+    """The direction of a disc whose visible part has this centroid: the same azimuth, lower
+    where the horizon cuts the disc (the centroid of a segment lies above the centre)."""
+    c = float(np.clip(centroid[2], -1.0, 1.0))
+    el = math.asin(c)
+    if el >= radius:
+        return centroid
+    lo, hi = -radius, el  # segment_centroid_height rises from 0 at -radius to el at el
+    for _ in range(48):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if segment_centroid_height(mid, radius) < el else (lo, mid)
+    e = 0.5 * (lo + hi)
+    horizontal = np.array([centroid[0], centroid[1], 0.0]) / math.hypot(centroid[0], centroid[1])
+    return horizontal * math.cos(e) + np.array([0.0, 0.0, math.sin(e)])
 
 
 def _plane_fill(dirs: np.ndarray, rgb: np.ndarray, c: np.ndarray, source: np.ndarray,

@@ -216,3 +216,18 @@ def test_a_sun_cut_by_the_horizon_keeps_its_centre_and_radiance(el):
     assert math.degrees(float(angle_between(env.sun_direction, mapping.direction(60.0, el)))) \
         < 0.05
     assert visible == pytest.approx(disc_visible_fraction(math.radians(el)), abs=0.05)
+
+
+def test_an_explicit_sun_moves_the_taken_out_disc(tmp_path, capsys):
+    from seamirror.cli import main
+
+    pano, energy = sunny_panorama(123.0, 35.0, h=256)
+    write_exr(tmp_path / "x.exr", pano)
+    y = tmp_path / "y.exr"
+    assert main(["envmap", "--from", str(tmp_path / "x.exr"), "-o", str(y), "--size", "64",
+                 "--sun-azimuth", "300", "--sun-elevation", "50"]) == 0
+    env = load_polar_map(y)
+    assert math.degrees(float(angle_between(env.sun_direction,
+                                            mapping.direction(300.0, 50.0)))) < 1e-3
+    np.testing.assert_allclose(env.sun_radiance * DISC, energy, rtol=0.02)
+    assert no_blob(env.radiance, mapping.direction(123.0, 35.0), 64) < 2.0  # nothing left

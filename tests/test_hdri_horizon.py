@@ -53,7 +53,7 @@ def horizon_figures(radiance, n, lower):
 
 # (panorama height, map size): the default-like case, a map finer than the panorama, and a
 # height of 1000 whose mip pyramid reaches an odd number of rows (a row pair at the horizon)
-CASES = [(1024, 512), (512, 1024), (1000, 128)]
+CASES = [(1024, 512), (256, 512), (1000, 128)]
 
 
 @pytest.mark.parametrize("h,n", CASES)

@@ -13,7 +13,7 @@ in vec4 in_a;
 in vec4 in_b;
 uniform int u_width;
 flat out vec4 v_out;
-#include "stage.glsl"
+${INCLUDES}
 vec4 evaluate(vec4 a, vec4 b) { ${BODY} }
 void main() {
     int i = gl_VertexID;
@@ -32,16 +32,20 @@ void main() { frag = v_out; }
 
 
 def evaluate(ctx, body: str, a: np.ndarray, b: np.ndarray | None = None,
-             uniforms: dict | None = None, prelude: str = "") -> np.ndarray:
+             uniforms: dict | None = None, prelude: str = "",
+             includes: tuple[str, ...] = ("stage.glsl",)) -> np.ndarray:
     """Run ``vec4 evaluate(vec4 a, vec4 b) { body }`` for each row of a, b (N, 4) -> (N, 4).
 
-    ``prelude`` is GLSL placed before the function (uniform declarations, helpers)."""
+    ``prelude`` is GLSL placed before the function (uniform declarations, helpers);
+    ``includes`` the package's shader files it may call."""
     a = np.asarray(a, np.float32).reshape(-1, 4)
     b = np.zeros_like(a) if b is None else np.asarray(b, np.float32).reshape(-1, 4)
     n = len(a)
     width = min(n, 256)
     height = -(-n // width)
     vert = _VERT.replace("vec4 evaluate", prelude + "\nvec4 evaluate")
+    inc = "\n".join(f'#include "{name}"' for name in includes)
+    vert = vert.replace("${INCLUDES}", inc)  # before compose, which then expands them
     prog = ctx.program(vertex_shader=compose(vert, {"BODY": body, "HEIGHT": height}),
                        fragment_shader=compose(_FRAG))
     prog["u_width"].value = width

@@ -1,8 +1,8 @@
 """The modern pipeline: per pixel, linear HDR, tone-mapped once on the GPU.
 
 Per frame the CPU only synthesises the wave bands at time t (FFT) and uploads them: the
-cascades' displacement (dx, dy, h) and every band's slope moments (s_u, s_c, s_u^2, s_c^2,
-wind frame). The GPU builds the projected grid, displaces it, and at every pixel reads the
+cascades' heights and every band's slope moments (s_u, s_c, s_u^2, s_c^2,
+wind frame). The GPU builds the projected grid, lifts it by the heights, and at every pixel reads the
 moments at the pixel's footprint: their mean is the resolved normal, E[s^2] - E[s]^2 plus the
 residual beyond the bump band is the unresolved slope variance that widens the sun's facet
 lobe and filters the sky lookup. The polar map is a float texture uploaded once.
@@ -19,27 +19,43 @@ from ..constants import OPTICS
 from ..scene import Camera
 from ..sea.gpu_grid import GridFrame, grid_frame
 from ..shading.glint import disc_solid_angle
-from ..shading.moments import slope_moments
+from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
 from ..shading.water import water_radiance
 from .base import SceneInputs
 
-GEOMETRY_FIELDS = ("h", "hx", "hy", "dx", "dy")
-_FLAT = np.zeros((1, 1, 1, 4), np.float32)
+GEOMETRY_FIELDS = ("h", "hx", "hy")
 
 
-def band_arrays(waves, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[float], float]:
-    """The band textures' data at time t: (geometry (C, n, n, 4), cascade moments (C, n, n, 4),
-    bump moments (m, m, 4), cascade tile edges, bump tile edge); a calm sea gives empty ones."""
-    if waves is None or waves.flat:
-        return _FLAT, _FLAT, _FLAT[0], [], 0.0
-    tiles = waves.band_tiles(t, GEOMETRY_FIELDS)
-    cascades, bump = tiles[:-1], tiles[-1]
-    wind = waves.spectrum.downwind
-    geometry = np.stack([np.stack([b.fields["dx"], b.fields["dy"], b.fields["h"],
-                                   np.zeros_like(b.fields["h"])], -1) for b in cascades])
-    moments = np.stack([slope_moments(b.fields["hx"], b.fields["hy"], wind) for b in cascades])
-    bump_moments = slope_moments(bump.fields["hx"], bump.fields["hy"], wind)
-    return geometry, moments, bump_moments, [b.tile_m for b in cascades], bump.tile_m
+class BandData:
+    """What the band textures hold at one time: cascade heights, and every band's slope moments
+    as 8-bit codes, all mip levels (see ``shading.moments``)."""
+
+    def __init__(self, waves) -> None:
+        self.waves = waves
+        if waves is None or waves.flat:
+            self.bands, self.bump = [], (0.0, 1.0, 1.0)
+            return
+        split = waves.spectrum.band_slope_split
+        # the codes' slope range per band and axis, from the band's expected slopes
+        self.bands = [(b.tile_m, *(SLOPE_RANGE * math.sqrt(v) for v in split(b.k_lo, b.k_hi)))
+                      for b in waves.cascades]
+        b = waves.bump
+        self.bump = (b.tile_m, *(SLOPE_RANGE * math.sqrt(v) for v in split(b.k_lo, b.k_hi)))
+
+    def arrays(self, t: float) -> tuple:
+        """The arguments of ``ModernRenderer.set_bands`` at time t (a calm sea: one flat texel
+        of each and no bands)."""
+        if not self.bands:
+            flat = [np.array([[[128, 128, 0, 0]]], np.uint8)]
+            return np.zeros((1, 1, 1), np.float32), [flat[0][None]], flat, [], (0.0, 1.0, 1.0)
+        tiles = self.waves.band_tiles(t, GEOMETRY_FIELDS)
+        wind = self.waves.spectrum.downwind
+        heights = np.stack([b.fields["h"] for b in tiles[:-1]])
+        per_band = [[encode_moments(level, scale[1:]) for level in
+                     mip_chain(slope_moments(b.fields["hx"], b.fields["hy"], wind))]
+                    for b, scale in zip(tiles, [*self.bands, self.bump], strict=True)]
+        cascades = [np.stack(levels) for levels in zip(*per_band[:-1], strict=True)]
+        return heights, cascades, per_band[-1], self.bands, self.bump
 
 
 def wind_variances(waves) -> tuple[tuple[float, float], tuple[float, float], tuple[float, float]]:
@@ -81,10 +97,10 @@ class Pipeline:
             "u_water": tuple(float(c) for c in self.water),
             "u_wind": wind, "u_residual": residual, "u_var_total": total,
             "u_ior": OPTICS.water_ior,
-            "u_chop": float(getattr(inputs.waves, "choppiness", 0.0) or 0.0),
         }
         self.reach = 0.0 if inputs.waves is None else inputs.waves.max_displacement
         self._t: float | None = None
+        self.band_data = BandData(inputs.waves)
         if inputs.waves is None or inputs.waves.flat:
             self._upload(0.0)
 
@@ -95,7 +111,7 @@ class Pipeline:
     def _upload(self, t: float) -> None:
         if self._t == t:
             return
-        self.renderer.set_bands(*band_arrays(self.inputs.waves, t))
+        self.renderer.set_bands(*self.band_data.arrays(t))
         self._t = t
 
     def grid(self, camera: Camera) -> GridFrame:

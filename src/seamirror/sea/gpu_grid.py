@@ -2,8 +2,8 @@
 the CPU hands over a static grid once and, per frame, a few camera numbers, so its work does
 not grow with the grid. ``ground`` is the NumPy twin of the shader's ray-plane step.
 
-The grid stops ``gap_px`` pixels below the horizon: beyond it the far-sea pass solves each
-pixel's ray against the mean plane, so no sliver triangles reach the vanishing line.
+The grid stops ``gap_px`` pixels below the horizon: beyond it the sea pass solves each pixel's
+ray against the mean plane, so no sliver triangles reach the vanishing line.
 """
 
 from __future__ import annotations
@@ -20,12 +20,9 @@ from .mesh import margin
 
 @dataclass(frozen=True)
 class GridParams:
-    # The mesh's last row dips this many pixels below the horizon; the far pass takes over.
+    # The mesh's last row dips this many pixels below the horizon; beyond it each pixel's ray
+    # meets the mean plane (waves there are far below a pixel).
     gap_px: float = 3.0
-    # The far pass starts this many pixels below the mesh's last row (displaced vertices near
-    # it may sit a little lower than their rest row) and ends this far above the horizon.
-    overlap_px: float = 3.0
-    above_px: float = 1.0
 
 
 GRID = GridParams()
@@ -41,7 +38,6 @@ class GridFrame:
     tan_xy: tuple[float, float]  # tan of the half field of view, x and y
     extent: tuple[float, float, float, float]  # NDC x0, x1, y0, y1 of the grid
     tan_dip: float  # every ray dips at least this much below the horizon (tan)
-    far_rows: tuple[float, float]  # NDC y range of the far-sea pass
     empty: bool
 
 
@@ -55,12 +51,9 @@ def grid_frame(cam: Camera, reach_m: float, params: GridParams = GRID) -> GridFr
     y_top = min(1.0 + m, ndc_y_at_depression(cam, dip))
     y_bottom = -1.0 - m
     ty = math.tan(math.radians(cam.fov_deg) / 2.0)
-    px = 2.0 / cam.height  # NDC per pixel
-    y_horizon = ndc_y_at_depression(cam, 0.0)
-    far = (y_top - params.overlap_px * px, y_horizon + params.above_px * px)
     empty = y_top <= y_bottom or f[2] > math.sin(math.radians(89.0))
     return GridFrame(f, r, u, (ty * cam.width / cam.height, ty), (-1.0 - m, 1.0 + m, y_bottom,
-                     y_top), math.tan(dip), far, empty)
+                     y_top), math.tan(dip), empty)
 
 
 def static_grid(cols: int, rows: int) -> np.ndarray:

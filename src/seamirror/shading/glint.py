@@ -64,8 +64,8 @@ def disc_covariance(sun: np.ndarray, eye_dir: np.ndarray, downwind: np.ndarray,
     """(..., 3) covariance (xx, xy, yy) of facet slopes over a uniform sun disc."""
     sun = np.asarray(sun, np.float64)
     e1 = np.cross(sun, [0.0, 0.0, 1.0])
-    n1 = np.linalg.norm(e1)
-    e1 = e1 / n1 if n1 > 1e-6 else np.array([1.0, 0.0, 0.0])
+    n1 = np.linalg.norm(e1, axis=-1, keepdims=True)
+    e1 = np.where(n1 > 1e-6, e1 / np.maximum(n1, 1e-300), [1.0, 0.0, 0.0])
     e2 = np.cross(sun, e1)
     z0 = facet_slope(sun, eye_dir, downwind)
     j1 = (facet_slope(_unit(sun + DISC_STEP * e1), eye_dir, downwind) - z0) / DISC_STEP

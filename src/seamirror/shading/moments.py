@@ -15,9 +15,9 @@ import numpy as np
 
 def wind_axes(downwind: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(u, c): the downwind unit vector and the one 90 degrees anticlockwise of it."""
-    u = np.asarray(downwind, np.float64)
+    u = np.asarray(downwind)
     u = u / np.linalg.norm(u)
-    return u, np.array([-u[1], u[0]])
+    return u, np.array([-u[1], u[0]], u.dtype)
 
 
 def to_wind_frame(hx: np.ndarray, hy: np.ndarray, downwind: np.ndarray
@@ -29,8 +29,13 @@ def to_wind_frame(hx: np.ndarray, hy: np.ndarray, downwind: np.ndarray
 
 def slope_moments(hx: np.ndarray, hy: np.ndarray, downwind: np.ndarray) -> np.ndarray:
     """(..., 4) float32: s_u, s_c, s_u^2, s_c^2 of world slopes hx, hy."""
-    su, sc = to_wind_frame(np.asarray(hx, np.float64), np.asarray(hy, np.float64), downwind)
-    return np.stack([su, sc, su * su, sc * sc], axis=-1).astype(np.float32)
+    su, sc = to_wind_frame(np.asarray(hx, np.float32), np.asarray(hy, np.float32),
+                           np.asarray(downwind, np.float32))
+    out = np.empty((*su.shape, 4), np.float32)
+    out[..., 0], out[..., 1] = su, sc
+    np.multiply(su, su, out=out[..., 2])
+    np.multiply(sc, sc, out=out[..., 3])
+    return out
 
 
 def unresolved_variance(moments: np.ndarray) -> np.ndarray:
@@ -42,5 +47,40 @@ def unresolved_variance(moments: np.ndarray) -> np.ndarray:
 
 def box_mip(moments: np.ndarray) -> np.ndarray:
     """One mip level down: the mean of each 2x2 block of an (n, n, C) periodic tile."""
-    n = moments.shape[0]
-    return moments.reshape(n // 2, 2, n // 2, 2, -1).mean(axis=(1, 3))
+    m = moments
+    return 0.25 * ((m[0::2, 0::2] + m[1::2, 0::2]) + (m[0::2, 1::2] + m[1::2, 1::2]))
+
+
+def mip_chain(moments: np.ndarray) -> list[np.ndarray]:
+    """Every box-filtered level of an (n, n, C) periodic tile, n a power of two, down to 1x1."""
+    levels = [np.asarray(moments)]
+    while levels[-1].shape[0] > 1:
+        levels.append(box_mip(levels[-1]))
+    return levels
+
+
+# 8-bit moments: llvmpipe filters RGBA8 textures on a fast fixed-point path, several times
+# faster than float ones. Slopes are stored as 128 + 127 s / S (zero exact), squares as
+# 255 s^2 / S^2, with S = SLOPE_RANGE band rms slopes per axis: slopes beyond 4 sigma are rare
+# (6e-5 of a Gaussian band) and the rounding adds ~1 % of a band's variance at most.
+SLOPE_RANGE = 4.0
+
+
+def encode_moments(moments: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """(..., 4) float moments -> uint8 codes, ``scale`` = (S_u, S_c) of the band."""
+    m = np.asarray(moments, np.float32)
+    s = np.asarray(scale, np.float32)
+    gain = np.array([127.0 / s[0], 127.0 / s[1], 255.0 / s[0] ** 2, 255.0 / s[1] ** 2],
+                    np.float32)
+    code = m * gain
+    code[..., :2] += 128.0
+    np.clip(code, 0.0, 255.0, out=code)
+    return np.rint(code).astype(np.uint8)
+
+
+def decode_moments(texel: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """Twin of the shader's decoding: texture values (codes / 255) -> float moments."""
+    t = np.asarray(texel, np.float64)
+    s = np.asarray(scale, np.float64)
+    mean = (t[..., :2] * 255.0 - 128.0) / 127.0 * s
+    return np.concatenate([mean, t[..., 2:] * s * s], axis=-1)

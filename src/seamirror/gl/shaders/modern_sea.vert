@@ -1,6 +1,7 @@
 // The modern sea mesh: a projected grid built here from a static grid and the camera (no
-// per-vertex work on the CPU), displaced by every geometry cascade's (dx, dy, h) tile at a mip
-// level of the vertex spacing, so waves the mesh cannot carry fade instead of aliasing.
+// per-vertex work on the CPU), lifted by every geometry cascade's height tile at a mip level
+// of the vertex spacing, so waves the mesh cannot carry fade instead of aliasing. Heights only:
+// each pixel's sea point is then its own rest point, where the band slopes are read.
 #define MAX_BANDS 8
 
 in vec2 in_grid;  // (i / (cols - 1), j / (rows - 1)), j = 0 at the bottom row
@@ -14,13 +15,11 @@ uniform vec2 u_tan;       // tan of the half field of view, x and y
 uniform vec4 u_extent;    // NDC x0, x1, y0, y1 of the grid
 uniform float u_tan_dip;  // rays dip at least this much below the horizon (tan)
 uniform vec2 u_step;      // one grid step in in_grid units
-uniform sampler2DArray u_geometry;  // per cascade (dx, dy, h, 0), mipmapped
+uniform sampler2DArray u_geometry;  // per cascade: height, mipmapped
 uniform int u_bands;
 uniform vec2 u_band[MAX_BANDS];  // (1 / tile metres, texels per metre)
-uniform float u_chop;
 
-out vec3 v_pos;   // displaced world position
-out vec2 v_rest;  // rest position on z = 0 (where the band tiles are read)
+out vec3 v_pos;  // world position
 
 vec2 ground(vec2 g) {
     vec2 ndc = mix(u_extent.xz, u_extent.yw, g);
@@ -33,13 +32,12 @@ void main() {
     vec2 rest = ground(in_grid);
     float foot = max(distance(ground(in_grid + vec2(u_step.x, 0.0)), rest),
                      distance(ground(in_grid + vec2(0.0, u_step.y)), rest));
-    vec3 disp = vec3(0.0);
+    float h = 0.0;
     for (int i = 0; i < u_bands; ++i) {
         // one level coarser than the spacing: a wave needs two vertices a wavelength
         float lod = log2(foot * u_band[i].y) + 1.0;
-        disp += textureLod(u_geometry, vec3(rest * u_band[i].x, float(i)), lod).xyz;
+        h += textureLod(u_geometry, vec3(rest * u_band[i].x, float(i)), lod).r;
     }
-    v_rest = rest;
-    v_pos = vec3(rest + u_chop * disp.xy, disp.z);
+    v_pos = vec3(rest, h);
     gl_Position = u_mvp * vec4(v_pos, 1.0);
 }

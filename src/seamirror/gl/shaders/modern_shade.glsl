@@ -15,11 +15,14 @@
 #define VIEW_SUN 6
 #define VIEW_VARIANCE 7
 
-uniform sampler2DArray u_moments;  // per cascade: (s_u, s_c, s_u^2, s_c^2), mipmapped
+// BANDS (a define: the sea's cascade count) is a constant so the sampler array is indexed
+// by constants (GLSL 3.30), one fetch per band, unrolled below
+uniform sampler2D u_moments[MAX_BANDS];  // per cascade: (s_u, s_c, s_u^2, s_c^2), 8-bit codes
 uniform sampler2D u_bump_moments;  // the same for the bump band
-uniform int u_bands;               // geometry cascades in u_moments
 uniform vec2 u_band[MAX_BANDS];    // per cascade: (1 / tile metres, texels per metre)
-uniform vec2 u_bump;               // the same for the bump band (0, 0: none)
+uniform vec2 u_scale[MAX_BANDS];   // per cascade: slope range (S_u, S_c) of the codes
+uniform vec2 u_bump;               // (1 / tile metres, texels per metre) of the bump band
+uniform vec2 u_bump_scale;
 uniform vec2 u_wind;               // downwind unit vector (x east, y north)
 uniform vec2 u_residual;           // slope variance beyond the bump band, along / across
 uniform vec2 u_var_total;          // the whole sea's slope variance (Smith masking)
@@ -39,23 +42,52 @@ struct Slopes {
     vec2 var;   // unresolved slope variance, along / across
 };
 
+// filtered codes -> (E[s], E[s^2]) (twin of shading/moments.py decode_moments)
+void add_band(inout Slopes s, vec4 m, vec2 scale) {
+    vec2 mean = (m.xy * 255.0 - 128.0) / 127.0 * scale;
+    s.mean += mean;
+    s.var += max(m.zw * scale * scale - mean * mean, 0.0);
+}
+
 Slopes sea_slopes(vec2 rest, float footprint) {
     Slopes s;
     s.mean = vec2(0.0);
     s.var = u_residual;
-    for (int i = 0; i < u_bands; ++i) {
-        vec4 m = textureLod(u_moments, vec3(rest * u_band[i].x, float(i)),
-                            log2(footprint * u_band[i].y));
-        s.mean += m.xy;
-        s.var += max(m.zw - m.xy * m.xy, 0.0);
-    }
-    vec4 m = textureLod(u_bump_moments, rest * u_bump.x, log2(footprint * u_bump.y + 1e-30));
-    s.mean += m.xy;
-    s.var += max(m.zw - m.xy * m.xy, 0.0);
+#define BAND(i) add_band(s, textureLod(u_moments[i], rest * u_band[i].x, \
+                                       log2(footprint * u_band[i].y)), u_scale[i]);
+#if BANDS > 0
+    BAND(0)
+#endif
+#if BANDS > 1
+    BAND(1)
+#endif
+#if BANDS > 2
+    BAND(2)
+#endif
+#if BANDS > 3
+    BAND(3)
+#endif
+#if BANDS > 4
+    BAND(4)
+#endif
+#if BANDS > 5
+    BAND(5)
+#endif
+#if BANDS > 6
+    BAND(6)
+#endif
+#if BANDS > 7
+    BAND(7)
+#endif
+    add_band(s, textureLod(u_bump_moments, rest * u_bump.x, log2(footprint * u_bump.y + 1e-30)),
+             u_bump_scale);
     return s;
 }
 
 vec3 shade_sea(vec3 P, vec2 rest) {
+#ifdef TRIVIAL
+    return P * 0.001;
+#endif
     vec3 ray = P - u_eye;
     float r = length(ray);
     vec3 V = ray / r;
@@ -68,7 +100,11 @@ vec3 shade_sea(vec3 P, vec2 rest) {
     float F = fresnel(cos_i, u_ior);
     vec3 R = reflect(V, N);
     vec2 etex = polar_uv(R, u_k);
+#ifdef NOENV
+    vec3 sky = vec3(etex, 1.0);
+#else
     vec3 sky = textureLod(u_env, etex, sky_lod(s.var, u_k, u_env_size, u_pixel_angle)).rgb;
+#endif
     vec3 sun = vec3(0.0);
     if (u_sun.w > 0.0) {
         vec3 L = u_sun.xyz;

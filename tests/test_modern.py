@@ -1,0 +1,192 @@
+"""The modern pipeline end to end on llvmpipe, against arithmetic done here: a calm sea is
+F L_sky(reflected) + (1 - F) W per pixel, its sun image is the sky's disc, the per-pixel slope
+variance adds up to the sea's mss at every distance, the GPU tone map is tonemap.py, and the
+map is uploaded once."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from seamirror import Camera, RenderSettings, Scene, Sea, Session
+from seamirror.camera import pixel_rays
+from seamirror.envmap.mapping import direction, polar_uv, texel_directions, texel_solid_angle
+from seamirror.errors import SeamirrorError
+from seamirror.tonemap import to_uint8, tone_map
+from seamirror.vertex.fresnel import fresnel
+
+W, H = 320, 180
+
+
+def scene(calm=False, cam=None, size=256, **sea):
+    cam = cam or Camera(eye=(0.0, 0.0, 6.0), look_at=(0.0, 100.0, -8.0), fov_deg=50,
+                        width=W, height=H)
+    sc = Scene(camera=cam, sea=Sea(calm=calm, **sea), render=RenderSettings(pipeline="modern"))
+    sc.sky.map_size = size
+    return sc
+
+
+def bilinear(img: np.ndarray, uv: np.ndarray) -> np.ndarray:
+    """Sample an image-order map (row 0 = north) at polar uv, bilinear, clamped at the edge."""
+    n = img.shape[0]
+    x = np.clip(uv[..., 0] * n - 0.5, 0, n - 1)
+    y = np.clip((1.0 - uv[..., 1]) * n - 0.5, 0, n - 1)
+    x0, y0 = np.floor(x).astype(int), np.floor(y).astype(int)
+    x1, y1 = np.minimum(x0 + 1, n - 1), np.minimum(y0 + 1, n - 1)
+    fx, fy = (x - x0)[..., None], (y - y0)[..., None]
+    top = img[y0, x0] * (1 - fx) + img[y0, x1] * fx
+    bottom = img[y1, x0] * (1 - fx) + img[y1, x1] * fx
+    return top * (1 - fy) + bottom * fy
+
+
+def water(radiance: np.ndarray, albedo, k=0.29) -> np.ndarray:
+    n = radiance.shape[0]
+    d = texel_directions(n, k)
+    w = texel_solid_angle(n, k) * np.clip(d[..., 2], 0, None)
+    return np.asarray(albedo) * (radiance * w[..., None]).sum((0, 1)) / w.sum()
+
+
+@pytest.fixture(scope="module")
+def calm(_gl_context):
+    s = Session(scene(calm=True), _gl_context)
+    yield s
+    s.close()
+
+
+def test_calm_sea_is_fresnel_times_the_reflected_sky_plus_the_water(calm):
+    img = calm.frame_linear()
+    rays = pixel_rays(calm.camera)
+    sea = rays[..., 2] < -0.01
+    reflected = rays * [1, 1, -1]
+    sky = bilinear(calm.env.radiance.astype(np.float64), polar_uv(reflected))
+    f = fresnel(-rays[..., 2])[..., None]
+    want = f * sky + (1 - f) * water(calm.env.radiance, calm.scene.sea.water_albedo)
+    # away from the sun's mirror image (the disc is drawn analytically, not in the texels)
+    sun = direction(calm.scene.sun.azimuth_deg, calm.scene.sun.elevation_deg)
+    off_sun = np.degrees(np.arccos(np.clip(reflected @ sun, -1, 1))) > 1.0
+    m = sea & off_sun
+    rel = np.abs(img[m] - want[m]) / want[m]
+    assert m.sum() > 0.3 * W * H
+    assert rel.max() < 0.01
+    # the sky above the horizon is the map at the view direction
+    up = rays[..., 2] > 0.01
+    sky_up = bilinear(calm.env.radiance.astype(np.float64), polar_uv(rays))
+    far_from_sun = np.degrees(np.arccos(np.clip(rays @ sun, -1, 1))) > 1.0
+    m = up & far_from_sun
+    assert np.abs(img[m] - sky_up[m]).max() < 0.01 * sky_up[m].min()
+
+
+def _look(at_direction, fov=4.0, w=160, h=90):
+    eye = np.array([0.0, 0.0, 6.0])
+    return Camera(eye=tuple(eye), look_at=tuple(eye + 100 * at_direction), fov_deg=fov,
+                  width=w, height=h)
+
+
+def test_the_calm_suns_mirror_image_is_the_skys_disc(_gl_context):
+    sc = scene(calm=True)
+    sun = direction(sc.sun.azimuth_deg, sc.sun.elevation_deg)
+    radius = math.radians(0.533) / 2
+    mirror_cam = _look(sun * [1, 1, -1])
+    sky_cam = _look(sun)
+    with Session(dataclasses.replace(sc, camera=mirror_cam), _gl_context) as s:
+        glint = s.frame_linear(debug_view="sun")
+        radiance = s.inputs.sun_radiance
+        rays = pixel_rays(s.camera)
+    with Session(dataclasses.replace(sc, camera=sky_cam), _gl_context) as s:
+        disc = s.frame_linear()
+        sky_rays = pixel_rays(s.camera)
+    pixel = math.radians(4.0) / 90
+    a = np.arccos(np.clip((rays * [1, 1, -1]) @ sun, -1, 1))  # reflected ray to the sun
+    inside, outside = a < radius - pixel, a > radius + pixel
+    f = fresnel(-rays[..., 2])[..., None]
+    np.testing.assert_allclose(glint[inside], f[inside] * radiance, rtol=1e-3)
+    assert np.all(glint[outside] == 0)
+    b = np.arccos(np.clip(sky_rays @ sun, -1, 1))
+    np.testing.assert_allclose(disc[b < radius - pixel], np.broadcast_to(
+        radiance, disc[b < radius - pixel].shape), rtol=1e-5)
+    # the same round disc: as many pixels (F removed) within the antialiased rim
+    assert abs((glint[..., 1] / (f[..., 0] * radiance[1])).sum()
+               - (disc[..., 1] > 0.5 * radiance[1]).sum()) < 0.05 * inside.sum() + 2
+
+
+@pytest.fixture(scope="module")
+def wavy(_gl_context):
+    s = Session(scene(calm=False), _gl_context)
+    yield s
+    s.close()
+
+
+@pytest.fixture(scope="module")
+def variance_frames(wavy):
+    """The variance view from eyes spread over the coarsest tile and over time, so that the
+    long waves' local slopes average out near the camera as they do far away."""
+    frames, times = [], []
+    start = wavy.camera
+    for i, (x, y) in enumerate([(0, 0), (137, 61), (274, 190), (53, 311), (199, 257),
+                                (331, 97)]):
+        t = 0.7 * i
+        wavy.move_camera(eye=(x, y, 6.0), look_at=(x, y + 100.0, -8.0))
+        frames.append(wavy.frame_linear(t, debug_view="variance"))
+        times.append(t)
+    wavy.move_camera(eye=start.eye, look_at=start.look_at)
+    return np.mean([v[..., 0] + v[..., 1] for v in frames], axis=0), times
+
+
+@pytest.mark.parametrize("near, far", [(8.0, 20.0), (60.0, 150.0), (600.0, 3000.0)])
+def test_per_pixel_slope_variance_adds_up_to_the_seas_mss(wavy, variance_frames, near, far):
+    per_pixel, times = variance_frames
+    rays = pixel_rays(wavy.camera)
+    dist = np.where(rays[..., 2] < 0, 6.0 / np.maximum(-rays[..., 2], 1e-9), np.inf)
+    m = (dist > near) & (dist < far)
+    assert m.sum() > 500
+    # the sea's slope variance: what the synthesised tiles hold, plus the spectrum's residual
+    waves = wavy.waves
+    held = np.mean([sum(float(np.mean(b.fields["hx"] ** 2 + b.fields["hy"] ** 2))
+                        for b in waves.band_tiles(t, ("hx", "hy"))) for t in times])
+    sea = held + waves.mss_residual
+    assert per_pixel[m].mean() == pytest.approx(sea, rel=0.05)
+    # ... which is the spectrum's mss_total up to this seed's draw of random amplitudes
+    # (its third cascade holds 1.3x its expected slope variance; the sea 1.05x)
+    assert per_pixel[m].mean() == pytest.approx(waves.mss_total, rel=0.08)
+
+
+def test_variance_is_resolved_near_and_unresolved_far(wavy):
+    rays = pixel_rays(wavy.camera)
+    dist = np.where(rays[..., 2] < 0, 6.0 / np.maximum(-rays[..., 2], 1e-9), np.inf)
+    v = wavy.frame_linear(debug_view="variance")
+    unresolved = v[..., 2]
+    near, far = (dist > 8) & (dist < 20), (dist > 1000) & (dist < 1e5)
+    residual = wavy.waves.mss_residual
+    # near: little beyond the residual is unresolved; far: nearly all of it
+    assert unresolved[near].mean() < residual + 0.4 * (wavy.waves.mss_total - residual)
+    assert unresolved[far].mean() > 0.9 * wavy.waves.mss_total
+
+
+def test_gpu_tone_map_is_the_numpy_tone_map(wavy):
+    shown = wavy.frame(0.5)[..., :3].astype(int)
+    linear = wavy.frame_linear(0.5)
+    want = to_uint8(tone_map(linear, wavy.inputs.exposure)).astype(int)
+    assert np.abs(shown - want).max() <= 1
+
+
+def test_the_map_is_uploaded_once_whatever_the_eye_does(_gl_context):
+    with Session(scene(calm=False), _gl_context) as s:
+        for i, eye in enumerate([(0, 0, 6.0), (30, -50, 2.0), (0, 0, 500.0)]):
+            s.move_camera(eye=eye)
+            s.frame(0.1 * i)
+        assert s.pipeline.env_uploads == 1
+        assert s.pipeline.renderer.band_uploads == 3  # one per time, not per view
+
+
+def test_debug_views_are_the_pipelines_own(_gl_context):
+    with Session(scene(calm=True), _gl_context) as s:
+        with pytest.raises(SeamirrorError, match="bump"):
+            s.frame(debug_view="bump")
+        f = s.frame(debug_view="fresnel")[..., 0] / 255.0
+        rays = pixel_rays(s.camera)
+        sea = rays[..., 2] < -0.01
+        assert np.abs(f[sea] - fresnel(-rays[..., 2])[sea]).max() < 1.0 / 255
+        s.set_pipeline("classic")
+        with pytest.raises(SeamirrorError, match="sun"):
+            s.frame(debug_view="sun")

@@ -8,13 +8,23 @@ import math
 import moderngl
 import numpy as np
 import pytest
-from gltwin import evaluate
 
+from gltwin import evaluate
 from seamirror.shading.filtering import pixel_footprint, sky_lod
-from seamirror.shading.glint import (disc_covariance, disc_solid_angle, facet_slope,
-                                     smith_lambda, sun_lobe)
-from seamirror.shading.moments import (decode_moments, encode_moments, mip_chain,
-                                       slope_moments, unresolved_variance)
+from seamirror.shading.glint import (
+    disc_covariance,
+    disc_solid_angle,
+    facet_slope,
+    smith_lambda,
+    sun_lobe,
+)
+from seamirror.shading.moments import (
+    decode_moments,
+    encode_moments,
+    mip_chain,
+    slope_moments,
+    unresolved_variance,
+)
 from seamirror.tonemap import tone_map
 from seamirror.vertex.fresnel import fresnel
 
@@ -184,7 +194,8 @@ def test_moment_codes_filtered_on_the_gpu_decode_to_the_box_means(ctx):
     for lv in (0, 2, 4):
         m = n >> lv
         j, i = np.mgrid[0:m, 0:m]
-        uv = np.c_[(i.ravel() + 0.5) / m, (j.ravel() + 0.5) / m, np.full(m * m, lv), np.zeros(m * m)]
+        uv = np.c_[(i.ravel() + 0.5) / m, (j.ravel() + 0.5) / m, np.full(m * m, lv),
+                   np.zeros(m * m)]
         got = evaluate(ctx, "return textureLod(u_tex, a.xy, a.z);", uv,
                        uniforms={"u_tex": 0}, prelude="uniform sampler2D u_tex;", includes=())
         decoded = decode_moments(got, scale)

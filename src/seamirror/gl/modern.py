@@ -179,8 +179,8 @@ class ModernRenderer:
         common = {**shading, "u_eye": tuple(float(c) for c in cam.eye), "u_k": self.k,
                   "u_env_size": float(self.env_size), "u_moments": None, "u_bump_moments": 1,
                   "u_env": 2, "u_geometry": 3, "u_position": 4, "u_hdr": 5,
-                  "u_bands": len(self.bands), "u_band": None, "u_scale": None, "u_bump": self.bump_band,
-                  "u_bump_scale": self.bump_scale,
+                  "u_bands": len(self.bands), "u_band": None, "u_scale": None,
+                  "u_bump": self.bump_band, "u_bump_scale": self.bump_scale,
                   "u_pixel_angle": float(np.radians(cam.fov_deg) / h),
                   "u_mvp": vp.T.copy(), "u_inv_vp": inv_vp.T.copy(), "u_rows": (-1.0, 1.0)}
         ctx.viewport = (0, 0, w, h)

@@ -1,9 +1,9 @@
 """The modern pipeline: per pixel, linear HDR, tone-mapped once on the GPU.
 
 Per frame the CPU only synthesises the wave bands at time t (FFT) and uploads them: the
-cascades' heights and every band's slope moments (s_u, s_c, s_u^2, s_c^2,
-wind frame). The GPU builds the projected grid, lifts it by the heights, and at every pixel reads the
-moments at the pixel's footprint: their mean is the resolved normal, E[s^2] - E[s]^2 plus the
+cascades' heights and every band's slope moments (s_u, s_c, s_u^2, s_c^2, wind frame). The
+GPU builds the projected grid, lifts it by the heights, and at every pixel reads the moments at
+the pixel's footprint: their mean is the resolved normal, E[s^2] - E[s]^2 plus the
 residual beyond the bump band is the unresolved slope variance that widens the sun's facet
 lobe and filters the sky lookup. The polar map is a float texture uploaded once.
 """

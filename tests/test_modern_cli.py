@@ -1,0 +1,72 @@
+"""The modern pipeline from the command line: PNG, linear EXR, the sun view, bad input."""
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from seamirror import Camera, RenderSettings, Scene, Session
+from seamirror.cli import main
+from seamirror.envmap.polarmap import read_image
+from seamirror.tonemap import to_uint8, tone_map
+
+SMALL = ["--size", "96x54", "--grid", "48x32", "--pipeline", "modern"]
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_exr_is_the_linear_frame_and_png_its_tone_map(tmp_path, capsys):
+    exr, png = tmp_path / "o.exr", tmp_path / "o.png"
+    assert run(capsys, "render", "-o", str(exr), *SMALL, "--time", "0.5")[0] == 0
+    assert run(capsys, "render", "-o", str(png), *SMALL, "--time", "0.5")[0] == 0
+    linear = read_image(exr)
+    assert linear.shape == (54, 96, 3) and linear.dtype == np.float32
+    sc = Scene(camera=Camera(width=96, height=54),
+               render=RenderSettings(pipeline="modern", grid=(48, 32), time=0.5))
+    with Session(sc) as s:
+        np.testing.assert_array_equal(linear, s.frame_linear())
+        exposure = s.inputs.exposure
+    shown = np.asarray(Image.open(png)).astype(int)
+    assert np.abs(shown - to_uint8(tone_map(linear, exposure))).max() <= 1
+    assert linear.max() > 100  # the sun's disc at its true radiance, far above white
+
+
+def test_sun_view_is_the_glitter_alone(tmp_path, capsys):
+    exr, png = tmp_path / "sun.exr", tmp_path / "sun.png"
+    for out in (exr, png):
+        assert run(capsys, "render", "-o", str(out), *SMALL, "--debug-view", "sun")[0] == 0
+    sun = read_image(exr)
+    assert sun[:20].max() == 0  # sky rows: no reflected sun
+    assert sun.max() > 1.0  # the glitter is HDR
+    img = np.asarray(Image.open(png))
+    assert img.max() == 255 and img[:20].max() == 0
+
+
+def test_an_exr_from_the_8_bit_pipeline_is_refused_before_any_work(tmp_path, capsys):
+    out = tmp_path / "o.exr"
+    code, _, err = run(capsys, "render", "-o", str(out), "--size", "96x54", "--pipeline",
+                       "classic")
+    assert code == 2 and "classic" in err and len(err.strip().splitlines()) == 1
+    assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("view", ["bump", "sparkles"])
+def test_a_view_the_modern_pipeline_lacks_is_exit_2(tmp_path, capsys, view):
+    out = tmp_path / "o.png"
+    with pytest.raises(SystemExit) as exc:
+        raise SystemExit(main(["render", "-o", str(out), *SMALL, "--debug-view", view]))
+    assert exc.value.code == 2 and view in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())
+
+
+def test_bench_times_modern_beside_classic(capsys):
+    import json
+
+    code, out, _ = run(capsys, "bench", "--json", "--frames", "2", "--frames-only", "--size",
+                       "96x54")
+    assert code == 0
+    names = [r["pipeline"] for r in json.loads(out)["results"]]
+    assert names == ["classic", "modern"]

@@ -1,0 +1,77 @@
+"""The modern sea's sun glitter, averaged over time, against the Cox & Munk (1954) expectation
+computed here from the wind alone: Gaussian slopes of variance 3.16e-3 U along the wind and
+0.003 + 1.92e-3 U across it, exact Fresnel, Smith masking, the sun's true radiance."""
+
+import math
+
+import numpy as np
+import pytest
+
+from seamirror import Camera, RenderSettings, Scene, Sea, Session, Sun
+from seamirror.camera import pixel_rays
+from seamirror.envmap.mapping import direction
+from seamirror.vertex.fresnel import fresnel
+
+W, H = 240, 135
+WIND = 7.0
+TIMES = np.arange(6) * 1.7
+
+
+def cox_munk(rays, sun, downwind, radiance, solid):
+    """Expected reflected sun radiance (3,) per pixel of a mean-flat sea (independent code)."""
+    su2, sc2 = 3.16e-3 * WIND, 0.003 + 1.92e-3 * WIND
+    e = -rays
+    h = sun + e
+    h /= np.linalg.norm(h, axis=-1, keepdims=True)
+    zx, zy = -h[..., 0] / h[..., 2], -h[..., 1] / h[..., 2]
+    u = downwind
+    zu, zc = zx * u[0] + zy * u[1], -zx * u[1] + zy * u[0]
+    p = np.exp(-0.5 * (zu**2 / su2 + zc**2 / sc2)) / (2 * math.pi * math.sqrt(su2 * sc2))
+
+    def smith(w):
+        rho = np.hypot(w[..., 0], w[..., 1])
+        cu, cc = (w[..., 0] * u[0] + w[..., 1] * u[1]) / rho, (-w[..., 0] * u[1]
+                                                              + w[..., 1] * u[0]) / rho
+        s2 = cu * cu * su2 + cc * cc * sc2
+        mu = w[..., 2]
+        v = mu / np.sqrt(2 * s2 * (1 - mu * mu))
+        erfc = np.vectorize(math.erfc)(v)
+        return (np.exp(-v * v) - v * math.sqrt(math.pi) * erfc) / (2 * v * math.sqrt(math.pi))
+
+    masking = 1 + smith(np.broadcast_to(sun, e.shape)) + smith(e)
+    f = fresnel(np.sum(h * sun, axis=-1))
+    lum = solid * f * p / (4 * e[..., 2] * h[..., 2] ** 4 * masking)
+    return np.where(e[..., 2] > 1e-3, lum, 0.0)[..., None] * radiance
+
+
+@pytest.mark.parametrize("elevation", [10.0, 30.0, 60.0])
+def test_time_averaged_glitter_is_the_cox_munk_column(_gl_context, elevation):
+    sun = direction(0.0, elevation)
+    # look toward the sun's azimuth, at the mirror point, so the column fills the frame
+    eye = np.array([0.0, 0.0, 10.0])
+    look = eye + 100 * direction(0.0, -max(elevation, 12.0))
+    cam = Camera(eye=tuple(eye), look_at=tuple(look), fov_deg=50, width=W, height=H)
+    sc = Scene(camera=cam, sun=Sun(azimuth_deg=0.0, elevation_deg=elevation),
+               sea=Sea(wind_speed=WIND), render=RenderSettings(pipeline="modern"))
+    sc.sky.map_size = 256
+    with Session(sc, _gl_context) as s:
+        got = np.mean([s.frame_linear(t, debug_view="sun") for t in TIMES], axis=0)[..., 1]
+        downwind = s.waves.spectrum.downwind
+        radiance = s.inputs.sun_radiance
+    rays = pixel_rays(cam)
+    radius = math.radians(0.533) / 2
+    want = cox_munk(rays, sun, downwind, radiance, 2 * math.pi * (1 - math.cos(radius)))[..., 1]
+    assert want.sum() > 0 and got.sum() > 0
+    # total glint energy in the frame
+    assert got.sum() == pytest.approx(want.sum(), rel=0.3)
+    # width of the column: the energy-weighted spread across the image, row by row
+    col = np.arange(W) - (W - 1) / 2
+
+    def width(img):
+        rows = img.sum(axis=1) > 0.05 * img.sum(axis=1).max()
+        w = img[rows]
+        mean = (w * col).sum(1) / w.sum(1)
+        var = (w * (col - mean[:, None]) ** 2).sum(1) / w.sum(1)
+        return float(np.sqrt(np.average(var, weights=w.sum(1))))
+
+    assert width(got) == pytest.approx(width(want), rel=0.3)

@@ -15,6 +15,7 @@ from seamirror.shading.glint import (
     disc_covariance,
     disc_solid_angle,
     facet_slope,
+    lambda_of,
     smith_lambda,
     sun_lobe,
 )
@@ -116,11 +117,13 @@ def test_sun_lobe_twin(ctx):
     radius = math.radians(0.2665)
     solid = disc_solid_angle(radius)
     body = (f"return vec4(sun_lobe(a.xyz, b.xyz, vec2({wind[0]}, {wind[1]}), vec2(a.w, b.w), "
-            f"u_var, vec2({total[0]}, {total[1]}), {radius}, {solid}, 1.333));")
+            f"u_var, vec2({total[0]}, {total[1]}), u_lambda_sun, {radius}, {solid}, 1.333));")
+    lambda_sun = lambda_of(sun, wind, np.broadcast_to(total, var.shape))
     got = np.array([evaluate(ctx, body, np.c_[sun[i:i + 1], mean[i:i + 1, :1]],
                              np.c_[eye[i:i + 1], mean[i:i + 1, 1:]],
-                             uniforms={"u_var": tuple(var[i])},
-                             prelude="uniform vec2 u_var;", includes=GLINT)[0, 0]
+                             uniforms={"u_var": tuple(var[i]), "u_lambda_sun": lambda_sun[i]},
+                             prelude="uniform vec2 u_var; uniform float u_lambda_sun;",
+                             includes=GLINT)[0, 0]
                     for i in range(40)])
     want = sun_lobe(sun[:40], eye[:40], wind, mean[:40], var[:40], total, radius, solid)
     np.testing.assert_allclose(got, want, rtol=2e-3)

@@ -45,8 +45,9 @@ class ModernRenderer:
     """HDR framebuffer, the map as a float texture (uploaded once), band textures per frame."""
 
     def __init__(self, ctx: moderngl.Context, width: int, height: int, env: np.ndarray,
-                 k: float, grid: tuple[int, int]) -> None:
-        self.ctx, self.size, self.k = ctx, (width, height), k
+                 k: float, grid: tuple[int, int], mirror: bool = False) -> None:
+        """``mirror``: a calm sea (no slopes at all), whose sun image is the disc itself."""
+        self.ctx, self.size, self.k, self.mirror = ctx, (width, height), k, mirror
         self.depth = ctx.depth_renderbuffer((width, height))
         self.position = ctx.texture((width, height), 4, dtype="f4")
         self.hdr = ctx.texture((width, height), 4, dtype="f4")
@@ -87,8 +88,8 @@ class ModernRenderer:
             elif kind == "tone":
                 vert, frag = screen, source("modern_tonemap.frag", {"TONE": value})
             elif kind == "sea":
-                vert, frag = screen, source("modern_sea.frag", {"VIEW": value,
-                                                               "BANDS": len(self.bands)})
+                vert, frag = screen, source("modern_sea.frag", {
+                    "VIEW": value, "BANDS": len(self.bands), "MIRROR": int(self.mirror)})
             else:
                 vert, frag = screen, source("modern_sky.frag", {"VIEW": value})
             prog = self.ctx.program(vertex_shader=vert, fragment_shader=frag)
@@ -206,7 +207,7 @@ class ModernRenderer:
         v = view_index(view)
         prog, vao = self._program("sea", v)
         ctx.depth_func = "1"  # always: the sea's pixels win over the sky
-        self._set(prog, {**common, "u_depth": SEA_DEPTH})
+        self._set(prog, {**common, "u_depth": SEA_DEPTH, "u_rows": (-1.0, grid.sea_top)})
         vao.render(moderngl.TRIANGLES, vertices=6)
         prog, vao = self._program("sky", v)
         ctx.depth_func = "<"

@@ -18,7 +18,7 @@ import numpy as np
 from ..constants import OPTICS
 from ..scene import Camera
 from ..sea.gpu_grid import GridFrame, grid_frame
-from ..shading.glint import disc_solid_angle
+from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
 from ..shading.water import water_radiance
 from .base import SceneInputs
@@ -82,8 +82,9 @@ class Pipeline:
         scene = inputs.scene
         env = inputs.env
         cam = scene.camera
+        calm = inputs.waves is None or inputs.waves.flat
         self.renderer = ModernRenderer(ctx, cam.width, cam.height, env.radiance, env.k,
-                                       scene.render.grid)
+                                       scene.render.grid, mirror=calm)
         radius = math.radians(OPTICS.sun_diameter_deg) / 2
         sun = inputs.sun_direction
         drawn = inputs.sun_disc and inputs.sun_radiance is not None and sun is not None
@@ -96,12 +97,14 @@ class Pipeline:
             "u_sun_solid": disc_solid_angle(radius),
             "u_water": tuple(float(c) for c in self.water),
             "u_wind": wind, "u_residual": residual, "u_var_total": total,
+            "u_lambda_sun": float(lambda_of(np.asarray(sun), np.asarray(wind), np.asarray(total)))
+            if drawn and not calm else 0.0,
             "u_ior": OPTICS.water_ior,
         }
         self.reach = 0.0 if inputs.waves is None else inputs.waves.max_displacement
         self._t: float | None = None
         self.band_data = BandData(inputs.waves)
-        if inputs.waves is None or inputs.waves.flat:
+        if calm:
             self._upload(0.0)
 
     @property

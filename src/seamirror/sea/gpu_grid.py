@@ -23,6 +23,8 @@ class GridParams:
     # The mesh's last row dips this many pixels below the horizon; beyond it each pixel's ray
     # meets the mean plane (waves there are far below a pixel).
     gap_px: float = 3.0
+    # The sea pass covers the rows up to this many pixels above the horizon.
+    above_px: float = 2.0
 
 
 GRID = GridParams()
@@ -38,12 +40,18 @@ class GridFrame:
     tan_xy: tuple[float, float]  # tan of the half field of view, x and y
     extent: tuple[float, float, float, float]  # NDC x0, x1, y0, y1 of the grid
     tan_dip: float  # every ray dips at least this much below the horizon (tan)
+    sea_top: float  # NDC y above which no sea can show (the sea pass stops there)
     empty: bool
 
 
 def grid_frame(cam: Camera, reach_m: float, params: GridParams = GRID) -> GridFrame:
     """The grid's extent for ``cam``: as ``mesh.projected_grid``, with room for vertices moved
-    up to ``reach_m`` metres, ending ``gap_px`` below the horizon."""
+    up to ``reach_m`` metres, ending ``gap_px`` below the horizon.
+
+    ``sea_top``: a crest below the eye always shows below the horizon (no roll: the horizon is
+    one image row), so the costly sea pass stops ``above_px`` over it, unless crests up to
+    twice ``reach_m`` could rise above the eye. On llvmpipe a discarded pixel costs nearly as
+    much as a shaded one, so the sky must not go through the sea pass."""
     f, r, u = basis(cam)
     pixel_angle = math.radians(cam.fov_deg) / cam.height
     dip = params.gap_px * pixel_angle
@@ -52,8 +60,11 @@ def grid_frame(cam: Camera, reach_m: float, params: GridParams = GRID) -> GridFr
     y_bottom = -1.0 - m
     ty = math.tan(math.radians(cam.fov_deg) / 2.0)
     empty = y_top <= y_bottom or f[2] > math.sin(math.radians(89.0))
+    y_horizon = ndc_y_at_depression(cam, 0.0)
+    sea_top = 1.0 if 2.0 * reach_m >= cam.eye[2] else min(
+        1.0, y_horizon + params.above_px * 2.0 / cam.height)
     return GridFrame(f, r, u, (ty * cam.width / cam.height, ty), (-1.0 - m, 1.0 + m, y_bottom,
-                     y_top), math.tan(dip), empty)
+                     y_top), math.tan(dip), sea_top, empty)
 
 
 def static_grid(cols: int, rows: int) -> np.ndarray:

@@ -92,7 +92,8 @@ def sun_lobe(sun: np.ndarray, eye_dir: np.ndarray, downwind: np.ndarray, mean: n
     p = np.exp(-0.5 * q) / (2 * math.pi * np.sqrt(det))
     f = fresnel(np.sum(h * sun, axis=-1), ior)
     vt = np.broadcast_to(np.asarray(var_total, np.float64), var.shape)
-    masking = 1 + lambda_of(sun, downwind, vt) + lambda_of(eye_dir, downwind, vt)
+    lambda_sun = lambda_of(sun, downwind, vt)  # the shader takes it as a uniform
+    masking = 1 + lambda_sun + lambda_of(eye_dir, downwind, vt)
     out = solid_angle * f * p / (4 * eye_dir[..., 2] * h[..., 2] ** 4 * masking)
     return np.where((sun[..., 2] > 0) & (eye_dir[..., 2] > 0), out, 0.0)
 

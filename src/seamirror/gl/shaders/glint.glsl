@@ -54,9 +54,10 @@ vec3 disc_covariance(vec3 L, vec3 E, vec2 wind, float r) {
 
 // Reflected sun radiance per unit sun radiance: E_sun F p / (4 E_z h_z^4 (1 + Lambda_L + Lambda_E))
 // with p the Gaussian of mean slope `mean` and covariance diag(var) + the disc's; Smith's
-// Lambda from the whole sea's slope variance `var_total`; `solid` the disc's solid angle.
-float sun_lobe(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 var_total, float r,
-               float solid, float ior) {
+// Lambda from the whole sea's slope variance `var_total` (lambda_l: the sun's, the same for
+// every pixel); `solid` the disc's solid angle.
+float sun_lobe(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 var_total, float lambda_l,
+               float r, float solid, float ior) {
     if (L.z <= 0.0 || E.z <= 0.0) return 0.0;
     vec3 h = normalize(L + E);
     vec2 d = facet_slope(L, E, wind) - mean;
@@ -65,7 +66,7 @@ float sun_lobe(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 var_total, f
     float q = (c.z * d.x * d.x - 2.0 * c.y * d.x * d.y + c.x * d.y * d.y) / det;
     float p = exp(-0.5 * q) / (2.0 * PI * sqrt(det));
     float f = fresnel(dot(h, L), ior);
-    float masking = 1.0 + lambda_of(L, wind, var_total) + lambda_of(E, wind, var_total);
+    float masking = 1.0 + lambda_l + lambda_of(E, wind, var_total);
     float hz2 = h.z * h.z;
     return solid * f * p / (4.0 * E.z * hz2 * hz2 * masking);
 }

@@ -4,6 +4,7 @@
 // a pixel there: no mesh edge, gap or dotted line ever reaches the horizon. The rest is sky.
 #define VIEW ${VIEW}
 #define BANDS ${BANDS}
+#define MIRROR ${MIRROR}
 #include "modern_shade.glsl"
 
 in vec3 v_ray;

@@ -1,7 +1,8 @@
 // The modern sea, per pixel, in linear radiance (map units): the slopes of every band from
 // mipmapped first and second moments (LEAN), the reflected sky filtered by the slope variance
 // the footprint removed, the sun's facet lobe of that variance, and (1 - F) W.
-// VIEW: 0 the radiance, else one debug quantity (scene.DEBUG_VIEWS index + 1).
+// VIEW: 0 the radiance, else one debug quantity (scene.DEBUG_VIEWS index + 1). MIRROR: 1 for a
+// calm sea (the sun's mirror image is its disc), 0 for a wind sea (the facet lobe).
 #include "polar.glsl"
 #include "glint.glsl"
 #include "filtering.glsl"
@@ -26,6 +27,7 @@ uniform vec2 u_bump_scale;
 uniform vec2 u_wind;               // downwind unit vector (x east, y north)
 uniform vec2 u_residual;           // slope variance beyond the bump band, along / across
 uniform vec2 u_var_total;          // the whole sea's slope variance (Smith masking)
+uniform float u_lambda_sun;        // Smith's Lambda of the sun direction over it
 uniform sampler2D u_env;           // linear polar map, mipmapped
 uniform float u_k;
 uniform float u_env_size;
@@ -55,6 +57,7 @@ Slopes sea_slopes(vec2 rest, float footprint) {
     s.var = u_residual;
 #define BAND(i) add_band(s, textureLod(u_moments[i], rest * u_band[i].x, \
                                        log2(footprint * u_band[i].y)), u_scale[i]);
+#ifndef NOBANDS
 #if BANDS > 0
     BAND(0)
 #endif
@@ -79,8 +82,11 @@ Slopes sea_slopes(vec2 rest, float footprint) {
 #if BANDS > 7
     BAND(7)
 #endif
+#endif
+#ifndef NOBUMP
     add_band(s, textureLod(u_bump_moments, rest * u_bump.x, log2(footprint * u_bump.y + 1e-30)),
              u_bump_scale);
+#endif
     return s;
 }
 
@@ -108,14 +114,15 @@ vec3 shade_sea(vec3 P, vec2 rest) {
     vec3 sun = vec3(0.0);
     if (u_sun.w > 0.0) {
         vec3 L = u_sun.xyz;
-        float lobe = sun_lobe(L, E, u_wind, s.mean, s.var, u_var_total, u_sun.w, u_sun_solid,
-                              u_ior);
-        // a mirror (no unresolved slopes) reflects the disc itself, edge antialiased as in the sky
+#if MIRROR
+        // a calm sea has no unresolved slopes: it mirrors the disc itself, edge antialiased
+        // as in the sky
         float a = 2.0 * asin(min(0.5 * length(R - L), 1.0));
-        float mirror = F * clamp((u_sun.w - a) / u_pixel_angle + 0.5, 0.0, 1.0);
-        vec3 dc = disc_covariance(L, E, u_wind, u_sun.w);
-        float w = clamp((s.var.x + s.var.y) / max(dc.x + dc.z, 1.0e-30), 0.0, 1.0);
-        sun = u_sun_radiance * mix(mirror, lobe, w);
+        sun = u_sun_radiance * F * clamp((u_sun.w - a) / u_pixel_angle + 0.5, 0.0, 1.0);
+#else
+        sun = u_sun_radiance * sun_lobe(L, E, u_wind, s.mean, s.var, u_var_total,
+                                        u_lambda_sun, u_sun.w, u_sun_solid, u_ior);
+#endif
     }
 #if VIEW == VIEW_FINAL
     return F * sky + sun + (1.0 - F) * u_water;

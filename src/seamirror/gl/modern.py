@@ -1,12 +1,16 @@
-"""GL objects of the modern pipeline: one HDR sea pass per pixel, then one tone-map pass.
+"""GL objects of the modern pipeline: one sea pass per pixel in linear HDR, tone-mapped on the GPU.
 
-Order: the sea mesh (projected grid and heights in the vertex shader) writes each pixel's sea
-position; one full-screen pass shades the sea from those positions (and, below the horizon
-where the mesh left a pixel empty, from the pixel's ray on the mean plane), discarding the
-sky, and writes depth; the sky fills what it discarded; the tone map turns the RGBA32F frame
-into RGBA8 on the GPU, which is what ``draw`` reads back (a float readback costs ~80 ms at 720p
-on llvmpipe; ``draw_linear`` pays it). Shading after the mesh, not in it, matters on llvmpipe:
-small triangles would shade every partly covered block of pixels with the costly shader.
+Order: the sea mesh (projected grid and heights in the vertex shader) writes each pixel's
+distance to the sea; one screen pass, from the bottom row to just above the horizon, shades
+the sea at those points (and, below the horizon where the mesh left a pixel empty, where the
+pixel's ray meets the mean plane), discards the sky and writes depth; the sky fills what it
+discarded. ``draw_linear`` renders into an RGBA32F frame and reads it back (a float readback
+costs ~80 ms at 720p on llvmpipe); ``draw`` runs the same passes with the tone map applied at
+the end of each fragment (tonemap.glsl, the twin of tonemap.py) into RGBA8 and reads that:
+the same arithmetic as a separate tone-map pass, without writing and reading the float frame
+(~10 ms a frame at 720p on llvmpipe).
+Shading after the mesh, not in it, matters on llvmpipe: small triangles would shade every
+partly covered block of pixels with the costly shader.
 """
 
 from __future__ import annotations
@@ -22,11 +26,11 @@ from .context import release_framebuffer
 from .shaders import source
 
 MAX_BANDS = 8  # twin of MAX_BANDS in modern_shade.glsl and modern_sea.vert
-MOMENT_UNIT = 6  # texture units: 1 bump moments, 2 map, 3 heights, 4 positions, 5 HDR frame
+MOMENT_UNIT = 6  # texture units: 1 bump moments, 2 map, 3 heights, 4 distances
 SEA_DEPTH = -1.0  # NDC depth the sea pass writes: in front of the sky
 SKY_DEPTH = 1.0 - 1.2e-7  # just in front of the clear value 1.0 (24-bit depth)
 TONE_VIEWS = (None, "sun")  # through exposure and the tone map; other views are raw values
-BAND_FILTER = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+BAND_FILTER = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
 
 
 def view_index(view: str | None) -> int:
@@ -49,19 +53,19 @@ class ModernRenderer:
         """``mirror``: a calm sea (no slopes at all), whose sun image is the disc itself."""
         self.ctx, self.size, self.k, self.mirror = ctx, (width, height), k, mirror
         self.depth = ctx.depth_renderbuffer((width, height))
-        self.position = ctx.texture((width, height), 4, dtype="f4")
+        self.distance = ctx.texture((width, height), 1, dtype="f4")  # distance to the sea
         self.hdr = ctx.texture((width, height), 4, dtype="f4")
-        for tex in (self.position, self.hdr):
+        for tex in (self.distance, self.hdr):
             tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        self.fbo_position = ctx.framebuffer([self.position], self.depth)
+        self.fbo_distance = ctx.framebuffer([self.distance], self.depth)
         self.fbo = ctx.framebuffer([self.hdr], self.depth)
         self.ldr_colour = ctx.renderbuffer((width, height), 4)
-        self.ldr = ctx.framebuffer([self.ldr_colour])
+        self.ldr = ctx.framebuffer([self.ldr_colour], self.depth)
         n = env.shape[0]
         data = np.ascontiguousarray(np.flipud(env), np.float32)  # GL rows from the south
         self.env = ctx.texture((n, n), 3, data.tobytes(), dtype="f4")
         self.env.build_mipmaps()
-        self.env.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+        self.env.filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
         self.env.repeat_x = self.env.repeat_y = False
         self.env_size = n
         self.env_uploads = 1  # counted so tests can prove moving the eye never re-uploads
@@ -79,19 +83,19 @@ class ModernRenderer:
         self.band_uploads = 0
 
     # -- programs -------------------------------------------------------------------------
-    def _program(self, kind: str, value: int = 0) -> tuple[moderngl.Program, moderngl.VertexArray]:
-        key = (kind, value)
+    def _program(self, kind: str, view: int = 0, tone: int = 0
+                 ) -> tuple[moderngl.Program, moderngl.VertexArray]:
+        key = (kind, view, tone)
         if key not in self._programs:
             screen = source("modern_screen.vert")
             if kind == "mesh":
                 vert, frag = source("modern_sea.vert"), source("modern_position.frag")
-            elif kind == "tone":
-                vert, frag = screen, source("modern_tonemap.frag", {"TONE": value})
             elif kind == "sea":
                 vert, frag = screen, source("modern_sea.frag", {
-                    "VIEW": value, "BANDS": len(self.bands), "MIRROR": int(self.mirror)})
+                    "VIEW": view, "BANDS": len(self.bands), "MIRROR": int(self.mirror),
+                    "TONE": tone})
             else:
-                vert, frag = screen, source("modern_sky.frag", {"VIEW": value})
+                vert, frag = screen, source("modern_sky.frag", {"VIEW": view, "TONE": tone})
             prog = self.ctx.program(vertex_shader=vert, fragment_shader=frag)
             self._programs[key] = prog
             if kind == "mesh":
@@ -179,7 +183,7 @@ class ModernRenderer:
         w, h = self.size
         common = {**shading, "u_eye": tuple(float(c) for c in cam.eye), "u_k": self.k,
                   "u_env_size": float(self.env_size), "u_moments": None, "u_bump_moments": 1,
-                  "u_env": 2, "u_geometry": 3, "u_position": 4, "u_hdr": 5,
+                  "u_env": 2, "u_geometry": 3, "u_distance": 4,
                   "u_bands": len(self.bands), "u_band": None, "u_scale": None,
                   "u_bump": self.bump_band, "u_bump_scale": self.bump_scale,
                   "u_pixel_angle": float(np.radians(cam.fov_deg) / h),
@@ -188,8 +192,8 @@ class ModernRenderer:
         ctx.disable(moderngl.BLEND)
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.depth_mask = True
-        self.fbo_position.use()
-        self.fbo_position.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        self.fbo_distance.use()
+        self.fbo_distance.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         for i, tex in enumerate(self.moments):
             tex.use(MOMENT_UNIT + i)
         self.bump.use(1)
@@ -202,28 +206,26 @@ class ModernRenderer:
                              "u_up": grid.up, "u_tan": grid.tan_xy, "u_extent": grid.extent,
                              "u_tan_dip": grid.tan_dip, "u_step": self.grid_step})
             vao.render(moderngl.TRIANGLES)
-        self.fbo.use()
-        self.position.use(4)
-        v = view_index(view)
-        prog, vao = self._program("sea", v)
+        target = self.fbo if linear else self.ldr
+        target.use()
+        self.distance.use(4)
+        v, tone = view_index(view), int(not linear and view in TONE_VIEWS)
+        extra = {"u_exposure": float(exposure)}
+        prog, vao = self._program("sea", v, tone)
         ctx.depth_func = "1"  # always: the sea's pixels win over the sky
-        self._set(prog, {**common, "u_depth": SEA_DEPTH, "u_rows": (-1.0, grid.sea_top)})
+        self._set(prog, {**common, **extra, "u_depth": SEA_DEPTH,
+                         "u_rows": (-1.0, grid.sea_top)})
         vao.render(moderngl.TRIANGLES, vertices=6)
-        prog, vao = self._program("sky", v)
+        prog, vao = self._program("sky", v, tone)
         ctx.depth_func = "<"
         ctx.depth_mask = False
-        self._set(prog, {**common, "u_depth": SKY_DEPTH})
+        self._set(prog, {**common, **extra, "u_depth": SKY_DEPTH})
         vao.render(moderngl.TRIANGLES, vertices=6)
         ctx.depth_mask = True
         ctx.disable(moderngl.DEPTH_TEST)
         if linear:
             rgba = np.frombuffer(self.hdr.read(), np.float32).reshape(h, w, 4)
             return np.ascontiguousarray(np.flipud(rgba[..., :3]))
-        prog, vao = self._program("tone", int(view in TONE_VIEWS))
-        self.ldr.use()
-        self.hdr.use(5)
-        self._set(prog, {**common, "u_exposure": float(exposure), "u_depth": 0.0})
-        vao.render(moderngl.TRIANGLES, vertices=6)
         data = self.ldr.read(components=4)
         return np.flipud(np.frombuffer(data, np.uint8).reshape(h, w, 4))
 
@@ -233,9 +235,9 @@ class ModernRenderer:
             vao.release()
         for prog in self._programs.values():
             prog.release()
-        for fbo in (self.fbo_position, self.fbo, self.ldr):
+        for fbo in (self.fbo_distance, self.fbo, self.ldr):
             release_framebuffer(fbo)
-        for obj in (self.bump, self.env, self.hdr, self.position, self.depth, self.ldr_colour,
+        for obj in (self.bump, self.env, self.hdr, self.distance, self.depth, self.ldr_colour,
                     self.grid_vbo, self.grid_ibo):
             if obj is not None:
                 obj.release()

@@ -1,10 +1,12 @@
-// The mesh pass of the modern pipeline writes only where the sea is (xyz, 1): the costly
-// shading then runs once per pixel in the sea pass instead of once per covered quad of many
-// small triangles.
+// The mesh pass of the modern pipeline writes only the distance from the eye to the sea at
+// each pixel (0 where there is none): the costly shading then runs once per pixel in the sea
+// pass instead of once per covered block of many small triangles.
 in vec3 v_pos;
 
-out vec4 frag;
+uniform vec3 u_eye;
+
+out float frag;
 
 void main() {
-    frag = vec4(v_pos, 1.0);
+    frag = distance(v_pos, u_eye);
 }

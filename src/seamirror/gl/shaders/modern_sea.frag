@@ -1,22 +1,31 @@
-// The modern sea, one full-screen pass (see modern_shade.glsl). Where the mesh drew, its
-// position; below the horizon where it did not (past its last row, a gap between sliver
+// The modern sea, one screen pass (see modern_shade.glsl). Where the mesh drew, its point on
+// the pixel's ray; below the horizon where it did not (past its last row, a gap between sliver
 // triangles), the pixel's ray solved against the mean plane z = 0, whose waves are far below
 // a pixel there: no mesh edge, gap or dotted line ever reaches the horizon. The rest is sky.
+// TONE 1: exposure and the tone map applied here, into the 8-bit frame (the final image, the
+// sun view); 0: linear radiance into the float frame, or a debug value into the 8-bit frame.
 #define VIEW ${VIEW}
 #define BANDS ${BANDS}
 #define MIRROR ${MIRROR}
+#define TONE ${TONE}
 #include "modern_shade.glsl"
+#include "tonemap.glsl"
 
 in vec3 v_ray;
 
-uniform sampler2D u_position;
+uniform sampler2D u_distance;  // the mesh's distance from the eye, 0: no mesh
+uniform float u_exposure;
 
 out vec4 frag;
 
 void main() {
-    vec4 g = texelFetch(u_position, ivec2(gl_FragCoord.xy), 0);
+    float t = texelFetch(u_distance, ivec2(gl_FragCoord.xy), 0).r;
     vec3 d = normalize(v_ray);
-    if (g.w == 0.0 && d.z >= 0.0) discard;  // sky: the sky pass fills it
-    vec3 P = g.w > 0.0 ? g.xyz : vec3(u_eye.xy + d.xy * (u_eye.z / -d.z), 0.0);
-    frag = vec4(shade_sea(P, P.xy), 1.0);
+    if (t == 0.0 && d.z >= 0.0) discard;  // sky: the sky pass fills it
+    vec3 P = t > 0.0 ? u_eye + d * t : vec3(u_eye.xy + d.xy * (u_eye.z / -d.z), 0.0);
+    vec3 rgb = shade_sea(P, P.xy);
+#if TONE
+    rgb = tone_map(rgb, u_exposure);  // into an 8-bit target: the display value
+#endif
+    frag = vec4(rgb, 1.0);
 }

@@ -1,7 +1,10 @@
 // The sky behind the sea in linear radiance: the polar map at the view direction, and the
+// analytic sun disc at its true radiance (antialiased edge). VIEW as in modern_shade.glsl,
+// TONE as in modern_sea.frag.
 #define VIEW ${VIEW}
-// analytic sun disc at its true radiance (antialiased edge). VIEW as in modern_shade.glsl.
+#define TONE ${TONE}
 #include "polar.glsl"
+#include "tonemap.glsl"
 
 #define VIEW_FINAL 0
 #define VIEW_ENV 2
@@ -13,6 +16,7 @@ uniform float u_k;
 uniform vec4 u_sun;           // unit direction, angular radius (0: none)
 uniform vec3 u_sun_radiance;
 uniform float u_pixel_angle;
+uniform float u_exposure;
 
 out vec4 frag;
 
@@ -25,6 +29,9 @@ void main() {
         float cover = clamp((u_sun.w - a) / u_pixel_angle + 0.5, 0.0, 1.0);
         rgb = mix(rgb, u_sun_radiance, cover);
     }
+#if TONE
+    rgb = tone_map(rgb, u_exposure);
+#endif
     frag = vec4(rgb, 1.0);
 #elif VIEW == VIEW_ENV
     frag = vec4(rgb, 1.0);

@@ -51,11 +51,23 @@ class BandData:
         tiles = self.waves.band_tiles(t, GEOMETRY_FIELDS)
         wind = self.waves.spectrum.downwind
         heights = np.stack([b.fields["h"] for b in tiles[:-1]])
-        per_band = [[encode_moments(level, scale[1:]) for level in
-                     mip_chain(slope_moments(b.fields["hx"], b.fields["hy"], wind))]
+        per_band = [_encoded_levels(slope_moments(b.fields["hx"], b.fields["hy"], wind),
+                                    scale[1:])
                     for b, scale in zip(tiles, [*self.bands, self.bump], strict=True)]
         cascades = [np.stack(levels) for levels in zip(*per_band[:-1], strict=True)]
         return heights, cascades, per_band[-1], self.bands, self.bump
+
+
+def _encoded_levels(moments: np.ndarray, scale) -> list[np.ndarray]:
+    """Every mip level of one band's moments as 8-bit codes (encoded in one pass)."""
+    levels = mip_chain(moments)
+    codes = encode_moments(np.concatenate([lv.reshape(-1, 4) for lv in levels]), scale)
+    out, start = [], 0
+    for lv in levels:
+        n = lv.shape[0] * lv.shape[1]
+        out.append(codes[start:start + n].reshape(lv.shape))
+        start += n
+    return out
 
 
 def wind_variances(waves) -> tuple[tuple[float, float], tuple[float, float], tuple[float, float]]:

@@ -67,15 +67,14 @@ SLOPE_RANGE = 4.0
 
 
 def encode_moments(moments: np.ndarray, scale: np.ndarray) -> np.ndarray:
-    """(..., 4) float moments -> uint8 codes, ``scale`` = (S_u, S_c) of the band."""
-    m = np.asarray(moments, np.float32)
-    s = np.asarray(scale, np.float32)
+    """(..., 4) float moments -> uint8 codes (rounded half up), ``scale`` = (S_u, S_c)."""
+    s = np.asarray(scale, np.float64)
     gain = np.array([127.0 / s[0], 127.0 / s[1], 255.0 / s[0] ** 2, 255.0 / s[1] ** 2],
                     np.float32)
-    code = m * gain
-    code[..., :2] += 128.0
-    np.clip(code, 0.0, 255.0, out=code)
-    return np.rint(code).astype(np.uint8)
+    code = np.asarray(moments, np.float32) * gain
+    code += np.array([128.5, 128.5, 0.5, 0.5], np.float32)
+    np.clip(code, 0.0, 255.5, out=code)
+    return code.astype(np.uint8)  # truncation after + 0.5: round to nearest
 
 
 def decode_moments(texel: np.ndarray, scale: np.ndarray) -> np.ndarray:

@@ -1,4 +1,4 @@
-"""``seamirror render``: one still image."""
+"""``seamirror render``: one still image (8-bit PNG, or for HDR pipelines a linear EXR)."""
 
 from __future__ import annotations
 
@@ -10,11 +10,13 @@ from .scene_args import add_scene_options, scene_from_args
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("render", help="render a still image (PNG, or EXR from an HDR pipeline)",
-                       description="Render one still of the scene to an 8-bit PNG, or the "
-                       "linear radiance of an HDR pipeline (reference) to an EXR.")
+    p = sub.add_parser("render", help="render a still image (PNG, or EXR for HDR pipelines)",
+                       description="Render one still of the scene to an 8-bit PNG, or with "
+                       "-o FILE.exr (HDR pipelines: modern) to a linear float EXR of map "
+                       "radiance before exposure and tone mapping.")
     p.add_argument("-o", "--output", default="ocean.png", metavar="FILE",
-                   help="output PNG or EXR (default ocean.png); written only when complete")
+                   help="output .png (default ocean.png) or .exr (linear, HDR pipelines); "
+                   "written only when complete")
     add_scene_options(p)
     p.set_defaults(func=run)
 
@@ -33,8 +35,8 @@ def run(ns: argparse.Namespace) -> int:
         from ..pipelines import pipeline_class
 
         if not pipeline_class(scene.render.pipeline).hdr:
-            raise SeamirrorError(f"the {scene.render.pipeline} pipeline is 8-bit: write a PNG, "
-                                 f"or use an HDR pipeline for {ns.output!r}")
+            raise SeamirrorError(f"the {scene.render.pipeline} pipeline is 8-bit: an .exr needs an "
+                                 f"HDR pipeline (--pipeline modern), not {ns.output!r}")
     with Session(scene) as session:
         image = session.frame_linear() if exr else np.ascontiguousarray(session.frame()[..., :3])
         ev = session.inputs.ev100

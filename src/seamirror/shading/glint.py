@@ -64,8 +64,8 @@ def disc_covariance(sun: np.ndarray, eye_dir: np.ndarray, downwind: np.ndarray,
     """(..., 3) covariance (xx, xy, yy) of facet slopes over a uniform sun disc."""
     sun = np.asarray(sun, np.float64)
     e1 = np.cross(sun, [0.0, 0.0, 1.0])
-    n1 = np.linalg.norm(e1)
-    e1 = e1 / n1 if n1 > 1e-6 else np.array([1.0, 0.0, 0.0])
+    n1 = np.linalg.norm(e1, axis=-1, keepdims=True)
+    e1 = np.where(n1 > 1e-6, e1 / np.maximum(n1, 1e-300), [1.0, 0.0, 0.0])
     e2 = np.cross(sun, e1)
     z0 = facet_slope(sun, eye_dir, downwind)
     j1 = (facet_slope(_unit(sun + DISC_STEP * e1), eye_dir, downwind) - z0) / DISC_STEP
@@ -92,7 +92,8 @@ def sun_lobe(sun: np.ndarray, eye_dir: np.ndarray, downwind: np.ndarray, mean: n
     p = np.exp(-0.5 * q) / (2 * math.pi * np.sqrt(det))
     f = fresnel(np.sum(h * sun, axis=-1), ior)
     vt = np.broadcast_to(np.asarray(var_total, np.float64), var.shape)
-    masking = 1 + lambda_of(sun, downwind, vt) + lambda_of(eye_dir, downwind, vt)
+    lambda_sun = lambda_of(sun, downwind, vt)  # the shader takes it as a uniform
+    masking = 1 + lambda_sun + lambda_of(eye_dir, downwind, vt)
     out = solid_angle * f * p / (4 * eye_dir[..., 2] * h[..., 2] ** 4 * masking)
     return np.where((sun[..., 2] > 0) & (eye_dir[..., 2] > 0), out, 0.0)
 

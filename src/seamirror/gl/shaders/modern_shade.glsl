@@ -1,7 +1,8 @@
 // The modern sea, per pixel, in linear radiance (map units): the slopes of every band from
 // mipmapped first and second moments (LEAN), the reflected sky filtered by the slope variance
 // the footprint removed, the sun's facet lobe of that variance, and (1 - F) W.
-// VIEW: 0 the radiance, else one debug quantity (scene.DEBUG_VIEWS index + 1).
+// VIEW: 0 the radiance, else one debug quantity (scene.DEBUG_VIEWS index + 1). MIRROR: 1 for a
+// calm sea (the sun's mirror image is its disc), 0 for a wind sea (the facet lobe).
 #include "polar.glsl"
 #include "glint.glsl"
 #include "filtering.glsl"
@@ -15,14 +16,18 @@
 #define VIEW_SUN 6
 #define VIEW_VARIANCE 7
 
-uniform sampler2DArray u_moments;  // per cascade: (s_u, s_c, s_u^2, s_c^2), mipmapped
+// BANDS (a define: the sea's cascade count) is a constant so the sampler array is indexed
+// by constants (GLSL 3.30), one fetch per band, unrolled below
+uniform sampler2D u_moments[MAX_BANDS];  // per cascade: (s_u, s_c, s_u^2, s_c^2), 8-bit codes
 uniform sampler2D u_bump_moments;  // the same for the bump band
-uniform int u_bands;               // geometry cascades in u_moments
 uniform vec2 u_band[MAX_BANDS];    // per cascade: (1 / tile metres, texels per metre)
-uniform vec2 u_bump;               // the same for the bump band (0, 0: none)
+uniform vec2 u_scale[MAX_BANDS];   // per cascade: slope range (S_u, S_c) of the codes
+uniform vec2 u_bump;               // (1 / tile metres, texels per metre) of the bump band
+uniform vec2 u_bump_scale;
 uniform vec2 u_wind;               // downwind unit vector (x east, y north)
 uniform vec2 u_residual;           // slope variance beyond the bump band, along / across
 uniform vec2 u_var_total;          // the whole sea's slope variance (Smith masking)
+uniform float u_lambda_sun;        // Smith's Lambda of the sun direction over it
 uniform sampler2D u_env;           // linear polar map, mipmapped
 uniform float u_k;
 uniform float u_env_size;
@@ -39,23 +44,56 @@ struct Slopes {
     vec2 var;   // unresolved slope variance, along / across
 };
 
+// filtered codes -> (E[s], E[s^2]) (twin of shading/moments.py decode_moments)
+void add_band(inout Slopes s, vec4 m, vec2 scale) {
+    vec2 mean = (m.xy * 255.0 - 128.0) / 127.0 * scale;
+    s.mean += mean;
+    s.var += max(m.zw * scale * scale - mean * mean, 0.0);
+}
+
 Slopes sea_slopes(vec2 rest, float footprint) {
     Slopes s;
     s.mean = vec2(0.0);
     s.var = u_residual;
-    for (int i = 0; i < u_bands; ++i) {
-        vec4 m = textureLod(u_moments, vec3(rest * u_band[i].x, float(i)),
-                            log2(footprint * u_band[i].y));
-        s.mean += m.xy;
-        s.var += max(m.zw - m.xy * m.xy, 0.0);
-    }
-    vec4 m = textureLod(u_bump_moments, rest * u_bump.x, log2(footprint * u_bump.y + 1e-30));
-    s.mean += m.xy;
-    s.var += max(m.zw - m.xy * m.xy, 0.0);
+#define BAND(i) add_band(s, textureLod(u_moments[i], rest * u_band[i].x, \
+                                       log2(footprint * u_band[i].y)), u_scale[i]);
+#ifndef NOBANDS
+#if BANDS > 0
+    BAND(0)
+#endif
+#if BANDS > 1
+    BAND(1)
+#endif
+#if BANDS > 2
+    BAND(2)
+#endif
+#if BANDS > 3
+    BAND(3)
+#endif
+#if BANDS > 4
+    BAND(4)
+#endif
+#if BANDS > 5
+    BAND(5)
+#endif
+#if BANDS > 6
+    BAND(6)
+#endif
+#if BANDS > 7
+    BAND(7)
+#endif
+#endif
+#ifndef NOBUMP
+    add_band(s, textureLod(u_bump_moments, rest * u_bump.x, log2(footprint * u_bump.y + 1e-30)),
+             u_bump_scale);
+#endif
     return s;
 }
 
 vec3 shade_sea(vec3 P, vec2 rest) {
+#ifdef TRIVIAL
+    return P * 0.001;
+#endif
     vec3 ray = P - u_eye;
     float r = length(ray);
     vec3 V = ray / r;
@@ -68,18 +106,23 @@ vec3 shade_sea(vec3 P, vec2 rest) {
     float F = fresnel(cos_i, u_ior);
     vec3 R = reflect(V, N);
     vec2 etex = polar_uv(R, u_k);
+#ifdef NOENV
+    vec3 sky = vec3(etex, 1.0);
+#else
     vec3 sky = textureLod(u_env, etex, sky_lod(s.var, u_k, u_env_size, u_pixel_angle)).rgb;
+#endif
     vec3 sun = vec3(0.0);
     if (u_sun.w > 0.0) {
         vec3 L = u_sun.xyz;
-        float lobe = sun_lobe(L, E, u_wind, s.mean, s.var, u_var_total, u_sun.w, u_sun_solid,
-                              u_ior);
-        // a mirror (no unresolved slopes) reflects the disc itself, edge antialiased as in the sky
+#if MIRROR
+        // a calm sea has no unresolved slopes: it mirrors the disc itself, edge antialiased
+        // as in the sky
         float a = 2.0 * asin(min(0.5 * length(R - L), 1.0));
-        float mirror = F * clamp((u_sun.w - a) / u_pixel_angle + 0.5, 0.0, 1.0);
-        vec3 dc = disc_covariance(L, E, u_wind, u_sun.w);
-        float w = clamp((s.var.x + s.var.y) / max(dc.x + dc.z, 1.0e-30), 0.0, 1.0);
-        sun = u_sun_radiance * mix(mirror, lobe, w);
+        sun = u_sun_radiance * F * clamp((u_sun.w - a) / u_pixel_angle + 0.5, 0.0, 1.0);
+#else
+        sun = u_sun_radiance * sun_lobe(L, E, u_wind, s.mean, s.var, u_var_total,
+                                        u_lambda_sun, u_sun.w, u_sun_solid, u_ior);
+#endif
     }
 #if VIEW == VIEW_FINAL
     return F * sky + sun + (1.0 - F) * u_water;

@@ -47,7 +47,8 @@ FORMATS = {
     ".gif": VideoFormat("gif", "pal8",
                         ("-filter_complex",
                          "[0:v]split[a][b];[a]palettegen=stats_mode=full[p];"
-                         "[b][p]paletteuse=dither=bayer:bayer_scale=3", "-loop", "0"), False,
+                         "[b][p]paletteuse=dither=bayer:bayer_scale=3:diff_mode=rectangle",
+                         "-loop", "0"), False,
                         rgba=False),
 }
 

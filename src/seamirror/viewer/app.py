@@ -75,7 +75,8 @@ class Viewer:
         self._shot_wanted = False
         self.screenshots: list[dict] = []
         self.player = ScriptPlayer(script) if script is not None else None
-        self.frame_ms: list[float] = []
+        self.frame_ms: list[float] = []  # whole window frames
+        self.render_ms: list[float] = []  # the session's frame() alone: what bench times
         self.message, self._message_until = "", 0.0
         w, h = scene.camera.width, scene.camera.height
         self.size = (w, h)
@@ -319,6 +320,7 @@ class Viewer:
 
     def run(self) -> dict:
         start = last = time.perf_counter()
+        cpu0 = time.process_time()
         try:
             while not self.window.is_closing:
                 now = time.perf_counter()
@@ -332,7 +334,9 @@ class Viewer:
                 if cam != self.session.camera:
                     self.session.move_camera(eye=cam.eye, look_at=cam.look_at,
                                              fov_deg=cam.fov_deg)
+                t0 = time.perf_counter()
                 frame = self.session.frame(self.t, debug_view=self.debug_view)
+                self.render_ms.append((time.perf_counter() - t0) * 1e3)
                 self._show(frame)
                 if self._shot_wanted:
                     self._shot_wanted = False
@@ -347,6 +351,8 @@ class Viewer:
                     self.rebuilds[-1]["longest_frame_ms"] = max(self._rebuild_frames + [ms])
         finally:
             report = self.report()
+            report["cpu_ms_per_frame"] = (time.process_time() - cpu0) * 1e3 / max(
+                1, len(self.frame_ms))
             if self.state_path is not None:
                 from ..output import write_atomic
 
@@ -373,6 +379,7 @@ class Viewer:
         during = [r["longest_frame_ms"] for r in self.rebuilds if "longest_frame_ms" in r]
         return {**self.state(), "frames": len(self.frame_ms),
                 "frame_ms_median": _stat(ms, 50), "frame_ms_p90": _stat(ms, 90),
+                "render_ms_median": _stat(self.render_ms[1:] or self.render_ms, 50),
                 "frame_ms_max": max(ms) if ms else None,
                 "rebuilds": self.rebuilds,
                 "longest_frame_during_rebuild_ms": max(during) if during else None,

@@ -171,3 +171,23 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys, args, m
     assert message in err and err.count("\n") == 1
     assert _entries(tmp_path) == ["full"]
 
+
+
+def test_a_timelapse_takes_lat_lon_for_its_sun(tmp_path, scene_file):
+    from datetime import datetime, timezone
+
+    from seamirror.envmap.sunpos import sun_position
+    from seamirror.scene import Sun
+
+    path = tmp_path / "lapse.toml"
+    path.write_text('[timelapse]\nstart = "2026-06-21T07:00:00Z"\nend = "2026-06-21T17:00:00Z"\n')
+    out = tmp_path / "lapse"
+    assert main(["animate", "--scene", str(scene_file), "--size", SIZE, "--duration", "1",
+                 "--fps", "2", "--path", str(path), "--lat", "48", "--lon", "-4", "--quiet",
+                 "-o", f"{out}/"]) == 0
+    pos = sun_position(datetime(2026, 6, 21, 17, tzinfo=timezone.utc), 48.0, -4.0)
+    scene = dataclasses.replace(_scene(scene_file), sun=Sun(pos.azimuth, pos.elevation))
+    with Session(scene) as s:
+        want = s.frame(0.5)[..., :3]
+    np.testing.assert_array_equal(np.asarray(Image.open(out / "frame_00001.png")), want)
+    assert main(["animate", "--path", str(path), "-o", str(tmp_path / "x.mp4")]) == 2

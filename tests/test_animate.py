@@ -191,3 +191,33 @@ def test_a_timelapse_takes_lat_lon_for_its_sun(tmp_path, scene_file):
         want = s.frame(0.5)[..., :3]
     np.testing.assert_array_equal(np.asarray(Image.open(out / "frame_00001.png")), want)
     assert main(["animate", "--path", str(path), "-o", str(tmp_path / "x.mp4")]) == 2
+
+
+def test_an_encoder_failure_is_an_error_and_leaves_nothing(tmp_path, scene_file, monkeypatch):
+    from seamirror.animate import sinks
+    from seamirror.errors import SeamirrorError
+
+    broken = dataclasses.replace(sinks.FORMATS[".mp4"], codec="no-such-encoder")
+    monkeypatch.setitem(sinks.FORMATS, ".mp4", broken)
+    with pytest.raises(SeamirrorError, match="writing frames failed"):
+        render_clip(_scene(scene_file), ClipTiming(2.0, 10.0), tmp_path / "x.mp4", quiet=True)
+    assert _entries(tmp_path) == ["scene.toml"]
+
+
+def test_hdr_frames_go_to_exr_files_unchanged(tmp_path):
+    from seamirror.animate.sinks import FolderSink
+
+    rng = np.random.default_rng(1)
+    frames = [rng.uniform(0, 50, size=(6, 8, 3)).astype(np.float32) for _ in range(3)]
+    with FolderSink(tmp_path / "hdr", 3, hdr=True) as sink:
+        for f in frames:
+            sink.put(f)
+    names = _entries(tmp_path / "hdr")
+    assert names == [f"frame_{i:05d}.exr" for i in range(3)]
+    import OpenImageIO as oiio
+
+    for name, f in zip(names, frames, strict=True):
+        img = oiio.ImageInput.open(str(tmp_path / "hdr" / name))
+        got = img.read_image("float")
+        img.close()
+        np.testing.assert_array_equal(got, f)

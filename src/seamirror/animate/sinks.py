@@ -138,7 +138,8 @@ class _Writer:
             exc = self._error
             if isinstance(exc, SeamirrorError):
                 raise exc
-            raise SeamirrorError(f"writing frames failed: {exc}") from exc
+            first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+            raise SeamirrorError(f"writing frames failed: {first}") from exc
 
     def _end(self, item) -> None:
         while self._thread.is_alive():

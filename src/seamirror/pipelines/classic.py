@@ -77,6 +77,11 @@ class Pipeline:
                                   merged=merged, water=self.water, sun_disc=self.sun_disc,
                                   last_pass=last_pass, sky=sky, debug_view=debug_view)
 
+    @property
+    def framebuffer(self) -> moderngl.Framebuffer:
+        """The single-sample framebuffer holding the image ``draw`` just read back."""
+        return self.renderer.resolved or self.renderer.fbo
+
     def draw_linear(self, camera: Camera, t: float,
                     debug_view: str | None = None) -> np.ndarray:
         raise SeamirrorError("the classic pipeline is 8-bit and has no linear image; "

@@ -1,8 +1,9 @@
 """The interactive window: a moderngl-window GLFW window whose context also runs the session.
 
 Each frame the session's pipeline draws into its own framebuffer and reads the pixels back (the
-same work ``bench`` times); the bytes go to a texture shown one texel per window pixel, then the
-heads-up line on top. Sun, wind and pipeline changes are prepared on a worker thread
+same work ``bench`` times); that framebuffer is blitted to the window (or, for a pipeline that
+does not expose one, the bytes go to a texture shown one texel per pixel), then the heads-up
+line on top. Sun, wind and pipeline changes are prepared on a worker thread
 (``rebuild.Rebuilder``) and swapped in when ready; until then the old sky keeps drawing.
 """
 
@@ -229,8 +230,7 @@ class Viewer:
             return
         self.session.set_scene(target, prepared)
         self.fly.min_height = max(0.1, min_eye_height(self.session.waves))
-        self.fly.move(0, 0, 0, 0, False)  # re-clamp under a rougher sea
-        if self.fly.eye[2] < self.fly.min_height:
+        if self.fly.eye[2] < self.fly.min_height:  # a rougher sea: lift the eye above it
             self.fly.eye[2] = self.fly.min_height
             self.fly.moved = True
         if self.debug_view not in (None, *self.session.pipeline.debug_views):
@@ -240,8 +240,7 @@ class Viewer:
         self.pending_since = None
 
     def _texture(self, rgba: np.ndarray):
-        tex = self.ctx.texture((rgba.shape[1], rgba.shape[0]), 4, np.ascontiguousarray(rgba))
-        return tex
+        return self.ctx.texture((rgba.shape[1], rgba.shape[0]), 4, np.ascontiguousarray(rgba))
 
     def _draw(self, tex, origin: tuple[float, float], opaque: bool) -> None:
         import moderngl

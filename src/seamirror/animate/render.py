@@ -18,16 +18,29 @@ from .sinks import FolderSink, open_sink
 
 def frames(session, states: list[FrameState], linear: bool = False) -> Iterator[np.ndarray]:
     """The frames of ``states`` from ``session``: display (H, W, 4) uint8, or with ``linear``
-    (H, W, 3) float radiance. A new sun rebuilds the sky (``Session.set_scene``); a camera move
-    is free."""
-    for state in states:
-        scene = session.scene
-        if state.sun != scene.sun:
-            session.set_scene(dataclasses.replace(scene, sun=state.sun))
-        if state.camera != session.camera:
-            cam = state.camera
-            session.move_camera(eye=cam.eye, look_at=cam.look_at, fov_deg=cam.fov_deg)
-        yield session.frame_linear(state.time) if linear else session.frame(state.time)
+    (H, W, 3) float radiance. A camera move is free; a new sun needs a new sky and pipeline
+    (``Session.set_scene``), prepared on a worker thread one frame ahead, so a time-lapse's
+    sky for frame i + 1 builds while frame i renders."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from ..session import prepare_pipeline
+
+    def scene_of(state: FrameState):
+        return dataclasses.replace(session.scene, sun=state.sun)
+
+    with ThreadPoolExecutor(max_workers=1, thread_name_prefix="seamirror-sky") as pool:
+        ahead = None  # (sun, future) of the next new sun
+        for i, state in enumerate(states):
+            if state.sun != session.scene.sun:
+                prepared = ahead[1].result() if ahead and ahead[0] == state.sun else None
+                session.set_scene(scene_of(state), prepared)
+            nxt = states[i + 1].sun if i + 1 < len(states) else None
+            if nxt is not None and nxt != session.scene.sun:
+                ahead = (nxt, pool.submit(prepare_pipeline, scene_of(states[i + 1])))
+            if state.camera != session.camera:
+                cam = state.camera
+                session.move_camera(eye=cam.eye, look_at=cam.look_at, fov_deg=cam.fov_deg)
+            yield session.frame_linear(state.time) if linear else session.frame(state.time)
 
 
 def render_clip(scene: Scene, timing: ClipTiming, target: Path, path: CameraPath | None = None,

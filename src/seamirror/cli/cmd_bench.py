@@ -24,7 +24,7 @@ def add_parser(sub) -> None:
                    help="skip the CPU figures (environment maps, wave synthesis)")
     p.add_argument("--animate", action="store_true",
                    help="also time 'animate' (render + readback + mp4 encoding) against "
-                   "render-only at 640x360 and 1280x720")
+                   "render-only at 640x360 and 1280x720, in alternating rounds")
     add_scene_options(p)
     p.set_defaults(func=run)
 
@@ -52,7 +52,8 @@ def run(ns: argparse.Namespace) -> int:
     for row in report.get("animate", []):
         print(f"{'animate ' + row['pipeline']:>18} {row['width']}x{row['height']} "
               f"{row['format']}  {row['animate_fps']:6.2f} frames/s  render-only "
-              f"{row['render_fps']:6.2f} fps  ({100 * row['ratio']:.0f} %)")
+              f"{row['render_fps']:6.2f} fps  ({100 * row['ratio']:.0f} %, rounds "
+              f"{100 * row['ratio_range'][0]:.0f}-{100 * row['ratio_range'][1]:.0f} %)")
     for extra in report.get("extras", []):
         target = f"  (target < {extra['target_ms']:g} ms)" if extra.get("target_ms") else ""
         print(f"{extra['name']:>44}  median {extra['ms_median']:8.2f} ms{target}")

@@ -171,3 +171,62 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys, args, m
     assert message in err and err.count("\n") == 1
     assert _entries(tmp_path) == ["full"]
 
+
+
+def test_a_timelapse_takes_lat_lon_for_its_sun(tmp_path, scene_file):
+    from datetime import datetime, timezone
+
+    from seamirror.envmap.sunpos import sun_position
+    from seamirror.scene import Sun
+
+    path = tmp_path / "lapse.toml"
+    path.write_text('[timelapse]\nstart = "2026-06-21T07:00:00Z"\nend = "2026-06-21T17:00:00Z"\n')
+    out = tmp_path / "lapse"
+    assert main(["animate", "--scene", str(scene_file), "--size", SIZE, "--duration", "1",
+                 "--fps", "2", "--path", str(path), "--lat", "48", "--lon", "-4", "--quiet",
+                 "-o", f"{out}/"]) == 0
+    pos = sun_position(datetime(2026, 6, 21, 17, tzinfo=timezone.utc), 48.0, -4.0)
+    scene = dataclasses.replace(_scene(scene_file), sun=Sun(pos.azimuth, pos.elevation))
+    with Session(scene) as s:
+        want = s.frame(0.5)[..., :3]
+    np.testing.assert_array_equal(np.asarray(Image.open(out / "frame_00001.png")), want)
+    assert main(["animate", "--path", str(path), "-o", str(tmp_path / "x.mp4")]) == 2
+
+
+def test_an_encoder_failure_is_an_error_and_leaves_nothing(tmp_path, scene_file, monkeypatch):
+    from seamirror.animate import sinks
+    from seamirror.errors import SeamirrorError
+
+    broken = dataclasses.replace(sinks.FORMATS[".mp4"], codec="no-such-encoder")
+    monkeypatch.setitem(sinks.FORMATS, ".mp4", broken)
+    with pytest.raises(SeamirrorError, match="writing frames failed"):
+        render_clip(_scene(scene_file), ClipTiming(2.0, 10.0), tmp_path / "x.mp4", quiet=True)
+    assert _entries(tmp_path) == ["scene.toml"]
+
+
+def test_hdr_frames_go_to_exr_files_unchanged(tmp_path):
+    from seamirror.animate.sinks import FolderSink
+
+    rng = np.random.default_rng(1)
+    frames = [rng.uniform(0, 50, size=(6, 8, 3)).astype(np.float32) for _ in range(3)]
+    with FolderSink(tmp_path / "hdr", 3, hdr=True) as sink:
+        for f in frames:
+            sink.put(f)
+    names = _entries(tmp_path / "hdr")
+    assert names == [f"frame_{i:05d}.exr" for i in range(3)]
+    import OpenImageIO as oiio
+
+    for name, f in zip(names, frames, strict=True):
+        img = oiio.ImageInput.open(str(tmp_path / "hdr" / name))
+        got = img.read_image("float")
+        img.close()
+        np.testing.assert_array_equal(got, f)
+
+
+def test_bench_rows_compare_animate_with_render_only(scene_file):
+    from seamirror.animate.bench_animate import time_animate
+
+    (row,) = time_animate(_scene(scene_file), frames=4, sizes=((32, 18),), rounds=1)
+    assert (row["width"], row["height"], row["format"]) == (32, 18, "mp4")
+    assert row["render_fps"] > 0 and row["animate_fps"] > 0
+    assert row["ratio"] == pytest.approx(row["animate_fps"] / row["render_fps"], rel=0.01)

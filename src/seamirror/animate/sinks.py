@@ -47,7 +47,8 @@ FORMATS = {
     ".gif": VideoFormat("gif", "pal8",
                         ("-filter_complex",
                          "[0:v]split[a][b];[a]palettegen=stats_mode=full[p];"
-                         "[b][p]paletteuse=dither=bayer:bayer_scale=3", "-loop", "0"), False,
+                         "[b][p]paletteuse=dither=bayer:bayer_scale=3:diff_mode=rectangle",
+                         "-loop", "0"), False,
                         rgba=False),
 }
 
@@ -137,7 +138,8 @@ class _Writer:
             exc = self._error
             if isinstance(exc, SeamirrorError):
                 raise exc
-            raise SeamirrorError(f"writing frames failed: {exc}") from exc
+            first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+            raise SeamirrorError(f"writing frames failed: {first}") from exc
 
     def _end(self, item) -> None:
         while self._thread.is_alive():

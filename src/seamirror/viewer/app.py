@@ -1,8 +1,9 @@
 """The interactive window: a moderngl-window GLFW window whose context also runs the session.
 
 Each frame the session's pipeline draws into its own framebuffer and reads the pixels back (the
-same work ``bench`` times); the bytes go to a texture shown one texel per window pixel, then the
-heads-up line on top. Sun, wind and pipeline changes are prepared on a worker thread
+same work ``bench`` times); that framebuffer is blitted to the window (or, for a pipeline that
+does not expose one, the bytes go to a texture shown one texel per pixel), then the heads-up
+line on top. Sun, wind and pipeline changes are prepared on a worker thread
 (``rebuild.Rebuilder``) and swapped in when ready; until then the old sky keeps drawing.
 """
 
@@ -75,7 +76,8 @@ class Viewer:
         self._shot_wanted = False
         self.screenshots: list[dict] = []
         self.player = ScriptPlayer(script) if script is not None else None
-        self.frame_ms: list[float] = []
+        self.frame_ms: list[float] = []  # whole window frames
+        self.render_ms: list[float] = []  # the session's frame() alone: what bench times
         self.message, self._message_until = "", 0.0
         w, h = scene.camera.width, scene.camera.height
         self.size = (w, h)
@@ -228,8 +230,7 @@ class Viewer:
             return
         self.session.set_scene(target, prepared)
         self.fly.min_height = max(0.1, min_eye_height(self.session.waves))
-        self.fly.move(0, 0, 0, 0, False)  # re-clamp under a rougher sea
-        if self.fly.eye[2] < self.fly.min_height:
+        if self.fly.eye[2] < self.fly.min_height:  # a rougher sea: lift the eye above it
             self.fly.eye[2] = self.fly.min_height
             self.fly.moved = True
         if self.debug_view not in (None, *self.session.pipeline.debug_views):
@@ -239,8 +240,7 @@ class Viewer:
         self.pending_since = None
 
     def _texture(self, rgba: np.ndarray):
-        tex = self.ctx.texture((rgba.shape[1], rgba.shape[0]), 4, np.ascontiguousarray(rgba))
-        return tex
+        return self.ctx.texture((rgba.shape[1], rgba.shape[0]), 4, np.ascontiguousarray(rgba))
 
     def _draw(self, tex, origin: tuple[float, float], opaque: bool) -> None:
         import moderngl
@@ -266,6 +266,12 @@ class Viewer:
         fbw, fbh = self.window.buffer_size
         self.ctx.viewport = (0, 0, fbw, fbh)
         self.ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        source = getattr(self.session.pipeline, "framebuffer", None)
+        if source is not None and source.size == self.size == (fbw, fbh):
+            # the bytes just read back are still in the pipeline's framebuffer: one blit shows
+            # them (on llvmpipe ~10 ms a 1280x720 frame cheaper than an upload and a quad)
+            self.ctx.copy_framebuffer(self.window.fbo, source)
+            return
         self.ctx.clear(0.0, 0.0, 0.0, 1.0)
         self.image.write(np.ascontiguousarray(frame))
         self._draw(self.image, (0.0, 0.0), True)
@@ -319,6 +325,7 @@ class Viewer:
 
     def run(self) -> dict:
         start = last = time.perf_counter()
+        cpu0 = time.process_time()
         try:
             while not self.window.is_closing:
                 now = time.perf_counter()
@@ -332,7 +339,9 @@ class Viewer:
                 if cam != self.session.camera:
                     self.session.move_camera(eye=cam.eye, look_at=cam.look_at,
                                              fov_deg=cam.fov_deg)
+                t0 = time.perf_counter()
                 frame = self.session.frame(self.t, debug_view=self.debug_view)
+                self.render_ms.append((time.perf_counter() - t0) * 1e3)
                 self._show(frame)
                 if self._shot_wanted:
                     self._shot_wanted = False
@@ -347,6 +356,8 @@ class Viewer:
                     self.rebuilds[-1]["longest_frame_ms"] = max(self._rebuild_frames + [ms])
         finally:
             report = self.report()
+            report["cpu_ms_per_frame"] = (time.process_time() - cpu0) * 1e3 / max(
+                1, len(self.frame_ms))
             if self.state_path is not None:
                 from ..output import write_atomic
 
@@ -375,6 +386,7 @@ class Viewer:
         during = [r["longest_frame_ms"] for r in self.rebuilds if "longest_frame_ms" in r]
         return {**self.state(), "frames": len(self.frame_ms),
                 "frame_ms_median": _stat(ms, 50), "frame_ms_p90": _stat(ms, 90),
+                "render_ms_median": _stat(self.render_ms[1:] or self.render_ms, 50),
                 "frame_ms_max": max(ms) if ms else None,
                 "rebuilds": self.rebuilds,
                 "longest_frame_during_rebuild_ms": max(during) if during else None,

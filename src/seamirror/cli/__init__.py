@@ -9,7 +9,7 @@ import sys
 from ..errors import SeamirrorError
 
 # Subcommand modules in help order; each defines add_parser(subparsers) that sets func(args)->int.
-COMMANDS = ("render", "passes", "envmap", "sun", "waves", "bench")
+COMMANDS = ("render", "passes", "envmap", "sun", "waves", "bench", "compare")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -46,19 +46,26 @@ class Pipeline:
                              sun_radiance, self.water)
         self.spp = scene.render.spp
         self.quiet = False  # True: no progress bar even on a terminal
+        self.tracer_seed = SEED
         self._surface_t: float | None = None
         self._last: tuple | None = None  # (key, radiance, sun): draw and draw_linear share it
 
-    def trace(self, camera: Camera, t: float) -> tuple[np.ndarray, np.ndarray]:
-        """(radiance, sun radiance), (H, W, 3) float32 linear, rows from the top."""
-        key = (dataclasses.astuple(camera), float(t), self.spp)
+    def trace(self, camera: Camera, t: float,
+              progress=None) -> tuple[np.ndarray, np.ndarray]:
+        """(radiance, sun radiance), (H, W, 3) float32 linear, rows from the top.
+        ``progress`` (anything with ``advance()``) replaces the pipeline's own bar."""
+        key = (dataclasses.astuple(camera), float(t), self.spp, self.tracer_seed)
         if self._last is not None and self._last[0] == key:
             return self._last[1], self._last[2]
         if self._surface_t != t:
             self.tracer.set_surface(ocean_surface(self.inputs.waves, t))
             self._surface_t = t
-        with Progress(self.spp, "samples", "reference", quiet=self.quiet) as bar:
-            rad, sun, _ = self.tracer.render(camera, self.spp, seed=SEED, progress=bar)
+        if progress is not None:
+            rad, sun, _ = self.tracer.render(camera, self.spp, self.tracer_seed, progress=progress)
+        else:
+            with Progress(self.spp, "samples", "reference", quiet=self.quiet) as bar:
+                rad, sun, _ = self.tracer.render(camera, self.spp, self.tracer_seed,
+                                                 progress=bar)
         self._last = (key, rad, sun)
         return rad, sun
 

@@ -1,0 +1,156 @@
+"""Glitter against Cox & Munk: the slope variance a pipeline's sun glitter implies.
+
+A sea of facet slopes with density p(zeta) sends the sun toward the eye with radiance
+L = E F(h.s) p(zeta) / (4 cos theta_v cos^4 beta) (Cox & Munk 1954), zeta the slope of the
+facet whose normal is the half vector h between the sun and the eye. Inverting it pixel by
+pixel, p_i ~ L_i cos theta_v cos^4 beta / F(h.s) (constants cancel once normalised); weighting
+by each pixel's area in slope space (the Jacobian of zeta over the image) and averaging over
+several times gives the distribution of the slopes that glitter, whose variance
+sigma_u^2 + sigma_c^2 should equal the sea's mean square slope ``mss_total``.
+
+A pipeline's glitter is its image with the sun minus its image without it, in linear radiance
+(8-bit images are first undone through the tone map, so clipped highlights stay clipped).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..camera import pixel_rays
+from ..envmap.mapping import direction
+from ..scene import Camera, Scene, Sea, Sun
+from ..tonemap import srgb_decode
+from ..vertex.fresnel import fresnel
+
+
+@dataclass(frozen=True)
+class GlitterSetup:
+    # a high sun seen from 30 m, looking straight at its mirror point through a wide square
+    # view: +-50 deg around it holds facet tilts of +-25 deg (slopes +-0.47, 3.3 sigma at 7 m/s)
+    sun_elevation_deg: float = 60.0
+    sun_azimuth_deg: float = 0.0
+    height_m: float = 30.0
+    fov_deg: float = 100.0
+    size: int = 96
+    wind: float = 7.0
+    times: tuple[float, ...] = (0.0, 1.7, 3.1)  # seconds: the average over several seas
+    max_spp: int = 32  # the reference's lobe is analytic: few rays a pixel converge it
+
+
+GLITTER = GlitterSetup()
+
+
+def setup_for(width: int, height: int) -> GlitterSetup:
+    """The glitter view for a comparison at width x height: at most GLITTER.size square, no
+    larger than the comparison's shorter side (tiny comparisons stay quick)."""
+    return dataclasses.replace(GLITTER, size=max(16, min(GLITTER.size, min(width, height))))
+
+
+def glitter_scene(base: Scene, setup: GlitterSetup = GLITTER) -> Scene:
+    s = direction(setup.sun_azimuth_deg, setup.sun_elevation_deg)
+    view = s * np.array([1.0, 1.0, -1.0])  # toward the mirror point of a flat sea
+    eye = np.array([0.0, 0.0, setup.height_m])
+    cam = Camera(eye=tuple(eye), look_at=tuple(eye + 100.0 * view), fov_deg=setup.fov_deg,
+                 width=setup.size, height=setup.size)
+    render = dataclasses.replace(base.render, spp=min(base.render.spp, setup.max_spp))
+    return dataclasses.replace(
+        base, camera=cam, sun=Sun(azimuth_deg=setup.sun_azimuth_deg,
+                                  elevation_deg=setup.sun_elevation_deg),
+        sea=Sea(wind_speed=setup.wind), render=render).validate()
+
+
+def inverse_filmic(y: np.ndarray) -> np.ndarray:
+    """x with tonemap.filmic(x) = y (the positive root of its quadratic), y in [0, 1]."""
+    y = np.clip(np.asarray(y, np.float64), 0.0, 1.0)
+    a, b, c = 2.51 - 2.43 * y, 0.03 - 0.59 * y, -0.14 * y
+    return (-b + np.sqrt(b * b - 4 * a * c)) / (2 * a)
+
+
+def linearise(display: np.ndarray, exposure: float) -> np.ndarray:
+    """8-bit display codes back to linear radiance through the one tone map."""
+    codes = np.asarray(display, np.float64)[..., :3] / 255.0
+    return inverse_filmic(srgb_decode(codes)) / exposure
+
+
+@dataclass
+class SlopeMoments:
+    """Running weighted moments of the glittering slopes (over pixels and times)."""
+
+    w: float = 0.0
+    m1: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(2))
+    m2: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((2, 2)))
+
+    def add(self, camera: Camera, sun: np.ndarray, radiance: np.ndarray) -> None:
+        """Add one image's glitter: ``radiance`` (H, W) or (H, W, 3) of the sun alone."""
+        lum = radiance if radiance.ndim == 2 else radiance @ np.array([0.2126, 0.7152, 0.0722])
+        d = pixel_rays(camera)
+        e = -d
+        h = sun + e
+        h /= np.linalg.norm(h, axis=-1, keepdims=True)
+        zeta = -h[..., :2] / h[..., 2:3]
+        # slope-space area of each pixel: |det| of the Jacobian of zeta over the pixel grid
+        zy, zx = np.gradient(zeta[..., 0]), np.gradient(zeta[..., 1])
+        area = np.abs(zy[1] * zx[0] - zy[0] * zx[1])
+        weight = (np.maximum(lum, 0.0) * e[..., 2] * h[..., 2] ** 4
+                  / fresnel(np.sum(h * sun, axis=-1)) * area)
+        weight = np.where(d[..., 2] < 0, weight, 0.0)
+        self.w += float(weight.sum())
+        self.m1 += np.einsum("ij,ijk->k", weight, zeta)
+        self.m2 += np.einsum("ij,ijk,ijl->kl", weight, zeta, zeta)
+
+    def mss(self) -> float:
+        """sigma_u^2 + sigma_c^2 of the weighted slopes (about their mean); nan without any."""
+        if self.w <= 0:
+            return math.nan
+        mean = self.m1 / self.w
+        cov = self.m2 / self.w - np.outer(mean, mean)
+        return float(np.trace(cov))
+
+
+def measure(pipelines: list[str], base: Scene, ctx=None, progress=None,
+            setup: GlitterSetup = GLITTER) -> dict:
+    """{"scene": ..., "mss_total": ..., "pipelines": [{"pipeline", "mss", "ratio"}]}."""
+    from ..gl.context import get_context
+    from ..pipelines import pipeline_class
+    from ..session import build_inputs
+
+    ctx = ctx or get_context()
+    scene = glitter_scene(base, setup)
+    inputs = build_inputs(scene)
+    dark_env = dataclasses.replace(inputs.env, sun_direction=None, sun_radiance=None)
+    dark = dataclasses.replace(inputs, env=dark_env, sun_direction=None, sun_radiance=None,
+                               sun_disc=False)
+    sun = np.asarray(inputs.sun_direction, float)
+    cam = scene.camera
+    total = float(inputs.waves.mss_total)
+    rows = []
+    for name in ["reference", *pipelines]:
+        moments = SlopeMoments()
+        lit = pipeline_class(name)(ctx, inputs)
+        unlit = None if name == "reference" else pipeline_class(name)(ctx, dark)
+        try:
+            if name == "reference":
+                lit.quiet = True
+            for t in setup.times:
+                if name == "reference":
+                    _, glitter = lit.trace(cam, t)
+                else:
+                    glitter = (linearise(lit.draw(cam, t), inputs.exposure)
+                               - linearise(unlit.draw(cam, t), inputs.exposure))
+                moments.add(cam, sun, glitter)
+                if progress is not None:
+                    progress.advance()
+        finally:
+            lit.release()
+            if unlit is not None:
+                unlit.release()
+        mss = moments.mss()
+        rows.append({"pipeline": name, "mss": mss, "ratio": mss / total})
+    return {"scene": (f"sun {setup.sun_elevation_deg:g} deg up, {setup.wind:g} m/s, seen from "
+                      f"{setup.height_m:g} m through {setup.fov_deg:g} deg, "
+                      f"{len(setup.times)} times"),
+            "mss_total": total, "pipelines": rows}

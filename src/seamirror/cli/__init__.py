@@ -10,7 +10,8 @@ from typing import NoReturn
 from ..errors import SeamirrorError
 
 # Subcommand modules in help order; each defines add_parser(subparsers) that sets func(args)->int.
-COMMANDS = ("render", "passes", "envmap", "sun", "moon", "waves", "animate", "view", "bench")
+COMMANDS = ("render", "passes", "envmap", "sun", "moon", "waves", "animate", "view", "bench",
+            "compare")
 
 
 class _Parser(argparse.ArgumentParser):

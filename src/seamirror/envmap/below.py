@@ -10,6 +10,7 @@ It works on any finished polar map, so sky models and HDRIs share it. Defaults: 
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -68,11 +69,34 @@ def smoothstep(x: np.ndarray) -> np.ndarray:
     return x * x * (3.0 - 2.0 * x)
 
 
+@functools.lru_cache(maxsize=4)
+def _band_geometry(n: int, k: float):
+    """What the band of an n x n map needs, fixed per (n, k): the texels below the horizon,
+    the four texels and bilinear weights of each one's mirrored direction, and its depth below
+    the horizon in degrees. Cached (read-only): every map of that size reuses it."""
+    dirs = mapping.texel_directions(n, k)
+    mask = dirs[..., 2] < 0.0
+    d = dirs[mask]
+    px = mapping.uv_to_pixel(mapping.polar_uv(d * np.array([1.0, 1.0, -1.0]), k), n)
+    col = np.clip(px[..., 0], 0.0, n - 1.0)
+    row = np.clip(px[..., 1], 0.0, n - 1.0)
+    c0 = np.minimum(col.astype(np.intp), n - 2)
+    r0 = np.minimum(row.astype(np.intp), n - 2)
+    fc = (col - c0).astype(np.float32)[:, None]
+    fr = (row - r0).astype(np.float32)[:, None]
+    depth = np.degrees(np.arcsin(-d[:, 2]))
+    out = (mask, r0 * n + c0, fc, fr, depth)
+    for a in out:
+        a.flags.writeable = False
+    return out
+
+
 def apply_below(radiance: np.ndarray, k: float = mapping.POLAR.k, below=None,
                 dirs: np.ndarray | None = None, source_max: float | None = None) -> np.ndarray:
     """A copy of the (N, N, 3) map with the below-horizon band filled in (float32).
 
-    ``dirs``: the map's mapping.texel_directions, when the caller already has them.
+    ``dirs``: accepted for callers that have the map's texel directions; the band's geometry
+    is cached per map size instead (``_band_geometry``).
     ``source_max``: mirrored sky brighter than this luminance is scaled down to it, so that a
     sun inside a panorama does not come back as a second sun in the band.
     """
@@ -80,18 +104,17 @@ def apply_below(radiance: np.ndarray, k: float = mapping.POLAR.k, below=None,
     n = radiance.shape[0]
     src = np.asarray(radiance, dtype=np.float32)
     out = src.copy()
-    if dirs is None:
-        dirs = mapping.texel_directions(n, k)
-    mask = dirs[..., 2] < 0.0
-    d = dirs[mask]
-    mirrored = d * np.array([1.0, 1.0, -1.0])
-    sky = sample_bilinear(src, mapping.polar_uv(mirrored, k))
+    mask, base, fc, fr, depth = _band_geometry(n, float(k))
+    flat = src.reshape(-1, 3)
+    top = np.take(flat, base, axis=0) * (1 - fc) + np.take(flat, base + 1, axis=0) * fc
+    bottom = (np.take(flat, base + n, axis=0) * (1 - fc)
+              + np.take(flat, base + n + 1, axis=0) * fc)
+    sky = top * (1 - fr) + bottom * fr  # sample_bilinear at the mirrored directions
     grey = (sky @ LUMA)[..., None]
     if source_max is not None:
         scale = np.minimum(1.0, source_max / np.maximum(grey, 1e-30)).astype(np.float32)
         sky, grey = sky * scale, grey * scale
     band = p.strength * np.asarray(p.tint, dtype=np.float32) * (grey + p.saturation * (sky - grey))
-    depth = np.degrees(np.arcsin(-d[:, 2]))
     w = smoothstep(depth / p.blend_deg) if p.blend_deg > 0 else np.ones_like(depth)
     w = w.astype(np.float32)[:, None]
     out[mask] = (1.0 - w) * sky + w * band

@@ -36,18 +36,22 @@ SUN_NEGLIGIBLE_DEG = -20.0
 # The moon lights the sky while it is higher than this (its twilight is negligible).
 MOON_MIN_ELEVATION_DEG = -2.0
 CD_PER_UNIT = KCD_PER_UNIT * 1000.0
+# texels computed below the horizon ring (bilinear lookups there reach 1 texel out)
+RING_TEXELS = 3.0
 
 
 @functools.lru_cache(maxsize=4)
 def _texel_coords(n: int, k: float):
-    """Texel directions (n, n, 3); the upper-hemisphere mask; for every texel the sky-view row
-    index and weight (texels below the horizon get the horizon's: the below band's bilinear
-    samples at the horizon then never mix in black) and its azimuth (radians, float32)."""
+    """Texel directions (n, n, 3); the texels the sky is computed for (the upper hemisphere and
+    a ring of RING_TEXELS below the horizon, which get the horizon's value: the below band's
+    bilinear samples at the horizon then never mix in black; the band overwrites the rest);
+    for those, the sky-view row index and weight and the azimuth (radians, float32)."""
     from .atmosphere import SIZES
 
     d = texel_directions(n, k)
-    up = d[..., 2] >= 0.0
-    du = d.reshape(-1, 3)
+    theta_ring = 0.5 * np.pi + RING_TEXELS / (n * k)
+    up = d[..., 2] >= math.cos(theta_ring)
+    du = d[up]
     el = np.arcsin(np.clip(du[:, 2], 0.0, 1.0))
     row = np.sqrt(el / (0.5 * np.pi)) * (SIZES.view_el - 1)  # the table's rows: el ~ v^2
     r0 = np.minimum(row.astype(np.intp), SIZES.view_el - 2)
@@ -59,7 +63,7 @@ def _texel_coords(n: int, k: float):
 
 
 def _lookup(table: np.ndarray, coords, light_az_deg: float) -> np.ndarray:
-    """Bilinear sky-view samples (n * n, 3) of every texel for a light at this azimuth."""
+    """Bilinear sky-view samples (M, 3) of the computed texels for a light at this azimuth."""
     _, _, r0, wr, az = coords
     nc = table.shape[1]
     rel = np.abs((az - np.float32(math.radians(light_az_deg)) + np.float32(np.pi))
@@ -124,7 +128,7 @@ def atmosphere_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: 
         moon = moon_position(when, lat_deg, lon_deg)
     atm = atmosphere(t)
     coords = _texel_coords(n, k)
-    dirs = coords[0]
+    dirs, computed = coords[0], coords[1]
     sun_el = round(sun_elevation_deg, 6) if sun_elevation_deg > SUN_NEGLIGIBLE_DEG else None
     light = _lookup(_sky_view(t, sun_el), coords, sun_azimuth_deg)  # night glow included
     moon_up = moon is not None and moon.elevation > MOON_MIN_ELEVATION_DEG
@@ -132,7 +136,8 @@ def atmosphere_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: 
         scale = np.float32(moon.illuminance_lx / tables.spectrum_luminance(atm.solar))
         moon_sky = _lookup(_sky_view(t, round(moon.elevation, 6)), coords, moon.azimuth)
         light += scale * (moon_sky - _sky_view(t, None)[0, 0])  # the glow only once
-    rad = (np.maximum(light, 0.0) * np.float32(1.0 / CD_PER_UNIT)).reshape(n, n, 3)
+    rad = np.zeros((n, n, 3), np.float32)
+    rad[computed] = np.maximum(light, 0.0) * np.float32(1.0 / CD_PER_UNIT)
     if stars and when is not None:
         from .stars import add_stars
 

@@ -195,3 +195,16 @@ def test_grazing_optical_depth_is_chapmans():
     # and at 60 degrees from the zenith the flat-Earth secant law holds to ~0.2 %
     slant = a.optical_depth(p.earth_radius_m, 0.5)
     assert slant[0] == pytest.approx(2 * p.rayleigh_scale_height_m, rel=0.005)
+
+
+def test_the_sky_turns_with_the_sun():
+    # the same sun elevation at azimuths 0 and 250: the second map is the first turned by 250
+    # degrees clockwise (the sky is symmetric about the sun's vertical plane, but not about
+    # any other)
+    a = atmosphere_map(0.0, 8.0, 3.0, size=128)
+    b = atmosphere_map(250.0, 8.0, 3.0, size=128)
+    az, el = np.meshgrid(np.arange(0.0, 360.0, 30.0) + 7.0, [3.0, 20.0, 50.0])
+    sa = sample_bilinear(a.radiance, mapping.polar_uv(mapping.direction(az, el)))
+    sb = sample_bilinear(b.radiance, mapping.polar_uv(mapping.direction(az + 250.0, el)))
+    assert np.allclose(sa, sb, rtol=0.05)
+    assert np.allclose(b.sun_direction, mapping.direction(250.0, 8.0))

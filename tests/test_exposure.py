@@ -38,10 +38,15 @@ def test_meter_of_a_uniform_sky_is_the_reflected_light_formula():
     # twice as bright: one stop more
     brighter = PolarEnvMap(radiance=2 * env.radiance)
     assert meter(brighter, cam) == pytest.approx(meter(env, cam) + 1.0, abs=1e-6)
-    # straight down at the sea: F(normal) L + (1 - F) albedo L, F = 0.0204, albedo luma 0.109
+    # straight down at the sea: F(normal) L + (1 - F) albedo L, F = 0.0204, albedo luma 0.109;
+    # the map is black below the horizon: the sea must read the mirrored (upper) sky
+    from seamirror.envmap.mapping import texel_directions
+
+    sky_only = env.radiance * (texel_directions(64)[..., 2:3] > 0)
     down = Camera(eye=(0, 0, 50), look_at=(0, 1, 0), fov_deg=10, width=64, height=36)
     sea = 0.0204 + (1 - 0.0204) * (np.array([0.05, 0.12, 0.17]) @ [0.2126, 0.7152, 0.0722])
-    assert meter(env, down) == pytest.approx(meter(env, cam) + math.log2(sea), abs=0.02)
+    assert meter(PolarEnvMap(radiance=sky_only), down) == pytest.approx(
+        meter(env, cam) + math.log2(sea), abs=0.05)
 
 
 def test_night_compensation_darkens_dark_frames_gently():

@@ -126,3 +126,16 @@ def test_a_daytime_moon_is_painted_into_the_texels():
     e = float(extra[near].sum()) * 20_000  # lux on a surface facing the moon
     # its top-of-atmosphere illuminance through an air mass of ~1.65 (tau ~ 0.35 at 550 nm)
     assert 0.45 * m.illuminance_lx < e < 0.75 * m.illuminance_lx
+
+
+def test_dated_scene_places_sun_and_moon():
+    from seamirror.envmap.sunpos import sun_position
+    from seamirror.scene import Scene, dated
+
+    when, lat, lon = FULL_MOON_NIGHT
+    s = dated(Scene(), when, lat, lon).validate()
+    sun = sun_position(when, lat, lon)
+    assert (s.sun.azimuth_deg, s.sun.elevation_deg) == (sun.azimuth, sun.elevation)
+    assert (s.sky.latitude_deg, s.sky.longitude_deg) == (lat, lon)
+    assert s.sky.time_utc.startswith("2026-07-30T00:00:00")
+    assert Scene().sky.time_utc is None  # the original is untouched

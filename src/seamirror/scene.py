@@ -186,6 +186,19 @@ class Scene:
         return self
 
 
+def dated(scene: Scene, when, lat_deg: float, lon_deg: float) -> Scene:
+    """A copy of ``scene`` at this instant (an aware datetime) and place: the sun placed by
+    ``sunpos``, and ``[sky] time_utc``/``latitude_deg``/``longitude_deg`` set, which place the
+    moon and the stars. For animations through a day: one call per frame."""
+    from .envmap.sunpos import sun_position
+
+    pos = sun_position(when, lat_deg, lon_deg)
+    return dataclasses.replace(
+        scene, sun=Sun(azimuth_deg=pos.azimuth, elevation_deg=pos.elevation),
+        sky=dataclasses.replace(scene.sky, time_utc=when.isoformat(), latitude_deg=lat_deg,
+                                longitude_deg=lon_deg))
+
+
 def load_scene(path: str | Path) -> Scene:
     """Read a scene from TOML; unknown tables or keys are errors, not silently ignored."""
     import tomllib

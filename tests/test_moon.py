@@ -139,3 +139,34 @@ def test_dated_scene_places_sun_and_moon():
     assert (s.sky.latitude_deg, s.sky.longitude_deg) == (lat, lon)
     assert s.sky.time_utc.startswith("2026-07-30T00:00:00")
     assert Scene().sky.time_utc is None  # the original is untouched
+
+
+@pytest.mark.parametrize("when", [datetime(2026, 8, 6, 1, 0, tzinfo=timezone.utc),  # last q.
+                                  datetime(2026, 7, 30, 0, 0, tzinfo=timezone.utc)])  # full
+def test_the_classic_sky_shows_the_moons_phase(ctx, when):
+    from seamirror import Camera, Scene, Session
+    from seamirror.envmap.sunpos import sun_position
+    from seamirror.scene import dated
+
+    lat, lon = 43.3, 5.4
+    m = moon_position(when, lat, lon)
+    d = mapping.direction(m.azimuth, m.elevation)
+    scene = dated(Scene(), when, lat, lon)
+    px_per_deg = 80.0
+    scene.camera = Camera(eye=(0, 0, 5.0), look_at=tuple(np.array([0, 0, 5.0]) + 100 * d),
+                          fov_deg=160 / px_per_deg, width=160, height=160)
+    scene.sky.map_size = 256
+    with Session(scene, ctx) as s:
+        f = s.frame()[..., :3]
+    lit = f.min(axis=-1) >= 200  # the disc in the tone curve's shoulder, the sky far below
+    disc = math.pi * (m.angular_radius_deg * px_per_deg) ** 2
+    assert lit.sum() / disc == pytest.approx(m.illuminated_fraction, abs=0.06)
+    if m.illuminated_fraction < 0.9:  # the lit side faces the sun
+        rows, cols = np.nonzero(lit)
+        offset = np.array([cols.mean() - 79.5, 79.5 - rows.mean()])  # right, up in the image
+        sun = mapping.direction(*sun_position(when, lat, lon))
+        from seamirror.camera import basis
+
+        _, right, up = basis(scene.camera)
+        toward = np.array([sun @ right, sun @ up])
+        assert offset @ toward > 0.5 * np.linalg.norm(offset) * np.linalg.norm(toward)

@@ -119,7 +119,7 @@ def build_inputs(scene: Scene) -> SceneInputs:
                        sun_disc=not scene.sky.env_path and env.sun_direction is not None,
                        sun_radiance=env.sun_radiance,
                        exposure=multiplier(ev), ev100=ev,
-                       disc_radius=env.disc_radius)
+                       disc_radius=env.disc_radius, disc_lit_from=env.disc_lit_from)
 
 
 def sea_mss(sea: Sea) -> float:

@@ -29,6 +29,10 @@ class PolarEnvMap:
     # angular radius (radians) of that analytic disc: None = the sun's (0.2665 deg); the
     # atmosphere sky sets it, and at night its "sun" is the moon (0.245..0.279 deg)
     disc_radius: float | None = None
+    # when that disc is the moon: the unit direction toward the sun, which lights its phase
+    # (renderers may shade the crescent; sun_radiance stays the whole disc's mean radiance,
+    # so a disc drawn whole carries the moon's light exactly); None: a fully lit disc
+    disc_lit_from: np.ndarray | None = None
 
     @property
     def size(self) -> int:

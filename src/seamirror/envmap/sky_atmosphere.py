@@ -146,7 +146,7 @@ def atmosphere_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: 
     sun = direction(sun_azimuth_deg, sun_elevation_deg)
     sun_rgb = atm.sun_disc_radiance(sun_elevation_deg) / CD_PER_UNIT
     shown = dict(sun_direction=sun, sun_radiance=np.maximum(sun_rgb, 0.0).astype(np.float32),
-                 disc_radius=SUN_RADIUS)
+                 disc_radius=SUN_RADIUS, disc_lit_from=None)
     if moon_up:
         moon_dir = direction(moon.azimuth, moon.elevation)
         moon_rgb = np.maximum(moon_disc_radiance(t, moon), 0.0) / CD_PER_UNIT
@@ -155,9 +155,9 @@ def atmosphere_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: 
             add_sun_disc(rad, k, moon_dir, moon_rgb, radius=moon_r)
         else:  # the night's analytic disc is the moon
             shown = dict(sun_direction=moon_dir, sun_radiance=moon_rgb.astype(np.float32),
-                         disc_radius=moon_r)
+                         disc_radius=moon_r, disc_lit_from=sun)
     if disc:
         add_sun_disc(rad, k, shown["sun_direction"], shown["sun_radiance"],
                      radius=shown["disc_radius"])
-        shown["sun_radiance"] = None
+        shown["sun_radiance"] = shown["disc_lit_from"] = None
     return PolarEnvMap(radiance=rad.astype(np.float32, copy=False), k=k, **shown)

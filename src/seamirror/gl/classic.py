@@ -176,7 +176,8 @@ class ClassicRenderer:
         ``last_pass`` stops after that pass (for the seed's image sequence; 0 draws the
         per-vertex Fresnel alone); ``debug_view`` replaces the passes by one linear quantity.
         ``water`` is the water-body colour W of pass 6 (all zero: no pass 6). ``sun_disc``
-        (unit direction, angular radius[, display RGB]) draws the sun in the sky analytically.
+        (unit direction, angular radius[, display RGB[, direction to the sun lighting a moon's
+        phase, or None]]) draws the sun (or the moon) in the sky analytically.
         """
         ctx = self.ctx
         self.fbo.use()
@@ -197,6 +198,9 @@ class ClassicRenderer:
             self.sky["u_sun"].value = disc
             colour = sun_disc[2] if sun_disc is not None and len(sun_disc) > 2 else (1.0,) * 3
             self.sky["u_sun_rgb"].value = tuple(float(c) for c in colour)
+            lit = sun_disc[3] if sun_disc is not None and len(sun_disc) > 3 else None
+            self.sky["u_lit_from"].value = (0.0, 0.0, 1.0, 0.0) if lit is None else (
+                *(float(c) for c in lit), 1.0)
             self._draw_screen(self.sky, mvp, "<")
         ctx.depth_mask, ctx.depth_func = True, "<"
         if self.resolved is not None:

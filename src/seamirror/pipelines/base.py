@@ -36,6 +36,8 @@ class SceneInputs:
     # angular radius (radians) of the analytic disc: None = the sun's; at night the
     # atmosphere sky's disc is the moon's
     disc_radius: float | None = None
+    # the moon's phase: unit direction toward the sun that lights the disc (None: fully lit)
+    disc_lit_from: np.ndarray | None = None
 
 
 class Pipeline(Protocol):

@@ -73,7 +73,8 @@ class Pipeline:
         self.env_rgba = to_classic_rgba(env, unresolved_mss(inputs.waves), inputs.exposure)
         self.water = water_colour(self.env_rgba, scene.sea.water_albedo, env.k)
         radius = inputs.disc_radius or math.radians(OPTICS.sun_diameter_deg) / 2
-        self.sun_disc = (inputs.sun_direction, radius, disc_colour(inputs)) if (
+        self.sun_disc = (inputs.sun_direction, radius, disc_colour(inputs),
+                         inputs.disc_lit_from) if (
             inputs.sun_disc and inputs.sun_direction is not None) else None
         cam = scene.camera
         self.renderer = ClassicRenderer(ctx, cam.width, cam.height, self.env_rgba, k=env.k,

@@ -8,6 +8,7 @@ uniform float u_k;
 uniform int u_show;  // 1: the map's RGB (final image, env debug view); 0: black (other views)
 uniform vec4 u_sun;  // xyz: unit direction of a sun disc drawn here, w: its angular radius (0: none)
 uniform vec3 u_sun_rgb;  // its display colour (white unless the atmosphere dims it)
+uniform vec4 u_lit_from;  // xyz: toward the sun lighting a moon's phase; w: 1 = shade it
 
 out vec4 frag;
 
@@ -18,6 +19,16 @@ void main() {
         // the chord |d - s| = 2 sin(a / 2) is well conditioned where acos(d . s) is not
         float a = 2.0 * asin(0.5 * length(d - u_sun.xyz));
         float cover = clamp((u_sun.w - a) / max(fwidth(a), 1e-7) + 0.5, 0.0, 1.0);
+        if (u_lit_from.w > 0.0) {
+            // the moon's phase: the point of the sphere seen at offset q (in disc radii, in the
+            // plane across the view) has normal q - m sqrt(1 - |q|^2) and is lit where that
+            // faces the sun
+            vec3 m = u_sun.xyz;
+            vec3 q = (d - m * dot(d, m)) / sin(u_sun.w);
+            float facing = dot(q, u_lit_from.xyz)
+                - sqrt(max(1.0 - dot(q, q), 0.0)) * dot(m, u_lit_from.xyz);
+            cover *= clamp(facing / max(fwidth(facing), 1e-7) + 0.5, 0.0, 1.0);
+        }
         rgb = mix(rgb, max(rgb, u_sun_rgb), cover);  // the disc never darkens the sky behind
     }
     frag = vec4(u_show == 1 ? rgb : vec3(0.0), 0.0);

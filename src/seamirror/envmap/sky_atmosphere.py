@@ -8,9 +8,10 @@ KCD_PER_UNIT kcd/m^2, as every map.
 The analytic disc (``PolarEnvMap.sun_direction`` / ``sun_radiance`` / ``disc_radius``) is the
 sun while any of it is above the horizon, else the moon while it is up: renderers draw one
 disc and one glitter. The other one, when up, is painted into the texels (a daytime moon; the
-sun never needs it since it outshines the moon). The moon's disc is drawn whole with its mean
-radiance (illuminance over the disc's solid angle), so its light is right though its crescent
-shape is not shown.
+sun never needs it since it outshines the moon). The moon's ``sun_radiance`` is the whole
+disc's mean radiance (illuminance over the disc's solid angle), so its light is right when it
+is drawn whole; ``disc_lit_from`` (the sun's direction) lets a renderer shade its phase. A
+daytime moon in the texels is whole.
 """
 
 from __future__ import annotations

@@ -115,3 +115,28 @@ def test_fixed_ev_darkens_by_stops():
     scene = Scene()
     scene.sky.exposure = 17.0
     assert _mean_display(scene) < 0.6 * bright
+
+
+def test_metered_ev_falls_smoothly_through_a_sunset():
+    # Marseille, 21 June 2026, 19:10 to 20:20 UTC every 10 minutes (sun from +1 to -10 deg):
+    # the metered EV falls monotonically and smoothly (twilight dims ~ 0.4 decades a degree:
+    # ~ 1.7 EV per 10 minutes, never a jump), and the adapter (tau = 0.7 s at 1 s a frame)
+    # follows it without overshoot
+    from datetime import timedelta
+
+    from seamirror.scene import dated
+    from seamirror.session import build_environment
+
+    start = datetime(2026, 6, 21, 19, 10, tzinfo=timezone.utc)
+    adapter, evs, adapted = Adapter(0.7), [], []
+    for i in range(8):
+        scene = dated(Scene(), start + timedelta(minutes=10 * i), 43.3, 5.4)
+        scene.sky.map_size = 128
+        scene.camera.look_at = (-400.0, 150.0, -10.0)  # toward the sunset (north-west)
+        evs.append(meter(build_environment(scene), scene.camera))
+        adapted.append(adapter.update(evs[-1], dt=1.0))
+    steps = np.diff(evs)
+    assert np.all(steps < -0.8) and np.all(steps > -2.0)
+    assert np.all(np.abs(np.diff(steps)) < 0.5)  # the rate itself changes gently
+    assert evs[0] - evs[-1] > 9  # nautical twilight is far darker than the setting sun
+    assert all(a >= e for a, e in zip(adapted, evs, strict=True))  # lags, never overshoots

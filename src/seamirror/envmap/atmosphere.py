@@ -33,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..constants import OPTICS
 from . import atmosphere_tables as tables
 
 # bump when the tables' meaning changes: old cache files are then ignored
@@ -264,8 +265,8 @@ class Atmosphere:
             # sample positions with the observer at (0, 0, r0): sun in the x-z plane
             px, py, pz = t * dirs[:, 0:1], t * dirs[:, 1:2], r0 + t * dirs[:, 2:3]
             rs = np.sqrt(px * px + py * py + pz * pz)
-            air, aer, _ = _density(rs - p.earth_radius_m, p)
-            dens = np.stack(_density(rs - p.earth_radius_m, p), axis=-1) * dt[:, None, None]
+            air, aer, oz = _density(rs - p.earth_radius_m, p)
+            dens = np.stack([air, aer, oz], axis=-1) * dt[:, None, None]
             # optical depth from the observer to each midpoint (cumulative minus half a step)
             depth = np.cumsum(dens, axis=1) - 0.5 * dens
             t_view = np.exp(-self.extinction(depth))  # (D, S, L)
@@ -300,9 +301,10 @@ class Atmosphere:
 
     # ---- the sky seen from the observer -----------------------------------------------------
     def sky_view(self, sun_elevation_deg: float) -> np.ndarray:
-        """Sky radiance as linear sRGB cd/m^2 (view_el, view_az, 3) for a sun of unit top-of-
-        atmosphere spectrum (the sun's): row i at elevation 90 deg * (i / (N-1))^2, column j
-        at azimuth 180 deg * (j / (N-1))^2 from the sun's. Night-sky glow not included."""
+        """Sky radiance as linear sRGB cd/m^2 (view_el, view_az, 3) lit by the sun (its top-of-
+        atmosphere spectrum) at this elevation: row i at elevation 90 deg * (i / (N-1))^2,
+        column j at azimuth 180 deg * (j / (N-1))^2 from the sun's. Scale it for another light
+        of the sun's colour (the moon). Night-sky glow not included."""
         self.precompute()
         p, s = self.p, self.sizes
         el = 0.5 * np.pi * np.linspace(0.0, 1.0, s.view_el) ** 2
@@ -367,7 +369,7 @@ class Atmosphere:
 
 
 # ---- helpers ----------------------------------------------------------------------------------
-SUN_RADIUS = math.radians(0.5 * 0.533)  # as constants.OPTICS.sun_diameter_deg
+SUN_RADIUS = math.radians(0.5 * OPTICS.sun_diameter_deg)
 
 
 def sun_solid_angle(radius: float = SUN_RADIUS) -> float:

@@ -9,6 +9,7 @@ import signal
 import subprocess
 import sys
 import time
+from datetime import UTC
 from pathlib import Path
 
 import numpy as np
@@ -174,7 +175,7 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys, args, m
 
 
 def test_a_timelapse_takes_lat_lon_for_its_sun(tmp_path, scene_file):
-    from datetime import datetime, timezone
+    from datetime import datetime
 
     from seamirror.envmap.sunpos import sun_position
     from seamirror.scene import Sun
@@ -185,7 +186,7 @@ def test_a_timelapse_takes_lat_lon_for_its_sun(tmp_path, scene_file):
     assert main(["animate", "--scene", str(scene_file), "--size", SIZE, "--duration", "1",
                  "--fps", "2", "--path", str(path), "--lat", "48", "--lon", "-4", "--quiet",
                  "-o", f"{out}/"]) == 0
-    pos = sun_position(datetime(2026, 6, 21, 17, tzinfo=timezone.utc), 48.0, -4.0)
+    pos = sun_position(datetime(2026, 6, 21, 17, tzinfo=UTC), 48.0, -4.0)
     scene = dataclasses.replace(_scene(scene_file), sun=Sun(pos.azimuth, pos.elevation))
     with Session(scene) as s:
         want = s.frame(0.5)[..., :3]

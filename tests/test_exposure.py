@@ -38,10 +38,15 @@ def test_meter_of_a_uniform_sky_is_the_reflected_light_formula():
     # twice as bright: one stop more
     brighter = PolarEnvMap(radiance=2 * env.radiance)
     assert meter(brighter, cam) == pytest.approx(meter(env, cam) + 1.0, abs=1e-6)
-    # straight down at the sea: F(normal) L + (1 - F) albedo L, F = 0.0204, albedo luma 0.109
+    # straight down at the sea: F(normal) L + (1 - F) albedo L, F = 0.0204, albedo luma 0.109;
+    # the map is black below the horizon: the sea must read the mirrored (upper) sky
+    from seamirror.envmap.mapping import texel_directions
+
+    sky_only = env.radiance * (texel_directions(64)[..., 2:3] > 0)
     down = Camera(eye=(0, 0, 50), look_at=(0, 1, 0), fov_deg=10, width=64, height=36)
     sea = 0.0204 + (1 - 0.0204) * (np.array([0.05, 0.12, 0.17]) @ [0.2126, 0.7152, 0.0722])
-    assert meter(env, down) == pytest.approx(meter(env, cam) + math.log2(sea), abs=0.02)
+    assert meter(PolarEnvMap(radiance=sky_only), down) == pytest.approx(
+        meter(env, cam) + math.log2(sea), abs=0.05)
 
 
 def test_night_compensation_darkens_dark_frames_gently():
@@ -110,3 +115,28 @@ def test_fixed_ev_darkens_by_stops():
     scene = Scene()
     scene.sky.exposure = 17.0
     assert _mean_display(scene) < 0.6 * bright
+
+
+def test_metered_ev_falls_smoothly_through_a_sunset():
+    # Marseille, 21 June 2026, 19:10 to 20:20 UTC every 10 minutes (sun from +1 to -10 deg):
+    # the metered EV falls monotonically and smoothly (twilight dims ~ 0.4 decades a degree:
+    # ~ 1.7 EV per 10 minutes, never a jump), and the adapter (tau = 0.7 s at 1 s a frame)
+    # follows it without overshoot
+    from datetime import timedelta
+
+    from seamirror.scene import dated
+    from seamirror.session import build_environment
+
+    start = datetime(2026, 6, 21, 19, 10, tzinfo=timezone.utc)
+    adapter, evs, adapted = Adapter(0.7), [], []
+    for i in range(8):
+        scene = dated(Scene(), start + timedelta(minutes=10 * i), 43.3, 5.4)
+        scene.sky.map_size = 128
+        scene.camera.look_at = (-400.0, 150.0, -10.0)  # toward the sunset (north-west)
+        evs.append(meter(build_environment(scene), scene.camera))
+        adapted.append(adapter.update(evs[-1], dt=1.0))
+    steps = np.diff(evs)
+    assert np.all(steps < -0.8) and np.all(steps > -2.0)
+    assert np.all(np.abs(np.diff(steps)) < 0.5)  # the rate itself changes gently
+    assert evs[0] - evs[-1] > 9  # nautical twilight is far darker than the setting sun
+    assert all(a >= e for a, e in zip(adapted, evs, strict=True))  # lags, never overshoots

@@ -122,7 +122,7 @@ def build_inputs(scene: Scene) -> SceneInputs:
                        sun_disc=env.sun_radiance is not None and env.sun_direction is not None,
                        sun_radiance=env.sun_radiance,
                        exposure=multiplier(ev), ev100=ev,
-                       disc_radius=env.disc_radius)
+                       disc_radius=env.disc_radius, disc_lit_from=env.disc_lit_from)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -8,9 +8,10 @@ KCD_PER_UNIT kcd/m^2, as every map.
 The analytic disc (``PolarEnvMap.sun_direction`` / ``sun_radiance`` / ``disc_radius``) is the
 sun while any of it is above the horizon, else the moon while it is up: renderers draw one
 disc and one glitter. The other one, when up, is painted into the texels (a daytime moon; the
-sun never needs it since it outshines the moon). The moon's disc is drawn whole with its mean
-radiance (illuminance over the disc's solid angle), so its light is right though its crescent
-shape is not shown.
+sun never needs it since it outshines the moon). The moon's ``sun_radiance`` is the whole
+disc's mean radiance (illuminance over the disc's solid angle), so its light is right when it
+is drawn whole; ``disc_lit_from`` (the sun's direction) lets a renderer shade its phase. A
+daytime moon in the texels is whole.
 """
 
 from __future__ import annotations
@@ -36,18 +37,22 @@ SUN_NEGLIGIBLE_DEG = -20.0
 # The moon lights the sky while it is higher than this (its twilight is negligible).
 MOON_MIN_ELEVATION_DEG = -2.0
 CD_PER_UNIT = KCD_PER_UNIT * 1000.0
+# texels computed below the horizon ring (bilinear lookups there reach 1 texel out)
+RING_TEXELS = 3.0
 
 
 @functools.lru_cache(maxsize=4)
 def _texel_coords(n: int, k: float):
-    """Texel directions (n, n, 3); the upper-hemisphere mask; for every texel the sky-view row
-    index and weight (texels below the horizon get the horizon's: the below band's bilinear
-    samples at the horizon then never mix in black) and its azimuth (radians, float32)."""
+    """Texel directions (n, n, 3); the texels the sky is computed for (the upper hemisphere and
+    a ring of RING_TEXELS below the horizon, which get the horizon's value: the below band's
+    bilinear samples at the horizon then never mix in black; the band overwrites the rest);
+    for those, the sky-view row index and weight and the azimuth (radians, float32)."""
     from .atmosphere import SIZES
 
     d = texel_directions(n, k)
-    up = d[..., 2] >= 0.0
-    du = d.reshape(-1, 3)
+    theta_ring = 0.5 * np.pi + RING_TEXELS / (n * k)
+    up = d[..., 2] >= math.cos(theta_ring)
+    du = d[up]
     el = np.arcsin(np.clip(du[:, 2], 0.0, 1.0))
     row = np.sqrt(el / (0.5 * np.pi)) * (SIZES.view_el - 1)  # the table's rows: el ~ v^2
     r0 = np.minimum(row.astype(np.intp), SIZES.view_el - 2)
@@ -59,7 +64,7 @@ def _texel_coords(n: int, k: float):
 
 
 def _lookup(table: np.ndarray, coords, light_az_deg: float) -> np.ndarray:
-    """Bilinear sky-view samples (n * n, 3) of every texel for a light at this azimuth."""
+    """Bilinear sky-view samples (M, 3) of the computed texels for a light at this azimuth."""
     _, _, r0, wr, az = coords
     nc = table.shape[1]
     rel = np.abs((az - np.float32(math.radians(light_az_deg)) + np.float32(np.pi))
@@ -124,7 +129,7 @@ def atmosphere_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: 
         moon = moon_position(when, lat_deg, lon_deg)
     atm = atmosphere(t)
     coords = _texel_coords(n, k)
-    dirs = coords[0]
+    dirs, computed = coords[0], coords[1]
     sun_el = round(sun_elevation_deg, 6) if sun_elevation_deg > SUN_NEGLIGIBLE_DEG else None
     light = _lookup(_sky_view(t, sun_el), coords, sun_azimuth_deg)  # night glow included
     moon_up = moon is not None and moon.elevation > MOON_MIN_ELEVATION_DEG
@@ -132,7 +137,8 @@ def atmosphere_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: 
         scale = np.float32(moon.illuminance_lx / tables.spectrum_luminance(atm.solar))
         moon_sky = _lookup(_sky_view(t, round(moon.elevation, 6)), coords, moon.azimuth)
         light += scale * (moon_sky - _sky_view(t, None)[0, 0])  # the glow only once
-    rad = (np.maximum(light, 0.0) * np.float32(1.0 / CD_PER_UNIT)).reshape(n, n, 3)
+    rad = np.zeros((n, n, 3), np.float32)
+    rad[computed] = np.maximum(light, 0.0) * np.float32(1.0 / CD_PER_UNIT)
     if stars and when is not None:
         from .stars import add_stars
 
@@ -141,7 +147,7 @@ def atmosphere_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: 
     sun = direction(sun_azimuth_deg, sun_elevation_deg)
     sun_rgb = atm.sun_disc_radiance(sun_elevation_deg) / CD_PER_UNIT
     shown = dict(sun_direction=sun, sun_radiance=np.maximum(sun_rgb, 0.0).astype(np.float32),
-                 disc_radius=SUN_RADIUS)
+                 disc_radius=SUN_RADIUS, disc_lit_from=None)
     if moon_up:
         moon_dir = direction(moon.azimuth, moon.elevation)
         moon_rgb = np.maximum(moon_disc_radiance(t, moon), 0.0) / CD_PER_UNIT
@@ -150,9 +156,9 @@ def atmosphere_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: 
             add_sun_disc(rad, k, moon_dir, moon_rgb, radius=moon_r)
         else:  # the night's analytic disc is the moon
             shown = dict(sun_direction=moon_dir, sun_radiance=moon_rgb.astype(np.float32),
-                         disc_radius=moon_r)
+                         disc_radius=moon_r, disc_lit_from=sun)
     if disc:
         add_sun_disc(rad, k, shown["sun_direction"], shown["sun_radiance"],
                      radius=shown["disc_radius"])
-        shown["sun_radiance"] = None
+        shown["sun_radiance"] = shown["disc_lit_from"] = None
     return PolarEnvMap(radiance=rad.astype(np.float32, copy=False), k=k, **shown)

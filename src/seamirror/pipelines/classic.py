@@ -79,7 +79,8 @@ class Pipeline:
         env = inputs.env
         self.env_rgba, self.water = prepared if prepared is not None else self.prepare(inputs)
         radius = inputs.disc_radius or OPTICS.sun_radius_rad
-        self.sun_disc = (inputs.sun_direction, radius, disc_colour(inputs)) if (
+        self.sun_disc = (inputs.sun_direction, radius, disc_colour(inputs),
+                         inputs.disc_lit_from) if (
             inputs.sun_disc and inputs.sun_direction is not None) else None
         cam = scene.camera
         self.renderer = ClassicRenderer(ctx, cam.width, cam.height, self.env_rgba, k=env.k,

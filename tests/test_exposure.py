@@ -127,7 +127,7 @@ def test_metered_ev_falls_smoothly_through_a_sunset():
     from seamirror.scene import dated
     from seamirror.session import build_environment
 
-    start = datetime(2026, 6, 21, 19, 10, tzinfo=timezone.utc)
+    start = datetime(2026, 6, 21, 19, 10, tzinfo=UTC)
     adapter, evs, adapted = Adapter(0.7), [], []
     for i in range(8):
         scene = dated(Scene(), start + timedelta(minutes=10 * i), 43.3, 5.4)

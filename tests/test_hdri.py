@@ -9,6 +9,7 @@ import pytest
 from seamirror.envmap import hdri, mapping
 from seamirror.envmap.below import BelowParams
 from seamirror.envmap.build import panorama_map
+from seamirror.envmap.sunextract import with_disc
 from seamirror.errors import SeamirrorError
 from seamirror.output import write_exr
 
@@ -72,6 +73,8 @@ def test_upper_hemisphere_energy_is_preserved(tmp_path):
     path = tmp_path / "e.exr"
     write_exr(path, pano)
     env = polar(path, n)
+    assert env.sun_radiance is not None  # the sun was taken out as an analytic disc:
+    env = with_disc(env)  # put back into the texels, the energy must be the panorama's
     upper = mapping.texel_directions(n)[..., 2] > 0
     got = (env.radiance * mapping.texel_solid_angle(n)[..., None])[upper].sum(0)
     want = (pano * pixel_omega(h, 2 * h)[..., None])[: h // 2].sum((0, 1))

@@ -69,4 +69,5 @@ def test_bench_times_modern_beside_classic(capsys):
                        "96x54")
     assert code == 0
     names = [r["pipeline"] for r in json.loads(out)["results"]]
-    assert names == ["classic", "modern"]
+    assert names[:2] == ["classic", "modern"]  # the baselines follow; reference is offline
+    assert "reference" not in names

@@ -141,8 +141,8 @@ def test_dated_scene_places_sun_and_moon():
     assert Scene().sky.time_utc is None  # the original is untouched
 
 
-@pytest.mark.parametrize("when", [datetime(2026, 8, 6, 1, 0, tzinfo=timezone.utc),  # last q.
-                                  datetime(2026, 7, 30, 0, 0, tzinfo=timezone.utc)])  # full
+@pytest.mark.parametrize("when", [datetime(2026, 8, 6, 1, 0, tzinfo=UTC),  # last q.
+                                  datetime(2026, 7, 30, 0, 0, tzinfo=UTC)])  # full
 def test_the_classic_sky_shows_the_moons_phase(ctx, when):
     from seamirror import Camera, Scene, Session
     from seamirror.envmap.sunpos import sun_position

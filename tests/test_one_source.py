@@ -3,13 +3,13 @@ could drift from it, and no module citing a design document that is not in the r
 
 from __future__ import annotations
 
+import ast
 import re
 from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "seamirror"
-# literals that must appear only in constants.py
-LITERALS = [r"\b16384\b", r"\b8192\b", r"\b0\.533\b", r"\b0\.5332\b", r"\b9\.80665\b",
-            r"\b1\.333\b"]
+# values that must be written only in constants.py (as numbers in code; prose may quote them)
+VALUES = {16384, 8192, 0.533, 0.5332, 9.80665, 1.333}
 
 
 def test_limits_and_constants_have_one_source():
@@ -17,9 +17,10 @@ def test_limits_and_constants_have_one_source():
     for f in SRC.rglob("*.py"):
         if f.name == "constants.py":
             continue
-        for i, line in enumerate(f.read_text().splitlines(), 1):
-            if any(re.search(p, line) for p in LITERALS):
-                offenders.append(f"{f.relative_to(SRC)}:{i}: {line.strip()}")
+        for node in ast.walk(ast.parse(f.read_text())):
+            if isinstance(node, ast.Constant) and type(node.value) in (int, float) \
+                    and node.value in VALUES:
+                offenders.append(f"{f.relative_to(SRC)}:{node.lineno}: {node.value!r}")
     assert not offenders, "\n".join(offenders)
 
 

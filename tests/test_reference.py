@@ -22,7 +22,7 @@ from seamirror.reference.surface import (
 from seamirror.reference.tracer import Tracer, linear_water, strata
 from seamirror.scene import Camera, Scene, Sea, Sky, Sun
 from seamirror.session import _ocean, build_inputs
-from seamirror.vertex.fresnel import fresnel_polarised
+from seamirror.testing.fresnel import fresnel_polarised
 
 
 def bilinear_clamped(img: np.ndarray, uv: np.ndarray) -> np.ndarray:

@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 
+from ..constants import OPTICS
 from ..vertex.fresnel import fresnel
 from .moments import wind_axes
 
@@ -78,7 +79,7 @@ def disc_covariance(sun: np.ndarray, eye_dir: np.ndarray, downwind: np.ndarray,
 
 def sun_lobe(sun: np.ndarray, eye_dir: np.ndarray, downwind: np.ndarray, mean: np.ndarray,
              var: np.ndarray, var_total, radius: float, solid_angle: float,
-             ior: float = 1.333) -> np.ndarray:
+             ior: float = OPTICS.water_ior) -> np.ndarray:
     """Reflected sun radiance per unit sun radiance (see the module docstring)."""
     sun = np.asarray(sun, np.float64)
     eye_dir = _unit(np.asarray(eye_dir, np.float64))

@@ -149,8 +149,9 @@ class Atmosphere:
         self.solar = tables.SOLAR_IRRADIANCE  # W m^-2 nm^-1
         self.h_top = math.sqrt(p.top_radius_m ** 2 - p.earth_radius_m ** 2)
         self.r_obs = p.earth_radius_m + p.observer_height_m
-        self.depth_lut = self.depth32 = None
-        self.ms_lut = self.log_ms = None
+        # the tables (empty until precompute): optical depths, Psi_ms, and their float32 forms
+        self.depth_lut = self.depth32 = np.zeros((0, 0, 3))
+        self.ms_lut = self.log_ms = np.zeros((0, 0, tables.BIN_COUNT))
 
     # ---- keys and caching -------------------------------------------------------------------
     def key(self) -> str:
@@ -160,7 +161,7 @@ class Atmosphere:
     def precompute(self, use_disk: bool = True) -> Atmosphere:
         """Build (or read from the disk cache) the transmittance and multiple-scattering
         tables."""
-        if self.depth_lut is not None:
+        if self.depth_lut.size:
             return self
         path = cache_dir() / f"atmosphere-v{CACHE_VERSION}-{self.key()}.npz" if use_disk else None
         if path is not None and path.is_file():

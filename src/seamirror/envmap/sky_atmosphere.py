@@ -132,8 +132,9 @@ def atmosphere_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: 
     dirs, computed = coords[0], coords[1]
     sun_el = round(sun_elevation_deg, 6) if sun_elevation_deg > SUN_NEGLIGIBLE_DEG else None
     light = _lookup(_sky_view(t, sun_el), coords, sun_azimuth_deg)  # night glow included
-    moon_up = moon is not None and moon.elevation > MOON_MIN_ELEVATION_DEG
-    if moon_up:
+    if moon is not None and moon.elevation <= MOON_MIN_ELEVATION_DEG:
+        moon = None  # set: it lights neither the sky nor the sea
+    if moon is not None:
         scale = np.float32(moon.illuminance_lx / tables.spectrum_luminance(atm.solar))
         moon_sky = _lookup(_sky_view(t, round(moon.elevation, 6)), coords, moon.azimuth)
         light += scale * (moon_sky - _sky_view(t, None)[0, 0])  # the glow only once
@@ -144,21 +145,22 @@ def atmosphere_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: 
 
         add_stars(rad, k, when, lat_deg, lon_deg, atm)
     rad = apply_below(rad, k, below, dirs)
+    # the analytic disc: the sun, or once it has set the moon
     sun = direction(sun_azimuth_deg, sun_elevation_deg)
-    sun_rgb = atm.sun_disc_radiance(sun_elevation_deg) / CD_PER_UNIT
-    shown = dict(sun_direction=sun, sun_radiance=np.maximum(sun_rgb, 0.0).astype(np.float32),
-                 disc_radius=SUN_RADIUS, disc_lit_from=None)
-    if moon_up:
+    disc_dir = sun
+    disc_rgb = np.maximum(atm.sun_disc_radiance(sun_elevation_deg) / CD_PER_UNIT, 0.0)
+    disc_r, lit_from = SUN_RADIUS, None
+    if moon is not None:
         moon_dir = direction(moon.azimuth, moon.elevation)
         moon_rgb = np.maximum(moon_disc_radiance(t, moon), 0.0) / CD_PER_UNIT
         moon_r = math.radians(moon.angular_radius_deg)
         if sun_elevation_deg > -math.degrees(SUN_RADIUS):  # a daytime moon, in the texels
             add_sun_disc(rad, k, moon_dir, moon_rgb, radius=moon_r)
         else:  # the night's analytic disc is the moon
-            shown = dict(sun_direction=moon_dir, sun_radiance=moon_rgb.astype(np.float32),
-                         disc_radius=moon_r, disc_lit_from=sun)
+            disc_dir, disc_rgb, disc_r, lit_from = moon_dir, moon_rgb, moon_r, sun
+    radiance: np.ndarray | None = disc_rgb.astype(np.float32)
     if disc:
-        add_sun_disc(rad, k, shown["sun_direction"], shown["sun_radiance"],
-                     radius=shown["disc_radius"])
-        shown["sun_radiance"] = shown["disc_lit_from"] = None
-    return PolarEnvMap(radiance=rad.astype(np.float32, copy=False), k=k, **shown)
+        add_sun_disc(rad, k, disc_dir, disc_rgb, radius=disc_r)
+        radiance = lit_from = None
+    return PolarEnvMap(radiance=rad.astype(np.float32, copy=False), k=k, sun_direction=disc_dir,
+                       sun_radiance=radiance, disc_radius=disc_r, disc_lit_from=lit_from)

@@ -56,7 +56,8 @@ def disc_colour(inputs: SceneInputs) -> tuple[float, float, float]:
     peak = float(x.max())
     if peak > DISC_SHOULDER:
         x = x * (DISC_SHOULDER / peak)
-    return tuple(float(c) for c in np.clip(tone_map(x), 0.0, 1.0))
+    r, g, b = (float(c) for c in np.clip(tone_map(x), 0.0, 1.0))
+    return r, g, b
 
 
 class Pipeline:

@@ -176,9 +176,14 @@ class Atmosphere:
                     return self
             except (OSError, ValueError, KeyError):
                 pass  # a damaged cache file is rebuilt below
-        self.depth_lut = self._build_depth_lut()
-        self.depth32 = self.depth_lut.astype(np.float32)
-        self.ms_lut = self._build_ms_lut()
+        from ..progress import Progress
+
+        # a few seconds, once per turbidity and machine: say so on a terminal
+        with Progress(self.sizes.ms_r + 1, "rows", label="atmosphere tables (once)") as bar:
+            self.depth_lut = self._build_depth_lut()
+            self.depth32 = self.depth_lut.astype(np.float32)
+            bar.advance()
+            self.ms_lut = self._build_ms_lut(bar.advance)
         if path is not None:
             _save_cache(path, depth=self.depth_lut, ms=self.ms_lut)
         self._finish()
@@ -249,7 +254,7 @@ class Atmosphere:
             p.top_radius_m - p.earth_radius_m)
         return 0.5 * (np.clip(mu_s, -1.0, 1.0) + 1.0), x_r
 
-    def _build_ms_lut(self) -> np.ndarray:
+    def _build_ms_lut(self, on_row=None) -> np.ndarray:
         p, s = self.p, self.sizes
         dirs = fibonacci_sphere(s.ms_dirs)  # (D, 3)
         mu_s = np.linspace(-1.0, 1.0, s.ms_mu)
@@ -290,6 +295,8 @@ class Atmosphere:
                 ground = np.where(hits[:, None], ground, 0.0)
                 l2 = (scattered + ground).mean(axis=0)  # (L,)
                 out[ir, im] = l2 / (1.0 - f_ms)
+            if on_row is not None:
+                on_row()
         return out
 
     def multiple_scattering(self, r, mu_s) -> np.ndarray:

@@ -163,7 +163,8 @@ class Atmosphere:
         tables."""
         if self.depth_lut.size:
             return self
-        path = cache_dir() / f"atmosphere-v{CACHE_VERSION}-{self.key()}.npz" if use_disk else None
+        folder = cache_dir() if use_disk else None
+        path = folder / f"atmosphere-v{CACHE_VERSION}-{self.key()}.npz" if folder else None
         if path is not None and path.is_file():
             try:
                 with np.load(path) as data:
@@ -426,13 +427,18 @@ def _bilinear(table: np.ndarray, x_row, x_col) -> np.ndarray:
     return top * (1 - wr) + bottom * wr
 
 
-def cache_dir() -> Path:
+def cache_dir() -> Path | None:
     """Where precomputed tables live: $SEAMIRROR_CACHE_DIR, else the user's cache folder
-    ($XDG_CACHE_HOME or ~/.cache) / seamirror."""
+    ($XDG_CACHE_HOME or ~/.cache) / seamirror; None without a home (then memory only)."""
     env = os.environ.get("SEAMIRROR_CACHE_DIR")
     if env:
         return Path(env)
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    base = os.environ.get("XDG_CACHE_HOME")
+    if not base:
+        try:
+            base = str(Path.home() / ".cache")
+        except (RuntimeError, KeyError):
+            return None
     return Path(base) / "seamirror"
 
 

@@ -208,3 +208,20 @@ def test_the_sky_turns_with_the_sun():
     sb = sample_bilinear(b.radiance, mapping.polar_uv(mapping.direction(az + 250.0, el)))
     assert np.allclose(sa, sb, rtol=0.05)
     assert np.allclose(b.sun_direction, mapping.direction(250.0, 8.0))
+
+
+def test_the_low_sun_is_drawn_orange_red(ctx):
+    # classic pipeline, looking at the sun at 2 degrees through a 2-degree field: the disc's
+    # pixels show the transmitted hue, not white
+    from seamirror import Camera, Scene, Sea, Session
+
+    el = math.radians(2.0)
+    cam = Camera(eye=(0, 0, 5.0), look_at=(0.0, 1000.0, 5.0 + 1000 * math.tan(el)),
+                 fov_deg=2.0, width=96, height=96)
+    scene = Scene(camera=cam, sea=Sea(calm=True))
+    scene.sun.azimuth_deg, scene.sun.elevation_deg = 0.0, 2.0
+    scene.sky.map_size = 256
+    with Session(scene, ctx) as s:
+        centre = s.frame()[46:50, 46:50, :3].reshape(-1, 3).mean(axis=0)
+    r, g, b = centre
+    assert r > 240 and g < 0.8 * r and b < 0.5 * g  # orange-red

@@ -149,8 +149,9 @@ class Atmosphere:
         self.solar = tables.SOLAR_IRRADIANCE  # W m^-2 nm^-1
         self.h_top = math.sqrt(p.top_radius_m ** 2 - p.earth_radius_m ** 2)
         self.r_obs = p.earth_radius_m + p.observer_height_m
-        self.depth_lut = self.depth32 = None
-        self.ms_lut = self.log_ms = None
+        # the tables (empty until precompute): optical depths, Psi_ms, and their float32 forms
+        self.depth_lut = self.depth32 = np.zeros((0, 0, 3))
+        self.ms_lut = self.log_ms = np.zeros((0, 0, tables.BIN_COUNT))
 
     # ---- keys and caching -------------------------------------------------------------------
     def key(self) -> str:
@@ -160,9 +161,10 @@ class Atmosphere:
     def precompute(self, use_disk: bool = True) -> Atmosphere:
         """Build (or read from the disk cache) the transmittance and multiple-scattering
         tables."""
-        if self.depth_lut is not None:
+        if self.depth_lut.size:
             return self
-        path = cache_dir() / f"atmosphere-v{CACHE_VERSION}-{self.key()}.npz" if use_disk else None
+        folder = cache_dir() if use_disk else None
+        path = folder / f"atmosphere-v{CACHE_VERSION}-{self.key()}.npz" if folder else None
         if path is not None and path.is_file():
             try:
                 with np.load(path) as data:
@@ -175,9 +177,14 @@ class Atmosphere:
                     return self
             except (OSError, ValueError, KeyError):
                 pass  # a damaged cache file is rebuilt below
-        self.depth_lut = self._build_depth_lut()
-        self.depth32 = self.depth_lut.astype(np.float32)
-        self.ms_lut = self._build_ms_lut()
+        from ..progress import Progress
+
+        # a few seconds, once per turbidity and machine: say so on a terminal
+        with Progress(self.sizes.ms_r + 1, "rows", label="atmosphere tables (once)") as bar:
+            self.depth_lut = self._build_depth_lut()
+            self.depth32 = self.depth_lut.astype(np.float32)
+            bar.advance()
+            self.ms_lut = self._build_ms_lut(bar.advance)
         if path is not None:
             _save_cache(path, depth=self.depth_lut, ms=self.ms_lut)
         self._finish()
@@ -248,7 +255,7 @@ class Atmosphere:
             p.top_radius_m - p.earth_radius_m)
         return 0.5 * (np.clip(mu_s, -1.0, 1.0) + 1.0), x_r
 
-    def _build_ms_lut(self) -> np.ndarray:
+    def _build_ms_lut(self, on_row=None) -> np.ndarray:
         p, s = self.p, self.sizes
         dirs = fibonacci_sphere(s.ms_dirs)  # (D, 3)
         mu_s = np.linspace(-1.0, 1.0, s.ms_mu)
@@ -289,6 +296,8 @@ class Atmosphere:
                 ground = np.where(hits[:, None], ground, 0.0)
                 l2 = (scattered + ground).mean(axis=0)  # (L,)
                 out[ir, im] = l2 / (1.0 - f_ms)
+            if on_row is not None:
+                on_row()
         return out
 
     def multiple_scattering(self, r, mu_s) -> np.ndarray:
@@ -418,13 +427,18 @@ def _bilinear(table: np.ndarray, x_row, x_col) -> np.ndarray:
     return top * (1 - wr) + bottom * wr
 
 
-def cache_dir() -> Path:
+def cache_dir() -> Path | None:
     """Where precomputed tables live: $SEAMIRROR_CACHE_DIR, else the user's cache folder
-    ($XDG_CACHE_HOME or ~/.cache) / seamirror."""
+    ($XDG_CACHE_HOME or ~/.cache) / seamirror; None without a home (then memory only)."""
     env = os.environ.get("SEAMIRROR_CACHE_DIR")
     if env:
         return Path(env)
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    base = os.environ.get("XDG_CACHE_HOME")
+    if not base:
+        try:
+            base = str(Path.home() / ".cache")
+        except (RuntimeError, KeyError):
+            return None
     return Path(base) / "seamirror"
 
 

@@ -10,13 +10,13 @@ bilinear lookup that wraps u (no seam at the panorama's edge) and meets the pole
 the first row (no hole at the zenith).
 
 The horizon is a wall: the sky above it and the ground below never mix. Pyramid levels only
-pair rows on the same side of it, the sky's pixels and the ground's are splatted into separate
-grids (a texel above the horizon is the mean of the sky pixels in its footprint alone,
-renormalised, a texel below of the ground's), and the bilinear lookup clamps at the last row
-of its own side. Otherwise a tent footprint or a row pair straddling the horizon pulls a
-usually much darker, noisier ground into the sky texels there: a dotted dark line above the
-sea. ``mirror_ground`` fills the lower hemisphere with the mirrored sky instead of the ground
-(for maps whose band below is built from the sky anyway).
+pair rows on the same side of it, the sky's pixels and the ground's are splatted apart (a
+texel above the horizon is the mean of the sky pixels in its footprint alone, renormalised, a
+texel below of the ground's), and the bilinear lookup reads only its own side's rows.
+Otherwise a tent footprint or a row pair straddling the horizon pulls a usually much darker,
+noisier ground into the sky texels there: a dotted dark line above the sea. ``mirror_ground``
+fills the lower hemisphere with the mirrored sky instead of the ground (for maps whose band
+below is built from the sky anyway).
 """
 
 from __future__ import annotations

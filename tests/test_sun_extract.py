@@ -231,3 +231,19 @@ def test_an_explicit_sun_moves_the_taken_out_disc(tmp_path, capsys):
                                             mapping.direction(300.0, 50.0)))) < 1e-3
     np.testing.assert_allclose(env.sun_radiance * DISC, energy, rtol=0.02)
     assert no_blob(env.radiance, mapping.direction(123.0, 35.0), 64) < 2.0  # nothing left
+
+
+@pytest.mark.parametrize("e_deg", [-0.2, -0.05, 0.0, 0.1, 0.25, 0.4])
+def test_segment_centroid_closed_form_and_its_inverse(e_deg):
+    from seamirror.envmap.sunextract import disc_centre, segment_centroid_height
+
+    r, e = SUN_RADIUS, math.radians(e_deg)
+    y, x = np.mgrid[-1:1:1001j, -1:1:1001j] * r  # the disc, brute force, flat
+    seen = (x * x + y * y <= r * r) & (e + y > 0)
+    # the grid's cells are 0.002 r: its boundary is good to a few thousandths of r
+    assert segment_centroid_height(e) == pytest.approx(e + y[seen].mean(), abs=5e-3 * r)
+    c = mapping.direction(30.0, math.degrees(segment_centroid_height(e)))
+    got = math.asin(disc_centre(c)[2])
+    assert got == pytest.approx(e, abs=1e-6 * r)
+    az, _ = mapping.azimuth_elevation(disc_centre(c))
+    assert float(az) == pytest.approx(30.0)

@@ -63,7 +63,8 @@ class TakenOut:
 
     rgb: np.ndarray  # (M, 3) the patch with the sun replaced by the sky around it
     radiance: np.ndarray  # (3,) mean radiance of the 0.533 deg disc (before the horizon's cut)
-    direction: np.ndarray  # (3,) unit centroid of the removed energy
+    direction: np.ndarray  # (3,) the disc's centre: the removed energy's centroid, lowered
+    # to the centre where the horizon cuts the disc
     energy: np.ndarray  # (3,) radiance x solid angle taken out
 
 

@@ -24,7 +24,9 @@ from seamirror.shading.moments import (
     encode_moments,
     mip_chain,
     slope_moments,
+    to_wind_frame,
     unresolved_variance,
+    world_normal,
 )
 from seamirror.tonemap import tone_map
 from seamirror.vertex.fresnel import fresnel
@@ -219,3 +221,40 @@ def test_unresolved_variance_of_box_means_is_what_the_mean_loses():
         assert resolved + unresolved_variance(level).mean(axis=(0, 1)) == pytest.approx(
             total, rel=1e-5)
     assert unresolved_variance(levels[0]).max() < 1e-8  # a single texel resolves its slope
+
+
+SHADE = """
+#define VIEW 0
+#define BANDS 0
+#define MIRROR 0
+#include "modern_shade.glsl"
+"""
+
+
+def test_band_decoding_and_the_world_normal_twins(ctx):
+    wind = unit(np.array([-0.34, -0.94]))
+    codes = RNG.integers(0, 256, size=(64, 4))
+    scale = np.array([0.21, 0.13])
+    texel = codes / 255.0
+    got = evaluate(ctx, "Slopes s; s.mean = vec2(0.0); s.var = vec2(0.0); "
+                   "add_band(s, a, vec2(0.21, 0.13)); "
+                   "return vec4(s.mean, s.var);", texel, prelude=SHADE, includes=(),
+                   uniforms={})
+    m = decode_moments(texel, scale)
+    np.testing.assert_allclose(got[:, :2], m[:, :2], atol=1e-6)
+    np.testing.assert_allclose(got[:, 2:], unresolved_variance(m), atol=1e-6)
+    mean = RNG.normal(size=(64, 4)) * 0.2
+    n = evaluate(ctx, "return vec4(world_normal(a.xy), 0.0);", mean, prelude=SHADE,
+                 includes=(), uniforms={"u_wind": tuple(wind)})[:, :3]
+    np.testing.assert_allclose(n, world_normal(mean[:, :2], wind), atol=1e-6)
+
+
+def test_world_normal_inverts_the_wind_frame():
+    hx, hy = RNG.normal(size=100) * 0.1, RNG.normal(size=100) * 0.1
+    wind = unit(np.array([0.8, -0.6]))
+    su, sc = to_wind_frame(hx, hy, wind)
+    n = world_normal(np.stack([su, sc], -1), wind)
+    want = unit(np.stack([-hx, -hy, np.ones_like(hx)], -1))
+    np.testing.assert_allclose(n, want, atol=1e-12)
+    # and the frame is right-handed: across = downwind turned 90 degrees anticlockwise
+    assert to_wind_frame(np.array(-wind[1]), np.array(wind[0]), wind)[1] == pytest.approx(1.0)

@@ -27,6 +27,16 @@ def to_wind_frame(hx: np.ndarray, hy: np.ndarray, downwind: np.ndarray
     return hx * u[0] + hy * u[1], hx * c[0] + hy * c[1]
 
 
+def world_normal(mean: np.ndarray, downwind: np.ndarray) -> np.ndarray:
+    """Unit normals (..., 3) of slopes (..., 2) given along / across the wind."""
+    u, c = wind_axes(downwind)
+    m = np.asarray(mean, np.float64)
+    hx = m[..., 0] * u[0] + m[..., 1] * c[0]
+    hy = m[..., 0] * u[1] + m[..., 1] * c[1]
+    n = np.stack([-hx, -hy, np.ones_like(hx)], axis=-1)
+    return n / np.linalg.norm(n, axis=-1, keepdims=True)
+
+
 def slope_moments(hx: np.ndarray, hy: np.ndarray, downwind: np.ndarray) -> np.ndarray:
     """(..., 4) float32: s_u, s_c, s_u^2, s_c^2 of world slopes hx, hy."""
     su, sc = to_wind_frame(np.asarray(hx, np.float32), np.asarray(hy, np.float32),

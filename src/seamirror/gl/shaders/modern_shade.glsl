@@ -90,6 +90,12 @@ Slopes sea_slopes(vec2 rest, float footprint) {
     return s;
 }
 
+// the unit normal of a resolved slope given in the wind frame (twin of moments.world_normal)
+vec3 world_normal(vec2 mean) {
+    vec2 slope = mean.x * u_wind + mean.y * vec2(-u_wind.y, u_wind.x);  // (dh/dx, dh/dy)
+    return normalize(vec3(-slope, 1.0));
+}
+
 vec3 shade_sea(vec3 P, vec2 rest) {
 #ifdef TRIVIAL
     return P * 0.001;
@@ -99,9 +105,7 @@ vec3 shade_sea(vec3 P, vec2 rest) {
     vec3 V = ray / r;
     vec3 E = -V;
     Slopes s = sea_slopes(rest, pixel_footprint(r, V.z, u_pixel_angle));
-    vec2 c = vec2(-u_wind.y, u_wind.x);
-    vec2 slope = s.mean.x * u_wind + s.mean.y * c;  // world (dh/dx, dh/dy)
-    vec3 N = normalize(vec3(-slope, 1.0));
+    vec3 N = world_normal(s.mean);
     float cos_i = clamp(dot(E, N), 0.0, 1.0);
     float F = fresnel(cos_i, u_ior);
     vec3 R = reflect(V, N);

@@ -79,6 +79,8 @@ class ModernRenderer:
         self.moments: list[moderngl.Texture] = []
         self.bands: list[tuple[float, float]] = []
         self.scales: list[tuple[float, float]] = []
+        self.tiles: list[float] = []
+        self.bump_tile = 0.0
         self.bump_band = self.bump_scale = (0.0, 0.0)
         self.band_uploads = 0
 
@@ -144,9 +146,11 @@ class ModernRenderer:
             tex.filter = BAND_FILTER
             tex.repeat_x = tex.repeat_y = True
         self.bands = [(1.0 / t, n / t) for t, _, _ in bands]
+        self.tiles = [t for t, _, _ in bands]
         self.scales = [(su, sc) for _, su, sc in bands]
         tile, su, sc = bump_band
         self.bump_band = (1.0 / tile, bump[0].shape[0] / tile) if tile else (0.0, 0.0)
+        self.bump_tile = tile
         self.bump_scale = (su, sc)
         self.band_uploads += 1
 
@@ -162,7 +166,9 @@ class ModernRenderer:
             if name not in prog:  # the linker drops what a program does not use
                 continue
             u = prog[name]
-            if name == "u_moments":  # band i on texture unit MOMENT_UNIT + i
+            if name == "u_origin":
+                u.write(_pairs(value, u.array_length))
+            elif name == "u_moments":  # band i on texture unit MOMENT_UNIT + i
                 u.write(np.arange(MOMENT_UNIT, MOMENT_UNIT + u.array_length,
                                   dtype=np.int32).tobytes())
             elif name in ("u_band", "u_scale"):
@@ -178,16 +184,24 @@ class ModernRenderer:
         float32 frame before exposure and tone mapping. ``shading`` holds the sea's uniforms
         (sun, water, wind, variances)."""
         ctx = self.ctx
-        vp = view_projection(cam)
-        inv_vp = np.linalg.inv(vp)
+        eye = np.asarray(cam.eye, np.float64)
+        to_eye = np.identity(4)
+        to_eye[:3, 3] = eye  # points relative to the eye -> world, in float64
+        # every pass works relative to the eye, so kilometres from the origin keep precision
+        vp_eye = view_projection(cam) @ to_eye
+        inv_vp = np.linalg.inv(vp_eye)
         w, h = self.size
         common = {**shading, "u_eye": tuple(float(c) for c in cam.eye), "u_k": self.k,
                   "u_env_size": float(self.env_size), "u_moments": None, "u_bump_moments": 1,
                   "u_env": 2, "u_geometry": 3, "u_distance": 4,
                   "u_bands": len(self.bands), "u_band": None, "u_scale": None,
                   "u_bump": self.bump_band, "u_bump_scale": self.bump_scale,
+                  "u_origin": [tuple(np.mod(eye[:2], t)) for t in self.tiles],
+                  "u_bump_origin": tuple(float(c) for c in np.mod(eye[:2], self.bump_tile))
+                  if self.bump_tile else (0.0, 0.0),
                   "u_pixel_angle": float(np.radians(cam.fov_deg) / h),
-                  "u_mvp": vp.T.copy(), "u_inv_vp": inv_vp.T.copy(), "u_rows": (-1.0, 1.0)}
+                  "u_vp_eye": vp_eye.T.copy(), "u_inv_vp": inv_vp.T.copy(),
+                  "u_rows": (-1.0, 1.0)}
         ctx.viewport = (0, 0, w, h)
         ctx.disable(moderngl.BLEND)
         ctx.enable(moderngl.DEPTH_TEST)

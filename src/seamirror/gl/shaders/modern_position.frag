@@ -1,12 +1,10 @@
 // The mesh pass of the modern pipeline writes only the distance from the eye to the sea at
 // each pixel (0 where there is none): the costly shading then runs once per pixel in the sea
 // pass instead of once per covered block of many small triangles.
-in vec3 v_pos;
-
-uniform vec3 u_eye;
+in vec3 v_ray;
 
 out float frag;
 
 void main() {
-    frag = distance(v_pos, u_eye);
+    frag = length(v_ray);
 }

@@ -22,8 +22,7 @@ void main() {
     float t = texelFetch(u_distance, ivec2(gl_FragCoord.xy), 0).r;
     vec3 d = normalize(v_ray);
     if (t == 0.0 && d.z >= 0.0) discard;  // sky: the sky pass fills it
-    vec3 P = t > 0.0 ? u_eye + d * t : vec3(u_eye.xy + d.xy * (u_eye.z / -d.z), 0.0);
-    vec3 rgb = shade_sea(P, P.xy);
+    vec3 rgb = shade_sea(d * (t > 0.0 ? t : u_eye.z / -d.z));
 #if TONE
     rgb = tone_map(rgb, u_exposure);  // into an 8-bit target: the display value
 #endif

@@ -6,7 +6,7 @@
 
 in vec2 in_grid;  // (i / (cols - 1), j / (rows - 1)), j = 0 at the bottom row
 
-uniform mat4 u_mvp;
+uniform mat4 u_vp_eye;   // view-projection of points given relative to the eye
 uniform vec3 u_eye;
 uniform vec3 u_forward;
 uniform vec3 u_right;
@@ -17,15 +17,17 @@ uniform float u_tan_dip;  // rays dip at least this much below the horizon (tan)
 uniform vec2 u_step;      // one grid step in in_grid units
 uniform sampler2DArray u_geometry;  // per cascade: height, mipmapped
 uniform int u_bands;
-uniform vec2 u_band[MAX_BANDS];  // (1 / tile metres, texels per metre)
+uniform vec2 u_band[MAX_BANDS];    // (1 / tile metres, texels per metre)
+uniform vec2 u_origin[MAX_BANDS];  // the eye's xy modulo each tile (see modern_shade.glsl)
 
-out vec3 v_pos;  // world position
+out vec3 v_ray;  // the displaced sea point minus the eye
 
+// the rest point on z = 0 of grid point g, minus the eye's xy
 vec2 ground(vec2 g) {
     vec2 ndc = mix(u_extent.xz, u_extent.yw, g);
     vec3 d = u_forward + ndc.x * u_tan.x * u_right + ndc.y * u_tan.y * u_up;
     float dz = min(d.z, -length(d.xy) * u_tan_dip);
-    return u_eye.xy + d.xy * (u_eye.z / -dz);
+    return d.xy * (u_eye.z / -dz);
 }
 
 void main() {
@@ -36,8 +38,8 @@ void main() {
     for (int i = 0; i < u_bands; ++i) {
         // one level coarser than the spacing: a wave needs two vertices a wavelength
         float lod = log2(foot * u_band[i].y) + 1.0;
-        h += textureLod(u_geometry, vec3(rest * u_band[i].x, float(i)), lod).r;
+        h += textureLod(u_geometry, vec3((rest + u_origin[i]) * u_band[i].x, float(i)), lod).r;
     }
-    v_pos = vec3(rest, h);
-    gl_Position = u_mvp * vec4(v_pos, 1.0);
+    v_ray = vec3(rest, h - u_eye.z);
+    gl_Position = u_vp_eye * vec4(v_ray, 1.0);
 }

@@ -21,9 +21,12 @@
 uniform sampler2D u_moments[MAX_BANDS];  // per cascade: (s_u, s_c, s_u^2, s_c^2), 8-bit codes
 uniform sampler2D u_bump_moments;  // the same for the bump band
 uniform vec2 u_band[MAX_BANDS];    // per cascade: (1 / tile metres, texels per metre)
+uniform vec2 u_origin[MAX_BANDS];  // per cascade: the eye's xy modulo the tile (float64 on the
+                                   // CPU), so tile coordinates stay precise far from the origin
 uniform vec2 u_scale[MAX_BANDS];   // per cascade: slope range (S_u, S_c) of the codes
 uniform vec2 u_bump;               // (1 / tile metres, texels per metre) of the bump band
 uniform vec2 u_bump_scale;
+uniform vec2 u_bump_origin;
 uniform vec2 u_wind;               // downwind unit vector (x east, y north)
 uniform vec2 u_residual;           // slope variance beyond the bump band, along / across
 uniform vec2 u_var_total;          // the whole sea's slope variance (Smith masking)
@@ -51,13 +54,13 @@ void add_band(inout Slopes s, vec4 m, vec2 scale) {
     s.var += max(m.zw * scale * scale - mean * mean, 0.0);
 }
 
-Slopes sea_slopes(vec2 rest, float footprint) {
+// `offset`: the sea point's xy minus the eye's
+Slopes sea_slopes(vec2 offset, float footprint) {
     Slopes s;
     s.mean = vec2(0.0);
     s.var = u_residual;
-#define BAND(i) add_band(s, textureLod(u_moments[i], rest * u_band[i].x, \
+#define BAND(i) add_band(s, textureLod(u_moments[i], (offset + u_origin[i]) * u_band[i].x, \
                                        log2(footprint * u_band[i].y)), u_scale[i]);
-#ifndef NOBANDS
 #if BANDS > 0
     BAND(0)
 #endif
@@ -82,11 +85,8 @@ Slopes sea_slopes(vec2 rest, float footprint) {
 #if BANDS > 7
     BAND(7)
 #endif
-#endif
-#ifndef NOBUMP
-    add_band(s, textureLod(u_bump_moments, rest * u_bump.x, log2(footprint * u_bump.y + 1e-30)),
-             u_bump_scale);
-#endif
+    add_band(s, textureLod(u_bump_moments, (offset + u_bump_origin) * u_bump.x,
+                           log2(footprint * u_bump.y + 1e-30)), u_bump_scale);
     return s;
 }
 
@@ -96,25 +96,18 @@ vec3 world_normal(vec2 mean) {
     return normalize(vec3(-slope, 1.0));
 }
 
-vec3 shade_sea(vec3 P, vec2 rest) {
-#ifdef TRIVIAL
-    return P * 0.001;
-#endif
-    vec3 ray = P - u_eye;
+// the sea point at `ray` from the eye (its rest point: heights only, no sideways motion)
+vec3 shade_sea(vec3 ray) {
     float r = length(ray);
     vec3 V = ray / r;
     vec3 E = -V;
-    Slopes s = sea_slopes(rest, pixel_footprint(r, V.z, u_pixel_angle));
+    Slopes s = sea_slopes(ray.xy, pixel_footprint(r, V.z, u_pixel_angle));
     vec3 N = world_normal(s.mean);
     float cos_i = clamp(dot(E, N), 0.0, 1.0);
     float F = fresnel(cos_i, u_ior);
     vec3 R = reflect(V, N);
     vec2 etex = polar_uv(R, u_k);
-#ifdef NOENV
-    vec3 sky = vec3(etex, 1.0);
-#else
     vec3 sky = textureLod(u_env, etex, sky_lod(s.var, u_k, u_env_size, u_pixel_angle)).rgb;
-#endif
     vec3 sun = vec3(0.0);
     if (u_sun.w > 0.0) {
         vec3 L = u_sun.xyz;

@@ -13,13 +13,12 @@ from seamirror.envmap.mapping import direction
 from seamirror.vertex.fresnel import fresnel
 
 W, H = 240, 135
-WIND = 7.0
 TIMES = np.arange(6) * 1.7
 
 
-def cox_munk(rays, sun, downwind, radiance, solid):
+def cox_munk(rays, sun, downwind, radiance, solid, wind):
     """Expected reflected sun radiance (3,) per pixel of a mean-flat sea (independent code)."""
-    su2, sc2 = 3.16e-3 * WIND, 0.003 + 1.92e-3 * WIND
+    su2, sc2 = 3.16e-3 * wind, 0.003 + 1.92e-3 * wind
     e = -rays
     h = sun + e
     h /= np.linalg.norm(h, axis=-1, keepdims=True)
@@ -44,15 +43,21 @@ def cox_munk(rays, sun, downwind, radiance, solid):
     return np.where(e[..., 2] > 1e-3, lum, 0.0)[..., None] * radiance
 
 
-@pytest.mark.parametrize("elevation", [10.0, 30.0, 60.0])
-def test_time_averaged_glitter_is_the_cox_munk_column(_gl_context, elevation):
+# the issue's three sun elevations at 7 m/s, then the ends of its ranges (sun 2..85 degrees,
+# wind 2..25 m/s); measured: energy 0.79..1.09, width 1.02..1.22 of the expectation
+CASES = [(7.0, 10.0), (7.0, 30.0), (7.0, 60.0), (7.0, 2.0), (7.0, 85.0), (2.0, 10.0),
+         (25.0, 10.0), (25.0, 60.0)]
+
+
+@pytest.mark.parametrize("wind, elevation", CASES)
+def test_time_averaged_glitter_is_the_cox_munk_column(_gl_context, wind, elevation):
     sun = direction(0.0, elevation)
     # look toward the sun's azimuth, at the mirror point, so the column fills the frame
     eye = np.array([0.0, 0.0, 10.0])
     look = eye + 100 * direction(0.0, -max(elevation, 12.0))
     cam = Camera(eye=tuple(eye), look_at=tuple(look), fov_deg=50, width=W, height=H)
     sc = Scene(camera=cam, sun=Sun(azimuth_deg=0.0, elevation_deg=elevation),
-               sea=Sea(wind_speed=WIND), render=RenderSettings(pipeline="modern"))
+               sea=Sea(wind_speed=wind), render=RenderSettings(pipeline="modern"))
     sc.sky.map_size = 256
     with Session(sc, _gl_context) as s:
         got = np.mean([s.frame_linear(t, debug_view="sun") for t in TIMES], axis=0)[..., 1]
@@ -60,7 +65,8 @@ def test_time_averaged_glitter_is_the_cox_munk_column(_gl_context, elevation):
         radiance = s.inputs.sun_radiance
     rays = pixel_rays(cam)
     radius = math.radians(0.533) / 2
-    want = cox_munk(rays, sun, downwind, radiance, 2 * math.pi * (1 - math.cos(radius)))[..., 1]
+    want = cox_munk(rays, sun, downwind, radiance, 2 * math.pi * (1 - math.cos(radius)),
+                    wind)[..., 1]
     assert want.sum() > 0 and got.sum() > 0
     # total glint energy in the frame
     assert got.sum() == pytest.approx(want.sum(), rel=0.3)

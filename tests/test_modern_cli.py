@@ -70,3 +70,10 @@ def test_bench_times_modern_beside_classic(capsys):
     assert code == 0
     names = [r["pipeline"] for r in json.loads(out)["results"]]
     assert names == ["classic", "modern"]
+
+
+def test_modern_render_is_deterministic(tmp_path, capsys):
+    a, b = tmp_path / "a.png", tmp_path / "b.png"
+    for out in (a, b):
+        assert run(capsys, "render", "-o", str(out), *SMALL, "--time", "1.25")[0] == 0
+    assert a.read_bytes() == b.read_bytes()

@@ -10,6 +10,9 @@ import numpy as np
 import pytest
 
 from gltwin import evaluate
+from seamirror import Camera
+from seamirror.sea.gpu_grid import GridParams, grid_frame, ground, static_grid
+from seamirror.sea.mesh import HORIZON_PIXELS, projected_grid
 from seamirror.shading.filtering import pixel_footprint, sky_lod
 from seamirror.shading.glint import (
     disc_covariance,
@@ -258,3 +261,14 @@ def test_world_normal_inverts_the_wind_frame():
     np.testing.assert_allclose(n, want, atol=1e-12)
     # and the frame is right-handed: across = downwind turned 90 degrees anticlockwise
     assert to_wind_frame(np.array(-wind[1]), np.array(wind[0]), wind)[1] == pytest.approx(1.0)
+
+
+def test_gpu_grid_twin_is_the_cpu_projected_grid():
+    # the shader's grid (twin: gpu_grid.ground) reaches the same rest points as the CPU's
+    # projected grid when it ends where that one does (static grid coordinates are float32)
+    cam = Camera(eye=(3.0, -2.0, 7.0), look_at=(40.0, 300.0, -5.0), fov_deg=55, width=320,
+                 height=180)
+    frame = grid_frame(cam, 1.5, GridParams(gap_px=HORIZON_PIXELS))
+    want = projected_grid(cam, 24, 16, 1.5).rest_xy
+    got = ground(frame, cam.eye, static_grid(24, 16))
+    np.testing.assert_allclose(got, want, rtol=2e-5, atol=1e-5)

@@ -30,6 +30,8 @@ MOMENT_UNIT = 6  # texture units: 1 bump moments, 2 map, 3 heights, 4 distances
 SEA_DEPTH = -1.0  # NDC depth the sea pass writes: in front of the sky
 SKY_DEPTH = 1.0 - 1.2e-7  # just in front of the clear value 1.0 (24-bit depth)
 TONE_VIEWS = (None, "sun")  # through exposure and the tone map; other views are raw values
+# bilinear within the nearest mip level for the bands and the map: LEAN's bookkeeping holds under
+# any convex filter, and on llvmpipe trilinear costs ~14 ms of CPU a 720p frame more
 BAND_FILTER = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
 
 
@@ -65,7 +67,7 @@ class ModernRenderer:
         data = np.ascontiguousarray(np.flipud(env), np.float32)  # GL rows from the south
         self.env = ctx.texture((n, n), 3, data.tobytes(), dtype="f4")
         self.env.build_mipmaps()
-        self.env.filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
+        self.env.filter = BAND_FILTER
         self.env.repeat_x = self.env.repeat_y = False
         self.env_size = n
         self.env_uploads = 1  # counted so tests can prove moving the eye never re-uploads

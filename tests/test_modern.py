@@ -187,6 +187,8 @@ def test_debug_views_are_the_pipelines_own(_gl_context):
         rays = pixel_rays(s.camera)
         sea = rays[..., 2] < -0.01
         assert np.abs(f[sea] - fresnel(-rays[..., 2])[sea]).max() < 1.0 / 255
+        with pytest.raises(SeamirrorError, match="last_pass"):
+            s.frame(last_pass=2)
         s.set_pipeline("classic")
         with pytest.raises(SeamirrorError, match="sun"):
             s.frame(debug_view="sun")

@@ -16,6 +16,7 @@ import moderngl
 import numpy as np
 
 from ..constants import OPTICS
+from ..errors import SeamirrorError
 from ..scene import Camera
 from ..sea.gpu_grid import GridFrame, grid_frame
 from ..shading.glint import disc_solid_angle, lambda_of
@@ -138,7 +139,11 @@ class Pipeline:
         return self.renderer.draw(camera, self.grid(camera), self.shading, view=view,
                                   exposure=self.inputs.exposure, linear=linear)
 
-    def draw(self, camera: Camera, t: float, debug_view: str | None = None) -> np.ndarray:
+    def draw(self, camera: Camera, t: float, debug_view: str | None = None,
+             **options) -> np.ndarray:
+        if options:  # classic's last_pass, sky, merged have no meaning here
+            raise SeamirrorError(f"the modern pipeline takes no drawing options, not "
+                                 f"{', '.join(sorted(options))}")
         return self._draw(camera, t, debug_view, linear=False)
 
     def draw_linear(self, camera: Camera, t: float,

@@ -204,3 +204,31 @@ def test_a_calm_sea_far_from_the_origin_looks_the_same(_gl_context):
         with Session(scene(calm=True, cam=cam), _gl_context) as s:
             images.append(s.frame_linear())
     np.testing.assert_allclose(images[1], images[0], rtol=1e-3, atol=1e-4)
+
+
+@pytest.mark.parametrize("height", [1.5, 30.0, 1000.0, 10000.0])
+def test_the_horizon_has_no_gap_and_no_dark_line(_gl_context, height):
+    pixel = math.radians(30.0) / 180
+    dip = math.tan(math.radians(8.0))
+    sc = scene()
+    sc.sun.azimuth_deg = 180.0  # behind the camera: no glitter rows, only the sea and sky
+    fres, lum = [], []
+    with Session(sc, _gl_context) as s:
+        # several places and times, so the waves' own bands average out of the row means
+        for i, x in enumerate((0.0, 137.0, 291.0, 453.0)):
+            s.move_camera(eye=(x, 0.0, height), look_at=(x, 1000.0, height - 1000.0 * dip),
+                          fov_deg=30)
+            fres.append(s.frame_linear(2.3 * i, debug_view="fresnel")[..., 0])
+            lum.append(s.frame_linear(2.3 * i) @ np.array([0.2126, 0.7152, 0.0722]))
+        rays = pixel_rays(dataclasses.replace(s.camera, width=W, height=H))
+    elevation = np.arcsin(rays[..., 2])
+    # every pixel a pixel below the horizon is sea, every pixel a pixel above it sky
+    for f in fres:
+        assert np.all(f[elevation < -pixel] > 0)
+        assert np.all(f[elevation > pixel] == 0)
+    # no row under the horizon darker than both its neighbours (a dark seam or dotted line)
+    rows = np.where((elevation[:, W // 2] < -pixel) & (elevation[:, W // 2] > -12 * pixel))[0]
+    mean = np.mean(lum, axis=0)[rows].mean(axis=1)
+    # (the waves themselves leave a few per cent of row-to-row variation at a 1.5 m eye)
+    dips = (mean[1:-1] < 0.9 * mean[:-2]) & (mean[1:-1] < 0.9 * mean[2:])
+    assert not dips.any(), mean

@@ -209,7 +209,8 @@ def test_a_calm_sea_far_from_the_origin_looks_the_same(_gl_context):
 @pytest.mark.parametrize("height", [1.5, 30.0, 1000.0, 10000.0])
 def test_the_horizon_has_no_gap_and_no_dark_line(_gl_context, height):
     pixel = math.radians(30.0) / 180
-    dip = math.tan(math.radians(8.0))
+    # pitched so that the horizon runs through the centres of row 42: half sea, half sky
+    dip = (1.0 - 85.0 / H) * math.tan(math.radians(15.0))
     sc = scene()
     sc.sun.azimuth_deg = 180.0  # behind the camera: no glitter rows, only the sea and sky
     fres, lum = [], []
@@ -232,3 +233,7 @@ def test_the_horizon_has_no_gap_and_no_dark_line(_gl_context, height):
     # (the waves themselves leave a few per cent of row-to-row variation at a 1.5 m eye)
     dips = (mean[1:-1] < 0.9 * mean[:-2]) & (mean[1:-1] < 0.9 * mean[2:])
     assert not dips.any(), mean
+    # the row the horizon halves is half the sea below it and half the sky above it
+    above, at, below = np.mean(lum, axis=0)[41:44].mean(axis=1)
+    assert abs(np.degrees(elevation[42, W // 2])) < 1e-3
+    assert abs(at - 0.5 * (above + below)) < 0.15 * abs(above - below)

@@ -29,6 +29,7 @@ MAX_BANDS = 8  # twin of MAX_BANDS in modern_shade.glsl and modern_sea.vert
 MOMENT_UNIT = 6  # texture units: 1 bump moments, 2 map, 3 heights, 4 distances
 SEA_DEPTH = -1.0  # NDC depth the sea pass writes: in front of the sky
 SKY_DEPTH = 1.0 - 1.2e-7  # just in front of the clear value 1.0 (24-bit depth)
+HORIZON_ROWS = 1.5  # the horizon pass covers this many rows either side of the horizon
 TONE_VIEWS = (None, "sun")  # through exposure and the tone map; other views are raw values
 # bilinear within the nearest mip level for the bands and the map: LEAN's bookkeeping holds under
 # any convex filter, and on llvmpipe trilinear costs ~14 ms of CPU a 720p frame more
@@ -94,10 +95,10 @@ class ModernRenderer:
             screen = source("modern_screen.vert")
             if kind == "mesh":
                 vert, frag = source("modern_sea.vert"), source("modern_position.frag")
-            elif kind == "sea":
+            elif kind in ("sea", "horizon"):
                 vert, frag = screen, source("modern_sea.frag", {
                     "VIEW": view, "BANDS": len(self.bands), "MIRROR": int(self.mirror),
-                    "TONE": tone})
+                    "TONE": tone, "HORIZON": int(kind == "horizon")})
             else:
                 vert, frag = screen, source("modern_sky.frag", {"VIEW": view, "TONE": tone})
             prog = self.ctx.program(vertex_shader=vert, fragment_shader=frag)
@@ -239,6 +240,13 @@ class ModernRenderer:
         vao.render(moderngl.TRIANGLES, vertices=6)
         ctx.depth_mask = True
         ctx.disable(moderngl.DEPTH_TEST)
+        px = 2.0 / h  # NDC per row
+        if view is None and -1.0 - px < grid.horizon < 1.0 + px:
+            # the rows the horizon crosses: sea and sky by the part of each pixel they cover
+            prog, vao = self._program("horizon", v, tone)
+            rows = (grid.horizon - HORIZON_ROWS * px, grid.horizon + HORIZON_ROWS * px)
+            self._set(prog, {**common, **extra, "u_depth": 0.0, "u_rows": rows})
+            vao.render(moderngl.TRIANGLES, vertices=6)
         if linear:
             rgba = np.frombuffer(self.hdr.read(), np.float32).reshape(h, w, 4)
             return np.ascontiguousarray(np.flipud(rgba[..., :3]))

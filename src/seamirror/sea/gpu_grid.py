@@ -41,6 +41,7 @@ class GridFrame:
     extent: tuple[float, float, float, float]  # NDC x0, x1, y0, y1 of the grid
     tan_dip: float  # every ray dips at least this much below the horizon (tan)
     sea_top: float  # NDC y above which no sea can show (the sea pass stops there)
+    horizon: float  # NDC y of the horizon (one image row: the camera never rolls)
     empty: bool
 
 
@@ -64,7 +65,7 @@ def grid_frame(cam: Camera, reach_m: float, params: GridParams = GRID) -> GridFr
     sea_top = 1.0 if 2.0 * reach_m >= cam.eye[2] else min(
         1.0, y_horizon + params.above_px * 2.0 / cam.height)
     return GridFrame(f, r, u, (ty * cam.width / cam.height, ty), (-1.0 - m, 1.0 + m, y_bottom,
-                     y_top), math.tan(dip), sea_top, empty)
+                     y_top), math.tan(dip), sea_top, y_horizon, empty)
 
 
 def static_grid(cols: int, rows: int) -> np.ndarray:

@@ -8,8 +8,10 @@
 #define BANDS ${BANDS}
 #define MIRROR ${MIRROR}
 #define TONE ${TONE}
+#define HORIZON ${HORIZON}
 #include "modern_shade.glsl"
 #include "tonemap.glsl"
+#include "sky_radiance.glsl"
 
 in vec3 v_ray;
 
@@ -21,8 +23,18 @@ out vec4 frag;
 void main() {
     float t = texelFetch(u_distance, ivec2(gl_FragCoord.xy), 0).r;
     vec3 d = normalize(v_ray);
+#if HORIZON
+    // the rows at the horizon, drawn last: each pixel is the sea below the horizon and the sky
+    // above it, weighted by the part of the pixel each covers (a crest drawn there stays)
+    if (t > 0.0) discard;
+    float below = clamp(0.5 - asin(d.z) / u_pixel_angle, 0.0, 1.0);
+    vec3 down = normalize(vec3(d.xy, -max(0.5 * below * u_pixel_angle, 1.0e-6)));
+    vec3 up = normalize(vec3(d.xy, max(d.z, 0.0)));
+    vec3 rgb = mix(sky_radiance(up), shade_sea(down * (u_eye.z / -down.z)), below);
+#else
     if (t == 0.0 && d.z >= 0.0) discard;  // sky: the sky pass fills it
     vec3 rgb = shade_sea(d * (t > 0.0 ? t : u_eye.z / -d.z));
+#endif
 #if TONE
     rgb = tone_map(rgb, u_exposure);  // into an 8-bit target: the display value
 #endif

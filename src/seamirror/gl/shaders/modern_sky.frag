@@ -20,21 +20,18 @@ uniform float u_exposure;
 
 out vec4 frag;
 
+#include "sky_radiance.glsl"
+
 void main() {
     vec3 d = normalize(v_ray);
-    vec3 rgb = textureLod(u_env, polar_uv(d, u_k), 0.0).rgb;
 #if VIEW == VIEW_FINAL
-    if (u_sun.w > 0.0) {
-        float a = 2.0 * asin(min(0.5 * length(d - u_sun.xyz), 1.0));
-        float cover = clamp((u_sun.w - a) / u_pixel_angle + 0.5, 0.0, 1.0);
-        rgb = mix(rgb, u_sun_radiance, cover);
-    }
+    vec3 rgb = sky_radiance(d);
 #if TONE
     rgb = tone_map(rgb, u_exposure);
 #endif
     frag = vec4(rgb, 1.0);
 #elif VIEW == VIEW_ENV
-    frag = vec4(rgb, 1.0);
+    frag = vec4(textureLod(u_env, polar_uv(d, u_k), 0.0).rgb, 1.0);
 #else
     frag = vec4(0.0, 0.0, 0.0, 1.0);
 #endif

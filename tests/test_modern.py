@@ -187,6 +187,53 @@ def test_debug_views_are_the_pipelines_own(_gl_context):
         rays = pixel_rays(s.camera)
         sea = rays[..., 2] < -0.01
         assert np.abs(f[sea] - fresnel(-rays[..., 2])[sea]).max() < 1.0 / 255
+        with pytest.raises(SeamirrorError, match="last_pass"):
+            s.frame(last_pass=2)
         s.set_pipeline("classic")
         with pytest.raises(SeamirrorError, match="sun"):
             s.frame(debug_view="sun")
+
+
+def test_a_calm_sea_far_from_the_origin_looks_the_same(_gl_context):
+    # every pass works relative to the eye: 1000 km east the sky, the sea and the sun's
+    # image are where they are at the origin (float32 world coordinates would move the sun)
+    images = []
+    for x in (0.0, 1.0e6):
+        cam = Camera(eye=(x, -2.0 * x, 6.0), look_at=(x, 100.0 - 2.0 * x, 2.0), fov_deg=30,
+                     width=160, height=90)
+        with Session(scene(calm=True, cam=cam), _gl_context) as s:
+            images.append(s.frame_linear())
+    np.testing.assert_allclose(images[1], images[0], rtol=1e-3, atol=1e-4)
+
+
+@pytest.mark.parametrize("height", [1.5, 30.0, 1000.0, 10000.0])
+def test_the_horizon_has_no_gap_and_no_dark_line(_gl_context, height):
+    pixel = math.radians(30.0) / 180
+    # pitched so that the horizon runs through the centres of row 42: half sea, half sky
+    dip = (1.0 - 85.0 / H) * math.tan(math.radians(15.0))
+    sc = scene()
+    sc.sun.azimuth_deg = 180.0  # behind the camera: no glitter rows, only the sea and sky
+    fres, lum = [], []
+    with Session(sc, _gl_context) as s:
+        # several places and times, so the waves' own bands average out of the row means
+        for i, x in enumerate((0.0, 137.0, 291.0, 453.0)):
+            s.move_camera(eye=(x, 0.0, height), look_at=(x, 1000.0, height - 1000.0 * dip),
+                          fov_deg=30)
+            fres.append(s.frame_linear(2.3 * i, debug_view="fresnel")[..., 0])
+            lum.append(s.frame_linear(2.3 * i) @ np.array([0.2126, 0.7152, 0.0722]))
+        rays = pixel_rays(dataclasses.replace(s.camera, width=W, height=H))
+    elevation = np.arcsin(rays[..., 2])
+    # every pixel a pixel below the horizon is sea, every pixel a pixel above it sky
+    for f in fres:
+        assert np.all(f[elevation < -pixel] > 0)
+        assert np.all(f[elevation > pixel] == 0)
+    # no row under the horizon darker than both its neighbours (a dark seam or dotted line)
+    rows = np.where((elevation[:, W // 2] < -pixel) & (elevation[:, W // 2] > -12 * pixel))[0]
+    mean = np.mean(lum, axis=0)[rows].mean(axis=1)
+    # (the waves themselves leave a few per cent of row-to-row variation at a 1.5 m eye)
+    dips = (mean[1:-1] < 0.9 * mean[:-2]) & (mean[1:-1] < 0.9 * mean[2:])
+    assert not dips.any(), mean
+    # the row the horizon halves is half the sea below it and half the sky above it
+    above, at, below = np.mean(lum, axis=0)[41:44].mean(axis=1)
+    assert abs(np.degrees(elevation[42, W // 2])) < 1e-3
+    assert abs(at - 0.5 * (above + below)) < 0.15 * abs(above - below)

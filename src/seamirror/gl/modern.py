@@ -29,7 +29,10 @@ MAX_BANDS = 8  # twin of MAX_BANDS in modern_shade.glsl and modern_sea.vert
 MOMENT_UNIT = 6  # texture units: 1 bump moments, 2 map, 3 heights, 4 distances
 SEA_DEPTH = -1.0  # NDC depth the sea pass writes: in front of the sky
 SKY_DEPTH = 1.0 - 1.2e-7  # just in front of the clear value 1.0 (24-bit depth)
+HORIZON_ROWS = 1.5  # the horizon pass covers this many rows either side of the horizon
 TONE_VIEWS = (None, "sun")  # through exposure and the tone map; other views are raw values
+# bilinear within the nearest mip level for the bands and the map: LEAN's bookkeeping holds under
+# any convex filter, and on llvmpipe trilinear costs ~14 ms of CPU a 720p frame more
 BAND_FILTER = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
 
 
@@ -65,7 +68,7 @@ class ModernRenderer:
         data = np.ascontiguousarray(np.flipud(env), np.float32)  # GL rows from the south
         self.env = ctx.texture((n, n), 3, data.tobytes(), dtype="f4")
         self.env.build_mipmaps()
-        self.env.filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
+        self.env.filter = BAND_FILTER
         self.env.repeat_x = self.env.repeat_y = False
         self.env_size = n
         self.env_uploads = 1  # counted so tests can prove moving the eye never re-uploads
@@ -79,6 +82,8 @@ class ModernRenderer:
         self.moments: list[moderngl.Texture] = []
         self.bands: list[tuple[float, float]] = []
         self.scales: list[tuple[float, float]] = []
+        self.tiles: list[float] = []
+        self.bump_tile = 0.0
         self.bump_band = self.bump_scale = (0.0, 0.0)
         self.band_uploads = 0
 
@@ -90,10 +95,10 @@ class ModernRenderer:
             screen = source("modern_screen.vert")
             if kind == "mesh":
                 vert, frag = source("modern_sea.vert"), source("modern_position.frag")
-            elif kind == "sea":
+            elif kind in ("sea", "horizon"):
                 vert, frag = screen, source("modern_sea.frag", {
                     "VIEW": view, "BANDS": len(self.bands), "MIRROR": int(self.mirror),
-                    "TONE": tone})
+                    "TONE": tone, "HORIZON": int(kind == "horizon")})
             else:
                 vert, frag = screen, source("modern_sky.frag", {"VIEW": view, "TONE": tone})
             prog = self.ctx.program(vertex_shader=vert, fragment_shader=frag)
@@ -144,9 +149,11 @@ class ModernRenderer:
             tex.filter = BAND_FILTER
             tex.repeat_x = tex.repeat_y = True
         self.bands = [(1.0 / t, n / t) for t, _, _ in bands]
+        self.tiles = [t for t, _, _ in bands]
         self.scales = [(su, sc) for _, su, sc in bands]
         tile, su, sc = bump_band
         self.bump_band = (1.0 / tile, bump[0].shape[0] / tile) if tile else (0.0, 0.0)
+        self.bump_tile = tile
         self.bump_scale = (su, sc)
         self.band_uploads += 1
 
@@ -162,7 +169,9 @@ class ModernRenderer:
             if name not in prog:  # the linker drops what a program does not use
                 continue
             u = prog[name]
-            if name == "u_moments":  # band i on texture unit MOMENT_UNIT + i
+            if name == "u_origin":
+                u.write(_pairs(value, u.array_length))
+            elif name == "u_moments":  # band i on texture unit MOMENT_UNIT + i
                 u.write(np.arange(MOMENT_UNIT, MOMENT_UNIT + u.array_length,
                                   dtype=np.int32).tobytes())
             elif name in ("u_band", "u_scale"):
@@ -178,16 +187,24 @@ class ModernRenderer:
         float32 frame before exposure and tone mapping. ``shading`` holds the sea's uniforms
         (sun, water, wind, variances)."""
         ctx = self.ctx
-        vp = view_projection(cam)
-        inv_vp = np.linalg.inv(vp)
+        eye = np.asarray(cam.eye, np.float64)
+        to_eye = np.identity(4)
+        to_eye[:3, 3] = eye  # points relative to the eye -> world, in float64
+        # every pass works relative to the eye, so kilometres from the origin keep precision
+        vp_eye = view_projection(cam) @ to_eye
+        inv_vp = np.linalg.inv(vp_eye)
         w, h = self.size
         common = {**shading, "u_eye": tuple(float(c) for c in cam.eye), "u_k": self.k,
                   "u_env_size": float(self.env_size), "u_moments": None, "u_bump_moments": 1,
                   "u_env": 2, "u_geometry": 3, "u_distance": 4,
                   "u_bands": len(self.bands), "u_band": None, "u_scale": None,
                   "u_bump": self.bump_band, "u_bump_scale": self.bump_scale,
+                  "u_origin": [tuple(np.mod(eye[:2], t)) for t in self.tiles],
+                  "u_bump_origin": tuple(float(c) for c in np.mod(eye[:2], self.bump_tile))
+                  if self.bump_tile else (0.0, 0.0),
                   "u_pixel_angle": float(np.radians(cam.fov_deg) / h),
-                  "u_mvp": vp.T.copy(), "u_inv_vp": inv_vp.T.copy(), "u_rows": (-1.0, 1.0)}
+                  "u_vp_eye": vp_eye.T.copy(), "u_inv_vp": inv_vp.T.copy(),
+                  "u_rows": (-1.0, 1.0)}
         ctx.viewport = (0, 0, w, h)
         ctx.disable(moderngl.BLEND)
         ctx.enable(moderngl.DEPTH_TEST)
@@ -223,6 +240,13 @@ class ModernRenderer:
         vao.render(moderngl.TRIANGLES, vertices=6)
         ctx.depth_mask = True
         ctx.disable(moderngl.DEPTH_TEST)
+        px = 2.0 / h  # NDC per row
+        if view is None and -1.0 - px < grid.horizon < 1.0 + px:
+            # the rows the horizon crosses: sea and sky by the part of each pixel they cover
+            prog, vao = self._program("horizon", v, tone)
+            rows = (grid.horizon - HORIZON_ROWS * px, grid.horizon + HORIZON_ROWS * px)
+            self._set(prog, {**common, **extra, "u_depth": 0.0, "u_rows": rows})
+            vao.render(moderngl.TRIANGLES, vertices=6)
         if linear:
             rgba = np.frombuffer(self.hdr.read(), np.float32).reshape(h, w, 4)
             return np.ascontiguousarray(np.flipud(rgba[..., :3]))

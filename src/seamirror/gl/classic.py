@@ -170,8 +170,10 @@ class ClassicRenderer:
     def draw(self, frame: SeaFrame | None, mvp: np.ndarray, eye, *, merged: bool = True,
              water: tuple[float, float, float] = (0.0, 0.0, 0.0),
              last_pass: int | None = None, sky: bool = True,
-             debug_view: str | None = None, sun_disc=None) -> np.ndarray:
-        """Render and read back (H, W, 4) uint8, row 0 at the top.
+             debug_view: str | None = None, sun_disc=None,
+             readback: bool = True) -> np.ndarray | None:
+        """Render and read back (H, W, 4) uint8, row 0 at the top (``readback=False``: leave
+        the image in the framebuffer, return None; the viewer blits it to its window).
 
         ``last_pass`` stops after that pass (for the seed's image sequence; 0 draws the
         per-vertex Fresnel alone); ``debug_view`` replaces the passes by one linear quantity.
@@ -199,6 +201,8 @@ class ClassicRenderer:
         ctx.depth_mask, ctx.depth_func = True, "<"
         if self.resolved is not None:
             ctx.copy_framebuffer(self.resolved, self.fbo)
+        if not readback:
+            return None
         data = (self.resolved or self.fbo).read(components=4)
         w, h = self.size
         return np.flipud(np.frombuffer(data, dtype=np.uint8).reshape(h, w, 4))

@@ -47,8 +47,9 @@ class Pipeline(Protocol):
     # Optional: ``prepare(inputs) -> object`` (a staticmethod, CPU only, thread-safe) does the
     # slow non-GL half of construction, and ``__init__(ctx, inputs, prepared=that)`` skips it;
     # the viewer uses this to rebuild on a worker thread while the window keeps drawing.
-    # Optional: ``framebuffer``, the single-sample RGBA8 framebuffer holding the display image
-    # ``draw`` just read back; the viewer blits it to the window instead of re-uploading it.
+    # Optional, together: ``framebuffer``, the single-sample RGBA8 framebuffer holding the
+    # display image of the last ``draw``, and ``draw(..., readback=False)``, which leaves it
+    # there and returns None; the viewer then blits it to its window (no readback, no upload).
 
     def draw(self, camera: Camera, t: float, debug_view: str | None = None,
              **options) -> np.ndarray:

@@ -71,11 +71,12 @@ class Pipeline:
 
     def draw(self, camera: Camera, t: float, debug_view: str | None = None, *,
              last_pass: int | None = None, sky: bool = True,
-             merged: bool | None = None) -> np.ndarray:
+             merged: bool | None = None, readback: bool = True) -> np.ndarray | None:
         merged = self.inputs.scene.render.merged if merged is None else merged
         return self.renderer.draw(self.sea(camera, t), view_projection(camera), camera.eye,
                                   merged=merged, water=self.water, sun_disc=self.sun_disc,
-                                  last_pass=last_pass, sky=sky, debug_view=debug_view)
+                                  last_pass=last_pass, sky=sky, debug_view=debug_view,
+                                  readback=readback)
 
     @property
     def framebuffer(self) -> moderngl.Framebuffer:

@@ -1,9 +1,9 @@
 """The interactive window: a moderngl-window GLFW window whose context also runs the session.
 
-Each frame the session's pipeline draws into its own framebuffer and reads the pixels back (the
-same work ``bench`` times); that framebuffer is blitted to the window (or, for a pipeline that
-does not expose one, the bytes go to a texture shown one texel per pixel), then the heads-up
-line on top. Sun, wind and pipeline changes are prepared on a worker thread
+Each frame the session's pipeline draws into its own framebuffer, which is blitted to the window
+without a readback (a pipeline that does not expose its framebuffer is read back as ``bench``
+times it, and its bytes go to a texture shown one texel per pixel), then the heads-up line on
+top. Sun, wind and pipeline changes are prepared on a worker thread
 (``rebuild.Rebuilder``) and swapped in when ready; until then the old sky keeps drawing.
 """
 
@@ -77,7 +77,7 @@ class Viewer:
         self.screenshots: list[dict] = []
         self.player = ScriptPlayer(script) if script is not None else None
         self.frame_ms: list[float] = []  # whole window frames
-        self.render_ms: list[float] = []  # the session's frame() alone: what bench times
+        self.render_ms: list[float] = []  # the session's frame() call alone
         self.message, self._message_until = "", 0.0
         w, h = scene.camera.width, scene.camera.height
         self.size = (w, h)
@@ -259,17 +259,24 @@ class Viewer:
         self.blit["u_image"] = 0
         self.quad.render(moderngl.TRIANGLE_STRIP, vertices=4)
 
-    def _show(self, frame: np.ndarray) -> None:
+    def _blit_source(self):
+        """The pipeline's own framebuffer when it can go to the window as it is, else None."""
+        source = getattr(self.session.pipeline, "framebuffer", None)
+        ok = source is not None and source.size == self.size == tuple(self.window.buffer_size)
+        return source if ok else None
+
+    def _show(self, frame: np.ndarray | None) -> None:
         import moderngl
 
         self.window.fbo.use()
         fbw, fbh = self.window.buffer_size
         self.ctx.viewport = (0, 0, fbw, fbh)
         self.ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        source = getattr(self.session.pipeline, "framebuffer", None)
-        if source is not None and source.size == self.size == (fbw, fbh):
-            # the bytes just read back are still in the pipeline's framebuffer: one blit shows
-            # them (on llvmpipe ~10 ms a 1280x720 frame cheaper than an upload and a quad)
+        source = self._blit_source()
+        if source is not None:
+            # the image is still in the pipeline's framebuffer (drawn without a readback): one
+            # blit shows it (on llvmpipe ~10 ms a 1280x720 frame cheaper than reading it back,
+            # uploading it and drawing a quad)
             self.ctx.copy_framebuffer(self.window.fbo, source)
             return
         self.ctx.clear(0.0, 0.0, 0.0, 1.0)
@@ -340,7 +347,9 @@ class Viewer:
                     self.session.move_camera(eye=cam.eye, look_at=cam.look_at,
                                              fov_deg=cam.fov_deg)
                 t0 = time.perf_counter()
-                frame = self.session.frame(self.t, debug_view=self.debug_view)
+                blit = self._blit_source() is not None
+                frame = self.session.frame(self.t, debug_view=self.debug_view,
+                                           **({"readback": False} if blit else {}))
                 self.render_ms.append((time.perf_counter() - t0) * 1e3)
                 self._show(frame)
                 if self._shot_wanted:

@@ -19,8 +19,8 @@ import numpy as np
 from ..errors import SeamirrorError
 from ..scene import PIPELINES, Scene
 from .flycam import FLY, FlyCamera
-from .hud import hud_line, text_image
-from .keymap import STEPS, keymap_text
+from .hud import hud_line, table_image, text_image
+from .keymap import KEYMAP, STEPS
 from .rebuild import Rebuilder
 from .script import SETTLE_LIMIT_S, Event, ScriptPlayer, key_code
 
@@ -88,7 +88,7 @@ class Viewer:
         self.hud_tex = None
         self._hud_text = None
         self._hud_at = -1.0
-        self.help_tex = self._texture(text_image(keymap_text(), 16))
+        self.help_tex = self._texture(table_image(KEYMAP, 16))
         self._wire_events()
 
     # -- input -----------------------------------------------------------------------------

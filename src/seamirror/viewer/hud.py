@@ -34,6 +34,24 @@ def text_image(text: str, size: int = HUD_FONT_PX) -> np.ndarray:
     return np.asarray(img, np.uint8)
 
 
+def table_image(rows: tuple[tuple[str, str], ...], size: int = HUD_FONT_PX) -> np.ndarray:
+    """Two columns (a proportional font does not line up with spaces), on a translucent box."""
+    from PIL import Image, ImageDraw
+
+    font = _font(size)
+    gap, line = 2 * size, size + 5
+    left = max(font.getlength(k) for k, _ in rows)
+    width = left + gap + max(font.getlength(v) for _, v in rows)
+    img = Image.new("RGBA", (int(width) + 2 * PAD_PX, line * len(rows) + 2 * PAD_PX),
+                    BACKGROUND)
+    draw = ImageDraw.Draw(img)
+    for i, (key, what) in enumerate(rows):
+        y = PAD_PX + i * line
+        draw.text((PAD_PX, y), key, font=font, fill=INK)
+        draw.text((PAD_PX + left + gap, y), what, font=font, fill=INK)
+    return np.asarray(img, np.uint8)
+
+
 def hud_line(fps: float, ms: float, pipeline: str, debug_view: str | None, sun_az: float,
              sun_el: float, wind: float, eye_z: float, paused: bool, busy: bool) -> str:
     view = f" / {debug_view}" if debug_view else ""

@@ -36,7 +36,3 @@ KEYMAP: tuple[tuple[str, str], ...] = (
     ("Esc", "quit"),
 )
 
-
-def keymap_text() -> str:
-    width = max(len(k) for k, _ in KEYMAP)
-    return "\n".join(f"{k:<{width}}  {what}" for k, what in KEYMAP)

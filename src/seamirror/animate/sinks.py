@@ -21,6 +21,9 @@ import numpy as np
 from ..errors import SeamirrorError
 
 QUEUE_DEPTH = 4  # frames in flight between the renderer and the writer thread
+# ffmpeg runs at this niceness: on a CPU rasteriser the encoder then takes the cycles rendering
+# leaves idle (the sea's NumPy work, readback waits) instead of slowing every frame down
+ENCODER_NICENESS = 10
 VIDEO_SUFFIXES = (".mp4", ".webm", ".gif")
 
 
@@ -215,6 +218,7 @@ class VideoSink(Sink):
             pix_fmt_out=fmt.pix_fmt, quality=None, macro_block_size=1,
             ffmpeg_log_level="error", output_params=list(fmt.params))
         self._gen.send(None)
+        _lower_priority_of_children()
 
     def write(self, index: int, frame: np.ndarray) -> None:
         self._gen.send(np.ascontiguousarray(frame if self.format.rgba else frame[..., :3]))
@@ -281,6 +285,17 @@ class FolderSink(Sink):
     def _discard(self) -> None:
         if self._tmp is not None and self._tmp.exists():
             shutil.rmtree(self._tmp)
+
+
+def _lower_priority_of_children() -> None:
+    """Renice the processes this thread started (the ffmpeg that write_frames spawned)."""
+    try:
+        tid = threading.get_native_id()
+        pids = Path(f"/proc/self/task/{tid}/children").read_text().split()
+        for pid in pids:
+            os.setpriority(os.PRIO_PROCESS, int(pid), ENCODER_NICENESS)
+    except (OSError, AttributeError, ValueError):
+        pass  # not Linux, or not allowed: the encoder keeps normal priority
 
 
 def _publish(path: Path, mode: int) -> None:

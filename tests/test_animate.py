@@ -25,7 +25,8 @@ from seamirror.session import Session
 
 SIZE = "64x36"
 # a small sky map keeps each session's start cheap; everything else is the default scene
-SCENE = "[sky]\nmap_size = 256\n"
+# an 8-bit pipeline: its folder output is a PNG sequence (an HDR pipeline writes EXR frames)
+SCENE = "[sky]\nmap_size = 256\n[render]\npipeline = \"classic\"\n"
 
 
 @pytest.fixture

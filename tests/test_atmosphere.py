@@ -221,6 +221,7 @@ def test_the_low_sun_is_drawn_orange_red(ctx):
     scene = Scene(camera=cam, sea=Sea(calm=True))
     scene.sun.azimuth_deg, scene.sun.elevation_deg = 0.0, 2.0
     scene.sky.map_size = 256
+    scene.render.pipeline = "classic"  # its disc keeps the hue through the tone curve
     with Session(scene, ctx) as s:
         centre = s.frame()[46:50, 46:50, :3].reshape(-1, 3).mean(axis=0)
     r, g, b = centre

@@ -18,7 +18,8 @@ W, H = 192, 108
 
 def scene(calm=False, **render):
     cam = Camera(eye=(0.0, 0.0, 5.0), look_at=(0.0, 100.0, -6.0), fov_deg=50, width=W, height=H)
-    return Scene(camera=cam, sea=Sea(calm=calm), render=RenderSettings(**render))
+    return Scene(camera=cam, sea=Sea(calm=calm),
+                 render=RenderSettings(**{"pipeline": "classic", **render}))
 
 
 @pytest.fixture
@@ -73,7 +74,7 @@ def test_sky_view_puts_the_sun_where_the_camera_sees_it(ctx, tmp_path):
     sky = tmp_path / "east.exr"
     # the disc is in this map's texels: loading takes it out, the sky pass draws it
     write_exr(sky, sky_map(90.0, 8.0, size=512).radiance)
-    sc = Scene(camera=cam, sea=Sea(calm=True))
+    sc = Scene(camera=cam, sea=Sea(calm=True), render=RenderSettings(pipeline="classic"))
     sc.sun.azimuth_deg, sc.sun.elevation_deg = 90.0, 8.0
     looked_up = Session(dataclasses.replace(sc, sky=dataclasses.replace(sc.sky,
                                                                         env_path=str(sky))), ctx)
@@ -96,7 +97,7 @@ def test_sky_view_puts_the_sun_where_the_camera_sees_it(ctx, tmp_path):
 def test_the_sun_disc_has_its_angular_size(ctx):
     cam = Camera(eye=(0, 0, 5.0), look_at=(0.0, 100.0, 5.0 + 100 * np.tan(np.radians(30))),
                  fov_deg=4.0, width=W, height=H)  # 4 degrees over 108 rows
-    sc = Scene(camera=cam, sea=Sea(calm=True))
+    sc = Scene(camera=cam, sea=Sea(calm=True), render=RenderSettings(pipeline="classic"))
     sc.sun.azimuth_deg, sc.sun.elevation_deg = 0.0, 30.0
     s = Session(sc, ctx)
     try:
@@ -188,7 +189,8 @@ def test_the_first_frame_of_a_session_is_like_any_other(wavy):
 @pytest.mark.parametrize("fov", [50.0, 110.0])
 def test_waves_never_open_gaps_at_the_screen_edges(ctx, fov):
     cam = Camera(eye=(0.0, 0.0, 5.0), look_at=(0.0, 100.0, -6.0), fov_deg=fov, width=W, height=H)
-    s = Session(Scene(camera=cam, sea=Sea(wind_speed=10.0)), ctx)
+    s = Session(Scene(camera=cam, sea=Sea(wind_speed=10.0),
+                      render=RenderSettings(pipeline="classic")), ctx)
     try:
         below = pixel_rays(cam)[..., 2] < -0.05
         for t in (0.0, 2.5, 5.0, 7.5):
@@ -199,7 +201,8 @@ def test_waves_never_open_gaps_at_the_screen_edges(ctx, fov):
 
 def test_multisampling_smooths_edges_without_changing_the_picture(ctx):
     plain = Session(scene(), ctx)
-    aa = Session(dataclasses.replace(scene(), render=RenderSettings(samples=4)), ctx)
+    aa = Session(dataclasses.replace(scene(), render=RenderSettings(pipeline="classic",
+                                                                         samples=4)), ctx)
     try:
         a, b = plain.frame(0.5).astype(int), aa.frame(0.5).astype(int)
         aa.set_render(merged=False)

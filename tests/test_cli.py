@@ -63,7 +63,8 @@ def test_render_is_deterministic(tmp_path, capsys):
 def test_debug_views_are_linear(tmp_path, capsys):
     for view in ("fresnel", "env", "etex", "normal", "bump"):
         out = tmp_path / f"{view}.png"
-        assert run(capsys, "render", "-o", str(out), *SMALL, "--debug-view", view)[0] == 0
+        assert run(capsys, "render", "-o", str(out), *SMALL, "--pipeline", "classic",
+                   "--debug-view", view)[0] == 0
     fres = np.asarray(Image.open(tmp_path / "fresnel.png")).astype(int)
     assert np.all(fres[..., 0] == fres[..., 1])  # grey
     assert fres[:5].max() == 0  # sky rows: 0
@@ -74,7 +75,8 @@ def test_scene_file_and_sun_from_date(tmp_path, capsys):
     scene = tmp_path / "s.toml"
     scene.write_text('[camera]\nfov_deg = 35.0\n[sea]\ncalm = true\n')
     out = tmp_path / "s.png"
-    code, _, err = run(capsys, "render", "-o", str(out), *SMALL, "--scene", str(scene),
+    code, _, err = run(capsys, "render", "-o", str(out), *SMALL, "--pipeline", "classic",
+                       "--scene", str(scene),
                        "--time", "2026-06-21T18:00:00Z", "--lat", "51.48", "--lon", "0")
     assert code == 0, err
     assert out.exists()
@@ -171,7 +173,8 @@ def test_a_user_polar_map_renders(tmp_path, capsys):
     env = tmp_path / "env.png"
     Image.fromarray(rgb.astype(np.uint8)).save(env)
     out = tmp_path / "o.png"
-    assert run(capsys, "render", "-o", str(out), *SMALL, "--env", str(env))[0] == 0
+    assert run(capsys, "render", "-o", str(out), *SMALL, "--pipeline", "classic", "--env",
+               str(env))[0] == 0
     sky = np.asarray(Image.open(out))[0]
     np.testing.assert_allclose(sky.mean(axis=0), [180, 180, 200], atol=3)  # used as stored
 
@@ -194,13 +197,15 @@ def test_render_accepts_what_envmap_writes(tmp_path, capsys, suffix):
     assert run(capsys, "envmap", "-o", str(env), "--size", "128", "--sun-elevation", "35",
                "--sun-azimuth", "0", "--exposure", "14")[0] == 0  # one fixed EV100 for both
     out = tmp_path / "o.png"
-    code, _, err = run(capsys, "render", "-o", str(out), *SMALL, "--env", str(env),
+    code, _, err = run(capsys, "render", "-o", str(out), *SMALL, "--pipeline", "classic",
+                       "--env", str(env),
                        "--exposure", "14")
     assert code == 0, err
     scene = tmp_path / "s.toml"
     scene.write_text("[sky]\nmap_size = 128\n")
     default = tmp_path / "d.png"
-    assert run(capsys, "render", "-o", str(default), *SMALL, "--sun-elevation", "35",
+    assert run(capsys, "render", "-o", str(default), *SMALL, "--pipeline", "classic",
+               "--sun-elevation", "35",
                "--sun-azimuth", "0", "--scene", str(scene), "--exposure", "14")[0] == 0
     a = np.asarray(Image.open(out)).astype(int)
     b = np.asarray(Image.open(default)).astype(int)

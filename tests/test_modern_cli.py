@@ -78,3 +78,21 @@ def test_modern_render_is_deterministic(tmp_path, capsys):
     for out in (a, b):
         assert run(capsys, "render", "-o", str(out), *SMALL, "--time", "1.25")[0] == 0
     assert a.read_bytes() == b.read_bytes()
+
+
+def test_modern_is_the_default_and_passes_stay_classic(tmp_path, capsys):
+    default, modern, classic = (tmp_path / f"{n}.png" for n in ("d", "m", "c"))
+    size = ["--size", "96x54", "--grid", "48x32"]
+    assert run(capsys, "render", "-o", str(default), *size)[0] == 0
+    assert run(capsys, "render", "-o", str(modern), *size, "--pipeline", "modern")[0] == 0
+    assert run(capsys, "render", "-o", str(classic), *size, "--pipeline", "classic")[0] == 0
+    assert default.read_bytes() == modern.read_bytes() != classic.read_bytes()
+    # the seed's image sequence is the classic pipeline's own: its last image is classic's
+    assert run(capsys, "passes", "-o", str(tmp_path / "p"), *size)[0] == 0
+    from PIL import Image
+
+    final = np.asarray(Image.open(tmp_path / "p" / "8_final.png"))
+    assert np.array_equal(final, np.asarray(Image.open(classic))[..., :3])
+    code, _, err = run(capsys, "passes", "-o", str(tmp_path / "q"), *size, "--pipeline",
+                       "modern")
+    assert code == 2 and "classic" in err and not (tmp_path / "q").exists()

@@ -156,6 +156,7 @@ def test_the_classic_sky_shows_the_moons_phase(ctx, when):
     scene.camera = Camera(eye=(0, 0, 5.0), look_at=tuple(np.array([0, 0, 5.0]) + 100 * d),
                           fov_deg=160 / px_per_deg, width=160, height=160)
     scene.sky.map_size = 256
+    scene.render.pipeline = "classic"
     with Session(scene, ctx) as s:
         f = s.frame()[..., :3]
     lit = f.min(axis=-1) >= 200  # the disc in the tone curve's shoulder, the sky far below

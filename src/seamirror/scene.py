@@ -174,7 +174,7 @@ class Sea:
 
 @dataclass
 class RenderSettings:
-    pipeline: str = "classic"
+    pipeline: str = "modern"  # per-pixel HDR; "classic" is the seed's multipass form
     debug_view: str | None = None  # one of DEBUG_VIEWS, or None for the final image
     time: float = 0.0  # seconds of wave animation
     merged: bool = True  # classic: passes 3 and 4 as one (DST_ALPHA, SRC_ALPHA) pass

@@ -64,6 +64,11 @@ def run(ns: argparse.Namespace) -> int:
     if scene.render.debug_view:
         raise SeamirrorError(
             f"passes shows the real passes, not --debug-view {scene.render.debug_view!r}")
+    if ns.pipeline not in (None, "classic"):
+        raise SeamirrorError(f"passes shows the classic pipeline's passes; the {ns.pipeline} "
+                             "pipeline has none (use render)")
+    # the seed's image sequence is the classic pipeline's, whatever the default pipeline is
+    scene.render.pipeline = "classic"
     session = Session(scene)
     images = []
     try:

@@ -38,7 +38,9 @@ def add_scene_options(p: argparse.ArgumentParser) -> None:
                    "[sun], [sky], [sea], [render]); the options below override it")
     p.add_argument("--size", type=a.size, metavar="WxH",
                    help=f"image size (default {d.camera.width}x{d.camera.height})")
-    p.add_argument("--pipeline", choices=PIPELINES, help="rendering pipeline (default classic)")
+    p.add_argument("--pipeline", choices=PIPELINES,
+                   help="rendering pipeline (default modern; classic is the seed's multipass "
+                   "form, reference the slow ground truth, phong and spheremap the baselines)")
     p.add_argument("--eye", type=a.vec3, metavar="X,Y,Z",
                    help="eye position in metres, Z up (default "
                    f"{','.join(map(str, d.camera.eye))})")

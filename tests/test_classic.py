@@ -10,8 +10,8 @@ import pytest
 from seamirror import Camera, RenderSettings, Scene, Sea, Session
 from seamirror.camera import pixel_rays, view_projection
 from seamirror.envmap.mapping import direction, polar_uv
+from seamirror.testing.vertex_stage import reflect
 from seamirror.vertex.fresnel import fresnel
-from seamirror.vertex.stage import reflect
 
 W, H = 192, 108
 
@@ -71,14 +71,15 @@ def test_sky_view_puts_the_sun_where_the_camera_sees_it(ctx, tmp_path):
     cam = Camera(eye=(0, 0, 5.0), look_at=(100.0, 0.0, 5.0 + 100 * np.tan(np.radians(8))),
                  fov_deg=40, width=W, height=H)
     sky = tmp_path / "east.exr"
-    write_exr(sky, sky_map(90.0, 8.0, size=512).radiance)  # the disc is in this map's texels
+    # the disc is in this map's texels: loading takes it out, the sky pass draws it
+    write_exr(sky, sky_map(90.0, 8.0, size=512).radiance)
     sc = Scene(camera=cam, sea=Sea(calm=True))
     sc.sun.azimuth_deg, sc.sun.elevation_deg = 90.0, 8.0
     looked_up = Session(dataclasses.replace(sc, sky=dataclasses.replace(sc.sky,
                                                                         env_path=str(sky))), ctx)
     built_in = Session(sc, ctx)  # draws the disc analytically instead
     try:
-        views = [looked_up.frame(debug_view="env"), built_in.frame()]
+        views = [looked_up.frame(), built_in.frame()]
     finally:
         looked_up.close()
         built_in.close()
@@ -99,7 +100,9 @@ def test_the_sun_disc_has_its_angular_size(ctx):
     sc.sun.azimuth_deg, sc.sun.elevation_deg = 0.0, 30.0
     s = Session(sc, ctx)
     try:
-        white = (s.frame()[..., :3].min(axis=-1) >= 250).sum()
+        # the disc shows its transmitted colour in the filmic shoulder (~ 245, 241, 232 at 30
+        # degrees), the sky around it ~ 158
+        white = (s.frame()[..., :3].min(axis=-1) >= 225).sum()
     finally:
         s.close()
     px = H / 4.0  # pixels per degree
@@ -108,7 +111,7 @@ def test_the_sun_disc_has_its_angular_size(ctx):
 
 
 def test_pass_sequence_follows_the_blend_algebra(wavy):
-    wavy.scene.render.merged = False
+    wavy.set_render(merged=False)
     f0, f1, f2, f3, f4 = (wavy.frame(last_pass=p, sky=False).astype(int) for p in range(5))
     sea = f1[..., 3] > 0
     assert sea.mean() > 0.3
@@ -124,15 +127,15 @@ def test_pass_sequence_follows_the_blend_algebra(wavy):
 
 
 def test_merged_equals_unmerged_within_quantisation(wavy):
-    wavy.scene.render.merged = False
+    wavy.set_render(merged=False)
     unmerged = wavy.frame().astype(int)
-    wavy.scene.render.merged = True
+    wavy.set_render(merged=True)
     merged = wavy.frame().astype(int)
     assert np.abs(merged[..., :3] - unmerged[..., :3]).max() <= 2
 
 
 def test_a_calm_sea_cancels_the_emboss(calm):
-    calm.scene.render.merged = False
+    calm.set_render(merged=False)
     f0 = calm.frame(last_pass=0, sky=False).astype(int)
     f2 = calm.frame(last_pass=2, sky=False).astype(int)
     assert np.abs(f2 - f0).max() <= 1
@@ -171,7 +174,8 @@ def test_time_animates_the_sea(wavy):
 def test_session_refuses_a_new_image_size(wavy):
     with pytest.raises(ValueError):
         wavy.move_camera(width=64)
-    assert dataclasses.is_dataclass(wavy.camera)
+    assert (wavy.camera.width, wavy.camera.height) == (wavy.scene.camera.width,
+                                                        wavy.scene.camera.height)
 
 
 def test_the_first_frame_of_a_session_is_like_any_other(wavy):
@@ -198,7 +202,7 @@ def test_multisampling_smooths_edges_without_changing_the_picture(ctx):
     aa = Session(dataclasses.replace(scene(), render=RenderSettings(samples=4)), ctx)
     try:
         a, b = plain.frame(0.5).astype(int), aa.frame(0.5).astype(int)
-        aa.scene.render.merged = False
+        aa.set_render(merged=False)
         c = aa.frame(0.5).astype(int)
     finally:
         plain.close()

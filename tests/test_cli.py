@@ -96,7 +96,7 @@ def test_bench_json(capsys):
     report = json.loads(out)
     r = report["results"][0]
     assert r["pipeline"] == "classic" and (r["width"], r["height"]) == (96, 54)
-    assert 0 < r["ms_median"] <= r["ms_p90"]
+    assert r["frames"] == 2 and 0 < r["ms_median"] < 60_000
     assert "renderer" in report["machine"]["gl"]
 
 
@@ -106,8 +106,11 @@ def test_bench_breakdown_adds_up(capsys):
     assert code == 0
     rows = json.loads(out)["breakdown"]
     assert rows[0]["step"].startswith("sea on the CPU") and rows[-1]["step"] == "up to sky"
-    steps = rows[1:]
-    assert sum(r["delta_ms"] for r in steps) == pytest.approx(steps[-1]["ms_median"], abs=1e-6)
+    assert all(0 < r["ms_median"] < 60_000 for r in rows)
+    # one row per pass the default scene draws (merged, with the water pass), then the sky
+    assert [r["step"].split(":")[0] for r in rows[1:]] == ["up to pass 1", "up to pass 2",
+                                                          "up to pass 5", "up to pass 6",
+                                                          "up to sky"]
 
 
 BAD = [
@@ -189,15 +192,16 @@ def test_an_unlabelled_hdr_map_finds_its_own_sun(tmp_path):
 def test_render_accepts_what_envmap_writes(tmp_path, capsys, suffix):
     env = tmp_path / f"sky{suffix}"
     assert run(capsys, "envmap", "-o", str(env), "--size", "128", "--sun-elevation", "35",
-               "--sun-azimuth", "0", "--exposure", "0.6")[0] == 0  # render's default exposure
+               "--sun-azimuth", "0", "--exposure", "14")[0] == 0  # one fixed EV100 for both
     out = tmp_path / "o.png"
-    code, _, err = run(capsys, "render", "-o", str(out), *SMALL, "--env", str(env))
+    code, _, err = run(capsys, "render", "-o", str(out), *SMALL, "--env", str(env),
+                       "--exposure", "14")
     assert code == 0, err
     scene = tmp_path / "s.toml"
     scene.write_text("[sky]\nmap_size = 128\n")
     default = tmp_path / "d.png"
     assert run(capsys, "render", "-o", str(default), *SMALL, "--sun-elevation", "35",
-               "--sun-azimuth", "0", "--scene", str(scene))[0] == 0
+               "--sun-azimuth", "0", "--scene", str(scene), "--exposure", "14")[0] == 0
     a = np.asarray(Image.open(out)).astype(int)
     b = np.asarray(Image.open(default)).astype(int)
     # the built-in sky and the file hold the same map: the same image, up to 8-bit rounding

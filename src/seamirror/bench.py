@@ -28,13 +28,15 @@ def breakdown(scene: Scene, frames: int = 20) -> list[dict]:
     the same frame, each read back), the sky last. Medians in ms; deltas are each step's cost."""
     from .camera import view_projection
     from .gl.classic import PASS_NAMES, pass_sequence
+    from .pipelines.classic import Pipeline as ClassicPipeline
     from .session import Session
 
-    rows = []
+    rows: list[dict] = []
     classic = dataclasses.replace(scene, render=dataclasses.replace(scene.render,
                                                                      pipeline="classic"))
     with Session(classic) as s:
         p, t0 = s.pipeline, scene.render.time
+        assert isinstance(p, ClassicPipeline)  # the breakdown times the classic passes
         sea_ms = summary(time_ms(lambda i: p.sea(s.camera, t0 + i / 30.0), frames))["ms_median"]
         rows.append({"step": "sea on the CPU (grid, waves, bump tile)", "ms_median": sea_ms})
         sea = p.sea(s.camera, t0)
@@ -50,7 +52,7 @@ def breakdown(scene: Scene, frames: int = 20) -> list[dict]:
         steps = [(p, False) for p in pass_sequence(scene.render.merged, water, None)]
         for last, sky in [*steps, (None, True)]:
             total = draw(last, sky)
-            name = "sky" if sky else f"pass {last}: {PASS_NAMES[last]}"
+            name = "sky" if sky or last is None else f"pass {last}: {PASS_NAMES[last]}"
             rows.append({"step": f"up to {name}", "ms_median": total,
                          "delta_ms": round(total - before, 3)})
             before = total
@@ -66,9 +68,11 @@ def machine() -> dict:
             "gl": describe()}
 
 
-def extras() -> list[dict]:
-    """CPU-side figures: building environment maps and synthesising waves."""
+def extras(scene: Scene | None = None) -> list[dict]:
+    """CPU-side figures: building environment maps, synthesising waves, and the sphere map the
+    spheremap baseline rebuilds whenever the view changes."""
     from .envmap.bench_maps import time_maps
+    from .pipelines.spheremap import time_rebuild
     from .waves.bench_waves import time_model, time_synthesis
 
     synth = time_synthesis()
@@ -77,18 +81,27 @@ def extras() -> list[dict]:
             {"name": f"waves synthesis {synth['size']}^2 (h, hx, hy)",
              "ms_median": round(synth["median_ms"], 3), "target_ms": 5.0},
             {"name": f"waves geometry {model['vertices']} vertices + bump tile",
-             "ms_median": round(model["frame_ms"], 3), "target_ms": None}]
+             "ms_median": round(model["frame_ms"], 3), "target_ms": None},
+            time_rebuild(scene if scene is not None else Scene())]
+
+
+def realtime_pipelines() -> list[str]:
+    """The pipelines bench times: all but the offline ones (``realtime = False``: the
+    reference takes minutes a frame; ``compare`` times it instead)."""
+    from .pipelines import pipeline_class
+    from .scene import PIPELINES
+
+    return [p for p in PIPELINES if getattr(pipeline_class(p), "realtime", True)]
 
 
 def run_all(scene: Scene, frames: int, with_extras: bool = True,
             with_breakdown: bool = False) -> dict:
-    from .scene import PIPELINES
-
     results = [time_pipeline(dataclasses.replace(
-        scene, render=dataclasses.replace(scene.render, pipeline=p)), frames) for p in PIPELINES]
+        scene, render=dataclasses.replace(scene.render, pipeline=p)), frames)
+        for p in realtime_pipelines()]
     report = {"results": results, "machine": machine()}
     if with_extras:
-        report["extras"] = extras()
+        report["extras"] = extras(scene)
     if with_breakdown:
         report["breakdown"] = breakdown(scene, max(5, frames // 2))
     return report

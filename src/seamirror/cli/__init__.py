@@ -5,17 +5,19 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from typing import NoReturn
 
 from ..errors import SeamirrorError
 
 # Subcommand modules in help order; each defines add_parser(subparsers) that sets func(args)->int.
-COMMANDS = ("render", "passes", "envmap", "sun", "waves", "bench")
+COMMANDS = ("render", "passes", "envmap", "sun", "moon", "waves", "animate", "view", "bench",
+            "compare")
 
 
 class _Parser(argparse.ArgumentParser):
     """argparse, but a usage error is one line on stderr and exit status 2."""
 
-    def error(self, message: str):  # type: ignore[override]
+    def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
@@ -25,6 +27,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="Render a sea as a rippled Fresnel mirror of a world-space polar "
         "environment map (the SGI technique of 1998, and beyond).",
     )
+    from .. import __version__
+
+    parser.add_argument("--version", action="version", version=f"seamirror {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in COMMANDS:
         importlib.import_module(f"{__name__}.cmd_{name}").add_parser(sub)
@@ -41,6 +46,10 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except SeamirrorError as exc:
         print(f"seamirror {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # an I/O failure no check foresaw: still one line, not a traceback
+        where = f": {exc.filename!r}" if exc.filename else ""
+        print(f"seamirror {args.command}: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return 2
 
 

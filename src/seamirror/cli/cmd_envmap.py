@@ -7,9 +7,10 @@ import sys
 
 import numpy as np
 
+from ..constants import LIMITS
 from ..errors import SeamirrorError
 from . import args as a
-from .options import add_sun_options, check_output, sun_from_args
+from .options import add_sun_options, check_output, refuse_overwriting_inputs, sun_from_args
 
 
 def add_parser(sub) -> None:
@@ -21,19 +22,24 @@ def add_parser(sub) -> None:
     p.add_argument("-o", "--output", required=True, metavar="FILE",
                    help="output map, .exr (linear HDR) or .png (classic RGBA)")
     p.add_argument("--size", type=a.positive_int, default=1024, metavar="N",
-                   help="map edge in texels, 16..8192 (default 1024)")
-    p.add_argument("--time", type=a.utc_datetime, metavar="ISO",
-                   help="place the sun for this ISO-8601 instant (with --lat and --lon), "
-                   "e.g. 2026-06-21T12:00:00Z")
+                   help=f"map edge in texels, {LIMITS.map_size_min}..{LIMITS.map_size_max} "
+                   "(default 1024)")
+    p.add_argument("--time", type=a.utc_datetime, metavar="ISO|now",
+                   help="place the sun (and, for the atmosphere sky, the moon and the stars) "
+                   "for this ISO-8601 instant with --lat and --lon, e.g. 2026-06-21T12:00:00Z")
+    p.add_argument("--sky", choices=("atmosphere", "preetham"), dest="sky_model",
+                   default="atmosphere", help="sky model (default atmosphere)")
     add_sun_options(p)
     p.add_argument("--from", dest="panorama", metavar="PANORAMA",
                    help="resample this equirectangular HDRI (.hdr, .exr; 2:1, centre column "
-                   "north) instead of the sky model; its brightest spot becomes the sun")
+                   "north) instead of the sky model; its sun (the brightest compact spot) is "
+                   "taken out and written back as a round 0.533 deg disc of the same energy "
+                   "(with --sun-*: at that direction)")
     p.add_argument("--rotate", type=a.finite, metavar="DEG",
                    help="with --from: turn the panorama about the vertical, clockwise (default 0)")
-    p.add_argument("--exposure", type=a.ranged(0, 1e6, open_lo=True), default=1.0,
-                   help="exposure before the tone curve, for .png output and --preview "
-                   "(default 1)")
+    p.add_argument("--exposure", type=a.exposure, default="auto", metavar="auto|EV",
+                   help="EV100 for .png output and --preview: 'auto' (default) meters the "
+                   "default camera's view of the map; stored in the EXR's metadata")
     p.add_argument("--wind", type=a.ranged(0, 40), metavar="M/S",
                    help="the sea the .png is for: its unresolved ripples (bump tile + residual "
                    "slopes) spread the sun term in alpha, as render does (default: the default "
@@ -43,19 +49,23 @@ def add_parser(sub) -> None:
     p.add_argument("--preview", metavar="PNG",
                    help="also write a tone-mapped picture of the map with the horizon ring, the "
                    "sun and N/E/S/W marked")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress bar (it is drawn only on a terminal anyway)")
     p.set_defaults(func=run)
 
 
 def run(ns: argparse.Namespace) -> int:
     from ..envmap import build, mapping
-    from ..envmap.polarmap import SUN_ATTRIBUTE
+    from ..envmap.polarmap import EV_ATTRIBUTE, SUN_ATTRIBUTE, SUN_RADIANCE_ATTRIBUTE
     from ..envmap.preetham import check_turbidity
+    from ..envmap.sunextract import with_disc
     from ..output import write_exr, write_png
     from ..scene import Scene
 
     d = Scene()
     out = check_output(ns.output, (".exr", ".png"), "output")
     preview = check_output(ns.preview, (".png",), "preview") if ns.preview else None
+    refuse_overwriting_inputs([out] + ([preview] if preview else []), {"from": ns.panorama})
     size = build.check_size(ns.size)
     mss = _mss(ns) if out.suffix.lower() == ".png" else None  # checked before any work
     sun = sun_from_args(ns)
@@ -69,26 +79,52 @@ def run(ns: argparse.Namespace) -> int:
         pano = read_panorama(ns.panorama)  # checked before anything is said or written
         _progress(f"resampling {ns.panorama} ({pano.shape[1]}x{pano.shape[0]}) into a "
                   f"{size}x{size} polar map")
-        env = build.panorama_map(pano, size, ns.rotate or 0.0, below=d.sky)
-        if sun is not None:  # an explicit sun overrides the detected one
+        with _Bar("row bands", ns.quiet) as bar:
+            env = build.panorama_map(pano, size, ns.rotate or 0.0, below=d.sky,
+                                     on_progress=bar)
+        if sun is not None:  # an explicit sun overrides the detected one (its disc moves)
             env.sun_direction = mapping.direction(*sun)
     else:
         t = check_turbidity(ns.turbidity if ns.turbidity is not None else d.sky.turbidity)
         az, el = sun if sun is not None else (d.sun.azimuth_deg, d.sun.elevation_deg)
-        _progress(f"building a {size}x{size} Preetham sky, turbidity {t:g}, "
+        name = "Preetham" if ns.sky_model == "preetham" else "atmosphere"
+        _progress(f"building a {size}x{size} {name} sky, turbidity {t:g}, "
                   f"sun azimuth {az:.2f} elevation {el:.2f}")
-        env = build.sky_map(az, el, turbidity=t, size=size, below=d.sky)
+        with _Bar("rows", ns.quiet) as bar:
+            if ns.sky_model == "preetham":
+                env = build.sky_map(az, el, turbidity=t, size=size, below=d.sky, disc=False,
+                                    on_progress=bar)
+            else:
+                from ..envmap.sky_atmosphere import atmosphere_map
+
+                when = ns.time if ns.lat is not None else None
+                env = atmosphere_map(az, el, t, size=size, below=d.sky, when=when,
+                                     stars=True, lat_deg=ns.lat or 0.0,
+                                     lon_deg=ns.lon or 0.0, disc=False)
+                bar(size, size)
+    from ..exposure import meter, multiplier
+
+    ev = meter(env, d.camera, d.sea.water_albedo) if ns.exposure == "auto" else ns.exposure
+    # files hold the sun disc in their texels (any reader sees it); the EXR also names it in
+    # its metadata, so that load_polar_map takes exactly that disc out again
+    texels = with_disc(env)
     if out.suffix.lower() == ".png":
         from ..envmap.classic import to_classic_rgba
 
-        write_png(out, to_classic_rgba(env, mss, ns.exposure))
+        assert mss is not None  # computed above for every .png output
+        write_png(out, to_classic_rgba(texels, mss, multiplier(ev)))
     else:
-        sun = env.sun_direction
-        meta = {} if sun is None else {SUN_ATTRIBUTE: " ".join(f"{c:.9f}" for c in sun)}
-        write_exr(out, env.radiance, channels=("R", "G", "B"), attributes=meta)
+        sun, meta = env.sun_direction, {EV_ATTRIBUTE: f"{ev:.4f}"}
+        if sun is not None:
+            meta[SUN_ATTRIBUTE] = " ".join(f"{c:.9f}" for c in sun)
+            if env.sun_radiance is not None:
+                meta[SUN_RADIANCE_ATTRIBUTE] = " ".join(f"{c:.9g}" for c in env.sun_radiance)
+        write_exr(out, texels.radiance, channels=("R", "G", "B"), attributes=meta)
     if preview is not None:
-        write_png(preview, preview_image(env, ns.exposure))
-    print(f"wrote {out} ({size}x{size})" + (f" and {preview}" if preview else ""))
+        write_png(preview, preview_image(texels, multiplier(ev)))
+    how = "auto" if ns.exposure == "auto" else "fixed"
+    print(f"wrote {out} ({size}x{size})" + (f" and {preview}" if preview else "")
+          + f", EV100 {ev:.2f} ({how})")
     return 0
 
 
@@ -132,6 +168,28 @@ def preview_image(env, exposure: float) -> np.ndarray:
         draw.ellipse([x - m, y - m, x + m, y + m], outline=(255, 0, 255) if up else (0, 255, 255),
                      width=line)
     return np.asarray(img, dtype=np.uint8)
+
+
+class _Bar:
+    """An ``on_progress(done, total)`` callback drawing a terminal progress bar."""
+
+    def __init__(self, unit: str, quiet: bool) -> None:
+        self.unit, self.quiet = unit, quiet
+        self.bar = None
+
+    def __call__(self, done: int, total: int) -> None:
+        from ..progress import Progress
+
+        if self.bar is None:
+            self.bar = Progress(total, self.unit, label="envmap", quiet=self.quiet)
+        self.bar.advance(done - self.bar.done)
+
+    def __enter__(self) -> _Bar:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.bar is not None:
+            self.bar.close()
 
 
 def _progress(message: str) -> None:

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from ..errors import SeamirrorError
-from ..output import write_exr, write_png
-from .options import check_output
+from ..output import write_png
+from .options import check_output, refuse_overwriting_inputs
 from .scene_args import add_scene_options, scene_from_args
 
 
@@ -23,24 +22,31 @@ def add_parser(sub) -> None:
 
 
 def run(ns: argparse.Namespace) -> int:
-    from ..pipelines import pipeline_class
-    from ..session import Session, render
+    import numpy as np
+
+    from ..session import Session
 
     out = check_output(ns.output, (".png", ".exr"))
     scene = scene_from_args(ns)
-    if out.suffix.lower() == ".exr":
-        name = scene.render.pipeline
-        if not pipeline_class(name).hdr:
-            raise SeamirrorError(f"the {name} pipeline is 8-bit: an .exr needs an HDR pipeline "
-                                 f"(--pipeline modern), not {ns.output!r}")
-        with Session(scene) as session:
-            image = session.frame_linear()
-        write_exr(out, image, ("R", "G", "B"),
-                  {"seamirror:pipeline": name, "seamirror:units": "polar map radiance, "
-                   "1.0 = 20 kcd/m^2, before exposure and tone mapping",
-                   "seamirror:debug_view": scene.render.debug_view or "none"})
+    refuse_overwriting_inputs([out], {"scene": ns.scene, "env": scene.sky.env_path})
+    exr = out.suffix.lower() == ".exr"
+    if exr:
+        from ..errors import SeamirrorError
+        from ..pipelines import pipeline_class
+
+        if not pipeline_class(scene.render.pipeline).hdr:
+            raise SeamirrorError(f"the {scene.render.pipeline} pipeline is 8-bit: an .exr needs an "
+                                 f"HDR pipeline (--pipeline modern), not {ns.output!r}")
+    with Session(scene) as session:
+        image = session.frame_linear() if exr else np.ascontiguousarray(session.frame()[..., :3])
+        ev = session.inputs.ev100
+    if exr:
+        from ..envmap.polarmap import EV_ATTRIBUTE
+        from ..output import write_exr
+
+        write_exr(out, image, ("R", "G", "B"), attributes={EV_ATTRIBUTE: f"{ev:.4f}"})
     else:
-        image = render(scene)
         write_png(out, image)
-    print(f"wrote {out} ({image.shape[1]}x{image.shape[0]})")
+    how = "auto" if scene.sky.exposure == "auto" else "fixed"
+    print(f"wrote {out} ({image.shape[1]}x{image.shape[0]}), EV100 {ev:.2f} ({how})")
     return 0

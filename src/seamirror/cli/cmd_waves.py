@@ -19,13 +19,15 @@ import math
 import numpy as np
 
 from ..errors import SeamirrorError
-from ..output import write_atomic, write_exr
-from ..scene import Sea
+from ..output import atomic_folder, write_exr
+from ..progress import Progress
+from ..scene import Sea, check_time
 from ..waves.ocean import OceanWaves
 from . import args as A
-from .options import make_folder, output_folder
+from .options import output_folder
 
 MIN_SIZE, MAX_SIZE = 16, 4096
+OWNED = ("height_*.exr", "slope_*.exr", "waves.json")  # a folder's old set, replaced whole
 
 
 def add_parser(sub) -> None:
@@ -38,17 +40,18 @@ def add_parser(sub) -> None:
     p.add_argument("--wind-direction", type=A.finite, default=Sea.wind_direction_deg,
                    help="where the wind blows FROM, degrees clockwise from north "
                         "(default %(default)s); waves travel the opposite way")
-    p.add_argument("--tile", type=A.ranged(0.0, 1e5, open_lo=True), default=64.0,
-                   help="edge of the exported tile, metres (default %(default)s)")
+    p.add_argument("--tile", type=A.ranged(0.01, 1e5), default=64.0,
+                   help="edge of the exported tile, metres, 0.01..1e5 (default %(default)s)")
     p.add_argument("--size", type=A.positive_int, default=256,
                    help=f"samples per tile edge, a power of two in {MIN_SIZE}..{MAX_SIZE} "
                         "(default %(default)s)")
-    p.add_argument("--time", type=A.finite, default=0.0,
+    p.add_argument("--time", type=A.seconds, default=0.0,
                    help="time of the first frame, seconds (default %(default)s)")
     p.add_argument("--frames", type=A.positive_int, default=1,
                    help="number of frames (default %(default)s)")
-    p.add_argument("--fps", type=A.ranged(0.0, 1e4, open_lo=True), default=30.0,
-                   help="frames per second: frame i is at time + i/fps (default %(default)s)")
+    p.add_argument("--fps", type=A.ranged(1e-3, 1e4), default=30.0,
+                   help="frames per second, 0.001..1e4: frame i is at time + i/fps "
+                        "(default %(default)s)")
     p.add_argument("--period", type=A.ranged(0.0, 1e6, open_lo=True), default=None,
                    help="loop period, seconds: frequencies are quantised to multiples of "
                         "2 pi/period so the sea at time + period equals the sea at time")
@@ -57,6 +60,8 @@ def add_parser(sub) -> None:
     p.add_argument("--fetch", type=A.ranged(0.0, 1e5, open_lo=True), default=None,
                    help="fetch, km (JONSWAP fetch laws); omitted: fully developed sea "
                         "(Pierson-Moskowitz)")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress bar (it is drawn only on a terminal anyway)")
     p.set_defaults(func=run)
 
 
@@ -70,8 +75,9 @@ def run(args: argparse.Namespace) -> int:
         raise SeamirrorError(f"--frames must be <= 100000, not {args.frames!r}")
     sea = Sea(wind_speed=args.wind, wind_direction_deg=args.wind_direction, seed=args.seed)
     sea.validate()
-    model = OceanWaves.from_sea(sea, period=args.period, fetch_km=args.fetch)
     times = [args.time + i / args.fps for i in range(args.frames)]
+    check_time(times[-1], "the last frame's time (--time + (--frames - 1) / --fps)")
+    model = OceanWaves.from_sea(sea, period=args.period, fetch_km=args.fetch)
     band = model.full_tile_band(args.tile, n)
     summary = {
         "wind_speed": args.wind, "wind_direction_deg": args.wind_direction,
@@ -84,13 +90,17 @@ def run(args: argparse.Namespace) -> int:
         "tile": band.to_dict(),
         **model.summary(),
     }
-    make_folder(out)
-    for i, t in enumerate(times):
-        h, hx, hy = (np.flipud(f) for f in model.full_tile(t, args.tile, n))
-        write_exr(out / f"height_{i:04d}.exr", h, channels=("Y",))
-        write_exr(out / f"slope_{i:04d}.exr", np.stack([hx, hy], axis=-1), channels=("X", "Y"))
     text = json.dumps(summary, indent=2, default=_jsonable, allow_nan=False)
-    write_atomic(out / "waves.json", lambda tmp: tmp.write_text(text + "\n"))
+    # the set appears whole or not at all: an old set's frames never mix with the new one's
+    with atomic_folder(out, replaces=OWNED) as tmp, \
+            Progress(len(times), "frames", label="waves", quiet=args.quiet) as bar:
+        for i, t in enumerate(times):
+            h, hx, hy = (np.flipud(f) for f in model.full_tile(t, args.tile, n))
+            write_exr(tmp / f"height_{i:04d}.exr", h, channels=("Y",))
+            write_exr(tmp / f"slope_{i:04d}.exr", np.stack([hx, hy], axis=-1),
+                      channels=("X", "Y"))
+            bar.advance()
+        (tmp / "waves.json").write_text(text + "\n")
     print(f"wrote {len(times)} frame(s) of {n}x{n} over {args.tile:g} m to {out}: "
           f"mss {model.mss_total:.4f} (resolved {model.mss_resolved:.4f}, "
           f"residual {model.mss_residual:.4f})")

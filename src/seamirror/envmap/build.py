@@ -7,11 +7,12 @@ Map radiance unit: 1.0 = KCD_PER_UNIT kcd/m^2 of luminance, chosen so that expos
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
-from ..constants import POLAR
+from ..constants import LIMITS, POLAR
 from ..errors import SeamirrorError
 from . import mapping, preetham
 from .below import LUMA, apply_below
@@ -24,11 +25,17 @@ KCD_PER_UNIT = 20.0
 DISC_SUPERSAMPLE = 16
 # A panorama with a sun: the band mirrors its sky clamped to this percentile of luminance.
 BAND_SOURCE_PERCENTILE = 99.0
+# Rows of texels per sky-model step: bounds the temporaries and paces a progress bar.
+SKY_ROWS_PER_STEP = 256
+
+# on_progress(done, total): called as work finishes (rows of a sky, bands of a panorama)
+ProgressFn = Callable[[int, int], None]
 
 
 def check_size(size: int) -> int:
-    if not (isinstance(size, (int, np.integer)) and 16 <= size <= 8192):
-        raise SeamirrorError(f"map size must be an integer in 16..8192, not {size!r}")
+    lo, hi = LIMITS.map_size_min, LIMITS.map_size_max
+    if not (isinstance(size, (int, np.integer)) and lo <= size <= hi):
+        raise SeamirrorError(f"map size must be an integer in {lo}..{hi}, not {size!r}")
     return int(size)
 
 
@@ -73,16 +80,17 @@ def disc_coverage(n: int, k: float, sun_dir: np.ndarray, radius: float = SUN_RAD
 
 
 def add_sun_disc(radiance: np.ndarray, k: float, sun_dir: np.ndarray,
-                 sun_rgb: np.ndarray) -> None:
-    """Add a disc of radiance sun_rgb so that sum(texel * solid angle) is the disc's energy."""
-    rows, cols, omega, texel_omega = disc_coverage(radiance.shape[0], k, sun_dir)
+                 sun_rgb: np.ndarray, radius: float = SUN_RADIUS) -> None:
+    """Add a disc of radiance sun_rgb so that sum(texel * solid angle) is the disc's energy
+    (``radius``: its angular radius, radians; the moon's disc too)."""
+    rows, cols, omega, texel_omega = disc_coverage(radiance.shape[0], k, sun_dir, radius)
     if len(rows):  # fraction of each texel's solid angle inside the disc, times the radiance
         radiance[rows, cols] += (omega / texel_omega)[:, None] * sun_rgb[None, :]
 
 
 def sky_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: float = 3.0,
             size: int = POLAR.size, below=None, k: float = POLAR.k,
-            disc: bool = True) -> PolarEnvMap:
+            disc: bool = True, on_progress: ProgressFn | None = None) -> PolarEnvMap:
     """The Preetham clear sky with the sun disc, in the polar layout, below band filled in.
 
     ``below``: a scene.Sky (its below_* fields), a below.BelowParams, or None for defaults.
@@ -100,7 +108,13 @@ def sky_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: float =
     preetham.check_turbidity(turbidity)
     sun = mapping.direction(sun_azimuth_deg, sun_elevation_deg)
     dirs = mapping.texel_directions(n, k)
-    rad = preetham.sky_radiance(dirs, sun, turbidity) * np.float32(1.0 / KCD_PER_UNIT)
+    rows = []  # the model is per direction: row blocks give the same values as one call
+    for r0 in range(0, n, SKY_ROWS_PER_STEP):
+        block = dirs[r0:r0 + SKY_ROWS_PER_STEP]
+        rows.append(preetham.sky_radiance(block, sun, turbidity) * np.float32(1.0 / KCD_PER_UNIT))
+        if on_progress is not None:
+            on_progress(min(r0 + SKY_ROWS_PER_STEP, n), n)
+    rad = np.concatenate(rows)
     rad = apply_below(rad, k, below, dirs)  # before the disc: the band mirrors sky, not sun
     sun_rgb = preetham.sun_radiance(sun_elevation_deg, turbidity) / KCD_PER_UNIT
     if disc:
@@ -110,24 +124,34 @@ def sky_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: float =
 
 
 def panorama_map(path: str | Path | np.ndarray, size: int = POLAR.size, rotate_deg: float = 0.0,
-                 below=None, k: float = POLAR.k) -> PolarEnvMap:
+                 below=None, k: float = POLAR.k,
+                 on_progress: ProgressFn | None = None) -> PolarEnvMap:
     """An equirectangular HDRI resampled into the polar layout (see ``hdri``), band applied.
 
     ``path`` may also be a panorama already read and checked by ``hdri.read_panorama``.
     ``below`` as for sky_map; the band replaces the panorama's own ground below the horizon.
+    A sun found in the panorama is taken out of it (``sunextract``) and comes back as
+    ``sun_direction`` and ``sun_radiance``: an analytic disc, not texels.
     """
     from . import hdri
+    from .sunextract import take_out_panorama_sun
 
     n = check_size(size)
     if not math.isfinite(rotate_deg):
         raise SeamirrorError(f"rotation must be finite, not {rotate_deg!r}")
     pano = path if isinstance(path, np.ndarray) else hdri.read_panorama(path)
-    rad = hdri.resample(pano, n, k, rotate_deg)
-    dirs = mapping.texel_directions(n, k)
     sun = hdri.find_sun(pano, rotate_deg)
+    sun_rgb = None
+    if sun is not None:
+        pano, got = take_out_panorama_sun(pano, sun, rotate_deg)  # a copy when it takes any
+        if got is not None:
+            sun, sun_rgb = got.direction, got.radiance.astype(np.float32)
+    rad = hdri.resample(pano, n, k, rotate_deg, mirror_ground=True,  # no ground in the band
+                        on_progress=on_progress)
+    dirs = mapping.texel_directions(n, k)
     # with a sun in the panorama, the band mirrors the sky up to its 99th percentile luminance
     source_max = None
     if sun is not None:
         source_max = float(np.percentile(rad[dirs[..., 2] > 0] @ LUMA, BAND_SOURCE_PERCENTILE))
     rad = apply_below(rad, k, below, dirs, source_max=source_max)
-    return PolarEnvMap(radiance=rad, k=k, sun_direction=sun)
+    return PolarEnvMap(radiance=rad, k=k, sun_direction=sun, sun_radiance=sun_rgb)

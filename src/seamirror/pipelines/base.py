@@ -31,7 +31,13 @@ class SceneInputs:
     # (3,) linear mean radiance of that analytic disc, map units (before any dimming by the
     # part below the horizon); None when unknown or when the disc is in the texels
     sun_radiance: np.ndarray | None
-    exposure: float  # linear multiplier applied before the tone curve
+    exposure: float  # linear multiplier applied before the tone curve (exposure.multiplier)
+    ev100: float | None = None  # the EV100 that multiplier stands for (fixed or metered)
+    # angular radius (radians) of the analytic disc: None = the sun's; at night the
+    # atmosphere sky's disc is the moon's
+    disc_radius: float | None = None
+    # the moon's phase: unit direction toward the sun that lights the disc (None: fully lit)
+    disc_lit_from: np.ndarray | None = None
 
 
 class Pipeline(Protocol):
@@ -43,6 +49,13 @@ class Pipeline(Protocol):
     debug_views: ClassVar[tuple[str, ...]]  # the --debug-view names this pipeline draws
 
     def __init__(self, ctx: moderngl.Context, inputs: SceneInputs) -> None: ...
+
+    # Optional: ``prepare(inputs) -> object`` (a staticmethod, CPU only, thread-safe) does the
+    # slow non-GL half of construction, and ``__init__(ctx, inputs, prepared=that)`` skips it;
+    # the viewer uses this to rebuild on a worker thread while the window keeps drawing.
+    # Optional, together: ``framebuffer``, the single-sample RGBA8 framebuffer holding the
+    # display image of the last ``draw``, and ``draw(..., readback=False)``, which leaves it
+    # there and returns None; the viewer then blits it to its window (no readback, no upload).
 
     def draw(self, camera: Camera, t: float, debug_view: str | None = None,
              **options) -> np.ndarray:

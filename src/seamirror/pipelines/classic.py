@@ -3,8 +3,6 @@ environment, alpha sun lobe), the per-vertex sea on the CPU, and the passes of `
 
 from __future__ import annotations
 
-import math
-
 import moderngl
 import numpy as np
 
@@ -18,6 +16,10 @@ from ..sea.frame import mean_square_slope, sea_frame
 from ..waves.model import WaveModel
 from .base import SceneInputs
 
+# Exposed radiance at which a disc's brightest channel is held (filmic(2) ~ 0.91): beyond it
+# only the disc's hue is shown.
+DISC_SHOULDER = 2.0
+
 
 def water_colour(env_rgba: np.ndarray, albedo, k: float) -> tuple[float, float, float]:
     """W = albedo x the cosine-weighted mean display colour of the sky above the horizon: light
@@ -27,7 +29,8 @@ def water_colour(env_rgba: np.ndarray, albedo, k: float) -> tuple[float, float, 
     d = texel_directions(n, k)
     w = texel_solid_angle(n, k) * np.clip(d[..., 2], 0.0, None)
     mean = (env_rgba[..., :3] / 255.0 * w[..., None]).sum(axis=(0, 1)) / w.sum()
-    return tuple(float(c) for c in np.clip(np.asarray(albedo) * mean, 0.0, 1.0))
+    r, g, b = (float(c) for c in np.clip(np.asarray(albedo) * mean, 0.0, 1.0))
+    return r, g, b
 
 
 def unresolved_mss(waves: WaveModel | None) -> float:
@@ -38,21 +41,47 @@ def unresolved_mss(waves: WaveModel | None) -> float:
     return waves.mss_residual + mean_square_slope(waves.bump_tile(0.0))
 
 
+def disc_colour(inputs: SceneInputs) -> tuple[float, float, float]:
+    """Display colour of the analytic disc: its exposed radiance x through the tone map, but
+    once it saturates (brightest channel x_max > DISC_SHOULDER) as x * DISC_SHOULDER / x_max,
+    so its hue survives the clip: a low sun is orange-red, a high one near white (its
+    channels all sit in the curve's shoulder), rather than every disc clipping to white or
+    yellow; white when its radiance is unknown."""
+    from ..tonemap import tone_map
+
+    if inputs.sun_radiance is None:
+        return (1.0, 1.0, 1.0)
+    x = np.maximum(np.asarray(inputs.sun_radiance, np.float64) * inputs.exposure, 0.0)
+    peak = float(x.max())
+    if peak > DISC_SHOULDER:
+        x = x * (DISC_SHOULDER / peak)
+    r, g, b = (float(c) for c in np.clip(tone_map(x), 0.0, 1.0))
+    return r, g, b
+
+
 class Pipeline:
     name = "classic"
     hdr = False
     debug_views = ("fresnel", "env", "etex", "normal", "bump")
 
-    def __init__(self, ctx: moderngl.Context, inputs: SceneInputs) -> None:
+    @staticmethod
+    def prepare(inputs: SceneInputs) -> tuple[np.ndarray, tuple[float, float, float]]:
+        """The CPU half of construction (no GL, safe on a worker thread): the 8-bit map with
+        its spread sun lobe (~0.3 s at 1024^2) and the water colour."""
+        env = inputs.env
+        env_rgba = to_classic_rgba(env, unresolved_mss(inputs.waves), inputs.exposure)
+        return env_rgba, water_colour(env_rgba, inputs.scene.sea.water_albedo, env.k)
+
+    def __init__(self, ctx: moderngl.Context, inputs: SceneInputs, prepared=None) -> None:
         from ..gl.classic import ClassicRenderer
 
         self.inputs = inputs
         scene = inputs.scene
         env = inputs.env
-        self.env_rgba = to_classic_rgba(env, unresolved_mss(inputs.waves), inputs.exposure)
-        self.water = water_colour(self.env_rgba, scene.sea.water_albedo, env.k)
-        radius = math.radians(OPTICS.sun_diameter_deg) / 2
-        self.sun_disc = (inputs.sun_direction, radius) if (
+        self.env_rgba, self.water = prepared if prepared is not None else self.prepare(inputs)
+        radius = inputs.disc_radius or OPTICS.sun_radius_rad
+        self.sun_disc = (inputs.sun_direction, radius, disc_colour(inputs),
+                         inputs.disc_lit_from) if (
             inputs.sun_disc and inputs.sun_direction is not None) else None
         cam = scene.camera
         self.renderer = ClassicRenderer(ctx, cam.width, cam.height, self.env_rgba, k=env.k,
@@ -64,11 +93,17 @@ class Pipeline:
 
     def draw(self, camera: Camera, t: float, debug_view: str | None = None, *,
              last_pass: int | None = None, sky: bool = True,
-             merged: bool | None = None) -> np.ndarray:
+             merged: bool | None = None, readback: bool = True) -> np.ndarray | None:
         merged = self.inputs.scene.render.merged if merged is None else merged
         return self.renderer.draw(self.sea(camera, t), view_projection(camera), camera.eye,
                                   merged=merged, water=self.water, sun_disc=self.sun_disc,
-                                  last_pass=last_pass, sky=sky, debug_view=debug_view)
+                                  last_pass=last_pass, sky=sky, debug_view=debug_view,
+                                  readback=readback)
+
+    @property
+    def framebuffer(self) -> moderngl.Framebuffer:
+        """The single-sample framebuffer holding the image ``draw`` just read back."""
+        return self.renderer.resolved or self.renderer.fbo
 
     def draw_linear(self, camera: Camera, t: float,
                     debug_view: str | None = None) -> np.ndarray:

@@ -11,7 +11,7 @@ The sky is drawn last at the far plane so it fills only what the sea left empty.
 
 from __future__ import annotations
 
-from typing import Any, cast
+from typing import Any
 
 import moderngl
 import numpy as np
@@ -24,6 +24,7 @@ from ..vertex.emboss import Emboss
 from .context import release_framebuffer
 from .shaders import program, source
 from .textures import bump_texture, polar_texture, update_bump
+from .uniforms import set_depth, uniform
 
 PASS_NAMES = {
     0: "per-vertex Fresnel",
@@ -45,17 +46,6 @@ BLENDS: dict[int, Any] = {  # (equation, func): None disables blending (replace)
     5: (M.FUNC_ADD, (M.DST_ALPHA, M.SRC_ALPHA, M.ZERO, M.ONE)),  # alpha keeps F for pass 6
     6: (M.FUNC_ADD, (M.ONE_MINUS_DST_ALPHA, M.ONE, M.ZERO, M.ONE)),
 }
-
-
-def _uniform(prog: moderngl.Program, name: str) -> moderngl.Uniform:
-    """``prog[name]`` as the Uniform it is (moderngl types members as a union of four kinds)."""
-    return cast(moderngl.Uniform, prog[name])
-
-
-def _depth(ctx: moderngl.Context, mask: bool, func: str) -> None:
-    """Depth writes and test; moderngl's type stub lacks ``depth_mask``, a real property."""
-    gl: Any = ctx
-    gl.depth_mask, gl.depth_func = mask, func
 
 
 def pass_sequence(merged: bool, water: bool, last_pass: int | None) -> list[int]:
@@ -140,10 +130,10 @@ class ClassicRenderer:
         # the linker drops uniforms a pass does not use, so set only those that remain
         values = {"u_eye": tuple(float(c) for c in eye), "u_k": self.k, "u_ior": self.ior,
                   "u_emboss": emboss.as_vec4(), "u_bump": 0, "u_env": 1}
-        _uniform(prog, "u_mvp").write(mvp.T.astype(np.float32).tobytes())  # column-major
+        uniform(prog, "u_mvp").write(mvp.T.astype(np.float32).tobytes())  # column-major
         for name, value in values.items():
             if name in prog:
-                _uniform(prog, name).value = value
+                uniform(prog, name).value = value
 
     def _blend(self, p: int) -> None:
         ctx = self.ctx
@@ -162,25 +152,25 @@ class ClassicRenderer:
         self._set_sea(frame)
         assert self.bump is not None  # _set_sea made it
         self.bump.use(0)
-        _depth(ctx, True, "<")
+        set_depth(ctx, True, "<")
         if debug_view is not None:
-            _uniform(self.debug, "u_view").value = DEBUG_VIEWS.index(debug_view)
+            uniform(self.debug, "u_view").value = DEBUG_VIEWS.index(debug_view)
             self._draw_mesh(self.debug, frame, mvp, eye)
         for i, p in enumerate(sequence):
             self._blend(p)
             if p == 6:
-                _uniform(self.water, "u_water").value = tuple(float(c) for c in water)
+                uniform(self.water, "u_water").value = tuple(float(c) for c in water)
                 self._draw_screen(self.water, mvp, ">")
             else:
                 self._draw_mesh(self.passes[p], frame, mvp, eye)
             if i == 0:  # later passes redraw exactly the visible surface
-                _depth(ctx, False, "<=")
+                set_depth(ctx, False, "<=")
         ctx.disable(moderngl.BLEND)
 
     def _draw_screen(self, prog: moderngl.Program, mvp: np.ndarray, depth_func: str) -> None:
-        _depth(self.ctx, False, depth_func)
+        set_depth(self.ctx, False, depth_func)
         if "u_inv_vp" in prog:
-            _uniform(prog, "u_inv_vp").write(np.linalg.inv(mvp).T.astype(np.float32).tobytes())
+            uniform(prog, "u_inv_vp").write(np.linalg.inv(mvp).T.astype(np.float32).tobytes())
         self._screen_vaos[id(prog)].render(moderngl.TRIANGLES, vertices=3)
 
     def draw(self, frame: SeaFrame | None, mvp: np.ndarray, eye, *, merged: bool = True,
@@ -208,19 +198,19 @@ class ClassicRenderer:
         if frame is not None and len(frame.indices):
             self._draw_sea(frame, mvp, eye, sequence, water, debug_view)
         if sky:
-            _uniform(self.sky, "u_k").value = self.k
-            _uniform(self.sky, "u_env").value = 1
-            _uniform(self.sky, "u_show").value = int(debug_view in (None, "env"))
+            uniform(self.sky, "u_k").value = self.k
+            uniform(self.sky, "u_env").value = 1
+            uniform(self.sky, "u_show").value = int(debug_view in (None, "env"))
             disc = (0.0, 0.0, 1.0, 0.0) if sun_disc is None or debug_view else (
                 *(float(c) for c in sun_disc[0]), float(sun_disc[1]))
-            _uniform(self.sky, "u_sun").value = disc
+            uniform(self.sky, "u_sun").value = disc
             colour = sun_disc[2] if sun_disc is not None and len(sun_disc) > 2 else (1.0,) * 3
-            _uniform(self.sky, "u_sun_rgb").value = tuple(float(c) for c in colour)
+            uniform(self.sky, "u_sun_rgb").value = tuple(float(c) for c in colour)
             lit = sun_disc[3] if sun_disc is not None and len(sun_disc) > 3 else None
-            _uniform(self.sky, "u_lit_from").value = (0.0, 0.0, 1.0, 0.0) if lit is None else (
+            uniform(self.sky, "u_lit_from").value = (0.0, 0.0, 1.0, 0.0) if lit is None else (
                 *(float(c) for c in lit), 1.0)
             self._draw_screen(self.sky, mvp, "<")
-        _depth(ctx, True, "<")
+        set_depth(ctx, True, "<")
         if self.resolved is not None:
             ctx.copy_framebuffer(self.resolved, self.fbo)
         if not readback:

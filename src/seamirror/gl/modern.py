@@ -23,7 +23,8 @@ from ..scene import DEBUG_VIEWS, Camera
 from ..sea.gpu_grid import GridFrame, static_grid
 from ..sea.mesh import grid_indices
 from .context import release_framebuffer
-from .shaders import source
+from .shaders import program, source
+from .uniforms import set_depth, uniform
 
 MAX_BANDS = 8  # twin of MAX_BANDS in modern_shade.glsl and modern_sea.vert
 MOMENT_UNIT = 6  # texture units: 1 bump moments, 2 map, 3 heights, 4 distances
@@ -76,9 +77,10 @@ class ModernRenderer:
         self.grid_vbo = ctx.buffer(static_grid(cols, rows).tobytes())
         self.grid_ibo = ctx.buffer(grid_indices(cols, rows).tobytes())
         self.grid_step = (1.0 / (cols - 1), 1.0 / (rows - 1))
-        self._programs: dict = {}
-        self._vaos: dict = {}
-        self.geometry = self.bump = None
+        self._programs: dict[tuple[str, int, int], moderngl.Program] = {}
+        self._vaos: dict[tuple[str, int, int], moderngl.VertexArray] = {}
+        self.geometry: moderngl.TextureArray | None = None  # heights, one layer a cascade
+        self.bump: moderngl.Texture | None = None  # the bump band's moment codes
         self.moments: list[moderngl.Texture] = []
         self.bands: list[tuple[float, float]] = []
         self.scales: list[tuple[float, float]] = []
@@ -101,7 +103,7 @@ class ModernRenderer:
                     "TONE": tone, "HORIZON": int(kind == "horizon")})
             else:
                 vert, frag = screen, source("modern_sky.frag", {"VIEW": view, "TONE": tone})
-            prog = self.ctx.program(vertex_shader=vert, fragment_shader=frag)
+            prog = program(self.ctx, vertex_shader=vert, fragment_shader=frag)
             self._programs[key] = prog
             if kind == "mesh":
                 self._vaos[key] = self.ctx.vertex_array(
@@ -123,31 +125,34 @@ class ModernRenderer:
         if c > MAX_BANDS:
             raise ValueError(f"at most {MAX_BANDS} cascades, not {c}")
         shape = (n, n, c)
-        old = self.geometry
-        if old is None or old.size != shape[:2] or old.layers != shape[2]:
+        geometry = self.geometry
+        if geometry is None or geometry.size != shape[:2] or geometry.layers != shape[2]:
             self._release_bands()
-            self.geometry = ctx.texture_array(shape, 1, dtype="f4")
+            geometry = self.geometry = ctx.texture_array(shape, 1, dtype="f4")
             self.moments = []
             for _ in range(c):
                 tex = ctx.texture((n, n), 4)
                 tex.build_mipmaps()  # allocates the levels written below
                 self.moments.append(tex)
         size = bump[0].shape[1::-1]
-        if self.bump is None or self.bump.size != size:
-            if self.bump is not None:
-                self.bump.release()
-            self.bump = ctx.texture(size, 4)
-            self.bump.build_mipmaps()
-        self.geometry.write(np.ascontiguousarray(heights, np.float32).tobytes())
-        self.geometry.build_mipmaps()
+        bump_tex = self.bump
+        if bump_tex is None or bump_tex.size != size:
+            if bump_tex is not None:
+                bump_tex.release()
+            bump_tex = self.bump = ctx.texture(size, 4)
+            bump_tex.build_mipmaps()
+        geometry.write(np.ascontiguousarray(heights, np.float32).tobytes())
+        geometry.build_mipmaps()
         for i, tex in enumerate(self.moments):
             for level, data in enumerate(moments):
                 tex.write(np.ascontiguousarray(data[i], np.uint8).tobytes(), level=level)
         for level, data in enumerate(bump):
-            self.bump.write(np.ascontiguousarray(data, np.uint8).tobytes(), level=level)
-        for tex in (self.geometry, *self.moments, self.bump):
-            tex.filter = BAND_FILTER
-            tex.repeat_x = tex.repeat_y = True
+            bump_tex.write(np.ascontiguousarray(data, np.uint8).tobytes(), level=level)
+        band_textures: list[moderngl.Texture | moderngl.TextureArray] = [
+            geometry, *self.moments, bump_tex]
+        for band_tex in band_textures:
+            band_tex.filter = BAND_FILTER
+            band_tex.repeat_x = band_tex.repeat_y = True
         self.bands = [(1.0 / t, n / t) for t, _, _ in bands]
         self.tiles = [t for t, _, _ in bands]
         self.scales = [(su, sc) for _, su, sc in bands]
@@ -168,7 +173,7 @@ class ModernRenderer:
         for name, value in values.items():
             if name not in prog:  # the linker drops what a program does not use
                 continue
-            u = prog[name]
+            u = uniform(prog, name)
             if name == "u_origin":
                 u.write(_pairs(value, u.array_length))
             elif name == "u_moments":  # band i on texture unit MOMENT_UNIT + i
@@ -208,17 +213,19 @@ class ModernRenderer:
         ctx.viewport = (0, 0, w, h)
         ctx.disable(moderngl.BLEND)
         ctx.enable(moderngl.DEPTH_TEST)
-        ctx.depth_mask = True
+        set_depth(ctx, True, "<")
         self.fbo_distance.use()
         self.fbo_distance.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         for i, tex in enumerate(self.moments):
             tex.use(MOMENT_UNIT + i)
-        self.bump.use(1)
+        bump, geometry = self.bump, self.geometry
+        if bump is None or geometry is None:
+            raise RuntimeError("ModernRenderer.set_bands must run before draw")
+        bump.use(1)
         self.env.use(2)
-        self.geometry.use(3)
+        geometry.use(3)
         if not grid.empty:
             prog, vao = self._program("mesh")
-            ctx.depth_func = "<"
             self._set(prog, {**common, "u_forward": grid.forward, "u_right": grid.right,
                              "u_up": grid.up, "u_tan": grid.tan_xy, "u_extent": grid.extent,
                              "u_tan_dip": grid.tan_dip, "u_step": self.grid_step})
@@ -229,16 +236,15 @@ class ModernRenderer:
         v, tone = view_index(view), int(not linear and view in TONE_VIEWS)
         extra = {"u_exposure": float(exposure)}
         prog, vao = self._program("sea", v, tone)
-        ctx.depth_func = "1"  # always: the sea's pixels win over the sky
+        set_depth(ctx, True, "1")  # always: the sea's pixels win over the sky
         self._set(prog, {**common, **extra, "u_depth": SEA_DEPTH,
                          "u_rows": (-1.0, grid.sea_top)})
         vao.render(moderngl.TRIANGLES, vertices=6)
         prog, vao = self._program("sky", v, tone)
-        ctx.depth_func = "<"
-        ctx.depth_mask = False
+        set_depth(ctx, False, "<")
         self._set(prog, {**common, **extra, "u_depth": SKY_DEPTH})
         vao.render(moderngl.TRIANGLES, vertices=6)
-        ctx.depth_mask = True
+        set_depth(ctx, True, "<")
         ctx.disable(moderngl.DEPTH_TEST)
         px = 2.0 / h  # NDC per row
         if view is None and -1.0 - px < grid.horizon < 1.0 + px:

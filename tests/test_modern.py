@@ -196,8 +196,8 @@ def test_debug_views_are_the_pipelines_own(_gl_context):
 
 def test_a_calm_sea_far_from_the_origin_looks_the_same(_gl_context):
     # every pass works relative to the eye: 990 km away (inside the scene's 1000 km limit;
-    # float32 steps there are 6 cm, as at 1000 km) the sky, the sea and the sun's image are where they are at the origin (float32 world
-    # coordinates would move the sun)
+    # float32 steps there are 6 cm, as at 1000 km) the sky, the sea and the sun's image are
+    # where they are at the origin (float32 world coordinates would move the sun)
     images = []
     for x in (0.0, 7.0e5):
         cam = Camera(eye=(x, -x, 6.0), look_at=(x, 100.0 - x, 2.0), fov_deg=30,

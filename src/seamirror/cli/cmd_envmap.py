@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -11,6 +12,9 @@ from ..constants import LIMITS
 from ..errors import SeamirrorError
 from . import args as a
 from .options import add_sun_options, check_output, refuse_overwriting_inputs, sun_from_args
+
+if TYPE_CHECKING:
+    from ..progress import Progress
 
 
 def add_parser(sub) -> None:
@@ -114,9 +118,9 @@ def run(ns: argparse.Namespace) -> int:
         assert mss is not None  # computed above for every .png output
         write_png(out, to_classic_rgba(texels, mss, multiplier(ev)))
     else:
-        sun, meta = env.sun_direction, {EV_ATTRIBUTE: f"{ev:.4f}"}
-        if sun is not None:
-            meta[SUN_ATTRIBUTE] = " ".join(f"{c:.9f}" for c in sun)
+        sun_dir, meta = env.sun_direction, {EV_ATTRIBUTE: f"{ev:.4f}"}
+        if sun_dir is not None:
+            meta[SUN_ATTRIBUTE] = " ".join(f"{c:.9f}" for c in sun_dir)
             if env.sun_radiance is not None:
                 meta[SUN_RADIANCE_ATTRIBUTE] = " ".join(f"{c:.9g}" for c in env.sun_radiance)
         write_exr(out, texels.radiance, channels=("R", "G", "B"), attributes=meta)
@@ -175,7 +179,7 @@ class _Bar:
 
     def __init__(self, unit: str, quiet: bool) -> None:
         self.unit, self.quiet = unit, quiet
-        self.bar = None
+        self.bar: Progress | None = None
 
     def __call__(self, done: int, total: int) -> None:
         from ..progress import Progress

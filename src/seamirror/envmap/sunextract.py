@@ -159,10 +159,14 @@ def remove_disc(env: PolarEnvMap) -> PolarEnvMap:
     exact inverse of ``build.add_sun_disc`` (a map written with its disc named in metadata)."""
     from .build import disc_coverage
 
+    sun, disc = env.sun_direction, env.sun_radiance
+    if sun is None or disc is None:
+        raise ValueError("remove_disc needs a map that names its disc (sun_direction and "
+                         "sun_radiance)")
     rad = np.array(env.radiance, dtype=np.float32, copy=True)
-    rows, cols, omega, texel = disc_coverage(env.size, env.k, env.sun_direction)
+    rows, cols, omega, texel = disc_coverage(env.size, env.k, sun)
     if len(rows):
-        rad[rows, cols] -= ((omega / texel)[:, None] * env.sun_radiance[None, :]).astype(
+        rad[rows, cols] -= ((omega / texel)[:, None] * disc[None, :]).astype(
             np.float32)
         np.maximum(rad, 0.0, out=rad)  # float32 rounding under a disc 10^5 x the sky
     return replace(env, radiance=rad)

@@ -72,7 +72,8 @@ class Pipeline:
         env_rgba = to_classic_rgba(env, unresolved_mss(inputs.waves), inputs.exposure)
         return env_rgba, water_colour(env_rgba, inputs.scene.sea.water_albedo, env.k)
 
-    def __init__(self, ctx: moderngl.Context, inputs: SceneInputs, prepared=None) -> None:
+    def __init__(self, ctx: moderngl.Context, inputs: SceneInputs,
+                 prepared: tuple[np.ndarray, tuple[float, float, float]] | None = None) -> None:
         from ..gl.classic import ClassicRenderer
 
         self.inputs = inputs

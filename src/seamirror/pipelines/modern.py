@@ -11,6 +11,7 @@ lobe and filters the sky lookup. The polar map is a float texture uploaded once.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import moderngl
 import numpy as np
@@ -24,6 +25,11 @@ from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_mome
 from ..shading.water import water_radiance
 from .base import SceneInputs
 
+if TYPE_CHECKING:
+    from ..waves.layout import Band
+    from ..waves.model import WaveModel
+    from ..waves.ocean import OceanWaves
+
 GEOMETRY_FIELDS = ("h", "hx", "hy")
 
 
@@ -31,26 +37,32 @@ class BandData:
     """What the band textures hold at one time: cascade heights, and every band's slope moments
     as 8-bit codes, all mip levels (see ``shading.moments``)."""
 
-    def __init__(self, waves) -> None:
+    def __init__(self, waves: OceanWaves | None) -> None:
         self.waves = waves
-        if waves is None or waves.flat:
-            self.bands, self.bump = [], (0.0, 1.0, 1.0)
+        self.bands: list[tuple[float, float, float]] = []
+        self.bump: tuple[float, float, float] = (0.0, 1.0, 1.0)
+        if waves is None or waves.spectrum is None:  # a calm sea
             return
-        split = waves.spectrum.band_slope_split
-        # the codes' slope range per band and axis, from the band's expected slopes
-        self.bands = [(b.tile_m, *(SLOPE_RANGE * math.sqrt(v) for v in split(b.k_lo, b.k_hi)))
-                      for b in waves.cascades]
-        b = waves.bump
-        self.bump = (b.tile_m, *(SLOPE_RANGE * math.sqrt(v) for v in split(b.k_lo, b.k_hi)))
+        spectrum = waves.spectrum
+
+        def coded(b: Band) -> tuple[float, float, float]:
+            # the codes' slope range per band and axis, from the band's expected slopes
+            along, across = spectrum.band_slope_split(b.k_lo, b.k_hi)
+            assert b.tile_m is not None  # synthesised bands have a tile
+            return b.tile_m, SLOPE_RANGE * math.sqrt(along), SLOPE_RANGE * math.sqrt(across)
+
+        self.bands = [coded(b) for b in waves.cascades]
+        self.bump = coded(waves.bump)
 
     def arrays(self, t: float) -> tuple:
         """The arguments of ``ModernRenderer.set_bands`` at time t (a calm sea: one flat texel
         of each and no bands)."""
-        if not self.bands:
+        waves = self.waves
+        if not self.bands or waves is None or waves.spectrum is None:
             flat = [np.array([[[128, 128, 0, 0]]], np.uint8)]
             return np.zeros((1, 1, 1), np.float32), [flat[0][None]], flat, [], (0.0, 1.0, 1.0)
-        tiles = self.waves.band_tiles(t, GEOMETRY_FIELDS)
-        wind = self.waves.spectrum.downwind
+        tiles = waves.band_tiles(t, GEOMETRY_FIELDS)
+        wind = waves.spectrum.downwind
         heights = np.stack([b.fields["h"] for b in tiles[:-1]])
         per_band = [_encoded_levels(slope_moments(b.fields["hx"], b.fields["hy"], wind),
                                     scale[1:])
@@ -71,16 +83,29 @@ def _encoded_levels(moments: np.ndarray, scale) -> list[np.ndarray]:
     return out
 
 
-def wind_variances(waves) -> tuple[tuple[float, float], tuple[float, float], tuple[float, float]]:
+def wind_variances(waves: OceanWaves | None
+                   ) -> tuple[tuple[float, float], tuple[float, float], tuple[float, float]]:
     """(downwind unit, residual variance along/across, whole sea's variance along/across)."""
-    if waves is None or waves.flat:
+    if waves is None or waves.spectrum is None:  # a calm sea
         return (0.0, 1.0), (0.0, 0.0), (0.0, 0.0)
-    wind = tuple(float(c) for c in waves.spectrum.downwind)
-    res = tuple(float(v) for v in waves.residual_split)
+    dx, dy = waves.spectrum.downwind
+    wind = (float(dx), float(dy))
+    res_along, res_across = waves.residual_split
+    res = (float(res_along), float(res_across))
     # the whole sea: the spectrum's split scaled to the synthesised bands' total
     along, across = waves.spectrum.band_slope_split(0.0)
     scale = waves.mss_total / (along + across)
     return wind, res, (along * scale, across * scale)
+
+
+def ocean_waves(waves: WaveModel | None) -> OceanWaves | None:
+    """``waves`` as the spectral sea this pipeline reads bands from (None: a calm mirror)."""
+    from ..waves.ocean import OceanWaves
+
+    if waves is not None and not isinstance(waves, OceanWaves):
+        raise SeamirrorError("the modern pipeline draws the spectral sea (OceanWaves), "
+                             f"not a {type(waves).__name__}")
+    return waves
 
 
 class Pipeline:
@@ -95,28 +120,34 @@ class Pipeline:
         scene = inputs.scene
         env = inputs.env
         cam = scene.camera
-        calm = inputs.waves is None or inputs.waves.flat
+        waves = ocean_waves(inputs.waves)
+        calm = waves is None or waves.flat
         self.renderer = ModernRenderer(ctx, cam.width, cam.height, env.radiance, env.k,
                                        scene.render.grid, mirror=calm)
         radius = math.radians(OPTICS.sun_diameter_deg) / 2
-        sun = inputs.sun_direction
-        drawn = inputs.sun_disc and inputs.sun_radiance is not None and sun is not None
-        wind, residual, total = wind_variances(inputs.waves)
+        sun, sun_radiance = inputs.sun_direction, inputs.sun_radiance
+        if not inputs.sun_disc:
+            sun = sun_radiance = None  # no analytic disc: the sun, if any, is in the map
+        wind, residual, total = wind_variances(waves)
         self.water = water_radiance(env.radiance, scene.sea.water_albedo, env.k)
         self.shading = {
-            "u_sun": (*(float(c) for c in sun), radius) if drawn else (0.0, 0.0, 1.0, 0.0),
-            "u_sun_radiance": tuple(float(c) for c in inputs.sun_radiance) if drawn
-            else (0.0, 0.0, 0.0),
+            "u_sun": (0.0, 0.0, 1.0, 0.0), "u_sun_radiance": (0.0, 0.0, 0.0),
             "u_sun_solid": disc_solid_angle(radius),
             "u_water": tuple(float(c) for c in self.water),
             "u_wind": wind, "u_residual": residual, "u_var_total": total,
-            "u_lambda_sun": float(lambda_of(np.asarray(sun), np.asarray(wind), np.asarray(total)))
-            if drawn and not calm else 0.0,
+            "u_lambda_sun": 0.0,
             "u_ior": OPTICS.water_ior,
         }
-        self.reach = 0.0 if inputs.waves is None else inputs.waves.max_displacement
+        if sun is not None and sun_radiance is not None:  # the disc is drawn
+            self.shading["u_sun"] = (*(float(c) for c in sun), radius)
+            self.shading["u_sun_radiance"] = tuple(float(c) for c in sun_radiance)
+            if not calm:
+                self.shading["u_lambda_sun"] = float(
+                    lambda_of(np.asarray(sun), np.asarray(wind), np.asarray(total)))
+        self._waves = waves
+        self.reach = 0.0 if waves is None else waves.max_displacement
         self._t: float | None = None
-        self.band_data = BandData(inputs.waves)
+        self.band_data = BandData(waves)
         if calm:
             self._upload(0.0)
 
@@ -134,7 +165,7 @@ class Pipeline:
         return grid_frame(camera, self.reach)
 
     def _draw(self, camera: Camera, t: float, view: str | None, linear: bool) -> np.ndarray:
-        if self.inputs.waves is not None and not self.inputs.waves.flat:
+        if self._waves is not None and not self._waves.flat:
             self._upload(t)
         return self.renderer.draw(camera, self.grid(camera), self.shading, view=view,
                                   exposure=self.inputs.exposure, linear=linear)

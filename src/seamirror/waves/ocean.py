@@ -37,6 +37,12 @@ class BandTile:
     fields: dict[str, np.ndarray]  # e.g. "h", "hx", "hy", "dx", "dy"
 
 
+def _tile_m(band: Band) -> float:
+    """A synthesised band's tile edge (only the residual, never synthesised, has none)."""
+    assert band.tile_m is not None
+    return band.tile_m
+
+
 class OceanWaves:
     """A wind sea: ``geometry()`` at mesh vertices, ``bump_tile()`` for the emboss passes."""
 
@@ -146,10 +152,10 @@ class OceanWaves:
         x = i L/n, y = j L/n (row 0 south); displacements dx, dy before the choppiness."""
         if self.flat:
             return []
-        tiles = [BandTile(b.name, b.tile_m, dict(zip(geometry, s.fields(t, geometry),
+        tiles = [BandTile(b.name, _tile_m(b), dict(zip(geometry, s.fields(t, geometry),
                                                      strict=True)))
                  for b, s in zip(self.cascades, self._synths, strict=True)]
-        tiles.append(BandTile("bump", self.bump.tile_m,
+        tiles.append(BandTile("bump", _tile_m(self.bump),
                               dict(zip(bump, self._bump.fields(t, bump), strict=True))))
         return tiles
 

@@ -59,17 +59,21 @@ def render_clip(scene: Scene, timing: ClipTiming, target: Path, path: CameraPath
         with open_sink(target, size, timing.fps, len(states), hdr) as sink, \
                 Progress(len(states), "frames", label="animate", quiet=quiet) as bar:
             linear = isinstance(sink, FolderSink) and hdr  # EXR frames; videos are display
-            start = first = time.perf_counter()
+            start = first = last = time.perf_counter()
             for i, frame in enumerate(frames(session, states, linear)):
                 sink.put(frame)
                 bar.advance()
+                last = time.perf_counter()
                 if i == 0:  # the first frame holds one-off work (shader compiles, caches)
-                    first = time.perf_counter()
+                    first = last
                 if on_frame is not None:
                     on_frame(i)
-        end = time.perf_counter()  # every frame rendered and encoded, the file complete
+        end = time.perf_counter()  # every frame encoded and written, the file complete
     n = len(states)
-    steady = (n - 1) / (end - first) if n > 1 else n / (end - start)
-    return {"frames": n, "seconds": end - start, "fps": steady,
+    # the streaming rate: frames rendered and handed to the encoder per second after the
+    # first (its one-off work left out) and before the encoder's final flush, a fixed cost
+    # per clip; a put would block if the encoder fell behind, so this is the long-clip rate
+    steady = (n - 1) / (last - first) if n > 1 and last > first else n / (end - start)
+    return {"frames": n, "seconds": end - start, "fps": steady, "flush_s": end - last,
             "width": size[0], "height": size[1], "hdr": hdr,
             "period_s": scene.sea.period_s}

@@ -24,7 +24,7 @@ def add_parser(sub) -> None:
                    help="skip the CPU figures (environment maps, wave synthesis)")
     p.add_argument("--animate", action="store_true",
                    help="also time 'animate' (render + readback + mp4 encoding) against "
-                   "render-only at 640x360 and 1280x720, in alternating rounds")
+                   "render-only at 640x360 and 1280x720, in alternating blocks of one session")
     add_scene_options(p)
     p.set_defaults(func=run)
 

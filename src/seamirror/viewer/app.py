@@ -275,8 +275,7 @@ class Viewer:
         source = self._blit_source()
         if source is not None:
             # the image is still in the pipeline's framebuffer (drawn without a readback): one
-            # blit shows it (on llvmpipe ~10 ms a 1280x720 frame cheaper than reading it back,
-            # uploading it and drawing a quad)
+            # blit shows it, cheaper than reading it back, uploading it and drawing a quad
             self.ctx.copy_framebuffer(self.window.fbo, source)
             return
         self.ctx.clear(0.0, 0.0, 0.0, 1.0)

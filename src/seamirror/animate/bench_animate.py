@@ -23,6 +23,8 @@ from ..scene import Scene
 SIZES = ((640, 360), (1280, 720))
 ROUNDS = 5  # alternating render-only / animate blocks per size
 WARMUP = 3  # frames before the first block (shader compiles, caches)
+SETTLE_S = 0.3  # untimed pause after a streaming block: ffmpeg finishes the frames it holds,
+# so none of its work spills into the next render-only block
 
 
 def time_animate(scene: Scene, frames: int = 40, fps: float = 30.0,
@@ -44,9 +46,12 @@ def time_animate(scene: Scene, frames: int = 40, fps: float = 30.0,
             with VideoSink(Path(d) / f"bench{suffix}", (w, h), fps) as sink:
                 for _ in range(WARMUP):
                     sink.put(s.frame(next(times)))
+                sink.drain()
+                time.sleep(SETTLE_S)
                 for _ in range(rounds):
                     render_fps.append(_block(s, times, block, None))
-                    animate_fps.append(_block(s, times, block, sink.put))
+                    animate_fps.append(_block(s, times, block, sink.put, sink.drain))
+                    time.sleep(SETTLE_S)
         ratios = np.array(animate_fps) / np.array(render_fps)
         rows.append({"pipeline": sc.render.pipeline, "width": w, "height": h,
                      "format": suffix.lstrip("."), "frames_per_block": block, "rounds": rounds,
@@ -58,11 +63,14 @@ def time_animate(scene: Scene, frames: int = 40, fps: float = 30.0,
     return rows
 
 
-def _block(session, times, count: int, put) -> float:
-    """Frames per second of ``count`` frames at the next ``times``, each handed to ``put``."""
+def _block(session, times, count: int, put=None, drain=None) -> float:
+    """Frames per second of ``count`` frames at the next ``times``, each handed to ``put``;
+    ``drain`` (timed) waits for the writer to pass the last of them on."""
     start = time.perf_counter()
     for _ in range(count):
         frame = session.frame(next(times))
         if put is not None:
             put(frame)
+    if drain is not None:
+        drain()
     return count / (time.perf_counter() - start)

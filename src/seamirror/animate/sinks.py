@@ -111,11 +111,14 @@ class _Writer:
                 item = self._queue.get()
                 if item is self._STOP:
                     self.finish_writing()
+                    self._queue.task_done()
                     return
                 if item is self._ABORT:
+                    self._queue.task_done()
                     break
                 self.write(self.written, item)
                 self.written += 1
+                self._queue.task_done()
         except BaseException as exc:  # noqa: BLE001 - reported on the main thread
             self._error = exc
         try:
@@ -135,6 +138,14 @@ class _Writer:
                 if not self._thread.is_alive():
                     self._raise()
                     raise SeamirrorError("the frame writer stopped unexpectedly") from None
+
+    def drain(self) -> None:
+        """Wait until every queued frame has been handed on (to ffmpeg, or to its file)."""
+        import time
+
+        while self._queue.unfinished_tasks and self._thread.is_alive():
+            time.sleep(0.002)
+        self._raise()
 
     def _raise(self) -> None:
         if self._error is not None:

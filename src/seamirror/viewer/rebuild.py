@@ -12,7 +12,7 @@ import threading
 import time
 
 from ..scene import Scene
-from ..session import PreparedPipeline, SceneInputs, pipeline_key, prepare_pipeline
+from ..session import PreparedPipeline, SceneInputs, build_inputs, pipeline_key, prepare_pipeline
 
 
 class Rebuilder:
@@ -67,7 +67,11 @@ class Rebuilder:
                 same = reuse is not None and (reuse.scene.sun, reuse.scene.sky,
                                               reuse.scene.sea) == (scene.sun, scene.sky,
                                                                    scene.sea)
-                prepared = prepare_pipeline(scene, reuse if same else None)
+                inputs = reuse if same else build_inputs(scene.validate())
+                with self._lock:
+                    if self._wanted is not None:  # superseded: skip the pipeline's part (the
+                        continue  # sky and waves just built stay cached for later)
+                prepared = prepare_pipeline(scene, inputs)
             except Exception as exc:  # noqa: BLE001 - shown in the window, the old one stays
                 with self._lock:
                     self._error = str(exc)

@@ -16,6 +16,7 @@ from PIL import Image
 
 from seamirror.cli import main
 from seamirror.scene import Scene
+from seamirror.viewer.app import LIVE_PIPELINES
 
 SIZE = (96, 54)
 
@@ -61,7 +62,10 @@ SCRIPT = """
 2.5 key F12          # 3: moved camera
 2.6 key V            # first debug view
 2.7 key F12          # 4
-2.8 quit
+2.8 key P            # the next live pipeline (the same one while only classic exists)
+2.85 settle
+2.9 key F12          # 5
+3.0 quit
 """
 
 
@@ -94,9 +98,9 @@ def test_scripted_session_matches_render_and_keys_do_what_they_say(display, tmp_
     assert run.returncode == 0, run.stderr
     state = json.loads((tmp_path / "state.json").read_text())
     shots = state["screenshots"]
-    assert len(shots) == 4
+    assert len(shots) == 5
     d = Scene()
-    first, changed, moved, debug = shots
+    first, changed, moved, debug, switched = shots
     # keys change what they say
     assert first["sun"] == {"azimuth_deg": d.sun.azimuth_deg,
                             "elevation_deg": d.sun.elevation_deg}
@@ -110,6 +114,7 @@ def test_scripted_session_matches_render_and_keys_do_what_they_say(display, tmp_
     assert 0.5 <= eye[2] < d.camera.eye[2]  # dived, but stopped above the crests
     assert np.degrees(np.arctan2(look[0] - eye[0], look[1] - eye[1])) > 5  # turned right
     assert debug["debug_view"] == "fresnel" and first["debug_view"] is None
+    assert switched["pipeline"] == LIVE_PIPELINES[1 % len(LIVE_PIPELINES)]
     assert len({s["time"] for s in shots}) == 1  # paused throughout
     # every screenshot is what `seamirror render` gives for the state it was taken in
     for n, shot in enumerate(shots, start=1):
@@ -119,7 +124,7 @@ def test_scripted_session_matches_render_and_keys_do_what_they_say(display, tmp_
         assert np.abs(got - want).max() <= 2, f"screenshot {n} differs from render"
     assert np.abs(_img(tmp_path, first) - _img(tmp_path, changed)).max() > 10
     # the sun rebuild ran off the main thread: no frame waited for it
-    (rebuild,) = state["rebuilds"]
+    rebuild = state["rebuilds"][0]  # the sun and wind (a pipeline switch may follow)
     longest = state["longest_frame_during_rebuild_ms"]
     print(f"rebuild {rebuild['seconds']:.2f} s over {rebuild['frames']} frames; longest frame "
           f"{longest:.0f} ms; median frame {state['frame_ms_median']:.1f} ms")

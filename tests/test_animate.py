@@ -230,4 +230,5 @@ def test_bench_rows_compare_animate_with_render_only(scene_file):
     assert (row["width"], row["height"], row["format"]) == (32, 18, "mp4")
     assert row["frames_per_block"] == 4 and row["rounds"] == 2
     assert row["render_fps"] > 0 and row["animate_fps"] > 0
-    assert row["ratio"] == pytest.approx(row["animate_fps"] / row["render_fps"], rel=0.01)
+    lo, hi = row["ratio_range"]  # the median of the rounds' ratios lies within them
+    assert 0 < lo <= row["ratio"] <= hi

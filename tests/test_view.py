@@ -161,12 +161,12 @@ def test_the_upload_path_shows_the_same_pixels(display, tmp_path):
     (tmp_path / "s.txt").write_text("0.0 key SPACE\n0.3 key F12\n0.4 quit\n")
     code = ("import sys; from seamirror.pipelines import classic; "
             "classic.Pipeline.framebuffer = None; from seamirror.cli import main; "
-            f"sys.exit(main(['view', '--size', '{SIZE[0]}x{SIZE[1]}', '--script', 's.txt', "
-            "'--state', 'state.json']))")
+            f"sys.exit(main(['view', '--size', '{SIZE[0]}x{SIZE[1]}', '--script', 's.txt']))")
     env = {**os.environ, "DISPLAY": display}
     run = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env,
                          capture_output=True, text=True, timeout=180)
     assert run.returncode == 0, run.stderr
-    (shot,) = json.loads((tmp_path / "state.json").read_text())["screenshots"]
+    # without --state, a script's state goes beside it
+    (shot,) = json.loads((tmp_path / "s.state.json").read_text())["screenshots"]
     got = np.asarray(Image.open(tmp_path / shot["path"]), np.int16)
     assert np.abs(got - _render_like(shot, tmp_path / "render.png")).max() <= 2

@@ -25,7 +25,8 @@ def add_parser(sub) -> None:
                    "tests and demos; 'quit' ends the session")
     p.add_argument("--state", metavar="JSON",
                    help="on exit, write the final state (camera, sun, wind, pipeline, time), the "
-                   "frame times and every screenshot's state to this JSON file")
+                   "frame times and every screenshot's state to this JSON file (with --script "
+                   "the default is the script's name with .state.json)")
     p.add_argument("--screenshots", metavar="DIR", default=".",
                    help="folder for F12 screenshots (default: the current folder)")
     add_scene_options(p)
@@ -40,6 +41,8 @@ def run(ns: argparse.Namespace) -> int:
     if not shots.is_dir():
         raise SeamirrorError(f"--screenshots folder does not exist: {ns.screenshots!r}")
     state = Path(ns.state) if ns.state else None
+    if state is None and ns.script:
+        state = Path(ns.script).with_suffix(".state.json")
     if state is not None and not (state.parent if str(state.parent) else Path(".")).is_dir():
         raise SeamirrorError(f"--state folder does not exist: {str(state.parent)!r}")
     try:

@@ -115,7 +115,8 @@ def test_scripted_session_matches_render_and_keys_do_what_they_say(display, tmp_
     assert 0.5 <= eye[2] < d.camera.eye[2]  # dived, but stopped above the crests
     assert np.degrees(np.arctan2(look[0] - eye[0], look[1] - eye[1])) > 5  # turned right
     assert debug["debug_view"] == "fresnel" and first["debug_view"] is None
-    assert switched["pipeline"] == LIVE_PIPELINES[1 % len(LIVE_PIPELINES)]
+    start = LIVE_PIPELINES.index(d.render.pipeline)  # P: the next live pipeline
+    assert switched["pipeline"] == LIVE_PIPELINES[(start + 1) % len(LIVE_PIPELINES)]
     assert len({s["time"] for s in shots}) == 1  # paused throughout
     # every screenshot is what `seamirror render` gives for the state it was taken in
     for n, shot in enumerate(shots, start=1):

@@ -114,8 +114,10 @@ def test_slope_moments_recover_a_known_cox_munk_sea():
 
 
 def test_reference_glitter_recovers_the_seas_mean_square_slope():
-    setup = glitter.GlitterSetup(size=48, times=(0.0, 2.3))
-    r = glitter.measure([], Scene(), setup=setup)
+    setup = glitter.GlitterSetup(size=40, times=(0.0, 2.3))
+    scene = Scene()
+    scene.render.spp = 16
+    r = glitter.measure([], scene, setup=setup)
     ref = r["pipelines"][0]
     assert ref["pipeline"] == "reference"
     assert ref["ratio"] == pytest.approx(1.0, abs=0.15)

@@ -224,3 +224,22 @@ def test_interpolant_bounds_hold_between_samples():
     d = 1e-4
     g = np.hypot(s.height(xy + [d, 0]) - hh, s.height(xy + [0, d]) - hh) / d
     assert g.max() <= lip * 1.001
+
+
+def test_render_writes_the_linear_image_as_exr(tmp_path, capsys):
+    from seamirror.cli import main
+    from seamirror.envmap.polarmap import read_image
+    from seamirror.tonemap import to_uint8, tone_map
+
+    exr, png = tmp_path / "r.exr", tmp_path / "r.png"
+    common = ["--pipeline", "reference", "--size", "16x9", "--spp", "2"]
+    assert main(["render", *common, "-o", str(exr)]) == 0
+    assert main(["render", *common, "-o", str(png)]) == 0
+    lin = read_image(exr)
+    from PIL import Image
+
+    shown = np.asarray(Image.open(png))[..., :3]
+    assert lin.shape == (9, 16, 3) and lin.max() > 1.0  # HDR: the sky's sun side exceeds 1
+    assert np.abs(to_uint8(tone_map(lin, Scene().sky.exposure)).astype(int) - shown).max() <= 1
+    assert main(["render", "--size", "16x9", "-o", str(tmp_path / "c.exr")]) == 2
+    assert "8-bit" in capsys.readouterr().err and not (tmp_path / "c.exr").exists()

@@ -9,7 +9,7 @@ from seamirror.session import build_inputs
 
 
 def test_flip_to_64_rays_falls_as_rays_rise(ctx):
-    scene = Scene(camera=Camera(width=48, height=27), sky=Sky(map_size=256)).validate()
+    scene = Scene(camera=Camera(width=40, height=22), sky=Sky(map_size=256)).validate()
     inputs = build_inputs(scene)
     p = Pipeline(ctx, inputs)
     p.quiet = True

@@ -135,8 +135,9 @@ class Session:
         t = settings.time if t is None else t
         view = debug_view if debug_view is not None else settings.debug_view
         if view is not None and view not in self.pipeline.debug_views:
-            raise SeamirrorError(f"the {self.pipeline.name} pipeline's debug views are "
-                                 f"{', '.join(self.pipeline.debug_views)}, not {view!r}")
+            views = self.pipeline.debug_views
+            have = f"'s debug views are {', '.join(views)}" if views else " has no debug views"
+            raise SeamirrorError(f"the {self.pipeline.name} pipeline{have}, not {view!r}")
         return t, view
 
     def frame(self, t: float | None = None, *, debug_view: str | None = None,

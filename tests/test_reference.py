@@ -243,3 +243,37 @@ def test_render_writes_the_linear_image_as_exr(tmp_path, capsys):
     assert np.abs(to_uint8(tone_map(lin, Scene().sky.exposure)).astype(int) - shown).max() <= 1
     assert main(["render", "--size", "16x9", "-o", str(tmp_path / "c.exr")]) == 2
     assert "8-bit" in capsys.readouterr().err and not (tmp_path / "c.exr").exists()
+
+
+def test_residual_sun_lobe_is_cox_munk_with_smith_shadowing(ctx):
+    # a flat sea whose every slope is unresolved: the sun term is the Cox-Munk expectation
+    scene = calm_scene(40, 24, fov_deg=40.0, look_at=(0.0, 60.0, -10.0))
+    scene.sun = Sun(azimuth_deg=5.0, elevation_deg=8.0)  # low: Smith shadowing matters
+    tr, inputs = tracer_for(ctx, scene)
+    mss = 0.03
+    tr.set_surface(Surface(mss_residual=mss))
+    _, sun, _ = tr.render(scene.camera, 1, jitter=False)
+    tr.release()
+    s = inputs.sun_direction
+    radius = math.radians(OPTICS.sun_diameter_deg) / 2
+    omega = 2 * math.pi * (1 - math.cos(radius))
+    s2 = mss / 2 + (radius / 2) ** 2 / 4
+    d = pixel_rays(scene.camera)
+    e = -d
+    h = s + e
+    h /= np.linalg.norm(h, axis=-1, keepdims=True)
+    cb, cv = h[..., 2], e[..., 2]
+    z2 = (h[..., 0] ** 2 + h[..., 1] ** 2) / cb**2
+    p = np.exp(-z2 / (2 * s2)) / (2 * math.pi * s2)
+
+    def smith(mu):
+        v = mu / np.sqrt(2 * s2 * (1 - mu**2))
+        erfc = np.vectorize(math.erfc)(v)
+        return (np.exp(-v * v) - v * math.sqrt(math.pi) * erfc) / (2 * v * math.sqrt(math.pi))
+
+    rs, rp = fresnel_polarised(np.sum(h * s, axis=-1))
+    scalar = omega * 0.5 * (rs + rp) * p / (4 * cv * cb**4 * (1 + smith(cv) + smith(s[2])))
+    expected = scalar[..., None] * np.asarray(inputs.sun_radiance)
+    sea = d[..., 2] < -0.01
+    assert np.allclose(sun[sea], expected[sea], rtol=2e-3, atol=1e-6)
+    assert sun[sea].max() > 1.0  # the lobe is in view and bright

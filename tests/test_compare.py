@@ -21,7 +21,7 @@ from seamirror.vertex.fresnel import fresnel
 ONLY = ["wind_3", "hdri_sky", "calm"]
 
 
-def test_compare_writes_the_whole_folder(tmp_path):
+def test_compare_writes_the_whole_folder(tmp_path, monkeypatch):
     out = tmp_path / "cmp"
     data = run_compare(out, 48, 27, 2, quiet=True, only=ONLY)
     q = json.loads((out / "quality.json").read_text())
@@ -42,6 +42,25 @@ def test_compare_writes_the_whole_folder(tmp_path):
     assert {r["pipeline"] for r in q["glitter"]["pipelines"]} == {"reference", *others}
     assert (out / "compare_sheet.png").is_file()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["cmp"]  # no temporary left over
+
+    # again, reusing the reference: it is never traced, and its images and figures are kept
+    from seamirror.errors import SeamirrorError
+    from seamirror.pipelines import reference
+
+    ref_png = (out / "wind_3" / "reference.png").read_bytes()
+
+    def no_trace(*a, **k):
+        raise AssertionError("the reference was traced again")
+
+    monkeypatch.setattr(reference.Pipeline, "trace", no_trace)
+    again = run_compare(out, 48, 27, 2, quiet=True, only=ONLY, reuse_reference=True)
+    assert (out / "wind_3" / "reference.png").read_bytes() == ref_png
+    assert [r for s in again["scenes"] for r in s["results"] if r["pipeline"] == "reference"] == [
+        r for s in q["scenes"] for r in s["results"] if r["pipeline"] == "reference"]
+    assert again["glitter"]["pipelines"][0] == q["glitter"]["pipelines"][0]
+    with pytest.raises(SeamirrorError, match="rays"):
+        run_compare(out, 48, 27, 3, quiet=True, only=ONLY, reuse_reference=True)
+    monkeypatch.undo()
     run_compare(out, 48, 27, 1, quiet=True, only=["calm"], with_glitter=False)  # replaced
     assert [s["name"] for s in json.loads((out / "quality.json").read_text())["scenes"]] == [
         "calm"]

@@ -29,6 +29,9 @@ def add_parser(sub) -> None:
     p.add_argument("--convergence", action="store_true",
                    help="also render the first scene's reference at 2 x spp and report the "
                    "FLIP between the two")
+    p.add_argument("--reuse-reference", action="store_true",
+                   help="take the reference images from the compare output already in DIR "
+                   "(same size, spp and scenes) and render only the other pipelines again")
     p.set_defaults(func=run)
 
 
@@ -37,7 +40,7 @@ def run(ns: argparse.Namespace) -> int:
 
     w, h = ns.size
     data = run_compare(Path(ns.output), w, h, ns.spp, with_glitter=not ns.no_glitter,
-                       convergence=ns.convergence)
+                       convergence=ns.convergence, reuse_reference=ns.reuse_reference)
     print(f"wrote {ns.output}: {len(data['scenes'])} scenes, quality.json, quality.md, "
           "compare_sheet.png")
     return 0

@@ -112,8 +112,9 @@ class SlopeMoments:
 
 
 def measure(pipelines: list[str], base: Scene, ctx=None, progress=None,
-            setup: GlitterSetup = GLITTER) -> dict:
-    """{"scene": ..., "mss_total": ..., "pipelines": [{"pipeline", "mss", "ratio"}]}."""
+            setup: GlitterSetup = GLITTER, reference_row: list[dict] | None = None) -> dict:
+    """{"scene": ..., "mss_total": ..., "pipelines": [{"pipeline", "mss", "ratio"}]};
+    ``reference_row`` ([the reference's row] of an earlier run) skips tracing it again."""
     from ..gl.context import get_context
     from ..pipelines import pipeline_class
     from ..session import build_inputs
@@ -127,8 +128,8 @@ def measure(pipelines: list[str], base: Scene, ctx=None, progress=None,
     sun = np.asarray(inputs.sun_direction, float)
     cam = scene.camera
     total = float(inputs.waves.mss_total)
-    rows = []
-    for name in ["reference", *pipelines]:
+    rows = list(reference_row or [])
+    for name in (pipelines if reference_row else ["reference", *pipelines]):
         moments = SlopeMoments()
         lit = pipeline_class(name)(ctx, inputs)
         unlit = None if name == "reference" else pipeline_class(name)(ctx, dark)

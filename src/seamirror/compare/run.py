@@ -20,6 +20,7 @@ import numpy as np
 from ..errors import SeamirrorError
 from ..output import write_png
 from ..progress import Progress
+from ..tonemap import to_uint8, tone_map
 from . import glitter, metrics, regions, report
 from .sheet import contact_sheet
 from .suite import suite_scenes, write_hdri_map
@@ -71,16 +72,20 @@ def map_size_for(width: int, height: int) -> int:
 
 def run_compare(out: Path, width: int, height: int, spp: int, with_glitter: bool = True,
                 convergence: bool = False, quiet: bool = False,
-                pipelines: list[str] | None = None, only: list[str] | None = None) -> dict:
+                pipelines: list[str] | None = None, only: list[str] | None = None,
+                reuse_reference: bool = False) -> dict:
     """Render the suite (``only``: those scenes of it), measure, write the folder; returns
-    quality.json's data."""
+    quality.json's data. ``reuse_reference``: take the reference images (and their ms, glitter
+    and convergence figures) from the compare output already in ``out`` instead of tracing
+    them again: the other pipelines alone are rendered, in minutes."""
     metrics.require_flip()
     out = check_output(Path(out))
     pipelines = compared_pipelines() if pipelines is None else pipelines
     parent = out.parent if str(out.parent) else Path(".")
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=parent))
     try:
-        data = _run(tmp, width, height, spp, pipelines, with_glitter, convergence, quiet, only)
+        data = _run(tmp, width, height, spp, pipelines, with_glitter, convergence, quiet, only,
+                    out if reuse_reference else None)
         _replace(tmp, out)
     finally:
         if tmp.exists():
@@ -98,8 +103,37 @@ def _replace(tmp: Path, out: Path) -> None:
         shutil.rmtree(old)
 
 
+def _previous(folder: Path, width: int, height: int, spp: int, names: list[str]) -> dict:
+    """What a reused compare output holds: its reference ms per scene, glitter, convergence;
+    refused unless it was made at the same size and spp and holds every scene's reference."""
+    q = folder / MARKER
+    if not q.is_file():
+        raise SeamirrorError(f"--reuse-reference needs an earlier compare output in "
+                             f"{str(folder)!r}; there is none")
+    data = json.loads(q.read_text())
+    if data.get("size") != f"{width}x{height}" or data.get("spp") != spp:
+        raise SeamirrorError(f"--reuse-reference: {str(folder)!r} was made at "
+                             f"{data.get('size')} with {data.get('spp')} rays, not "
+                             f"{width}x{height} with {spp}")
+    ms = {s["name"]: next(r["ms"] for r in s["results"] if r["pipeline"] == "reference")
+          for s in data["scenes"]}
+    for name in names:
+        for f in ("reference.png", "reference_sun.png"):
+            if name not in ms or not (folder / name / f).is_file():
+                raise SeamirrorError(f"--reuse-reference: {str(folder)!r} has no {name}/{f}; "
+                                     "run compare once without it")
+    return {"ms": ms, "glitter": data.get("glitter"), "convergence": data.get("convergence")}
+
+
+def read_png(path: Path) -> np.ndarray:
+    from PIL import Image
+
+    return np.asarray(Image.open(path).convert("RGB"))
+
+
 def _run(tmp: Path, width: int, height: int, spp: int, pipelines: list[str],
-         with_glitter: bool, convergence: bool, quiet: bool, only: list[str] | None) -> dict:
+         with_glitter: bool, convergence: bool, quiet: bool, only: list[str] | None,
+         reuse: Path | None) -> dict:
     from ..session import Session
 
     map_size = map_size_for(width, height)
@@ -110,21 +144,32 @@ def _run(tmp: Path, width: int, height: int, spp: int, pipelines: list[str],
     setup = glitter.setup_for(width, height)
     glitter_steps = (1 + len(pipelines)) * len(setup.times) if with_glitter else 0
     total = len(scenes) * (spp + len(pipelines)) + glitter_steps + (2 * spp if convergence else 0)
+    old = _previous(reuse, width, height, spp, [e.name for e, _ in scenes]) if reuse else None
+    if old is not None:
+        total -= len(scenes) * spp + (len(setup.times) if with_glitter and old.get(
+            "glitter") else 0)
     results, rows, per_region = [], [], {}
     with Progress(total, "steps", "compare", quiet=quiet) as bar:
         for entry, scene in scenes:
             folder = tmp / entry.name
             folder.mkdir()
-            ref_scene = scene
-            ref_scene.render.pipeline = "reference"
-            with Session(ref_scene) as s:
-                s.pipeline.quiet = True
-                start = time.perf_counter()
-                _, sun = s.pipeline.trace(s.camera, scene.render.time, progress=bar)
-                ref = s.frame()
-                ref_ms = (time.perf_counter() - start) * 1e3
-                write_png(folder / "reference.png", ref[..., :3])
-                masks = regions.region_masks(s.camera, sun, s.inputs.exposure)
+            if old is None:
+                scene.render.pipeline = "reference"
+            with Session(scene) as s:
+                if old is None:
+                    s.pipeline.quiet = True
+                    start = time.perf_counter()
+                    _, sun = s.pipeline.trace(s.camera, scene.render.time, progress=bar)
+                    ref = s.frame()[..., :3]
+                    ref_ms = (time.perf_counter() - start) * 1e3
+                    sun_shown = to_uint8(tone_map(sun, s.inputs.exposure))
+                else:
+                    ref = read_png(reuse / entry.name / "reference.png")
+                    sun_shown = read_png(reuse / entry.name / "reference_sun.png")
+                    ref_ms = old["ms"][entry.name]
+                write_png(folder / "reference.png", ref)
+                write_png(folder / "reference_sun.png", sun_shown)
+                masks = regions.region_masks(s.camera, sun_shown)
                 entries, images, maps = [], [ref], []
                 per_region[entry.name] = {}
                 for p in pipelines:
@@ -148,9 +193,13 @@ def _run(tmp: Path, width: int, height: int, spp: int, pipelines: list[str],
                 "machine": _machine(),
                 "suite": {e.name: e.what for e, _ in scenes}, "regions": per_region}
         if with_glitter:
-            data["glitter"] = glitter.measure(pipelines, scenes[0][1], progress=bar, setup=setup)
+            kept = old["glitter"]["pipelines"][:1] if old and old.get("glitter") else None
+            data["glitter"] = glitter.measure(pipelines, scenes[0][1], progress=bar,
+                                              setup=setup, reference_row=kept)
         if convergence:
             data["convergence"] = _convergence(scenes[0], spp, bar)
+        elif old is not None and old.get("convergence"):
+            data["convergence"] = old["convergence"]  # a property of the reused reference
     write_png(tmp / "compare_sheet.png",
               contact_sheet(rows, ["reference", *pipelines, *(f"FLIP {p}" for p in pipelines)]))
     (tmp / "quality.json").write_text(json.dumps(data, indent=2) + "\n")

@@ -89,3 +89,12 @@ def test_sphere_map_mirror_matches_the_polar_map_mirror_on_a_calm_sea(ctx):
     diff = np.abs(sph - cla).max(axis=2)[30:]
     assert np.median(diff) <= 2 and np.percentile(diff, 90) <= 6, (np.median(diff),
                                                                    np.percentile(diff, 90))
+
+
+def test_bench_times_the_sphere_map_rebuild_apart(ctx):
+    from seamirror.bench import realtime_pipelines
+    from seamirror.pipelines.spheremap import time_rebuild
+
+    row = time_rebuild(small("spheremap"), repeats=2)
+    assert "sphere map" in row["name"] and row["ms_median"] > 0
+    assert "reference" not in realtime_pipelines() and "spheremap" in realtime_pipelines()

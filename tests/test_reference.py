@@ -232,7 +232,7 @@ def test_render_writes_the_linear_image_as_exr(tmp_path, capsys):
     from seamirror.tonemap import to_uint8, tone_map
 
     exr, png = tmp_path / "r.exr", tmp_path / "r.png"
-    common = ["--pipeline", "reference", "--size", "16x9", "--spp", "2"]
+    common = ["--pipeline", "reference", "--size", "16x9", "--spp", "2", "--exposure", "12"]
     assert main(["render", *common, "-o", str(exr)]) == 0
     assert main(["render", *common, "-o", str(png)]) == 0
     lin = read_image(exr)
@@ -240,8 +240,11 @@ def test_render_writes_the_linear_image_as_exr(tmp_path, capsys):
 
     shown = np.asarray(Image.open(png))[..., :3]
     assert lin.shape == (9, 16, 3) and lin.max() > 1.0  # HDR: the sky's sun side exceeds 1
-    assert np.abs(to_uint8(tone_map(lin, Scene().sky.exposure)).astype(int) - shown).max() <= 1
-    assert main(["render", "--size", "16x9", "-o", str(tmp_path / "c.exr")]) == 2
+    from seamirror.exposure import multiplier
+
+    assert np.abs(to_uint8(tone_map(lin, multiplier(12.0))).astype(int) - shown).max() <= 1
+    assert main(["render", "--size", "16x9", "--pipeline", "classic", "-o",
+                 str(tmp_path / "c.exr")]) == 2
     assert "8-bit" in capsys.readouterr().err and not (tmp_path / "c.exr").exists()
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from . import args as a
+from .options import add_place_options
 
 
 def add_parser(sub) -> None:
@@ -14,12 +14,7 @@ def add_parser(sub) -> None:
                        description="Moon position from Meeus' lunar series (topocentric, "
                        "geometric elevation: no refraction), illuminated fraction, apparent size "
                        "and illuminance at the top of the atmosphere (Krisciunas & Schaefer).")
-    p.add_argument("--time", type=a.utc_datetime, required=True, metavar="ISO|now",
-                   help="ISO-8601 instant with a time zone, e.g. 2026-06-21T22:00:00Z, or 'now'")
-    p.add_argument("--lat", type=a.ranged(-90, 90), required=True, metavar="DEG",
-                   help="latitude, degrees north (south negative)")
-    p.add_argument("--lon", type=a.ranged(-180, 180), required=True, metavar="DEG",
-                   help="longitude, degrees east (west negative)")
+    add_place_options(p, "2026-06-21T22:00:00Z")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     p.set_defaults(func=run)
 

@@ -5,19 +5,14 @@ from __future__ import annotations
 import argparse
 import json
 
-from . import args as a
+from .options import add_place_options
 
 
 def add_parser(sub) -> None:
     p = sub.add_parser("sun", help="print the sun's azimuth and elevation for a time and place",
                        description="Sun position from the NOAA solar calculator equations: "
                        "azimuth clockwise from north, geometric elevation (no refraction).")
-    p.add_argument("--time", type=a.utc_datetime, required=True, metavar="ISO|now",
-                   help="ISO-8601 instant with a time zone, e.g. 2026-06-21T12:00:00Z, or 'now'")
-    p.add_argument("--lat", type=a.ranged(-90, 90), required=True, metavar="DEG",
-                   help="latitude, degrees north (south negative)")
-    p.add_argument("--lon", type=a.ranged(-180, 180), required=True, metavar="DEG",
-                   help="longitude, degrees east (west negative)")
+    add_place_options(p, "2026-06-21T12:00:00Z")
     p.add_argument("--json", action="store_true",
                    help='print {"azimuth": ..., "elevation": ...} instead of a line of text')
     p.set_defaults(func=run)

@@ -27,6 +27,16 @@ def add_sun_options(p: argparse.ArgumentParser) -> None:
                    help=f"sky haze, Preetham turbidity 1.7..10 (default {d.sky.turbidity:g})")
 
 
+def add_place_options(p: argparse.ArgumentParser, example: str) -> None:
+    """The required --time/--lat/--lon of the ephemeris commands (``sun``, ``moon``)."""
+    p.add_argument("--time", type=a.utc_datetime, required=True, metavar="ISO|now",
+                   help=f"ISO-8601 instant with a time zone, e.g. {example}, or 'now'")
+    p.add_argument("--lat", type=a.ranged(-90, 90), required=True, metavar="DEG",
+                   help="latitude, degrees north (south negative)")
+    p.add_argument("--lon", type=a.ranged(-180, 180), required=True, metavar="DEG",
+                   help="longitude, degrees east (west negative)")
+
+
 def sun_from_args(ns: argparse.Namespace) -> tuple[float, float] | None:
     """(azimuth, elevation) the options ask for, or None when they say nothing of the sun.
 

@@ -2,18 +2,7 @@
 exact Fresnel, and the emboss shift delta. The twin of ``gl/shaders/stage.glsl`` that the tests
 compare with pixels read back; production runs the shader (and ``vertex.emboss``).
 
-Emboss: cos_i of the bump-perturbed normal is, to first order, c - G . grad h with
-G = N_z (E_xy - c N_xy) (for a surface z = H + h with unit normal N and E toward the eye). The
-bump image stores b = 0.5 + h * scale, sampled at u = P_xy / L, so
-g (b(u) - b(u + delta)) ~= -g scale L grad h . delta. Choosing
-delta = -|dF/dc| G / (g scale L) makes F_v + g (b(u) - b(u + delta)) equal the exact Fresnel of the
-perturbed normal to first order; delta points away from the eye, so the subtracted image appears
-shifted toward the viewer (the seed's "perturbation towards the eye").
-
-Headroom: the 8-bit pass 1 clamps F_v + g b at 1, which near grazing (F_v -> 1) would lose the
-bump and darken the horizon once pass 2 subtracts. The gain is therefore chosen per vertex,
-g_v = clamp(1 - F_v, MIN_GAIN, g), and delta divides by g_v, so the emboss keeps its first-order
-value while pass 1 stays below 1.
+The emboss shift and the per-vertex gain it uses are derived in ``vertex.emboss``.
 """
 
 from __future__ import annotations

@@ -209,8 +209,9 @@ def atomic_folder(path: str | os.PathLike, replaces: Iterable[str] = ()) -> Iter
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def write_atomic(path: str | os.PathLike, writer: Callable[[Path], None]) -> Path:
-    """Call ``writer(tmp_path)`` and move the result to ``path``."""
+def write_atomic(path: str | os.PathLike, writer: Callable[[Path], object]) -> Path:
+    """Call ``writer(tmp_path)`` (its return value is ignored) and move the result to
+    ``path``."""
     with atomic_path(path) as tmp:
         writer(tmp)
     return Path(path)

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..errors import SeamirrorError
 from ..scene import Camera, Scene, Sun
-from .path import CameraPath
+from .path import CameraPath, Timelapse
 
 MAX_FRAMES = 100_000  # a day at 1 fps: a larger count is a typo, refused before any work
 
@@ -74,7 +74,8 @@ def plan_frames(scene: Scene, timing: ClipTiming, path: CameraPath | None = None
         path.check_loop(timing.duration)
     clip_t = np.arange(n) / timing.fps
     keyed = path.sample(clip_t, closed=timing.loop)
-    suns = _timelapse_suns(path, n, lat, lon) if path.timelapse is not None else None
+    suns = (_timelapse_suns(path, path.timelapse, n, lat, lon) if path.timelapse is not None
+            else None)
     frames = []
     for i, t in enumerate(times):
         def value(name, default, i=i):
@@ -97,7 +98,7 @@ def plan_frames(scene: Scene, timing: ClipTiming, path: CameraPath | None = None
     return frames
 
 
-def _timelapse_suns(path: CameraPath, n: int, lat: float | None,
+def _timelapse_suns(path: CameraPath, timelapse: Timelapse, n: int, lat: float | None,
                     lon: float | None) -> list[Sun]:
     from ..envmap.sunpos import sun_position
 
@@ -106,6 +107,6 @@ def _timelapse_suns(path: CameraPath, n: int, lat: float | None,
                              f"--lat {lat!r} --lon {lon!r}")
     suns = []
     for i in range(n):
-        pos = sun_position(path.timelapse.instant(i / (n - 1) if n > 1 else 0.0), lat, lon)
+        pos = sun_position(timelapse.instant(i / (n - 1) if n > 1 else 0.0), lat, lon)
         suns.append(Sun(azimuth_deg=pos.azimuth, elevation_deg=pos.elevation))
     return suns

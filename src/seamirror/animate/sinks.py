@@ -13,6 +13,7 @@ import queue
 import shutil
 import tempfile
 import threading
+from collections.abc import Generator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -175,6 +176,7 @@ class Sink(_Writer):
     def __init__(self, target: Path) -> None:
         super().__init__()
         self.target = target
+        self._tmp: Path | None = None  # the temporary file or folder, made by __enter__
 
     def __enter__(self) -> Sink:
         self._make_temporary()
@@ -192,6 +194,11 @@ class Sink(_Writer):
         finally:
             self._discard()
 
+    def _temporary(self) -> Path:
+        if self._tmp is None:
+            raise RuntimeError("the sink is used outside its with block")
+        return self._tmp
+
     def _make_temporary(self) -> None: ...
     def _commit(self) -> None: ...
     def _discard(self) -> None: ...
@@ -204,8 +211,8 @@ class VideoSink(Sink):
         super().__init__(target)
         self.size, self.fps = size, fps
         self.format = FORMATS[target.suffix.lower()]
-        self._tmp: Path | None = None
-        self._gen = None
+        # imageio-ffmpeg's writer: primed with None, then sent one frame at a time
+        self._gen: Generator[None, np.ndarray | None, None] | None = None
 
     def _make_temporary(self) -> None:
         parent = self.target.parent if str(self.target.parent) else Path(".")
@@ -224,21 +231,26 @@ class VideoSink(Sink):
 
         fmt = self.format
         self._gen = imageio_ffmpeg.write_frames(
-            str(self._tmp), self.size, fps=Fraction(self.fps).limit_denominator(1001),
+            str(self._temporary()), self.size, fps=Fraction(self.fps).limit_denominator(1001),
             pix_fmt_in="rgba" if fmt.rgba else "rgb24", codec=fmt.codec,
             pix_fmt_out=fmt.pix_fmt, quality=None, macro_block_size=1,
             ffmpeg_log_level="error", output_params=list(fmt.params))
-        self._gen.send(None)
+        self._writer().send(None)
         _lower_priority_of_children()
 
     def write(self, index: int, frame: np.ndarray) -> None:
-        self._gen.send(np.ascontiguousarray(frame if self.format.rgba else frame[..., :3]))
+        self._writer().send(np.ascontiguousarray(frame if self.format.rgba else frame[..., :3]))
 
     def finish_writing(self) -> None:
-        self._gen.close()  # waits for ffmpeg to finish the file
+        self._writer().close()  # waits for ffmpeg to finish the file
         self._gen = None
-        if self._tmp.stat().st_size == 0:
+        if self._temporary().stat().st_size == 0:
             raise SeamirrorError(f"ffmpeg wrote nothing for {str(self.target)!r}")
+
+    def _writer(self) -> Generator[None, np.ndarray | None, None]:
+        if self._gen is None:
+            raise RuntimeError("ffmpeg is not started")
+        return self._gen
 
     def abort_writing(self) -> None:
         if self._gen is not None:
@@ -249,8 +261,9 @@ class VideoSink(Sink):
             self._gen = None
 
     def _commit(self) -> None:
-        _publish(self._tmp, 0o666)
-        os.replace(self._tmp, self.target)
+        tmp = self._temporary()
+        _publish(tmp, 0o666)
+        os.replace(tmp, self.target)
 
     def _discard(self) -> None:
         if self._tmp is not None and self._tmp.exists():
@@ -264,7 +277,6 @@ class FolderSink(Sink):
         super().__init__(target)
         self.hdr = hdr
         self.digits = max(5, len(str(frames - 1)))
-        self._tmp: Path | None = None
 
     def name(self, index: int) -> str:
         return f"frame_{index:0{self.digits}d}.{'exr' if self.hdr else 'png'}"
@@ -274,7 +286,7 @@ class FolderSink(Sink):
         self._tmp = Path(tempfile.mkdtemp(prefix=f".{self.target.name}.", dir=parent))
 
     def write(self, index: int, frame: np.ndarray) -> None:
-        path = self._tmp / self.name(index)
+        path = self._temporary() / self.name(index)
         if self.hdr:
             from ..output import write_exr
 
@@ -290,8 +302,9 @@ class FolderSink(Sink):
     def _commit(self) -> None:
         if self.target.is_dir():
             self.target.rmdir()  # empty (checked before any work)
-        _publish(self._tmp, 0o777)
-        os.replace(self._tmp, self.target)
+        tmp = self._temporary()
+        _publish(tmp, 0o777)
+        os.replace(tmp, self.target)
 
     def _discard(self) -> None:
         if self._tmp is not None and self._tmp.exists():

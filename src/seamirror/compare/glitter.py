@@ -17,11 +17,13 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
 from ..camera import pixel_rays
 from ..envmap.mapping import direction
+from ..errors import SeamirrorError
 from ..scene import Camera, Scene, Sea, Sun
 from ..tonemap import srgb_decode
 from ..vertex.fresnel import fresnel
@@ -118,6 +120,7 @@ def measure(pipelines: list[str], base: Scene, ctx=None, progress=None,
     from ..gl.context import get_context
     from ..pipelines import pipeline_class
     from ..session import build_inputs
+    from ..waves.ocean import OceanWaves
 
     ctx = ctx or get_context()
     scene = glitter_scene(base, setup)
@@ -127,6 +130,9 @@ def measure(pipelines: list[str], base: Scene, ctx=None, progress=None,
                                sun_disc=False)
     sun = np.asarray(inputs.sun_direction, float)
     cam = scene.camera
+    if not isinstance(inputs.waves, OceanWaves):  # glitter_scene always has a wind sea
+        raise SeamirrorError("the glitter test needs the spectral sea (OceanWaves), "
+                             f"not {type(inputs.waves).__name__}")
     total = float(inputs.waves.mss_total)
     rows = list(reference_row or [])
     for name in (pipelines if reference_row else ["reference", *pipelines]):
@@ -134,14 +140,17 @@ def measure(pipelines: list[str], base: Scene, ctx=None, progress=None,
         lit = pipeline_class(name)(ctx, inputs)
         unlit = None if name == "reference" else pipeline_class(name)(ctx, dark)
         try:
-            if name == "reference":
-                lit.quiet = True
-            for t in setup.times:
-                if name == "reference":
-                    _, glitter = lit.trace(cam, t)
-                else:
-                    glitter = (linearise(lit.draw(cam, t), inputs.exposure)
-                               - linearise(unlit.draw(cam, t), inputs.exposure))
+            if unlit is None:  # the reference: its sun image is the glitter
+                from ..pipelines.reference import Pipeline as ReferencePipeline
+
+                ref = cast(ReferencePipeline, lit)
+                ref.quiet = True
+                glitters = (ref.trace(cam, t)[1] for t in setup.times)
+            else:
+                glitters = (linearise(lit.draw(cam, t), inputs.exposure)
+                            - linearise(unlit.draw(cam, t), inputs.exposure)
+                            for t in setup.times)
+            for glitter in glitters:  # drawn lazily, one time per progress step
                 moments.add(cam, sun, glitter)
                 if progress is not None:
                     progress.advance()

@@ -14,6 +14,7 @@ import statistics
 import tempfile
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
@@ -24,6 +25,10 @@ from ..tonemap import to_uint8, tone_map
 from . import glitter, metrics, regions, report
 from .sheet import contact_sheet
 from .suite import suite_scenes, write_hdri_map
+
+if TYPE_CHECKING:  # both import GL: run-time imports stay inside the functions
+    from ..pipelines.reference import Pipeline as ReferencePipeline
+    from ..session import Session
 
 TIMED_FRAMES = 3  # frames timed per pipeline and scene (after one warm-up), median reported
 MARKER = "quality.json"  # a folder holding it is an old compare output and may be replaced
@@ -48,9 +53,9 @@ def check_output(out: Path) -> Path:
     return out
 
 
-def _time_frames(session) -> tuple[np.ndarray, float]:
-    session.frame()  # warm-up: shaders, buffers
-    times, img = [], None
+def _time_frames(session: Session) -> tuple[np.ndarray, float]:
+    img = session.frame()  # warm-up: shaders, buffers
+    times: list[float] = []
     for _ in range(TIMED_FRAMES):
         start = time.perf_counter()
         img = session.frame()
@@ -148,7 +153,8 @@ def _run(tmp: Path, width: int, height: int, spp: int, pipelines: list[str],
     if old is not None:
         total -= len(scenes) * spp + (len(setup.times) if with_glitter and old.get(
             "glitter") else 0)
-    results, rows, per_region = [], [], {}
+    results, rows = [], []
+    per_region: dict[str, dict[str, dict[str, float | None]]] = {}  # scene, pipeline, region
     with Progress(total, "steps", "compare", quiet=quiet) as bar:
         for entry, scene in scenes:
             folder = tmp / entry.name
@@ -157,13 +163,15 @@ def _run(tmp: Path, width: int, height: int, spp: int, pipelines: list[str],
                 scene.render.pipeline = "reference"
             with Session(scene) as s:
                 if old is None:
-                    s.pipeline.quiet = True
+                    tracer = cast("ReferencePipeline", s.pipeline)
+                    tracer.quiet = True
                     start = time.perf_counter()
-                    _, sun = s.pipeline.trace(s.camera, scene.render.time, progress=bar)
+                    _, sun = tracer.trace(s.camera, scene.render.time, progress=bar)
                     ref = s.frame()[..., :3]
                     ref_ms = (time.perf_counter() - start) * 1e3
                     sun_shown = to_uint8(tone_map(sun, s.inputs.exposure))
                 else:
+                    assert reuse is not None  # old was read from it
                     ref = read_png(reuse / entry.name / "reference.png")
                     sun_shown = read_png(reuse / entry.name / "reference_sun.png")
                     ref_ms = old["ms"][entry.name]
@@ -220,9 +228,10 @@ def _convergence(pair, spp: int, bar) -> dict:
         sc = dataclasses.replace(scene, render=dataclasses.replace(scene.render, spp=n,
                                                                    pipeline="reference"))
         with Session(sc) as s:
-            s.pipeline.quiet = True
-            s.pipeline.tracer_seed = n  # independent samples for the two images
-            s.pipeline.trace(s.camera, sc.render.time, progress=_Share(bar, n, spp))
+            tracer = cast("ReferencePipeline", s.pipeline)
+            tracer.quiet = True
+            tracer.tracer_seed = n  # independent samples for the two images
+            tracer.trace(s.camera, sc.render.time, progress=_Share(bar, n, spp))
             imgs.append(s.frame())
     return {"scene": entry.name, "spp": spp,
             "flip_mean": round(metrics.flip(imgs[1], imgs[0])[0], 5)}

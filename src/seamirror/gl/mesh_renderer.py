@@ -9,8 +9,9 @@ import numpy as np
 from ..constants import POLAR
 from ..sea.frame import SeaFrame
 from .context import release_framebuffer
-from .shaders import source
+from .shaders import program, source
 from .textures import polar_texture
+from .uniforms import set_depth, uniform
 
 
 class MeshRenderer:
@@ -21,21 +22,23 @@ class MeshRenderer:
         self.ctx, self.size, self.k = ctx, (width, height), k
         self.fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer((width, height), 4)],
                                    depth_attachment=ctx.depth_renderbuffer((width, height)))
-        self.prog = ctx.program(vertex_shader=source(vertex), fragment_shader=source(fragment))
-        self.sky = ctx.program(vertex_shader=source("sky.vert"),
-                               fragment_shader=source("sky.frag"))
+        self.prog = program(ctx, vertex_shader=source(vertex), fragment_shader=source(fragment))
+        self.sky = program(ctx, vertex_shader=source("sky.vert"),
+                           fragment_shader=source("sky.frag"))
         self._sky_vao = ctx.vertex_array(self.sky, [])
         self.env = polar_texture(ctx, env_rgba)
         self.env_uploads = 1  # the world-space map: uploaded once, never per view
-        self._vbo = self._ibo = self._vao = None
+        self._vbo: moderngl.Buffer | None = None
+        self._ibo: moderngl.Buffer | None = None
+        self._vao: moderngl.VertexArray | None = None
 
     def set_uniforms(self, **values) -> None:
         """Set the sea program's uniforms (names the linker dropped are skipped)."""
         for name, value in values.items():
             if name in self.prog:
-                self.prog[name].value = value
+                uniform(self.prog, name).value = value
 
-    def _set_sea(self, frame: SeaFrame) -> None:
+    def _set_sea(self, frame: SeaFrame) -> moderngl.VertexArray:
         data = np.hstack([frame.positions, frame.normals]).astype(np.float32)
         for obj in (self._vao, self._vbo, self._ibo):
             if obj is not None:
@@ -44,6 +47,7 @@ class MeshRenderer:
         self._ibo = self.ctx.buffer(frame.indices.tobytes())
         self._vao = self.ctx.vertex_array(self.prog, [(self._vbo, "3f 3f", "in_pos", "in_normal")],
                                           index_buffer=self._ibo)
+        return self._vao
 
     def draw(self, frame: SeaFrame, mvp: np.ndarray, sun_disc=None) -> np.ndarray:
         """Sea then sky; (H, W, 4) uint8, row 0 at the top. ``sun_disc`` = (direction,
@@ -54,21 +58,21 @@ class MeshRenderer:
         self.fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.BLEND)
-        ctx.depth_mask, ctx.depth_func = True, "<"
+        set_depth(ctx, True, "<")
         if len(frame.indices):
-            self._set_sea(frame)
-            self.prog["u_mvp"].write(mvp.T.astype(np.float32).tobytes())
-            self._vao.render(moderngl.TRIANGLES, len(frame.indices))
+            vao = self._set_sea(frame)
+            uniform(self.prog, "u_mvp").write(mvp.T.astype(np.float32).tobytes())
+            vao.render(moderngl.TRIANGLES, len(frame.indices))
         self.env.use(1)
-        self.sky["u_k"].value = self.k
-        self.sky["u_env"].value = 1
-        self.sky["u_show"].value = 1
-        self.sky["u_sun"].value = (0.0, 0.0, 1.0, 0.0) if sun_disc is None else (
+        uniform(self.sky, "u_k").value = self.k
+        uniform(self.sky, "u_env").value = 1
+        uniform(self.sky, "u_show").value = 1
+        uniform(self.sky, "u_sun").value = (0.0, 0.0, 1.0, 0.0) if sun_disc is None else (
             *(float(c) for c in sun_disc[0]), float(sun_disc[1]))
-        self.sky["u_inv_vp"].write(np.linalg.inv(mvp).T.astype(np.float32).tobytes())
-        ctx.depth_mask = False
+        uniform(self.sky, "u_inv_vp").write(np.linalg.inv(mvp).T.astype(np.float32).tobytes())
+        set_depth(ctx, False, "<")
         self._sky_vao.render(moderngl.TRIANGLES, vertices=3)
-        ctx.depth_mask = True
+        set_depth(ctx, True, "<")
         ctx.disable(moderngl.DEPTH_TEST)
         w, h = self.size
         data = self.fbo.read(components=4)

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import time
+from typing import cast
 
 import moderngl
 import numpy as np
@@ -16,6 +17,7 @@ from ..constants import OPTICS
 from ..envmap.classic import to_classic_rgba
 from ..envmap.mapping import polar_uv, uv_to_pixel
 from ..errors import SeamirrorError
+from ..gl.uniforms import uniform
 from ..scene import Camera
 from ..sea.frame import sea_frame
 from .base import SceneInputs
@@ -102,7 +104,8 @@ class Pipeline:
             self.rebuild(camera)
         frame = sea_frame(camera, self.inputs.scene.render.grid, self.inputs.waves, t)
         self.renderer.set_uniforms(u_eye=tuple(float(c) for c in camera.eye))
-        self.renderer.prog["u_view"].write(view_matrix(camera).T.astype(np.float32).tobytes())
+        view = view_matrix(camera).T.astype(np.float32)  # column-major
+        uniform(self.renderer.prog, "u_view").write(view.tobytes())
         self.sphere.use(2)
         return self.renderer.draw(frame, view_projection(camera), self.sun_disc)
 
@@ -124,9 +127,10 @@ def time_rebuild(scene, repeats: int = 5) -> dict:
     scene = dataclasses.replace(scene, render=dataclasses.replace(scene.render,
                                                                   pipeline="spheremap"))
     with Session(scene) as s:
+        pipeline = cast(Pipeline, s.pipeline)
         times = []
         for _ in range(repeats):
-            s.pipeline.rebuild(s.camera)
-            times.append(s.pipeline.rebuild_ms)
+            pipeline.rebuild(s.camera)
+            times.append(pipeline.rebuild_ms)
     return {"name": f"spheremap: sphere map {SPHERE_SIZE}^2 rebuilt from the sky (per view)",
             "ms_median": round(float(np.median(times)), 3), "target_ms": None}

@@ -13,7 +13,8 @@ from ..camera import basis
 from ..constants import OPTICS
 from ..envmap.polarmap import PolarEnvMap
 from ..gl.context import release_framebuffer
-from ..gl.shaders import source
+from ..gl.shaders import program, source
+from ..gl.uniforms import uniform
 from ..progress import Progress
 from ..scene import Camera
 from .surface import Surface
@@ -74,8 +75,8 @@ class Tracer:
                  water: np.ndarray, ior: float = OPTICS.water_ior,
                  params: TraceParams = TRACE) -> None:
         self.ctx, self.size, self.params = ctx, (width, height), params
-        self.prog = ctx.program(vertex_shader=source("fullscreen.vert"),
-                                fragment_shader=source("reference.frag"))
+        self.prog = program(ctx, vertex_shader=source("fullscreen.vert"),
+                            fragment_shader=source("reference.frag"))
         self.vao = ctx.vertex_array(self.prog, [])
         self.targets = [ctx.texture((width, height), 4, dtype="f4") for _ in range(2)]
         self.fbo = ctx.framebuffer(color_attachments=self.targets)
@@ -83,7 +84,8 @@ class Tracer:
         self.env = ctx.texture((env.size, env.size), 3, rad.tobytes(), dtype="f4")
         self.env.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self.env.repeat_x = self.env.repeat_y = False
-        self._geo = self._bump = None
+        self._geo: moderngl.TextureArray | None = None
+        self._bump: moderngl.Texture | None = None
         radius = math.radians(OPTICS.sun_diameter_deg) / 2
         sun_on = sun_direction is not None and sun_radiance is not None
         s = np.asarray(sun_direction if sun_direction is not None else (0, 0, -1), float)
@@ -107,13 +109,13 @@ class Tracer:
 
     def _set(self, name: str, value) -> None:
         if name in self.prog:
-            self.prog[name].value = value
+            uniform(self.prog, name).value = value
 
     def _set_array(self, name: str, values) -> None:
         if name in self.prog:
             a = np.zeros(MAX_BANDS, np.float32)
             a[:len(values)] = values
-            self.prog[name].write(a.tobytes())
+            uniform(self.prog, name).write(a.tobytes())
 
     def set_surface(self, surface: Surface) -> None:
         """Upload the sea of one time (every band's exact samples) and its step bounds."""
@@ -130,17 +132,18 @@ class Tracer:
                 raise ValueError("geometry bands must share one grid size")
             layers = np.stack([np.stack([b.fields[..., :4], b.fields[..., 4:8]]) for b in geo])
             data = np.ascontiguousarray(layers.reshape(-1, m, m, 4), np.float32)
-            self._geo = ctx.texture_array((m, m, data.shape[0]), 4, data.tobytes(), dtype="f4")
+            geo_tex = ctx.texture_array((m, m, data.shape[0]), 4, data.tobytes(), dtype="f4")
         else:
-            self._geo = ctx.texture_array((1, 1, 2), 4, np.zeros(8, np.float32).tobytes(),
-                                          dtype="f4")
+            geo_tex = ctx.texture_array((1, 1, 2), 4, np.zeros(8, np.float32).tobytes(),
+                                      dtype="f4")
         if surface.bump is not None:
             b = surface.bump
             data = np.ascontiguousarray(b.fields[..., :3], np.float32)
-            self._bump = ctx.texture((b.size, b.size), 3, data.tobytes(), dtype="f4")
+            bump_tex = ctx.texture((b.size, b.size), 3, data.tobytes(), dtype="f4")
         else:
-            self._bump = ctx.texture((1, 1), 3, np.zeros(3, np.float32).tobytes(), dtype="f4")
-        for tex in (self._geo, self._bump):
+            bump_tex = ctx.texture((1, 1), 3, np.zeros(3, np.float32).tobytes(), dtype="f4")
+        self._geo, self._bump = geo_tex, bump_tex
+        for tex in (geo_tex, bump_tex):
             tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
             tex.repeat_x = tex.repeat_y = True
         self._set("u_ncas", len(geo))
@@ -168,7 +171,7 @@ class Tracer:
                progress: Progress | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(radiance (H, W, 3), sun (H, W, 3), mean hit distance (H, W)), rows from the top:
         the mean of ``spp`` stratified jittered samples per pixel (a box filter)."""
-        if self.surface is None:
+        if self.surface is None or self._geo is None or self._bump is None:
             raise RuntimeError("set_surface first")
         if (camera.width, camera.height) != self.size:
             raise ValueError(f"camera is {camera.width}x{camera.height}, tracer {self.size}")
@@ -191,7 +194,7 @@ class Tracer:
         self.fbo.viewport = (0, 0, *self.size)
         self.fbo.clear(0.0, 0.0, 0.0, 0.0)
         ctx.enable(moderngl.BLEND)
-        ctx.blend_equation = moderngl.FUNC_ADD
+        ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)  # RGB and alpha
         ctx.blend_func = (moderngl.ONE, moderngl.ONE)
         try:
             for i in range(spp):
@@ -202,7 +205,8 @@ class Tracer:
                     progress.advance()
         finally:
             ctx.disable(moderngl.BLEND)
-            ctx.blend_func = moderngl.DEFAULT_BLENDING
+            # moderngl.DEFAULT_BLENDING, spelt out: its stub types the pair as one int
+            ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA)
         w, h = self.size
         out = [np.flipud(np.frombuffer(self.fbo.read(attachment=a, components=4, dtype="f4"),
                                        np.float32).reshape(h, w, 4)) / spp for a in (0, 1)]

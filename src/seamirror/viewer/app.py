@@ -86,7 +86,7 @@ class Viewer:
         self.quad = self.ctx.vertex_array(self.blit, [])
         self.image = self.ctx.texture((w, h), 4)
         self.hud_tex = None
-        self._hud_text = None
+        self._hud_text: str | None = None
         self._hud_at = -1.0
         self.help_tex = self._texture(table_image(KEYMAP, 16))
         self._wire_events()

@@ -13,6 +13,10 @@ from ..envmap.mapping import direction
 from ..scene import Camera
 
 
+def _vec3(v: np.ndarray) -> tuple[float, float, float]:
+    return float(v[0]), float(v[1]), float(v[2])
+
+
 @dataclass(frozen=True)
 class FlyParams:
     speed_m_s: float = 10.0  # WASD/QE speed
@@ -83,6 +87,6 @@ class FlyCamera:
     def camera(self) -> Camera:
         if not self.moved:
             return self.start
-        eye = tuple(float(c) for c in self.eye)
-        look = tuple(float(c) for c in self.eye + self.forward() * self.distance)
+        eye = _vec3(self.eye)
+        look = _vec3(self.eye + self.forward() * self.distance)
         return dataclasses.replace(self.start, eye=eye, look_at=look, fov_deg=self.fov)

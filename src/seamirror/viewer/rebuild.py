@@ -59,9 +59,10 @@ class Rebuilder:
             with self._lock:
                 while self._wanted is None and not self._closed:
                     self._lock.wait()
-                if self._closed:
+                scene = self._wanted
+                if self._closed or scene is None:  # None only once closed
                     return
-                scene, reuse, self._wanted = self._wanted, self._reuse, None
+                reuse, self._wanted = self._reuse, None
             start = time.perf_counter()
             try:
                 same = reuse is not None and (reuse.scene.sun, reuse.scene.sky,

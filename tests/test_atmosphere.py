@@ -123,7 +123,8 @@ def test_vertical_optical_depths_match_closed_forms():
     # exponential layers truncated at the top, and the ozone tent's area
     assert depth[0] == pytest.approx(p.rayleigh_scale_height_m * (1 - math.exp(
         -top / p.rayleigh_scale_height_m)), rel=2e-3)
-    assert depth[1] == pytest.approx(p.mie_scale_height_m, rel=2e-3)
+    # the aerosol column: Bruneton & Neyret (2008)'s boundary-layer scale height, 1.2 km
+    assert depth[1] == pytest.approx(1200.0, rel=2e-3)
     assert depth[2] == pytest.approx(p.ozone_half_width_m, rel=2e-3)
     i550 = int(np.argmin(np.abs(atm.tables.WAVELENGTHS_NM - 560)))
     lam = atm.tables.WAVELENGTHS_NM[i550] / 1000
@@ -226,3 +227,10 @@ def test_the_low_sun_is_drawn_orange_red(ctx):
         centre = s.frame()[46:50, 46:50, :3].reshape(-1, 3).mean(axis=0)
     r, g, b = centre
     assert r > 240 and g < 0.8 * r and b < 0.5 * g  # orange-red
+
+
+def test_luminance_weights_integrate_683_lm_per_w_times_ybar():
+    # a flat spectrum of 1 W m^-2 nm^-1 over 390..710 nm: 683 lm/W times the integral of the
+    # CIE 1931 ybar over that range (106.86 nm over the whole visible; ~0.1 nm lies outside)
+    flat = np.ones(atm.tables.BIN_COUNT)
+    assert atm.tables.spectrum_luminance(flat) == pytest.approx(683.0 * 106.86, rel=0.01)

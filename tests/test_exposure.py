@@ -55,6 +55,10 @@ def test_night_compensation_darkens_dark_frames_gently():
     moon = ev_for_luminance(0.01)
     # held back, but by no more than the cap
     assert 0 < moon - math.log2(0.01 * 8) <= EXPOSURE.night_max_ev
+    # 0.6 EV held back per decade from 30 down to 0.01 cd/m^2, 1.2 EV per decade below it
+    held = [ev_for_luminance(lum) - math.log2(lum * 8) for lum in (30.0, 0.3, 0.01, 0.001)]
+    assert held[:3] == pytest.approx([0.0, 1.2, 0.6 * math.log10(3000.0)])
+    assert held[3] == pytest.approx(0.6 * math.log10(3000.0) + 1.2)
 
 
 def test_adapter_smooths_exponentially_in_ev():

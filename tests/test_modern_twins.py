@@ -272,3 +272,14 @@ def test_gpu_grid_twin_is_the_cpu_projected_grid():
     want = projected_grid(cam, 24, 16, 1.5).rest_xy
     got = ground(frame, cam.eye, static_grid(24, 16))
     np.testing.assert_allclose(got, want, rtol=2e-5, atol=1e-5)
+
+
+def test_moment_codes_round_to_the_nearest_code():
+    # codes 128 + 127 s / S for slopes and 255 s^2 / S^2 for squares, rounded to nearest:
+    # fractions .4 go down, .6 go up (truncation would drop both), zero slope is 128 exactly
+    scale = np.array([0.2, 0.1])
+    frac = np.array([[0.4, -0.6, 3.4, 7.6], [5.6, 2.4, 250.6, 0.4], [0.0, 0.0, 0.0, 0.0]])
+    gain = np.array([127 / 0.2, 127 / 0.1, 255 / 0.04, 255 / 0.01])
+    codes = encode_moments(frac / gain, scale)
+    want = [[128, 127, 3, 8], [134, 130, 251, 0], [128, 128, 0, 0]]
+    np.testing.assert_array_equal(codes, want)

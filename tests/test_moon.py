@@ -57,6 +57,10 @@ def test_brightness_follows_the_phase():
     assert 0.25 < full < 0.35  # ~ 0.3 lx: full moon at the top of the atmosphere
     quarter = moon_illuminance_lx(90.0, 384_400.0)
     assert 0.07 < quarter / full < 0.12  # a quarter moon is ~ 1/10 of full (opposition surge)
+    # Krisciunas & Schaefer (1991) eq. 20: the magnitude grows by 0.026 |a| + 4e-9 a^4
+    for a in (45.0, 90.0, 150.0):
+        want = 10 ** (-0.4 * (0.026 * a + 4e-9 * a**4))
+        assert moon_illuminance_lx(a, 384_400.0) / full == pytest.approx(want, rel=1e-9)
     assert moon_illuminance_lx(0.0, 360_000.0) > full  # perigee: brighter by (d0/d)^2
     m = moon_position(*FULL_MOON_NIGHT)
     assert m.illuminated_fraction > 0.99 and not m.waxing

@@ -33,9 +33,13 @@ def _live(objects) -> list:
     return [o for o in objects if not isinstance(o.mglo, moderngl.InvalidObject)]
 
 
+# both pipelines: modern (the default) releases its own targets, classic relies on
+# release_framebuffer taking the attachments with the framebuffer
+@pytest.mark.parametrize("pipeline", ["modern", "classic"])
 @pytest.mark.parametrize("samples", [1, 4])
-def test_a_closed_session_leaves_no_live_gl_object(ctx, created, samples):
+def test_a_closed_session_leaves_no_live_gl_object(ctx, created, samples, pipeline):
     scene = seamirror.Scene()
+    scene.render.pipeline = pipeline
     scene.camera.width, scene.camera.height = 64, 36
     scene.render.grid, scene.render.samples = (16, 12), samples
     scene.sky.map_size = 64

@@ -127,7 +127,8 @@ MUTANTS = [
     # -- the modules of the modern pipeline, the atmosphere, moon, stars and HDRI sun --------
     M("pipelines/modern.py", "res = (float(res_along), float(res_across))",
       "res = (float(res_across), float(res_along))",
-      "modern: residual slope variance along / across the wind swapped",
+      "modern: residual slope variance along / across the wind swapped (the residual is "
+      "only ~0.1 % anisotropic, Mitsuyasu's s << 1 there: no image shows it, the split does)",
       ("test_modern_anisotropy.py", "test_modern.py")),
     M("pipelines/modern.py", "return wind, res, (along * scale, across * scale)",
       "return wind, res, (across * scale, along * scale)",

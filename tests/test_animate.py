@@ -20,6 +20,7 @@ from seamirror.animate.clip import ClipTiming, clip_scene, plan_frames
 from seamirror.animate.path import load_path
 from seamirror.animate.render import render_clip
 from seamirror.cli import main
+from seamirror.output import TMP_PREFIX
 from seamirror.scene import load_scene
 from seamirror.session import Session
 
@@ -141,7 +142,7 @@ def test_sigterm_cancels_cleanly(tmp_path, scene_file):
          SIZE, "--duration", "60", "--fps", "30", "-o", str(tmp_path / "long.mp4")],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 60
-    while not any(n.startswith(".long.") for n in os.listdir(tmp_path)):
+    while not any(n.startswith(TMP_PREFIX) for n in os.listdir(tmp_path)):  # started
         assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
         time.sleep(0.05)
     time.sleep(0.5)  # some frames in flight

@@ -46,6 +46,11 @@ def new_file_mode() -> int:
     return 0o666 & ~_umask()
 
 
+def new_folder_mode() -> int:
+    """The mode ``os.mkdir(path)`` gives a new folder: 0777 minus the umask."""
+    return 0o777 & ~_umask()
+
+
 def _pid_alive(pid: int) -> bool:
     try:
         os.kill(pid, 0)
@@ -95,6 +100,22 @@ def _io_error(target: Path, exc: OSError) -> SeamirrorError:
     return SeamirrorError(f"cannot write {str(target)!r}: {reason}")
 
 
+def make_temporary(target: Path, folder: bool = False) -> Path:
+    """A new private temporary file (or folder) beside ``target``, named so that the next run
+    writing there removes it if this process dies (:func:`clean_stale` runs first)."""
+    parent = _folder_of(target)
+    clean_stale(parent)
+    prefix = f"{TMP_PREFIX}{os.getpid()}-{_safe(target.stem)}."
+    try:  # the suffix stays last: writers pick the format by it
+        if folder:
+            return Path(tempfile.mkdtemp(prefix=prefix, dir=parent))
+        fd, tmp = tempfile.mkstemp(prefix=prefix, suffix=_safe(target.suffix), dir=parent)
+    except OSError as exc:
+        raise _io_error(target, exc) from None
+    os.close(fd)
+    return Path(tmp)
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; rename it over ``path`` only on success.
@@ -103,17 +124,9 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     temporary is removed whatever happens.
     """
     target = Path(path)
-    folder = _folder_of(target)
     if target.is_dir():
         raise SeamirrorError(f"output {str(target)!r} is a folder, not a file")
-    clean_stale(folder)
-    try:  # the suffix stays last: writers pick the format by it
-        fd, tmp = tempfile.mkstemp(prefix=f"{TMP_PREFIX}{os.getpid()}-{_safe(target.stem)}.",
-                                   suffix=_safe(target.suffix), dir=folder)
-    except OSError as exc:
-        raise _io_error(target, exc) from None
-    os.close(fd)
-    tmp_path = Path(tmp)
+    tmp_path = make_temporary(target)
     try:
         try:
             yield tmp_path

@@ -11,7 +11,6 @@ from __future__ import annotations
 import os
 import queue
 import shutil
-import tempfile
 import threading
 from collections.abc import Generator
 from dataclasses import dataclass
@@ -20,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import SeamirrorError
+from ..output import make_temporary, new_file_mode, new_folder_mode
 
 QUEUE_DEPTH = 4  # frames in flight between the renderer and the writer thread
 # ffmpeg runs at this niceness: on a CPU rasteriser the encoder then takes the cycles rendering
@@ -215,11 +215,7 @@ class VideoSink(Sink):
         self._gen: Generator[None, np.ndarray | None, None] | None = None
 
     def _make_temporary(self) -> None:
-        parent = self.target.parent if str(self.target.parent) else Path(".")
-        fd, name = tempfile.mkstemp(prefix=f".{self.target.stem}.", suffix=self.target.suffix,
-                                    dir=parent)
-        os.close(fd)
-        self._tmp = Path(name)
+        self._tmp = make_temporary(self.target)
 
     def start_writing(self) -> None:
         try:
@@ -227,11 +223,9 @@ class VideoSink(Sink):
         except ImportError:
             raise SeamirrorError("video output needs imageio-ffmpeg: pip install "
                                  "'seamirror[video]' (or write frames to a folder)") from None
-        from fractions import Fraction
-
         fmt = self.format
-        self._gen = imageio_ffmpeg.write_frames(
-            str(self._temporary()), self.size, fps=Fraction(self.fps).limit_denominator(1001),
+        self._gen = imageio_ffmpeg.write_frames(  # a float: imageio-ffmpeg 0.5 takes nothing else
+            str(self._temporary()), self.size, fps=float(self.fps),
             pix_fmt_in="rgba" if fmt.rgba else "rgb24", codec=fmt.codec,
             pix_fmt_out=fmt.pix_fmt, quality=None, macro_block_size=1,
             ffmpeg_log_level="error", output_params=list(fmt.params))
@@ -262,7 +256,7 @@ class VideoSink(Sink):
 
     def _commit(self) -> None:
         tmp = self._temporary()
-        _publish(tmp, 0o666)
+        os.chmod(tmp, new_file_mode())  # the temporary is private; the output is not
         os.replace(tmp, self.target)
 
     def _discard(self) -> None:
@@ -282,8 +276,7 @@ class FolderSink(Sink):
         return f"frame_{index:0{self.digits}d}.{'exr' if self.hdr else 'png'}"
 
     def _make_temporary(self) -> None:
-        parent = self.target.parent if str(self.target.parent) else Path(".")
-        self._tmp = Path(tempfile.mkdtemp(prefix=f".{self.target.name}.", dir=parent))
+        self._tmp = make_temporary(self.target, folder=True)
 
     def write(self, index: int, frame: np.ndarray) -> None:
         path = self._temporary() / self.name(index)
@@ -303,7 +296,7 @@ class FolderSink(Sink):
         if self.target.is_dir():
             self.target.rmdir()  # empty (checked before any work)
         tmp = self._temporary()
-        _publish(tmp, 0o777)
+        os.chmod(tmp, new_folder_mode())
         os.replace(tmp, self.target)
 
     def _discard(self) -> None:
@@ -320,13 +313,6 @@ def _lower_priority_of_children() -> None:
             os.setpriority(os.PRIO_PROCESS, int(pid), ENCODER_NICENESS)
     except (OSError, AttributeError, ValueError):
         pass  # not Linux, or not allowed: the encoder keeps normal priority
-
-
-def _publish(path: Path, mode: int) -> None:
-    # mkstemp/mkdtemp make private (0600/0700) temporaries; the output gets the usual umask
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(path, mode & ~umask)
 
 
 def open_sink(target: Path, size: tuple[int, int], fps: float, frames: int,

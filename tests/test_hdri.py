@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 
+from panoramas import pixel_dirs, pixel_omega
 from seamirror.envmap import hdri, mapping
 from seamirror.envmap.below import BelowParams
 from seamirror.envmap.build import panorama_map
@@ -20,18 +21,6 @@ MIRROR = BelowParams(strength=1.0, saturation=1.0, tint=(1.0, 1.0, 1.0), blend_d
 def polar(path, n, rotate_deg=0.0):
     """The panorama as production resamples it (``build.panorama_map``), band = mirror."""
     return panorama_map(path, n, rotate_deg, below=MIRROR)
-
-
-def pixel_dirs(h, w):
-    """The stated convention, written out: u -> azimuth (u - 0.5) 360, v -> 90 - 180 v."""
-    az = ((np.arange(w) + 0.5) / w - 0.5) * 360.0
-    el = 90.0 - 180.0 * (np.arange(h) + 0.5) / h
-    return mapping.direction(*np.broadcast_arrays(az[None, :], el[:, None]))
-
-
-def pixel_omega(h, w):
-    el = np.radians(90.0 - 180.0 * (np.arange(h) + 0.5) / h)
-    return np.repeat((2 * math.pi / w) * (math.pi / h) * np.cos(el)[:, None], w, axis=1)
 
 
 def inside(n):

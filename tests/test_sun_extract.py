@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+from panoramas import pixel_dirs, pixel_omega
 from seamirror.envmap import mapping, preetham
 from seamirror.envmap.build import KCD_PER_UNIT, panorama_map, sky_map
 from seamirror.envmap.classic import SUN_RADIUS, angle_between
@@ -17,17 +18,6 @@ from seamirror.envmap.polarmap import SUN_RADIANCE_ATTRIBUTE, load_polar_map
 from seamirror.output import write_exr
 
 DISC = 2 * math.pi * (1 - math.cos(math.radians(0.533 / 2)))  # the true disc's solid angle
-
-
-def pixel_dirs(h, w):
-    az = ((np.arange(w) + 0.5) / w - 0.5) * 360.0
-    el = 90.0 - 180.0 * (np.arange(h) + 0.5) / h
-    return mapping.direction(*np.broadcast_arrays(az[None, :], el[:, None]))
-
-
-def pixel_omega(h, w):
-    el = np.radians(90.0 - 180.0 * (np.arange(h) + 0.5) / h)
-    return np.repeat((2 * math.pi / w) * (math.pi / h) * np.cos(el)[:, None], w, axis=1)
 
 
 SUN_RGB = np.array([6000.0, 5000.0, 4000.0])

@@ -39,6 +39,15 @@ def check_size(size: int) -> int:
     return int(size)
 
 
+def check_sun(azimuth_deg: float, elevation_deg: float) -> None:
+    """A one-line error unless the sun's azimuth is finite and its elevation in [-90, 90]."""
+    for name, v in (("azimuth", azimuth_deg), ("elevation", elevation_deg)):
+        if not math.isfinite(v):
+            raise SeamirrorError(f"sun {name} must be finite, not {v!r}")
+    if not -90.0 <= elevation_deg <= 90.0:
+        raise SeamirrorError(f"sun elevation must be in [-90, 90], not {elevation_deg!r}")
+
+
 def disc_coverage(n: int, k: float, sun_dir: np.ndarray, radius: float = SUN_RADIUS,
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Texels touched by the disc and the disc's solid angle inside each one (above z = 0).
@@ -100,11 +109,7 @@ def sky_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: float =
     clamped sun of ``preetham.SKY_MIN_ELEVATION_DEG`` and no disc is drawn.
     """
     n = check_size(size)
-    for name, v in (("azimuth", sun_azimuth_deg), ("elevation", sun_elevation_deg)):
-        if not math.isfinite(v):
-            raise SeamirrorError(f"sun {name} must be finite, not {v!r}")
-    if not -90.0 <= sun_elevation_deg <= 90.0:
-        raise SeamirrorError(f"sun elevation must be in [-90, 90], not {sun_elevation_deg!r}")
+    check_sun(sun_azimuth_deg, sun_elevation_deg)
     preetham.check_turbidity(turbidity)
     sun = mapping.direction(sun_azimuth_deg, sun_elevation_deg)
     dirs = mapping.texel_directions(n, k)

@@ -23,11 +23,10 @@ from datetime import datetime
 import numpy as np
 
 from ..constants import POLAR
-from ..errors import SeamirrorError
 from . import atmosphere_tables as tables
 from .atmosphere import SUN_RADIUS, atmosphere
 from .below import apply_below
-from .build import KCD_PER_UNIT, add_sun_disc, check_size
+from .build import KCD_PER_UNIT, add_sun_disc, check_size, check_sun
 from .mapping import direction, texel_directions
 from .moon import MoonPosition, moon_position
 from .polarmap import PolarEnvMap
@@ -119,11 +118,7 @@ def atmosphere_map(sun_azimuth_deg: float, sun_elevation_deg: float, turbidity: 
     from .preetham import check_turbidity
 
     n = check_size(size)
-    for name, v in (("azimuth", sun_azimuth_deg), ("elevation", sun_elevation_deg)):
-        if not math.isfinite(v):
-            raise SeamirrorError(f"sun {name} must be finite, not {v!r}")
-    if not -90.0 <= sun_elevation_deg <= 90.0:
-        raise SeamirrorError(f"sun elevation must be in [-90, 90], not {sun_elevation_deg!r}")
+    check_sun(sun_azimuth_deg, sun_elevation_deg)
     t = check_turbidity(turbidity)
     if moon is None and when is not None:
         moon = moon_position(when, lat_deg, lon_deg)

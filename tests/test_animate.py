@@ -21,7 +21,7 @@ from seamirror.animate.path import load_path
 from seamirror.animate.render import render_clip
 from seamirror.cli import main
 from seamirror.output import TMP_PREFIX
-from seamirror.scene import load_scene
+from seamirror.scene_file import load_scene
 from seamirror.session import Session
 
 SIZE = "64x36"

@@ -7,7 +7,7 @@ import pytest
 
 from seamirror.cli import main
 from seamirror.envmap.polarmap import EV_ATTRIBUTE, read_image
-from seamirror.scene import load_scene
+from seamirror.scene_file import load_scene
 
 SMALL = ["--size", "96x54"]
 

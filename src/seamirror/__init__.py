@@ -1,6 +1,7 @@
 """seamirror: real-time sea surfaces as a rippled Fresnel mirror of a world-space polar map."""
 
-from .scene import Camera, RenderSettings, Scene, Sea, Sky, Sun, load_scene
+from .scene import Camera, RenderSettings, Scene, Sea, Sky, Sun
+from .scene_file import load_scene
 from .session import Session, render
 
 __all__ = ["Camera", "RenderSettings", "Scene", "Sea", "Session", "Sky", "Sun", "load_scene",

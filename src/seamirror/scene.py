@@ -1,7 +1,8 @@
 """Scenes are plain data: camera, sun, sky, sea and render settings (no GL here).
 
-``Scene()`` is the built-in default scene; ``load_scene(path)`` reads the same fields from TOML
-(tables ``[camera]``, ``[sun]``, ``[sky]``, ``[sea]``, ``[render]``).
+``Scene()`` is the built-in default scene; ``scene_file.load_scene(path)`` (also
+``seamirror.load_scene``) reads the same fields from TOML. Every field is checked against its
+annotation by ``fieldcheck`` when a part validates.
 """
 
 from __future__ import annotations
@@ -10,12 +11,10 @@ import dataclasses
 import math
 import typing
 from dataclasses import dataclass, field
-from datetime import UTC
-from pathlib import Path
-from typing import Any
 
 from .constants import LIMITS
 from .errors import SeamirrorError
+from .fieldcheck import check_fields, check_time, parse_utc
 
 DEBUG_VIEWS = ("fresnel", "env", "etex", "normal", "bump", "sun", "variance")
 SKY_MODELS = ("atmosphere", "preetham")
@@ -124,24 +123,6 @@ class Sky:
                 f"below blend must be in [0, 90] degrees, not {self.below_blend_deg!r}")
 
 
-def parse_utc(text: str):
-    """An ISO-8601 instant with a time zone ("Z" for UTC), or "now": an aware UTC datetime."""
-    from datetime import datetime
-
-    if not isinstance(text, str):
-        raise SeamirrorError(f"time must be an ISO-8601 string, not {text!r}")
-    if text.strip().lower() == "now":
-        return datetime.now(UTC)
-    try:
-        when = datetime.fromisoformat(text.strip().replace("z", "Z"))
-    except ValueError:
-        raise SeamirrorError(
-            f"time must be ISO-8601 like 2026-06-21T12:00:00Z, not {text!r}") from None
-    if when.tzinfo is None:
-        raise SeamirrorError(f"time needs a time zone (Z for UTC), not {text!r}")
-    return when.astimezone(UTC)
-
-
 @dataclass
 class Sea:
     calm: bool = False  # a flat mirror: no geometric waves and no bumps
@@ -218,75 +199,6 @@ class Scene:
         return self
 
 
-def check_time(t: object, what: str = "time") -> float:
-    """Seconds of wave animation as a float: finite and within LIMITS.time_s."""
-    if isinstance(t, bool) or not isinstance(t, (int, float)) and not _is_number(t):
-        raise SeamirrorError(f"{what} must be a number of seconds, not {t!r}")
-    value = float(t)  # type: ignore[arg-type]
-    if not (math.isfinite(value) and abs(value) <= LIMITS.time_s):
-        raise SeamirrorError(f"{what} must be finite and within +-{LIMITS.time_s:g} s, not {t!r}")
-    return value
-
-
-def _is_number(v: object) -> bool:
-    import numbers
-
-    return isinstance(v, numbers.Real) and not isinstance(v, bool)
-
-
-def _checked(value: Any, hint: Any, where: str) -> Any:
-    """``value`` as the annotated type ``hint`` (ints widen to floats, lists to tuples, NumPy
-    scalars to Python ones), or a one-line error naming it. Every float must be finite."""
-    origin = typing.get_origin(hint)
-    if origin in (typing.Union, getattr(__import__("types"), "UnionType", None)):
-        args = typing.get_args(hint)
-        if value is None and type(None) in args:
-            return None
-        kinds = [a for a in args if a is not type(None)]
-        for inner in kinds[:-1]:  # e.g. exposure: "auto" (str) or an EV (float)
-            try:
-                return _checked(value, inner, where)
-            except SeamirrorError:
-                pass
-        return _checked(value, kinds[-1], where)
-    if origin is tuple:
-        args = typing.get_args(hint)
-        if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") \
-                or len(value) != len(args):
-            raise SeamirrorError(f"{where} must be {len(args)} numbers, not {value!r}")
-        return tuple(_checked(v, a, where) for v, a in zip(value, args, strict=True))
-    if hint is bool:
-        if not isinstance(value, bool):
-            raise SeamirrorError(f"{where} must be true or false, not {value!r}")
-        return value
-    if hint is int:
-        import numbers
-
-        if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-            raise SeamirrorError(f"{where} must be an integer, not {value!r}")
-        return int(value)
-    if hint is float:
-        if not _is_number(value):
-            raise SeamirrorError(f"{where} must be a number, not {value!r}")
-        f = float(value)
-        if not math.isfinite(f):
-            raise SeamirrorError(f"{where} must be finite, not {value!r}")
-        return f
-    if hint is str:
-        if not isinstance(value, str):
-            raise SeamirrorError(f"{where} must be a string, not {value!r}")
-        return value
-    raise TypeError(f"no check for {hint!r}")  # a new field type: teach _checked about it
-
-
-def check_fields(part: object, table: str) -> None:
-    """Type-check and normalise every field of a scene part in place (see ``_checked``)."""
-    hints = typing.get_type_hints(type(part))
-    for f in dataclasses.fields(part):  # type: ignore[arg-type]
-        value = _checked(getattr(part, f.name), hints[f.name], f"[{table}] {f.name}")
-        object.__setattr__(part, f.name, value)
-
-
 def dated(scene: Scene, when, lat_deg: float, lon_deg: float) -> Scene:
     """A copy of ``scene`` at this instant (an aware datetime) and place: the sun placed by
     ``sunpos``, and ``[sky] time_utc``/``latitude_deg``/``longitude_deg`` set, which place the
@@ -298,92 +210,3 @@ def dated(scene: Scene, when, lat_deg: float, lon_deg: float) -> Scene:
         scene, sun=Sun(azimuth_deg=pos.azimuth, elevation_deg=pos.elevation),
         sky=dataclasses.replace(scene.sky, time_utc=when.isoformat(), latitude_deg=lat_deg,
                                 longitude_deg=lon_deg))
-
-
-def load_scene(path: str | Path) -> Scene:
-    """Read a scene from TOML; unknown tables or keys are errors, not silently ignored."""
-    import tomllib
-
-    p = Path(path)
-    text = read_small_text(p, "scene file", LIMITS.scene_bytes)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise SeamirrorError(f"scene file {str(p)!r} is not valid TOML: {exc}") from None
-    except RecursionError:
-        raise SeamirrorError(f"scene file {str(p)!r} is nested too deeply") from None
-    scene = Scene()
-    for table, values in data.items():
-        if table not in {f.name for f in dataclasses.fields(Scene)} or not isinstance(values, dict):
-            raise SeamirrorError(f"unknown scene table [{table}] in {str(p)!r}")
-        part = getattr(scene, table)
-        names = {f.name for f in dataclasses.fields(part)}
-        for key, value in values.items():
-            if key not in names:
-                raise SeamirrorError(f"unknown key {key!r} in [{table}] of {str(p)!r}")
-            if (table, key) == ("sky", "exposure"):  # "auto" or a number
-                if isinstance(value, bool) or not isinstance(value, (str, int, float)):
-                    raise SeamirrorError(f"[sky] exposure in {str(p)!r} must be \"auto\" or "
-                                         f"an EV100 number, not {value!r}")
-                setattr(part, key, value if isinstance(value, str) else float(value))
-                continue
-            if (table, key) == ("sky", "time_utc") and hasattr(value, "isoformat"):
-                value = value.isoformat()  # a bare TOML date-time; parse_utc wants its zone
-            default = getattr(part, key)
-            if default is None and "float" in str(part.__dataclass_fields__[key].type):
-                default = 0.0  # an optional number (sea period_s): read as a number
-            setattr(part, key, _typed(value, default, f"[{table}] {key}", p))
-    return scene.validate()
-
-
-def read_small_text(path: Path, what: str, limit: int) -> str:
-    """The UTF-8 text of a regular file of at most ``limit`` bytes, or a one-line error (a
-    folder, a device like /dev/zero, a huge or binary file are refused before reading them)."""
-    import stat
-
-    try:
-        st = path.stat()
-        if not stat.S_ISREG(st.st_mode):
-            raise SeamirrorError(f"{what} {str(path)!r} is not a regular file")
-        if st.st_size > limit:
-            raise SeamirrorError(f"{what} {str(path)!r} is {st.st_size} bytes, more than "
-                                 f"{limit}")
-        with open(path, "rb") as f:
-            data = f.read(limit + 1)
-    except FileNotFoundError:
-        raise SeamirrorError(f"{what} not found: {str(path)!r}") from None
-    except OSError as exc:
-        raise SeamirrorError(f"cannot read {what} {str(path)!r}: {exc.strerror}") from None
-    if len(data) > limit:
-        raise SeamirrorError(f"{what} {str(path)!r} is more than {limit} bytes")
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise SeamirrorError(f"{what} {str(path)!r} is not UTF-8 text: {exc.reason} at byte "
-                             f"{exc.start}") from None
-
-
-def _typed(value, default, where: str, path: Path):
-    """``value`` converted to the kind of ``default`` (the field's built-in value), or an error."""
-    def bad(kind: str):
-        return SeamirrorError(f"{where} in {str(path)!r} must be {kind}, not {value!r}")
-
-    if isinstance(default, bool):
-        if not isinstance(value, bool):
-            raise bad("true or false")
-        return value
-    if isinstance(default, int):
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise bad("an integer")
-        return value
-    if isinstance(default, float):
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise bad("a number")
-        return float(value)
-    if isinstance(default, tuple):
-        if not isinstance(value, list) or len(value) != len(default):
-            raise bad(f"a list of {len(default)} numbers")
-        return tuple(_typed(v, d, where, path) for v, d in zip(value, default, strict=True))
-    if not isinstance(value, str):  # the strings: env_path, debug_view, pipeline, model, ...
-        raise bad("a string")
-    return value

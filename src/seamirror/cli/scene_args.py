@@ -7,7 +7,8 @@ import dataclasses
 from datetime import datetime
 
 from ..constants import LIMITS
-from ..scene import DEBUG_VIEWS, PIPELINES, SKY_MODELS, Scene, Sun, load_scene
+from ..scene import DEBUG_VIEWS, PIPELINES, SKY_MODELS, Scene, Sun
+from ..scene_file import load_scene
 from . import args as a
 from .options import add_sun_options, sun_from_args
 

@@ -1,0 +1,104 @@
+"""Checks of scene values that need nothing of the scene: field types, times, UTC instants.
+
+Every field of a scene part is checked against its annotation (``check_fields``), so a wrong
+type or a NaN from the Python API or a TOML file is a one-line SeamirrorError, never a
+TypeError deep inside the renderer.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import typing
+from datetime import UTC
+from typing import Any
+
+from .constants import LIMITS
+from .errors import SeamirrorError
+
+
+def parse_utc(text: str):
+    """An ISO-8601 instant with a time zone ("Z" for UTC), or "now": an aware UTC datetime."""
+    from datetime import datetime
+
+    if not isinstance(text, str):
+        raise SeamirrorError(f"time must be an ISO-8601 string, not {text!r}")
+    if text.strip().lower() == "now":
+        return datetime.now(UTC)
+    try:
+        when = datetime.fromisoformat(text.strip().replace("z", "Z"))
+    except ValueError:
+        raise SeamirrorError(
+            f"time must be ISO-8601 like 2026-06-21T12:00:00Z, not {text!r}") from None
+    if when.tzinfo is None:
+        raise SeamirrorError(f"time needs a time zone (Z for UTC), not {text!r}")
+    return when.astimezone(UTC)
+
+
+def check_time(t: object, what: str = "time") -> float:
+    """Seconds of wave animation as a float: finite and within LIMITS.time_s."""
+    if isinstance(t, bool) or not isinstance(t, (int, float)) and not _is_number(t):
+        raise SeamirrorError(f"{what} must be a number of seconds, not {t!r}")
+    value = float(t)  # type: ignore[arg-type]
+    if not (math.isfinite(value) and abs(value) <= LIMITS.time_s):
+        raise SeamirrorError(f"{what} must be finite and within +-{LIMITS.time_s:g} s, not {t!r}")
+    return value
+
+
+def _is_number(v: object) -> bool:
+    import numbers
+
+    return isinstance(v, numbers.Real) and not isinstance(v, bool)
+
+
+def _checked(value: Any, hint: Any, where: str) -> Any:
+    """``value`` as the annotated type ``hint`` (ints widen to floats, lists to tuples, NumPy
+    scalars to Python ones), or a one-line error naming it. Every float must be finite."""
+    origin = typing.get_origin(hint)
+    if origin in (typing.Union, getattr(__import__("types"), "UnionType", None)):
+        args = typing.get_args(hint)
+        if value is None and type(None) in args:
+            return None
+        kinds = [a for a in args if a is not type(None)]
+        for inner in kinds[:-1]:  # e.g. exposure: "auto" (str) or an EV (float)
+            try:
+                return _checked(value, inner, where)
+            except SeamirrorError:
+                pass
+        return _checked(value, kinds[-1], where)
+    if origin is tuple:
+        args = typing.get_args(hint)
+        if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") \
+                or len(value) != len(args):
+            raise SeamirrorError(f"{where} must be {len(args)} numbers, not {value!r}")
+        return tuple(_checked(v, a, where) for v, a in zip(value, args, strict=True))
+    if hint is bool:
+        if not isinstance(value, bool):
+            raise SeamirrorError(f"{where} must be true or false, not {value!r}")
+        return value
+    if hint is int:
+        import numbers
+
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+            raise SeamirrorError(f"{where} must be an integer, not {value!r}")
+        return int(value)
+    if hint is float:
+        if not _is_number(value):
+            raise SeamirrorError(f"{where} must be a number, not {value!r}")
+        f = float(value)
+        if not math.isfinite(f):
+            raise SeamirrorError(f"{where} must be finite, not {value!r}")
+        return f
+    if hint is str:
+        if not isinstance(value, str):
+            raise SeamirrorError(f"{where} must be a string, not {value!r}")
+        return value
+    raise TypeError(f"no check for {hint!r}")  # a new field type: teach _checked about it
+
+
+def check_fields(part: object, table: str) -> None:
+    """Type-check and normalise every field of a scene part in place (see ``_checked``)."""
+    hints = typing.get_type_hints(type(part))
+    for f in dataclasses.fields(part):  # type: ignore[arg-type]
+        value = _checked(getattr(part, f.name), hints[f.name], f"[{table}] {f.name}")
+        object.__setattr__(part, f.name, value)

@@ -1,0 +1,105 @@
+"""Scenes from TOML files: tables ``[camera]``, ``[sun]``, ``[sky]``, ``[sea]``, ``[render]``
+with the fields of the dataclasses in ``scene``; unknown tables or keys are errors."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from .constants import LIMITS
+from .errors import SeamirrorError
+
+if TYPE_CHECKING:
+    from .scene import Scene
+
+
+def load_scene(path: str | Path) -> Scene:
+    """Read a scene from TOML; unknown tables or keys are errors, not silently ignored."""
+    import tomllib
+
+    from .scene import Scene
+
+    p = Path(path)
+    text = read_small_text(p, "scene file", LIMITS.scene_bytes)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SeamirrorError(f"scene file {str(p)!r} is not valid TOML: {exc}") from None
+    except RecursionError:
+        raise SeamirrorError(f"scene file {str(p)!r} is nested too deeply") from None
+    scene = Scene()
+    for table, values in data.items():
+        if table not in {f.name for f in dataclasses.fields(Scene)} or not isinstance(values, dict):
+            raise SeamirrorError(f"unknown scene table [{table}] in {str(p)!r}")
+        part = getattr(scene, table)
+        names = {f.name for f in dataclasses.fields(part)}
+        for key, value in values.items():
+            if key not in names:
+                raise SeamirrorError(f"unknown key {key!r} in [{table}] of {str(p)!r}")
+            if (table, key) == ("sky", "exposure"):  # "auto" or a number
+                if isinstance(value, bool) or not isinstance(value, (str, int, float)):
+                    raise SeamirrorError(f"[sky] exposure in {str(p)!r} must be \"auto\" or "
+                                         f"an EV100 number, not {value!r}")
+                setattr(part, key, value if isinstance(value, str) else float(value))
+                continue
+            if (table, key) == ("sky", "time_utc") and hasattr(value, "isoformat"):
+                value = value.isoformat()  # a bare TOML date-time; parse_utc wants its zone
+            default = getattr(part, key)
+            if default is None and "float" in str(part.__dataclass_fields__[key].type):
+                default = 0.0  # an optional number (sea period_s): read as a number
+            setattr(part, key, _typed(value, default, f"[{table}] {key}", p))
+    return scene.validate()
+
+
+def read_small_text(path: Path, what: str, limit: int) -> str:
+    """The UTF-8 text of a regular file of at most ``limit`` bytes, or a one-line error (a
+    folder, a device like /dev/zero, a huge or binary file are refused before reading them)."""
+    import stat
+
+    try:
+        st = path.stat()
+        if not stat.S_ISREG(st.st_mode):
+            raise SeamirrorError(f"{what} {str(path)!r} is not a regular file")
+        if st.st_size > limit:
+            raise SeamirrorError(f"{what} {str(path)!r} is {st.st_size} bytes, more than "
+                                 f"{limit}")
+        with open(path, "rb") as f:
+            data = f.read(limit + 1)
+    except FileNotFoundError:
+        raise SeamirrorError(f"{what} not found: {str(path)!r}") from None
+    except OSError as exc:
+        raise SeamirrorError(f"cannot read {what} {str(path)!r}: {exc.strerror}") from None
+    if len(data) > limit:
+        raise SeamirrorError(f"{what} {str(path)!r} is more than {limit} bytes")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise SeamirrorError(f"{what} {str(path)!r} is not UTF-8 text: {exc.reason} at byte "
+                             f"{exc.start}") from None
+
+
+def _typed(value, default, where: str, path: Path):
+    """``value`` converted to the kind of ``default`` (the field's built-in value), or an error."""
+    def bad(kind: str):
+        return SeamirrorError(f"{where} in {str(path)!r} must be {kind}, not {value!r}")
+
+    if isinstance(default, bool):
+        if not isinstance(value, bool):
+            raise bad("true or false")
+        return value
+    if isinstance(default, int):
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise bad("an integer")
+        return value
+    if isinstance(default, float):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise bad("a number")
+        return float(value)
+    if isinstance(default, tuple):
+        if not isinstance(value, list) or len(value) != len(default):
+            raise bad(f"a list of {len(default)} numbers")
+        return tuple(_typed(v, d, where, path) for v, d in zip(value, default, strict=True))
+    if not isinstance(value, str):  # the strings: env_path, debug_view, pipeline, model, ...
+        raise bad("a string")
+    return value

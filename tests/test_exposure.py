@@ -128,8 +128,8 @@ def test_metered_ev_falls_smoothly_through_a_sunset():
     # follows it without overshoot
     from datetime import timedelta
 
+    from seamirror.inputs import build_environment
     from seamirror.scene import dated
-    from seamirror.session import build_environment
 
     start = datetime(2026, 6, 21, 19, 10, tzinfo=UTC)
     adapter, evs, adapted = Adapter(0.7), [], []

@@ -11,6 +11,7 @@ import pytest
 from seamirror.camera import pixel_rays
 from seamirror.constants import OPTICS
 from seamirror.envmap.mapping import direction, polar_uv
+from seamirror.inputs import _ocean, build_inputs
 from seamirror.reference.surface import (
     GEOMETRY_FIELDS,
     Surface,
@@ -21,7 +22,6 @@ from seamirror.reference.surface import (
 )
 from seamirror.reference.tracer import Tracer, linear_water, strata
 from seamirror.scene import Camera, Scene, Sea, Sky, Sun
-from seamirror.session import _ocean, build_inputs
 from seamirror.testing.fresnel import fresnel_polarised
 
 

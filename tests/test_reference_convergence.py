@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from seamirror.compare.metrics import flip
+from seamirror.inputs import build_inputs
 from seamirror.pipelines.reference import Pipeline
 from seamirror.scene import Camera, Scene, Sky
-from seamirror.session import build_inputs
 
 
 def test_flip_to_64_rays_falls_as_rays_rise(ctx):

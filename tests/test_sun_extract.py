@@ -120,8 +120,8 @@ def test_round_trip_through_envmap_and_render_keeps_the_sun(tmp_path, capsys):
     from PIL import Image
 
     from seamirror.cli import main
+    from seamirror.inputs import build_inputs
     from seamirror.scene import Scene
-    from seamirror.session import build_inputs
 
     az, el = 0.0, 30.0
     pano, energy = sunny_panorama(az, el, h=512)
@@ -171,8 +171,8 @@ def test_a_classic_png_map_keeps_its_own_sun(tmp_path, capsys):
     import dataclasses
 
     from seamirror.cli import main
+    from seamirror.inputs import build_inputs
     from seamirror.scene import Scene
-    from seamirror.session import build_inputs
 
     png = tmp_path / "sky.png"
     assert main(["envmap", "-o", str(png), "--size", "64"]) == 0

@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 
 from seamirror.errors import SeamirrorError
+from seamirror.inputs import pipeline_key, prepare_pipeline
 from seamirror.scene import Scene, Sky, Sun
-from seamirror.session import Session, pipeline_key, prepare_pipeline
+from seamirror.session import Session
 from seamirror.viewer.flycam import FlyCamera
 from seamirror.viewer.keymap import KEYMAP
 from seamirror.viewer.rebuild import Rebuilder

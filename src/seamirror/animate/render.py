@@ -23,7 +23,7 @@ def frames(session, states: list[FrameState], linear: bool = False) -> Iterator[
     sky for frame i + 1 builds while frame i renders."""
     from concurrent.futures import ThreadPoolExecutor
 
-    from ..session import prepare_pipeline
+    from ..inputs import prepare_pipeline
 
     def scene_of(state: FrameState):
         return dataclasses.replace(session.scene, sun=state.sun)

@@ -139,8 +139,8 @@ def _mss(ns: argparse.Namespace) -> float:
         return ns.mss
     import dataclasses
 
+    from ..inputs import sea_mss
     from ..scene import Scene
-    from ..session import sea_mss
 
     sea = Scene().sea
     return sea_mss(sea if ns.wind is None else dataclasses.replace(sea, wind_speed=ns.wind))

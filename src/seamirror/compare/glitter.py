@@ -118,8 +118,8 @@ def measure(pipelines: list[str], base: Scene, ctx=None, progress=None,
     """{"scene": ..., "mss_total": ..., "pipelines": [{"pipeline", "mss", "ratio"}]};
     ``reference_row`` ([the reference's row] of an earlier run) skips tracing it again."""
     from ..gl.context import get_context
+    from ..inputs import build_inputs
     from ..pipelines import pipeline_class
-    from ..session import build_inputs
     from ..waves.ocean import OceanWaves
 
     ctx = ctx or get_context()

@@ -11,8 +11,8 @@ from __future__ import annotations
 import threading
 import time
 
+from ..inputs import PreparedPipeline, SceneInputs, build_inputs, pipeline_key, prepare_pipeline
 from ..scene import Scene
-from ..session import PreparedPipeline, SceneInputs, build_inputs, pipeline_key, prepare_pipeline
 
 
 class Rebuilder:

@@ -1,0 +1,159 @@
+"""The scene's view-independent inputs, built once and shared by every pipeline of a session:
+the polar map (the user's file or the built-in sky, cached per sun and sky), the wave model
+(cached per sea), the exposure, and what a pipeline prepares off the GL thread.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+
+from .envmap.mapping import direction
+from .envmap.polarmap import PolarEnvMap, load_polar_map
+from .pipelines import pipeline_class
+from .pipelines.base import SceneInputs
+from .pipelines.classic import unresolved_mss
+from .scene import Scene, Sea
+from .waves.model import WaveModel
+
+
+def build_environment(scene: Scene) -> PolarEnvMap:
+    """The scene's polar map: the user's file, or the built-in physical sky."""
+    sun = direction(scene.sun.azimuth_deg, scene.sun.elevation_deg)
+    if scene.sky.env_path:
+        env = load_polar_map(scene.sky.env_path)
+        if env.sun_direction is None:
+            env.sun_direction = sun
+        return env
+    sky = scene.sky
+    below = (sky.below_strength, sky.below_saturation, tuple(sky.below_tint), sky.below_blend_deg)
+    if sky.model == "preetham":
+        return _sky(scene.sun.azimuth_deg, scene.sun.elevation_deg, sky.turbidity,
+                    sky.map_size, below)
+    place = None
+    if sky.time_utc is not None:
+        from .scene import parse_utc
+
+        place = (parse_utc(sky.time_utc), sky.latitude_deg, sky.longitude_deg, sky.moon,
+                 sky.stars)
+    return _atmosphere(scene.sun.azimuth_deg, scene.sun.elevation_deg, sky.turbidity,
+                       sky.map_size, below, place)
+
+
+@functools.lru_cache(maxsize=4)
+def _atmosphere(azimuth: float, elevation: float, turbidity: float, size: int, below: tuple,
+                place: tuple | None) -> PolarEnvMap:
+    # the physically based sky, without the sun's disc in its texels (drawn analytically);
+    # ``place``: (UTC datetime, lat, lon, moon?, stars?) or None (no moon, no stars)
+    from .envmap.below import BelowParams
+    from .envmap.moon import moon_position
+    from .envmap.sky_atmosphere import atmosphere_map
+
+    moon = stars = None
+    when, lat, lon = None, 0.0, 0.0
+    if place is not None:
+        when, lat, lon, want_moon, stars = place
+        moon = moon_position(when, lat, lon) if want_moon else None
+    env = atmosphere_map(azimuth, elevation, turbidity, size=size, below=BelowParams(*below),
+                         moon=moon, when=when, stars=bool(stars), lat_deg=lat, lon_deg=lon)
+    env.radiance.flags.writeable = False
+    return env
+
+
+@functools.lru_cache(maxsize=4)
+def _sky(azimuth: float, elevation: float, turbidity: float, size: int,
+         below: tuple) -> PolarEnvMap:
+    # a 1024^2 sky takes ~0.25 s; sessions of the same sky share one, read-only
+    from .envmap.below import BelowParams
+    from .envmap.build import sky_map
+
+    # the disc is drawn analytically by the sky pass: a texel-sized blob would look square
+    env = sky_map(azimuth, elevation, turbidity=turbidity, size=size,
+                  below=BelowParams(*below), disc=False)
+    env.radiance.flags.writeable = False
+    return env
+
+
+def build_waves(scene: Scene) -> WaveModel | None:
+    """The wind sea of the scene (None for a calm, flat mirror)."""
+    if scene.sea.calm:
+        return None
+    sea = scene.sea
+    return _ocean(sea.wind_speed, sea.wind_direction_deg, sea.seed, sea.period_s)
+
+
+@functools.lru_cache(maxsize=4)
+def _ocean(wind_speed: float, wind_direction_deg: float, seed: int,
+           period_s: float | None = None) -> WaveModel:
+    # building the spectrum's lattice takes ~0.3 s; a model is immutable apart from its
+    # per-time caches, so sessions of the same sea share one
+    from .scene import Sea
+    from .waves.ocean import OceanWaves
+
+    return OceanWaves.from_sea(Sea(wind_speed=wind_speed, wind_direction_deg=wind_direction_deg,
+                                   seed=seed), period=period_s)
+
+
+def scene_exposure(scene: Scene, env: PolarEnvMap) -> float:
+    """The scene's EV100: its fixed value, or metered from its camera's view of ``env``."""
+    from .exposure import check_exposure, meter
+
+    value = check_exposure(scene.sky.exposure)
+    if value == "auto":
+        return meter(env, scene.camera, scene.sea.water_albedo)
+    return float(value)
+
+
+def build_inputs(scene: Scene) -> SceneInputs:
+    """The view-independent inputs every pipeline of ``scene`` shares (auto exposure is
+    metered once, from the scene's camera)."""
+    from .exposure import multiplier
+
+    env = build_environment(scene)
+    ev = scene_exposure(scene, env)
+    return SceneInputs(scene=scene, env=env, waves=build_waves(scene),
+                       sun_direction=env.sun_direction,
+                       # the built-in sky, and an HDR map whose sun was taken out of its texels
+                       sun_disc=env.sun_radiance is not None and env.sun_direction is not None,
+                       sun_radiance=env.sun_radiance,
+                       exposure=multiplier(ev), ev100=ev,
+                       disc_radius=env.disc_radius, disc_lit_from=env.disc_lit_from)
+
+
+@dataclasses.dataclass(frozen=True)
+class PreparedPipeline:
+    """Everything but the GL objects of a pipeline for a scene (see :func:`prepare_pipeline`)."""
+
+    key: tuple  # pipeline_key of the scene it was made for
+    inputs: SceneInputs
+    kwargs: dict  # extra constructor arguments ({"prepared": ...} where the pipeline has one)
+
+
+def _pipeline_settings(scene: Scene) -> tuple:
+    # what a pipeline object is built from, apart from the inputs: the time, the debug view
+    # and the camera (other than its size) change per frame and rebuild nothing
+    r = scene.render
+    return (r.pipeline, r.merged, tuple(r.grid), r.samples, scene.camera.width,
+            scene.camera.height)
+
+
+def pipeline_key(scene: Scene) -> tuple:
+    """What a prepared pipeline depends on: the sun, sky, sea and pipeline settings."""
+    return (scene.sun, scene.sky, scene.sea, _pipeline_settings(scene))
+
+
+def prepare_pipeline(scene: Scene, inputs: SceneInputs | None = None) -> PreparedPipeline:
+    """The CPU work of (re)building ``scene``'s pipeline, without GL: safe on a worker thread.
+    ``inputs`` reuses inputs already built for the same sun, sky and sea."""
+    scene = scene.validate()
+    base = inputs if inputs is not None else build_inputs(scene)
+    base = dataclasses.replace(base, scene=scene)  # the pipeline reads its settings from here
+    cls = pipeline_class(scene.render.pipeline)
+    prepare = getattr(cls, "prepare", None)
+    kwargs = {"prepared": prepare(base)} if prepare is not None else {}
+    return PreparedPipeline(pipeline_key(scene), base, kwargs)
+
+
+def sea_mss(sea: Sea) -> float:
+    """:func:`unresolved_mss` of a scene's sea."""
+    return unresolved_mss(build_waves(Scene(sea=sea)))

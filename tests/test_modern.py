@@ -167,7 +167,11 @@ def test_gpu_tone_map_is_the_numpy_tone_map(wavy):
     shown = wavy.frame(0.5)[..., :3].astype(int)
     linear = wavy.frame_linear(0.5)
     want = to_uint8(tone_map(linear, wavy.inputs.exposure)).astype(int)
-    assert np.abs(shown - want).max() <= 1
+    # off the sky's disc, whose display image is held at the shoulder (tests/test_modern_disc.py)
+    sc = wavy.scene.sun
+    sun = direction(sc.azimuth_deg, sc.elevation_deg)
+    off = np.arccos(np.clip(pixel_rays(wavy.camera) @ sun, -1, 1)) > math.radians(1.0)
+    assert np.abs(shown - want)[off].max() <= 1
 
 
 def test_the_map_is_uploaded_once_whatever_the_eye_does(_gl_context):

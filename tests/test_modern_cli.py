@@ -1,10 +1,13 @@
 """The modern pipeline from the command line: PNG, linear EXR, the sun view, bad input."""
 
+import math
+
 import numpy as np
 import pytest
 from PIL import Image
 
 from seamirror import Camera, RenderSettings, Scene, Session
+from seamirror.camera import pixel_rays
 from seamirror.cli import main
 from seamirror.envmap.polarmap import read_image
 from seamirror.tonemap import to_uint8, tone_map
@@ -29,8 +32,14 @@ def test_exr_is_the_linear_frame_and_png_its_tone_map(tmp_path, capsys):
     with Session(sc) as s:
         np.testing.assert_array_equal(linear, s.frame_linear())
         exposure = s.inputs.exposure
+        sun = s.inputs.sun_direction
+        rays = pixel_rays(s.camera)
     shown = np.asarray(Image.open(png)).astype(int)
-    assert np.abs(shown - to_uint8(tone_map(linear, exposure))).max() <= 1
+    # the PNG is the EXR's tone map, except the sky's disc: held at the shoulder, hue kept
+    disc = np.arccos(np.clip(rays @ sun, -1, 1)) < math.radians(1.0)
+    assert np.abs(shown - to_uint8(tone_map(linear, exposure)))[~disc].max() <= 1
+    # (a pixel here is wider than the disc: the held disc is never brighter than the true one)
+    assert np.all(shown[disc] <= to_uint8(tone_map(linear, exposure))[disc].astype(int) + 1)
     assert linear.max() > 100  # the sun's disc at its true radiance, far above white
 
 

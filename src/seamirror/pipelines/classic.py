@@ -13,12 +13,9 @@ from ..envmap.mapping import texel_directions, texel_solid_angle
 from ..errors import SeamirrorError
 from ..scene import Camera
 from ..sea.frame import mean_square_slope, sea_frame
+from ..shading.disc import disc_colour
 from ..waves.model import WaveModel
 from .base import SceneInputs
-
-# Exposed radiance at which a disc's brightest channel is held (filmic(2) ~ 0.91): beyond it
-# only the disc's hue is shown.
-DISC_SHOULDER = 2.0
 
 
 def water_colour(env_rgba: np.ndarray, albedo, k: float) -> tuple[float, float, float]:
@@ -39,24 +36,6 @@ def unresolved_mss(waves: WaveModel | None) -> float:
     if waves is None:
         return 0.0
     return waves.mss_residual + mean_square_slope(waves.bump_tile(0.0))
-
-
-def disc_colour(inputs: SceneInputs) -> tuple[float, float, float]:
-    """Display colour of the analytic disc: its exposed radiance x through the tone map, but
-    once it saturates (brightest channel x_max > DISC_SHOULDER) as x * DISC_SHOULDER / x_max,
-    so its hue survives the clip: a low sun is orange-red, a high one near white (its
-    channels all sit in the curve's shoulder), rather than every disc clipping to white or
-    yellow; white when its radiance is unknown."""
-    from ..tonemap import tone_map
-
-    if inputs.sun_radiance is None:
-        return (1.0, 1.0, 1.0)
-    x = np.maximum(np.asarray(inputs.sun_radiance, np.float64) * inputs.exposure, 0.0)
-    peak = float(x.max())
-    if peak > DISC_SHOULDER:
-        x = x * (DISC_SHOULDER / peak)
-    r, g, b = (float(c) for c in np.clip(tone_map(x), 0.0, 1.0))
-    return r, g, b
 
 
 class Pipeline:
@@ -81,7 +60,8 @@ class Pipeline:
         env = inputs.env
         self.env_rgba, self.water = prepared if prepared is not None else self.prepare(inputs)
         radius = inputs.disc_radius or OPTICS.sun_radius_rad
-        self.sun_disc = (inputs.sun_direction, radius, disc_colour(inputs),
+        colour = disc_colour(inputs.sun_radiance, inputs.exposure)  # its hue kept
+        self.sun_disc = (inputs.sun_direction, radius, colour,
                          inputs.disc_lit_from) if (
             inputs.sun_disc and inputs.sun_direction is not None) else None
         cam = scene.camera

@@ -20,6 +20,7 @@ from ..constants import OPTICS
 from ..errors import SeamirrorError
 from ..scene import Camera
 from ..sea.gpu_grid import GridFrame, grid_frame
+from ..shading.disc import display_radiance, lit_radiance
 from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
 from ..shading.water import water_radiance
@@ -124,7 +125,8 @@ class Pipeline:
         calm = waves is None or waves.flat
         self.renderer = ModernRenderer(ctx, cam.width, cam.height, env.radiance, env.k,
                                        scene.render.grid, mirror=calm)
-        radius = math.radians(OPTICS.sun_diameter_deg) / 2
+        # the disc's own size: at night the moon's, for its image in the sky and its glitter
+        radius = inputs.disc_radius or OPTICS.sun_radius_rad
         sun, sun_radiance = inputs.sun_direction, inputs.sun_radiance
         if not inputs.sun_disc:
             sun = sun_radiance = None  # no analytic disc: the sun, if any, is in the map
@@ -136,11 +138,23 @@ class Pipeline:
             "u_water": tuple(float(c) for c in self.water),
             "u_wind": wind, "u_residual": residual, "u_var_total": total,
             "u_lambda_sun": 0.0,
+            "u_lit_from": (0.0, 0.0, 1.0, 0.0),
+            "u_disc_radiance": (0.0, 0.0, 0.0), "u_disc_display": (0.0, 0.0, 0.0),
             "u_ior": OPTICS.water_ior,
         }
         if sun is not None and sun_radiance is not None:  # the disc is drawn
             self.shading["u_sun"] = (*(float(c) for c in sun), radius)
+            # the glitter takes the whole disc's mean radiance (its energy); the sky draws the
+            # lit part, a crescent as bright as that energy over its area, and the display
+            # image the same held at the shoulder so its hue survives the tone curve
             self.shading["u_sun_radiance"] = tuple(float(c) for c in sun_radiance)
+            lit_from = inputs.disc_lit_from
+            lit = lit_radiance(sun_radiance, np.asarray(sun), lit_from)
+            self.shading["u_disc_radiance"] = tuple(float(c) for c in lit)
+            self.shading["u_disc_display"] = tuple(
+                float(c) for c in display_radiance(lit, inputs.exposure))
+            if lit_from is not None:
+                self.shading["u_lit_from"] = (*(float(c) for c in lit_from), 1.0)
             if not calm:
                 self.shading["u_lambda_sun"] = float(
                     lambda_of(np.asarray(sun), np.asarray(wind), np.asarray(total)))

@@ -1,5 +1,6 @@
 // The sky behind the sea, looked up in the same polar map at the view direction.
 #include "polar.glsl"
+#include "disc.glsl"
 
 in vec3 v_ray;
 
@@ -16,19 +17,9 @@ void main() {
     vec3 d = normalize(v_ray);
     vec3 rgb = texture(u_env, polar_uv(d, u_k)).rgb;
     if (u_sun.w > 0.0) {
-        // the chord |d - s| = 2 sin(a / 2) is well conditioned where acos(d . s) is not
-        float a = 2.0 * asin(0.5 * length(d - u_sun.xyz));
+        float a = disc_angle(d, u_sun.xyz);
         float cover = clamp((u_sun.w - a) / max(fwidth(a), 1e-7) + 0.5, 0.0, 1.0);
-        if (u_lit_from.w > 0.0) {
-            // the moon's phase: the point of the sphere seen at offset q (in disc radii, in the
-            // plane across the view) has normal q - m sqrt(1 - |q|^2) and is lit where that
-            // faces the sun
-            vec3 m = u_sun.xyz;
-            vec3 q = (d - m * dot(d, m)) / sin(u_sun.w);
-            float facing = dot(q, u_lit_from.xyz)
-                - sqrt(max(1.0 - dot(q, q), 0.0)) * dot(m, u_lit_from.xyz);
-            cover *= clamp(facing / max(fwidth(facing), 1e-7) + 0.5, 0.0, 1.0);
-        }
+        if (u_lit_from.w > 0.0) cover *= disc_phase(d, u_sun, u_lit_from.xyz);
         rgb = mix(rgb, max(rgb, u_sun_rgb), cover);  // the disc never darkens the sky behind
     }
     frag = vec4(u_show == 1 ? rgb : vec3(0.0), 0.0);

@@ -23,7 +23,8 @@ from seamirror.tonemap import filmic, srgb_encode
 
 N = 64  # pixels across the view
 PX_PER_DEG = 40.0  # the sun's disc is ~21 px across
-LAST_QUARTER = (datetime(2026, 8, 6, 1, 0, tzinfo=UTC), 43.3, 5.4)
+# an evening crescent (lit 0.25) near apogee: the moon's 0.247 deg radius is not the sun's 0.267
+CRESCENT = (datetime(2026, 11, 14, 18, 0, tzinfo=UTC), 43.3, 5.4)
 
 
 def _on(scene: Scene, d: np.ndarray, n: int = N, px_per_deg: float = PX_PER_DEG) -> Scene:
@@ -100,7 +101,7 @@ def _moon_session(ctx, when, lat, lon, n=96, px_per_deg=80.0):
 
 
 def test_the_modern_moon_shows_its_phase_and_keeps_its_energy(ctx):
-    when, lat, lon = LAST_QUARTER
+    when, lat, lon = CRESCENT
     m, s = _moon_session(ctx, when, lat, lon)
     with s:
         shown = s.frame()[..., :3]
@@ -109,7 +110,7 @@ def test_the_modern_moon_shows_its_phase_and_keeps_its_energy(ctx):
     assert radius == pytest.approx(math.radians(m.angular_radius_deg))
     lit = shown.max(axis=-1) >= 200  # the lit part held in the shoulder, the night sky far below
     disc = math.pi * (m.angular_radius_deg * 80.0) ** 2
-    assert 0.3 < m.illuminated_fraction < 0.8
+    assert 0.2 < m.illuminated_fraction < 0.3 and m.angular_radius_deg < 0.25
     assert lit.sum() / disc == pytest.approx(m.illuminated_fraction, abs=0.06)
     rows, cols = np.nonzero(lit)
     offset = np.array([cols.mean() - 47.5, 47.5 - rows.mean()])  # right, up in the image
@@ -124,7 +125,7 @@ def test_the_modern_moon_shows_its_phase_and_keeps_its_energy(ctx):
 
 
 def test_the_moons_glitter_is_on_the_night_sea(ctx):
-    when, lat, lon = LAST_QUARTER
+    when, lat, lon = CRESCENT
     m = moon_position(when, lat, lon)
     toward = mapping.direction(m.azimuth, -m.elevation)  # its mirror image on the sea
     scene = dated(Scene(), when, lat, lon)

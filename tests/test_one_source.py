@@ -35,8 +35,8 @@ def test_no_module_cites_a_document_outside_the_repository():
 def test_production_never_imports_the_reference_code():
     for f in SRC.rglob("*.py"):
         rel = f.relative_to(SRC)
-        if rel.parts[0] == "testing" or rel.as_posix() in ("vertex/stage.py", "waves/sines.py"):
-            continue  # the reference package itself, and the aliases of its old names
+        if rel.parts[0] == "testing":
+            continue  # the reference package itself
         text = f.read_text()
         assert "testing" not in [w.strip(".") for w in re.findall(r"from ([\w.]+) import", text)
                                  for w in w.split(".")], rel

@@ -1,8 +1,8 @@
-// The per-vertex stage (twin of vertex/stage.py): Etex, exact Fresnel and the emboss shift.
+// The per-vertex stage (twin of testing/vertex_stage.py): Etex, exact Fresnel and the emboss shift.
 #include "polar.glsl"
 #include "fresnel.glsl"
 
-const float MIN_GAIN = 0.02;  // twin of vertex/stage.py
+const float MIN_GAIN = 0.02;  // twin of vertex/emboss.py MIN_GAIN
 
 struct Stage {
     float fresnel;

@@ -238,3 +238,22 @@ def test_the_horizon_has_no_gap_and_no_dark_line(_gl_context, height):
     above, at, below = np.mean(lum, axis=0)[41:44].mean(axis=1)
     assert abs(np.degrees(elevation[42, W // 2])) < 1e-3
     assert abs(at - 0.5 * (above + below)) < 0.15 * abs(above - below)
+
+
+@pytest.mark.parametrize("look_z", [-8.0, 40.0, -400.0])  # horizon in frame, below it, above it
+def test_the_sky_rows_leave_the_frame_as_a_full_screen_sky_would(_gl_context, monkeypatch,
+                                                                  look_z):
+    # the sky pass starts just below the horizon; drawn over the whole screen (behind the sea
+    # by depth, as before the restriction) every pixel must come out the same, crests included,
+    # but for the rounding of the rays interpolated across a different quad
+    import seamirror.gl.modern as gl_modern
+
+    cam = Camera(eye=(0.0, 0.0, 2.0), look_at=(0.0, 100.0, look_z), fov_deg=50,
+                 width=W, height=H)
+    frames = []
+    with Session(scene(cam=cam, wind_speed=20.0), _gl_context) as s:
+        for margin in (gl_modern.SKY_MARGIN_ROWS, 1.0e9):
+            monkeypatch.setattr(gl_modern, "SKY_MARGIN_ROWS", margin)
+            frames.append((s.frame(1.7), s.frame_linear(1.7)))
+    assert np.abs(frames[0][0].astype(int) - frames[1][0]).max() <= 1
+    np.testing.assert_allclose(frames[0][1], frames[1][1], rtol=1e-3, atol=1e-5)

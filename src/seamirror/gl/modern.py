@@ -30,6 +30,7 @@ MAX_BANDS = 8  # twin of MAX_BANDS in modern_shade.glsl and modern_sea.vert
 MOMENT_UNIT = 6  # texture units: 1 bump moments, 2 map, 3 heights, 4 distances
 SEA_DEPTH = -1.0  # NDC depth the sea pass writes: in front of the sky
 SKY_DEPTH = 1.0 - 1.2e-7  # just in front of the clear value 1.0 (24-bit depth)
+SKY_MARGIN_ROWS = 2.0  # the sky pass starts this many rows below the horizon
 HORIZON_ROWS = 1.5  # the horizon pass covers this many rows either side of the horizon
 TONE_VIEWS = (None, "sun")  # through exposure and the tone map; other views are raw values
 # bilinear within the nearest mip level for the bands and the map: LEAN's bookkeeping holds under
@@ -240,10 +241,14 @@ class ModernRenderer:
         self._set(prog, {**common, **extra, "u_depth": SEA_DEPTH,
                          "u_rows": (-1.0, grid.sea_top)})
         vao.render(moderngl.TRIANGLES, vertices=6)
-        prog, vao = self._program("sky", v, tone)
-        set_depth(ctx, False, "<")
-        self._set(prog, {**common, **extra, "u_depth": SKY_DEPTH})
-        vao.render(moderngl.TRIANGLES, vertices=6)
+        # the sky only where the sea pass can have left a pixel: the rows from just below the
+        # horizon up (the camera never rolls), so the rows below cost nothing
+        sky_rows = (max(-1.0, grid.horizon - SKY_MARGIN_ROWS * 2.0 / h), 1.0)
+        if sky_rows[0] < 1.0:
+            prog, vao = self._program("sky", v, tone)
+            set_depth(ctx, False, "<")
+            self._set(prog, {**common, **extra, "u_depth": SKY_DEPTH, "u_rows": sky_rows})
+            vao.render(moderngl.TRIANGLES, vertices=6)
         set_depth(ctx, True, "<")
         ctx.disable(moderngl.DEPTH_TEST)
         px = 2.0 / h  # NDC per row

@@ -86,7 +86,7 @@ def test_facet_slope_mirrors_the_sun_into_the_eye():
 
 def test_disc_covariance_is_the_covariance_over_the_disc():
     # Monte Carlo over a uniform disc of directions around the sun
-    radius = math.radians(2.0)  # large, so the sampling is far above the finite difference
+    radius = math.radians(2.0)  # large, so the sampling noise is well below the disc's spread
     sun = unit(np.array([0.2, 0.9, 0.35]))
     eye = unit(np.array([-0.1, -0.95, 0.2]))
     wind = np.array([0.0, 1.0])

@@ -21,7 +21,6 @@ from ..constants import OPTICS
 from ..vertex.fresnel import fresnel
 from .moments import wind_axes
 
-DISC_STEP = 1.0e-3  # radians: finite difference of the facet slope across the disc (twin)
 _erfc = np.vectorize(math.erfc, otypes=[float])
 
 
@@ -68,9 +67,13 @@ def disc_covariance(sun: np.ndarray, eye_dir: np.ndarray, downwind: np.ndarray,
     n1 = np.linalg.norm(e1, axis=-1, keepdims=True)
     e1 = np.where(n1 > 1e-6, e1 / np.maximum(n1, 1e-300), [1.0, 0.0, 0.0])
     e2 = np.cross(sun, e1)
-    z0 = facet_slope(sun, eye_dir, downwind)
-    j1 = (facet_slope(_unit(sun + DISC_STEP * e1), eye_dir, downwind) - z0) / DISC_STEP
-    j2 = (facet_slope(_unit(sun + DISC_STEP * e2), eye_dir, downwind) - z0) / DISC_STEP
+    # the facet slope z = -s.xy / s.z (s = sun + eye) moves by -(e.xy + z e.z) / s.z per
+    # radian of the sun along a unit e across the disc (first order)
+    s = sun + np.asarray(eye_dir, np.float64)
+    z = -s[..., :2] / s[..., 2:]
+    u, c = wind_axes(downwind)
+    j1, j2 = [(g @ np.array([u, c]).T) for g in
+              (-(e[..., :2] + z * e[..., 2:]) / s[..., 2:] for e in (e1, e2))]
     v = 0.25 * radius * radius
     return v * np.stack([j1[..., 0] ** 2 + j2[..., 0] ** 2,
                          j1[..., 0] * j1[..., 1] + j2[..., 0] * j2[..., 1],

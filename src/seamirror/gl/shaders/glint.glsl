@@ -5,7 +5,6 @@
 #include "fresnel.glsl"
 
 const float PI = 3.14159265358979;
-const float DISC_STEP = 1.0e-3;  // radians: the finite difference of the facet slope over the disc
 
 // Abramowitz & Stegun 7.1.26 (|error| < 1.5e-7), x >= 0
 float erfc_pos(float x) {
@@ -32,21 +31,29 @@ float lambda_of(vec3 w, vec2 wind, vec2 var) {
     return smith_lambda(mu / sqrt(2.0 * s2 * max(1.0 - mu * mu, 1.0e-12)));
 }
 
-// slope (wind frame) of the facet that reflects direction L into direction E
+// slope (wind frame) of the facet that reflects direction L into direction E: the halfway
+// vector's slope, -(L + E).xy / (L + E).z (its length cancels)
 vec2 facet_slope(vec3 L, vec3 E, vec2 wind) {
-    vec3 h = normalize(L + E);
-    vec2 z = -h.xy / h.z;
+    vec3 s = L + E;
+    vec2 z = -s.xy / s.z;
     return vec2(dot(z, wind), dot(z, vec2(-wind.y, wind.x)));
 }
 
-// (xx, xy, yy) covariance of facet slopes over a uniform disc of angular radius r around L
+// (xx, xy, yy) covariance of facet slopes over a uniform disc of angular radius r around L,
+// from the slope's derivative along two unit directions e across the disc: moving L by de
+// moves z = -s.xy / s.z (s = L + E) by -(e.xy + z e.z) / s.z de (first order: the disc is
+// 0.27 degrees); the same arithmetic as a finite difference, without its three normalisations
 vec3 disc_covariance(vec3 L, vec3 E, vec2 wind, float r) {
     vec3 e1 = cross(L, vec3(0.0, 0.0, 1.0));
     e1 = length(e1) > 1.0e-6 ? normalize(e1) : vec3(1.0, 0.0, 0.0);
     vec3 e2 = cross(L, e1);
-    vec2 z0 = facet_slope(L, E, wind);
-    vec2 j1 = (facet_slope(normalize(L + DISC_STEP * e1), E, wind) - z0) / DISC_STEP;
-    vec2 j2 = (facet_slope(normalize(L + DISC_STEP * e2), E, wind) - z0) / DISC_STEP;
+    vec3 s = L + E;
+    vec2 z = -s.xy / s.z;
+    vec2 g1 = -(e1.xy + z * e1.z) / s.z;  // world-frame derivatives
+    vec2 g2 = -(e2.xy + z * e2.z) / s.z;
+    vec2 across = vec2(-wind.y, wind.x);
+    vec2 j1 = vec2(dot(g1, wind), dot(g1, across));
+    vec2 j2 = vec2(dot(g2, wind), dot(g2, across));
     float v = 0.25 * r * r;  // per-axis variance of a uniform disc
     return v * vec3(j1.x * j1.x + j2.x * j2.x, j1.x * j1.y + j2.x * j2.y,
                     j1.y * j1.y + j2.y * j2.y);

@@ -257,3 +257,28 @@ def test_the_sky_rows_leave_the_frame_as_a_full_screen_sky_would(_gl_context, mo
             frames.append((s.frame(1.7), s.frame_linear(1.7)))
     assert np.abs(frames[0][0].astype(int) - frames[1][0]).max() <= 1
     np.testing.assert_allclose(frames[0][1], frames[1][1], rtol=1e-3, atol=1e-5)
+
+
+def test_band_gradients_pick_the_levels_textureLod_would(_gl_context, monkeypatch):
+    # the bands are read with textureGrad; written as textureLod at the documented level
+    # log2(footprint x texels per metre) (u_band's y) the same shader must give the same pixels
+    import seamirror.gl.shaders as shaders
+
+    read_file = shaders._read.__wrapped__
+
+    def textured_lod(name: str) -> str:
+        text = read_file(name)
+        if name != "modern_shade.glsl":
+            return text
+        for tile, scale in (("u_band[i]", "u_scale[i]"), ("u_bump", "u_bump_scale")):
+            call = f"footprint * {tile}.x), {scale});"  # band_at's footprint in tiles
+            assert text.count(call) == 1
+            text = text.replace(call, f"log2(footprint * {tile}.y + 1e-30)), {scale});")
+        return text.replace("add_band(s, band_at(", "add_band(s, textureLod(")
+
+    frames = []
+    for read in (shaders._read, textured_lod):
+        monkeypatch.setattr(shaders, "_read", read)
+        with Session(scene(wind_speed=12.0), _gl_context) as s:
+            frames.append(s.frame_linear(0.9, debug_view="variance"))
+    np.testing.assert_allclose(frames[0], frames[1], rtol=1e-4, atol=1e-7)

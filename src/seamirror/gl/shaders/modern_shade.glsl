@@ -54,13 +54,21 @@ void add_band(inout Slopes s, vec4 m, vec2 scale) {
     s.var += max(m.zw * scale * scale - mean * mean, 0.0);
 }
 
+// a band's codes at tile coordinates uv over a footprint of g tiles: mip level
+// log2(g x texels per tile), given to textureGrad as an isotropic gradient; llvmpipe picks the
+// nearest level from it with its own fast log2: the same level and texels as textureLod at
+// that level, ~10 % of a 720p frame cheaper
+vec4 band_at(sampler2D tex, vec2 uv, float g) {
+    return textureGrad(tex, uv, vec2(g, 0.0), vec2(0.0, g));
+}
+
 // `offset`: the sea point's xy minus the eye's
 Slopes sea_slopes(vec2 offset, float footprint) {
     Slopes s;
     s.mean = vec2(0.0);
     s.var = u_residual;
-#define BAND(i) add_band(s, textureLod(u_moments[i], (offset + u_origin[i]) * u_band[i].x, \
-                                       log2(footprint * u_band[i].y)), u_scale[i]);
+#define BAND(i) add_band(s, band_at(u_moments[i], (offset + u_origin[i]) * u_band[i].x, \
+                                     footprint * u_band[i].x), u_scale[i]);
 #if BANDS > 0
     BAND(0)
 #endif
@@ -85,8 +93,8 @@ Slopes sea_slopes(vec2 offset, float footprint) {
 #if BANDS > 7
     BAND(7)
 #endif
-    add_band(s, textureLod(u_bump_moments, (offset + u_bump_origin) * u_bump.x,
-                           log2(footprint * u_bump.y + 1e-30)), u_bump_scale);
+    add_band(s, band_at(u_bump_moments, (offset + u_bump_origin) * u_bump.x,
+                        footprint * u_bump.x), u_bump_scale);
     return s;
 }
 

@@ -171,10 +171,15 @@ def test_footprint_and_sky_lod_twins(ctx):
     var[:4] = 0.0  # a mirror: the pixel's own angle alone
     a = np.c_[r, vz, var]
     got = evaluate(ctx, "return vec4(pixel_footprint(a.x, a.y, 0.0012), "
-                   "sky_lod(a.zw, 0.29, 1024.0, 0.0012), 0.0, 0.0);", a,
-                   includes=("filtering.glsl",))
+                   "sky_lod(a.zw, 0.29, 1024.0, 0.0012), sky_grad(a.zw, 0.29, 0.0012), 0.0);",
+                   a, includes=("filtering.glsl",))
     np.testing.assert_allclose(got[:, 0], pixel_footprint(r, vz, 0.0012), rtol=1e-5)
-    np.testing.assert_allclose(got[:, 1], sky_lod(var, 0.29, 1024, 0.0012), atol=1e-4)
+    lod = sky_lod(var, 0.29, 1024, 0.0012)
+    np.testing.assert_allclose(got[:, 1], lod, atol=1e-4)
+    # the shader's gradient form: 2^lod texels of a 1024-texel map where the level is above 0
+    up = lod > 0
+    assert up.sum() > 40
+    np.testing.assert_allclose(got[up, 2], 2.0 ** lod[up] / 1024, rtol=1e-4)
 
 
 def test_sky_lod_box_has_the_reflected_spread_variance():

@@ -16,3 +16,10 @@ float sky_lod(vec2 var, float k, float n, float pixel_angle) {
     float ang2 = 2.0 * (var.x + var.y) + pixel_angle * pixel_angle / 12.0;
     return max(0.5 * log2(12.0 * ang2 * (k * n) * (k * n)), 0.0);
 }
+
+// the same as a gradient for textureGrad, in map coordinates: 2^sky_lod / n (a level below 0
+// is the base level under either filter: both bilinear)
+float sky_grad(vec2 var, float k, float pixel_angle) {
+    float ang2 = 2.0 * (var.x + var.y) + pixel_angle * pixel_angle / 12.0;
+    return sqrt(12.0 * ang2) * k;
+}

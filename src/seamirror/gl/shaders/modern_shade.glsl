@@ -115,7 +115,8 @@ vec3 shade_sea(vec3 ray) {
     float F = fresnel(cos_i, u_ior);
     vec3 R = reflect(V, N);
     vec2 etex = polar_uv(R, u_k);
-    vec3 sky = textureLod(u_env, etex, sky_lod(s.var, u_k, u_env_size, u_pixel_angle)).rgb;
+    vec3 sky = textureGrad(u_env, etex, vec2(sky_grad(s.var, u_k, u_pixel_angle), 0.0),
+                           vec2(0.0, sky_grad(s.var, u_k, u_pixel_angle))).rgb;
     vec3 sun = vec3(0.0);
     if (u_sun.w > 0.0) {
         vec3 L = u_sun.xyz;

@@ -242,3 +242,47 @@ def test_the_horizon_has_no_gap_and_no_dark_line(_gl_context, height):
     above, at, below = np.mean(lum, axis=0)[41:44].mean(axis=1)
     assert abs(np.degrees(elevation[42, W // 2])) < 1e-3
     assert abs(at - 0.5 * (above + below)) < 0.15 * abs(above - below)
+
+
+@pytest.mark.parametrize("look_z", [-8.0, 40.0, -400.0])  # horizon in frame, below it, above it
+def test_the_sky_rows_leave_the_frame_as_a_full_screen_sky_would(_gl_context, monkeypatch,
+                                                                  look_z):
+    # the sky pass starts just below the horizon; drawn over the whole screen (behind the sea
+    # by depth, as before the restriction) every pixel must come out the same, crests included,
+    # but for the rounding of the rays interpolated across a different quad
+    import seamirror.gl.modern as gl_modern
+
+    cam = Camera(eye=(0.0, 0.0, 2.0), look_at=(0.0, 100.0, look_z), fov_deg=50,
+                 width=W, height=H)
+    frames = []
+    with Session(scene(cam=cam, wind_speed=20.0), _gl_context) as s:
+        for margin in (gl_modern.SKY_MARGIN_ROWS, 1.0e9):
+            monkeypatch.setattr(gl_modern, "SKY_MARGIN_ROWS", margin)
+            frames.append((s.frame(1.7), s.frame_linear(1.7)))
+    assert np.abs(frames[0][0].astype(int) - frames[1][0]).max() <= 1
+    np.testing.assert_allclose(frames[0][1], frames[1][1], rtol=1e-3, atol=1e-5)
+
+
+def test_band_gradients_pick_the_levels_textureLod_would(_gl_context, monkeypatch):
+    # the bands are read with textureGrad; written as textureLod at the documented level
+    # log2(footprint x texels per metre) (u_band's y) the same shader must give the same pixels
+    import seamirror.gl.shaders as shaders
+
+    read_file = shaders._read.__wrapped__
+
+    def textured_lod(name: str) -> str:
+        text = read_file(name)
+        if name != "modern_shade.glsl":
+            return text
+        for tile, scale in (("u_band[i]", "u_scale[i]"), ("u_bump", "u_bump_scale")):
+            call = f"footprint * {tile}.x), {scale});"  # band_at's footprint in tiles
+            assert text.count(call) == 1
+            text = text.replace(call, f"log2(footprint * {tile}.y + 1e-30)), {scale});")
+        return text.replace("add_band(s, band_at(", "add_band(s, textureLod(")
+
+    frames = []
+    for read in (shaders._read, textured_lod):
+        monkeypatch.setattr(shaders, "_read", read)
+        with Session(scene(wind_speed=12.0), _gl_context) as s:
+            frames.append(s.frame_linear(0.9, debug_view="variance"))
+    np.testing.assert_allclose(frames[0], frames[1], rtol=1e-4, atol=1e-7)

@@ -122,7 +122,7 @@ MUTANTS = [
       "", "framebuffer attachments leaked", ("test_gl_release.py",)),
     M("imagefile.py", "        if w * h > max_pixels:", "        if w * h > max_pixels * 4:",
       "declared image size not checked", ("test_bad_input.py",)),
-    M("scene.py", "        if not math.isfinite(f):", "        if False:",
+    M("fieldcheck.py", "        if not math.isfinite(f):", "        if False:",
       "NaN accepted in scene fields", ("test_bad_input.py",)),
     # -- the modules of the modern pipeline, the atmosphere, moon, stars and HDRI sun --------
     M("pipelines/modern.py", "res = (float(res_along), float(res_across))",

@@ -20,8 +20,9 @@ from seamirror.reference.surface import (
     ocean_surface,
     upsampled_fields,
 )
-from seamirror.reference.tracer import Tracer, linear_water, strata
+from seamirror.reference.tracer import Tracer, strata
 from seamirror.scene import Camera, Scene, Sea, Sky, Sun
+from seamirror.shading.water import water_radiance
 from seamirror.testing.fresnel import fresnel_polarised
 
 
@@ -48,7 +49,7 @@ def calm_scene(w: int = 64, h: int = 36, **cam) -> Scene:
 def tracer_for(ctx, scene: Scene) -> tuple[Tracer, object]:
     inputs = build_inputs(scene)
     env = inputs.env
-    water = linear_water(env.radiance, scene.sea.water_albedo, env.k)
+    water = water_radiance(env.radiance, scene.sea.water_albedo, env.k)
     tr = Tracer(ctx, scene.camera.width, scene.camera.height, env, inputs.sun_direction,
                 inputs.sun_radiance, water)
     return tr, inputs

@@ -120,7 +120,7 @@ def view_luminance(env: PolarEnvMap, camera: Camera,
     map; the sea as a flat mirror F * L(mirrored) + (1 - F) * W, with W the water body's light
     = albedo luminance x the sky's irradiance / pi (as the classic water pass)."""
     from .camera import ndc_rays
-    from .envmap.mapping import texel_directions, texel_solid_angle
+    from .shading.water import sky_cosine_mean
     from .vertex.fresnel import fresnel
 
     cols, rows = c.meter_grid
@@ -135,9 +135,7 @@ def view_luminance(env: PolarEnvMap, camera: Camera,
         n = min(env.size, 128)
         step = env.size // n
         small = env.radiance[::step, ::step][:n, :n] @ LUMA
-        td = texel_directions(small.shape[0], env.k)
-        w = texel_solid_angle(small.shape[0], env.k) * np.clip(td[..., 2], 0.0, None)
-        sky_mean = float((small * w).sum() / w.sum())  # irradiance / pi
+        sky_mean = float(sky_cosine_mean(small, env.k))  # irradiance / pi
         body = float(np.asarray(water_albedo, float) @ LUMA) * sky_mean
         ds = d[sea]
         f = fresnel(np.clip(-ds[:, 2], 0.0, 1.0))

@@ -9,11 +9,11 @@ import numpy as np
 from ..camera import view_projection
 from ..constants import OPTICS
 from ..envmap.classic import to_classic_rgba
-from ..envmap.mapping import texel_directions, texel_solid_angle
 from ..errors import SeamirrorError
 from ..scene import Camera
 from ..sea.frame import mean_square_slope, sea_frame
 from ..shading.disc import disc_colour
+from ..shading.water import sky_cosine_mean
 from ..waves.model import WaveModel
 from .base import SceneInputs
 
@@ -22,10 +22,7 @@ def water_colour(env_rgba: np.ndarray, albedo, k: float) -> tuple[float, float, 
     """W = albedo x the cosine-weighted mean display colour of the sky above the horizon: light
     scattered up from deep water, as bright as the sky that lights it (display space, like the
     rest of the classic pipeline)."""
-    n = env_rgba.shape[0]
-    d = texel_directions(n, k)
-    w = texel_solid_angle(n, k) * np.clip(d[..., 2], 0.0, None)
-    mean = (env_rgba[..., :3] / 255.0 * w[..., None]).sum(axis=(0, 1)) / w.sum()
+    mean = sky_cosine_mean(env_rgba[..., :3] / 255.0, k)
     r, g, b = (float(c) for c in np.clip(np.asarray(albedo) * mean, 0.0, 1.0))
     return r, g, b
 

@@ -18,8 +18,9 @@ import numpy as np
 from ..errors import SeamirrorError
 from ..progress import Progress
 from ..reference.surface import ocean_surface
-from ..reference.tracer import Tracer, linear_water
+from ..reference.tracer import Tracer
 from ..scene import Camera
+from ..shading.water import water_radiance
 from ..tonemap import to_uint8, tone_map
 from .base import SceneInputs
 
@@ -39,7 +40,7 @@ class Pipeline:
         if waves is not None and not hasattr(waves, "_synths"):
             raise SeamirrorError("the reference pipeline traces the spectral sea "
                                  f"(OceanWaves), not a {type(waves).__name__}")
-        self.water = linear_water(env.radiance, scene.sea.water_albedo, env.k)
+        self.water = water_radiance(env.radiance, scene.sea.water_albedo, env.k)
         sun_radiance = inputs.sun_radiance if inputs.sun_disc else None
         cam = scene.camera
         self.tracer = Tracer(ctx, cam.width, cam.height, env, inputs.sun_direction,

@@ -55,18 +55,6 @@ def strata(spp: int) -> tuple[int, int]:
     return nx, spp // nx
 
 
-def linear_water(radiance: np.ndarray, albedo, k: float) -> np.ndarray:
-    """W = albedo x the cosine-weighted mean radiance of the sky above the horizon (linear):
-    the classic pipeline's water colour, in radiance instead of display values."""
-    from ..envmap.mapping import texel_directions, texel_solid_angle
-
-    n = radiance.shape[0]
-    d = texel_directions(n, k)
-    w = texel_solid_angle(n, k) * np.clip(d[..., 2], 0.0, None)
-    mean = (radiance.astype(np.float64) * w[..., None]).sum(axis=(0, 1)) / w.sum()
-    return np.asarray(albedo, np.float64) * mean
-
-
 class Tracer:
     """Traces W x H images of one sky; ``set_surface`` gives it the sea of one time."""
 

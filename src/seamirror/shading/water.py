@@ -1,4 +1,5 @@
-"""Light scattered up from the water body, in linear radiance."""
+"""Light scattered up from the water body: W = albedo x the cosine-weighted mean of the sky above
+the horizon, in linear radiance (modern, reference) or display values (classic, spheremap)."""
 
 from __future__ import annotations
 
@@ -7,11 +8,16 @@ import numpy as np
 from ..envmap.mapping import texel_directions, texel_solid_angle
 
 
-def water_radiance(radiance: np.ndarray, albedo, k: float) -> np.ndarray:
-    """W = albedo x the cosine-weighted mean radiance of the sky above the horizon (linear map
-    units; the classic pipeline's ``water_colour`` is the same in display values)."""
-    n = radiance.shape[0]
+def sky_cosine_mean(image: np.ndarray, k: float) -> np.ndarray:
+    """The cosine-weighted mean over the upper hemisphere of a polar-map image (N, N[, C])
+    (radiance: irradiance / pi; the texels below the horizon weigh nothing)."""
+    n = image.shape[0]
     d = texel_directions(n, k)
     w = texel_solid_angle(n, k) * np.clip(d[..., 2], 0.0, None)
-    mean = (np.asarray(radiance, np.float64) * w[..., None]).sum(axis=(0, 1)) / w.sum()
-    return np.asarray(albedo, np.float64) * mean
+    return np.tensordot(w, np.asarray(image, np.float64), axes=([0, 1], [0, 1])) / w.sum()
+
+
+def water_radiance(radiance: np.ndarray, albedo, k: float) -> np.ndarray:
+    """W in linear map units (3,); the classic pipeline's ``water_colour`` is the same in
+    display values."""
+    return np.asarray(albedo, np.float64) * sky_cosine_mean(radiance[..., :3], k)

@@ -98,3 +98,22 @@ def test_bench_times_the_sphere_map_rebuild_apart(ctx):
     row = time_rebuild(small("spheremap"), repeats=2)
     assert "sphere map" in row["name"] and row["ms_median"] > 0
     assert "reference" not in realtime_pipelines() and "spheremap" in realtime_pipelines()
+
+
+def test_every_8bit_pipeline_draws_the_same_sun_disc_in_its_sky(ctx):
+    # one sky pass for all of them: the disc (its size, its atmosphere-dimmed hue) included
+    import math
+
+    sun = Sun(azimuth_deg=0.0, elevation_deg=8.0)
+    look = (0.0, 100.0, 6.0 + 100.0 * math.tan(math.radians(8.0)))
+    cam = Camera(eye=(0.0, 0.0, 6.0), look_at=look, fov_deg=4.0, width=64, height=64)
+    frames = {}
+    for name in ("classic", "phong", "spheremap"):
+        scene = Scene(camera=cam, sun=sun, sky=Sky(map_size=128), sea=Sea(calm=True),
+                      render=RenderSettings(pipeline=name))
+        with Session(scene, ctx) as s:
+            frames[name] = s.frame()[..., :3].astype(int)  # all sky, the sun in the centre
+    disc = frames["classic"][30:34, 30:34]  # its 0.53 deg disc spans ~8 of the 64 rows
+    assert disc.sum(-1).min() > frames["classic"][:8].sum(-1).max() + 30  # it stands out
+    for name in ("phong", "spheremap"):
+        assert np.abs(frames[name] - frames["classic"]).max() <= 1, name

@@ -23,6 +23,7 @@ from ..sea.frame import SeaFrame
 from ..vertex.emboss import Emboss
 from .context import release_framebuffer
 from .shaders import program, source
+from .sky import set_sky_uniforms
 from .textures import bump_texture, polar_texture, update_bump
 from .uniforms import set_depth, uniform
 
@@ -198,17 +199,8 @@ class ClassicRenderer:
         if frame is not None and len(frame.indices):
             self._draw_sea(frame, mvp, eye, sequence, water, debug_view)
         if sky:
-            uniform(self.sky, "u_k").value = self.k
-            uniform(self.sky, "u_env").value = 1
-            uniform(self.sky, "u_show").value = int(debug_view in (None, "env"))
-            disc = (0.0, 0.0, 1.0, 0.0) if sun_disc is None or debug_view else (
-                *(float(c) for c in sun_disc[0]), float(sun_disc[1]))
-            uniform(self.sky, "u_sun").value = disc
-            colour = sun_disc[2] if sun_disc is not None and len(sun_disc) > 2 else (1.0,) * 3
-            uniform(self.sky, "u_sun_rgb").value = tuple(float(c) for c in colour)
-            lit = sun_disc[3] if sun_disc is not None and len(sun_disc) > 3 else None
-            uniform(self.sky, "u_lit_from").value = (0.0, 0.0, 1.0, 0.0) if lit is None else (
-                *(float(c) for c in lit), 1.0)
+            set_sky_uniforms(self.sky, self.k, debug_view in (None, "env"),
+                             None if debug_view else sun_disc)
             self._draw_screen(self.sky, mvp, "<")
         set_depth(ctx, True, "<")
         if self.resolved is not None:

@@ -10,6 +10,7 @@ from ..constants import POLAR
 from ..sea.frame import SeaFrame
 from .context import release_framebuffer
 from .shaders import program, source
+from .sky import set_sky_uniforms
 from .textures import polar_texture
 from .uniforms import set_depth, uniform
 
@@ -50,8 +51,8 @@ class MeshRenderer:
         return self._vao
 
     def draw(self, frame: SeaFrame, mvp: np.ndarray, sun_disc=None) -> np.ndarray:
-        """Sea then sky; (H, W, 4) uint8, row 0 at the top. ``sun_disc`` = (direction,
-        angular radius) draws the sun in the sky analytically."""
+        """Sea then sky; (H, W, 4) uint8, row 0 at the top. ``sun_disc``
+        (``pipelines.base.sky_disc``) draws the sun or the moon in the sky analytically."""
         ctx = self.ctx
         self.fbo.use()
         ctx.viewport = (0, 0, *self.size)
@@ -64,11 +65,7 @@ class MeshRenderer:
             uniform(self.prog, "u_mvp").write(mvp.T.astype(np.float32).tobytes())
             vao.render(moderngl.TRIANGLES, len(frame.indices))
         self.env.use(1)
-        uniform(self.sky, "u_k").value = self.k
-        uniform(self.sky, "u_env").value = 1
-        uniform(self.sky, "u_show").value = 1
-        uniform(self.sky, "u_sun").value = (0.0, 0.0, 1.0, 0.0) if sun_disc is None else (
-            *(float(c) for c in sun_disc[0]), float(sun_disc[1]))
+        set_sky_uniforms(self.sky, self.k, True, sun_disc)
         uniform(self.sky, "u_inv_vp").write(np.linalg.inv(mvp).T.astype(np.float32).tobytes())
         set_depth(ctx, False, "<")
         self._sky_vao.render(moderngl.TRIANGLES, vertices=3)

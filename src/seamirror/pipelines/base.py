@@ -69,3 +69,16 @@ class Pipeline(Protocol):
         ...
 
     def release(self) -> None: ...
+
+
+def sky_disc(inputs: SceneInputs) -> tuple | None:
+    """The analytic disc the 8-bit pipelines draw in their sky pass, or None: (direction, angular
+    radius, display colour, direction to the sun lighting a moon's phase or None)."""
+    from ..constants import OPTICS
+    from ..shading.disc import disc_colour
+
+    if not inputs.sun_disc or inputs.sun_direction is None:
+        return None
+    radius = inputs.disc_radius or OPTICS.sun_radius_rad
+    colour = disc_colour(inputs.sun_radiance, inputs.exposure)  # its hue kept
+    return (inputs.sun_direction, radius, colour, inputs.disc_lit_from)

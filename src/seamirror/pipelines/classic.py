@@ -7,15 +7,13 @@ import moderngl
 import numpy as np
 
 from ..camera import view_projection
-from ..constants import OPTICS
 from ..envmap.classic import to_classic_rgba
 from ..errors import SeamirrorError
 from ..scene import Camera
 from ..sea.frame import mean_square_slope, sea_frame
-from ..shading.disc import disc_colour
 from ..shading.water import sky_cosine_mean
 from ..waves.model import WaveModel
-from .base import SceneInputs
+from .base import SceneInputs, sky_disc
 
 
 def water_colour(env_rgba: np.ndarray, albedo, k: float) -> tuple[float, float, float]:
@@ -56,11 +54,7 @@ class Pipeline:
         scene = inputs.scene
         env = inputs.env
         self.env_rgba, self.water = prepared if prepared is not None else self.prepare(inputs)
-        radius = inputs.disc_radius or OPTICS.sun_radius_rad
-        colour = disc_colour(inputs.sun_radiance, inputs.exposure)  # its hue kept
-        self.sun_disc = (inputs.sun_direction, radius, colour,
-                         inputs.disc_lit_from) if (
-            inputs.sun_disc and inputs.sun_direction is not None) else None
+        self.sun_disc = sky_disc(inputs)
         cam = scene.camera
         self.renderer = ClassicRenderer(ctx, cam.width, cam.height, self.env_rgba, k=env.k,
                                         samples=scene.render.samples)

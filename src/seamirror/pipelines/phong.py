@@ -4,19 +4,17 @@ environment. The sky behind it is the polar map, as for every pipeline."""
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import moderngl
 import numpy as np
 
 from ..camera import view_projection
-from ..constants import OPTICS
 from ..envmap.classic import to_classic_rgba
 from ..errors import SeamirrorError
 from ..scene import Camera
 from ..sea.frame import sea_frame
-from .base import SceneInputs
+from .base import SceneInputs, sky_disc
 
 
 @dataclass(frozen=True)
@@ -66,8 +64,7 @@ class Pipeline:
         self.renderer.set_uniforms(u_sun=tuple(self.sun), u_light=self.light,
                                    u_ambient=PHONG.ambient, u_diffuse=PHONG.diffuse,
                                    u_specular=PHONG.specular, u_shininess=PHONG.shininess)
-        radius = math.radians(OPTICS.sun_diameter_deg) / 2
-        self.sun_disc = (self.sun, radius) if (inputs.sun_disc and self.light) else None
+        self.sun_disc = sky_disc(inputs) if self.light else None
 
     def draw(self, camera: Camera, t: float, debug_view: str | None = None) -> np.ndarray:
         frame = sea_frame(camera, self.inputs.scene.render.grid, self.inputs.waves, t)

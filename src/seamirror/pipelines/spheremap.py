@@ -5,7 +5,6 @@ the eye, so it must be rebuilt from the sky whenever the eye or the view directi
 
 from __future__ import annotations
 
-import math
 import time
 from typing import cast
 
@@ -20,7 +19,7 @@ from ..errors import SeamirrorError
 from ..gl.uniforms import uniform
 from ..scene import Camera
 from ..sea.frame import sea_frame
-from .base import SceneInputs
+from .base import SceneInputs, sky_disc
 from .classic import unresolved_mss, water_colour
 
 SPHERE_SIZE = 256  # edge of the sphere map, texels (a typical texture of the time)
@@ -87,9 +86,7 @@ class Pipeline:
         self.rebuilds = 0  # sphere maps built from the sky: one per eye or view change
         self.rebuild_ms = 0.0  # the last rebuild's time (CPU build and upload)
         self._view: tuple | None = None
-        radius = math.radians(OPTICS.sun_diameter_deg) / 2
-        self.sun_disc = (inputs.sun_direction, radius) if (
-            inputs.sun_disc and inputs.sun_direction is not None) else None
+        self.sun_disc = sky_disc(inputs)
 
     def rebuild(self, camera: Camera) -> None:
         """Build the sphere map for this eye and view direction and upload it."""

@@ -25,6 +25,7 @@ from .fieldcheck import (
 
 SKY_MODELS = ("atmosphere", "preetham")
 RIDES = ("fixed", "buoy")
+EARTH_MODELS = ("round", "flat")  # [sea] earth (sea.earth keeps the geometry)
 
 
 @dataclass
@@ -122,6 +123,10 @@ class Sky:
     below_saturation: float = 0.25  # 0 = fully grey, 1 = the mirrored sky's own colours
     below_tint: tuple[float, float, float] = (0.85, 0.95, 1.0)  # linear RGB multiplier
     below_blend_deg: float = 3.0  # width of the smooth blend just below the horizon
+    # the air between the eye and the sea (sky.aerial): distant sea dimmed and hazed by the
+    # atmosphere sky's own air (modern and reference; a Preetham sky or a map file has no air
+    # model to take it from, so there it is off)
+    aerial_perspective: bool = True
 
     def validate(self) -> None:
         check_fields(self, "sky")
@@ -215,6 +220,9 @@ class Sea:
     swell: tuple[Swell, ...] = ()  # swell systems ([[sea.swell]]) added to the wind sea
     # a Beaufort force 0..12: when set it decides wind_speed and fetch_km (waves.beaufort)
     beaufort: int | None = None
+    # "round": the sea drops d^2 / 2R with distance, the horizon dips sqrt(2h / R) (modern and
+    # reference, sea.earth); "flat": the mean plane z = 0 to infinity (the seed's sea)
+    earth: str = "round"
 
     def _validate_weather(self) -> None:
         if self.depth_m is not None and not self.depth_m > 0.0:
@@ -242,6 +250,10 @@ class Sea:
         if not all(0.0 <= c <= 1.0 for c in self.water_albedo):
             raise SeamirrorError(
                 f"water albedo must be three numbers in [0, 1], not {self.water_albedo!r}"
+            )
+        if self.earth not in EARTH_MODELS:
+            raise SeamirrorError(
+                f"sea earth must be one of {', '.join(EARTH_MODELS)}, not {self.earth!r}"
             )
         if not (0 <= self.seed < 2**63):
             raise SeamirrorError(f"seed must be in 0..2^63-1, not {self.seed!r}")

@@ -8,7 +8,7 @@ from datetime import datetime
 
 from ..constants import LIMITS
 from ..pipelines import registry
-from ..scene import RIDES, SKY_MODELS, Scene, Sun
+from ..scene import EARTH_MODELS, RIDES, SKY_MODELS, Scene, Sun
 from ..scene_file import load_scene
 from . import args as a
 from .options import add_sun_options, sun_from_args
@@ -136,6 +136,18 @@ def add_scene_options(p: argparse.ArgumentParser) -> None:
         action="store_true",
         help="no whitecaps: the pure mirror of sky and sun (as [sea] foam = false)",
     )
+    p.add_argument(
+        "--earth",
+        choices=EARTH_MODELS,
+        help=f"the sea's shape (default {d.sea.earth}: it drops d^2/2R, the horizon dips "
+        "sqrt(2h/R); flat: the plane z = 0 to infinity) (modern, reference)",
+    )
+    p.add_argument(
+        "--no-aerial",
+        action="store_true",
+        help="no air between the eye and the sea: distant sea keeps its contrast "
+        "(as [sky] aerial_perspective = false)",
+    )
     add_weather_options(p)
     p.add_argument(
         "--grid",
@@ -196,7 +208,12 @@ def scene_from_args(ns: argparse.Namespace) -> Scene:
     asked = sun_from_args(ns)
     sun = scene.sun if asked is None else Sun(azimuth_deg=asked[0], elevation_deg=asked[1])
     sky = _set(
-        scene.sky, env_path=ns.env, turbidity=ns.turbidity, exposure=ns.exposure, model=ns.sky_model
+        scene.sky,
+        env_path=ns.env,
+        turbidity=ns.turbidity,
+        exposure=ns.exposure,
+        model=ns.sky_model,
+        aerial_perspective=False if getattr(ns, "no_aerial", False) else None,
     )
     if isinstance(ns.time, datetime) and ns.lat is not None and ns.lon is not None:
         sky = dataclasses.replace(
@@ -209,6 +226,7 @@ def scene_from_args(ns: argparse.Namespace) -> Scene:
         seed=ns.seed,
         calm=True if ns.calm else None,
         foam=False if getattr(ns, "no_foam", False) else None,
+        earth=getattr(ns, "earth", None),
     )
     sea = sea_from_args(sea, ns)
     own = {k[len(OPTION_DEST) :]: v for k, v in vars(ns).items() if k.startswith(OPTION_DEST)}

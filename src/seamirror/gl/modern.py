@@ -36,6 +36,7 @@ FOAM_STATS_UNITS = {
     "u_foam_mu": FOAM_A_UNIT + 2 * MAX_BANDS,
     "u_foam_var": FOAM_A_UNIT + 2 * MAX_BANDS + 1,
 }
+AIR_UNITS = {"u_air_t": 0, "u_air_in": 5}  # aerial.glsl's tables (units the rest leaves free)
 SEA_DEPTH = -1.0  # NDC depth the sea pass writes: in front of the sky
 SKY_DEPTH = 1.0 - 1.2e-7  # just in front of the clear value 1.0 (24-bit depth)
 SKY_MARGIN_ROWS = 2.0  # the sky pass starts this many rows below the horizon
@@ -71,10 +72,17 @@ class ModernRenderer:
         grid: tuple[int, int],
         mirror: bool = False,
         foam: bool = False,
+        curved: bool = False,
+        aerial: bool = False,
     ) -> None:
         """``mirror``: a calm sea (no slopes at all), whose sun image is the disc itself;
-        ``foam``: whitecaps from the Jacobian channels ``set_bands`` is given."""
+        ``foam``: whitecaps from the Jacobian channels ``set_bands`` is given; ``curved``: the
+        sea on a round Earth (the frame's ``GridFrame.curv``); ``aerial``: the air between the
+        eye and the sea, from the table ``set_air`` is given."""
         self.ctx, self.size, self.k, self.mirror = ctx, (width, height), k, mirror
+        self.curved, self.aerial = curved, aerial
+        self.air: list[moderngl.Texture] = []  # T and L_in (aerial.glsl), once set_air ran
+        self.air_uniforms: dict = {}
         self.foam = foam and not mirror
         self.foam_layers: list[moderngl.Texture] = []  # a per cascade, then a^2 per cascade
         self.foam_texels = 1.0
@@ -128,11 +136,12 @@ class ModernRenderer:
         key = (kind, view, tone)
         if key not in self._programs:
             screen = source("modern_screen.vert")
+            curved = {"CURVED": int(self.curved)}
             if kind == "mesh":
-                vert, frag = source("modern_sea.vert"), source("modern_position.frag")
+                vert, frag = source("modern_sea.vert", curved), source("modern_position.frag")
             elif kind == "foam":
                 vert = source("fullscreen.vert")
-                frag = source("foam_grid.frag", {"BANDS": len(self.bands)})
+                frag = source("foam_grid.frag", {"BANDS": len(self.bands), **curved})
             elif kind in ("sea", "horizon"):
                 vert, frag = (
                     screen,
@@ -145,6 +154,8 @@ class ModernRenderer:
                             "FOAM": int(self.foam),
                             "TONE": tone,
                             "HORIZON": int(kind == "horizon"),
+                            "AERIAL": int(self.aerial),
+                            **curved,
                         },
                     ),
                 )
@@ -222,6 +233,21 @@ class ModernRenderer:
         self.bump_tile = tile
         self.bump_scale = (su, sc)
         self.band_uploads += 1
+
+    def set_air(self, transmittance: np.ndarray, inscatter: np.ndarray, uniforms: dict) -> None:
+        """Upload one aerial-perspective table (``sky.aerial.AerialTable``): T and L_in, each
+        (rows, cols, 3) float32 with row 0 at the eye, and aerial.glsl's uniforms."""
+        rows, cols = transmittance.shape[:2]
+        if not self.air or self.air[0].size != (cols, rows):
+            for tex in self.air:
+                tex.release()
+            self.air = [self.ctx.texture((cols, rows), 3, dtype="f4") for _ in range(2)]
+            for tex in self.air:
+                tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+                tex.repeat_x = tex.repeat_y = False
+        for tex, data in zip(self.air, (transmittance, inscatter), strict=True):
+            tex.write(np.ascontiguousarray(data, np.float32).tobytes())
+        self.air_uniforms = dict(uniforms)
 
     def _write_foam(self, foam: tuple) -> None:
         levels_a, levels_a2 = foam
@@ -302,6 +328,10 @@ class ModernRenderer:
             "u_env": 2,
             "u_geometry": 3,
             "u_distance": 4,
+            **AIR_UNITS,
+            **self.air_uniforms,
+            "u_curv": grid.curv,
+            "u_dip": grid.dip,
             **FOAM_STATS_UNITS,
             "u_foam_a": None,
             "u_foam_a2": None,
@@ -340,6 +370,10 @@ class ModernRenderer:
         bump.use(1)
         self.env.use(2)
         geometry.use(3)
+        if self.aerial and not self.air:
+            raise RuntimeError("ModernRenderer.set_air must run before draw with aerial")
+        for tex, unit in zip(self.air, AIR_UNITS.values(), strict=False):
+            tex.use(unit)
         frame = {
             "u_forward": grid.forward,
             "u_right": grid.right,
@@ -376,7 +410,8 @@ class ModernRenderer:
         vao.render(moderngl.TRIANGLES, vertices=6)
         # the sky only where the sea pass can have left a pixel: the rows from just below the
         # horizon up (the camera never rolls), so the rows below cost nothing
-        sky_rows = (max(-1.0, grid.horizon - SKY_MARGIN_ROWS * 2.0 / h), 1.0)
+        low, high = grid.horizon_rows  # one row on a flat sea; a curve on a round Earth's
+        sky_rows = (max(-1.0, low - SKY_MARGIN_ROWS * 2.0 / h), 1.0)
         if sky_rows[0] < 1.0:
             prog, vao = self._program("sky", v, tone)
             set_depth(ctx, False, "<")
@@ -385,10 +420,10 @@ class ModernRenderer:
         set_depth(ctx, True, "<")
         ctx.disable(moderngl.DEPTH_TEST)
         px = 2.0 / h  # NDC per row
-        if view is None and -1.0 - px < grid.horizon < 1.0 + px:
+        if view is None and -1.0 - px < high and low < 1.0 + px:
             # the rows the horizon crosses: sea and sky by the part of each pixel they cover
             prog, vao = self._program("horizon", v, tone)
-            rows = (grid.horizon - HORIZON_ROWS * px, grid.horizon + HORIZON_ROWS * px)
+            rows = (low - HORIZON_ROWS * px, high + HORIZON_ROWS * px)
             self._set(prog, {**common, **extra, **frame, "u_depth": 0.0, "u_rows": rows})
             vao.render(moderngl.TRIANGLES, vertices=6)
         if linear:
@@ -418,6 +453,7 @@ class ModernRenderer:
         ):
             release_framebuffer(fbo)
         for obj in (
+            *self.air,
             self.bump,
             self.env,
             self.hdr,

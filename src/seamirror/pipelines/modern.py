@@ -19,6 +19,7 @@ from ..constants import OPTICS
 from ..errors import SeamirrorError
 from ..gl.views import MODERN_VIEWS
 from ..scene import Camera
+from ..sea.earth import sea_ray
 from ..sea.gpu_grid import GridFrame, grid_frame
 from ..shading.disc import display_radiance, lit_radiance
 from ..shading.foam import FoamField, foam_light
@@ -26,6 +27,7 @@ from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
 from ..shading.water import sky_cosine_mean, water_radiance
 from ..waves.ocean import OceanWaves
+from .air import AirModel, air_uniforms
 from .base import Pipeline, SceneInputs
 
 if TYPE_CHECKING:  # (moderngl: declaring a pipeline, and listing it for --help, loads no GL)
@@ -152,6 +154,7 @@ class ModernPipeline(Pipeline, name="modern"):
             if scene.sea.foam and waves is not None and not calm and waves.choppiness != 0.0
             else None
         )
+        self.air = AirModel(scene)  # the round Earth and the air between eye and sea
         self.renderer = ModernRenderer(
             ctx,
             cam.width,
@@ -161,7 +164,10 @@ class ModernPipeline(Pipeline, name="modern"):
             scene.render.grid,
             mirror=calm,
             foam=self.foam is not None,
+            curved=self.air.curv > 0.0,
+            aerial=self.air.aerial,
         )
+        self._air_height: float | None = None
         # the disc's own size: at night the moon's, for its image in the sky and its glitter
         radius = inputs.disc_radius or OPTICS.sun_radius_rad
         sun, sun_radiance = inputs.sun_direction, inputs.sun_radiance
@@ -229,11 +235,18 @@ class ModernPipeline(Pipeline, name="modern"):
         self._t = t
 
     def grid(self, camera: Camera) -> GridFrame:
-        return grid_frame(camera, self.reach)
+        return grid_frame(camera, self.reach, curv=self.air.curv)
+
+    def _upload_air(self, camera: Camera) -> None:
+        table = self.air.table(camera.eye[2])
+        if table is not None and self._air_height != camera.eye[2]:
+            self.renderer.set_air(table.transmittance, table.inscatter, air_uniforms(table))
+            self._air_height = camera.eye[2]
 
     def _draw(self, camera: Camera, t: float, view: str | None, linear: bool) -> np.ndarray:
         if self._waves is not None and not self._waves.flat:
             self._upload(t)
+        self._upload_air(camera)
         return self.renderer.draw(
             camera,
             self.grid(camera),
@@ -255,14 +268,18 @@ class ModernPipeline(Pipeline, name="modern"):
     def sea_distance(self, camera: Camera) -> np.ndarray:
         """(H, W) float32 metres from the eye to the sea along each pixel's centre ray, as the
         last draw's sea pass took it (modern_sea.frag): the mesh's point where it drew, below
-        the horizon elsewhere the mean plane's; 0 where the pixel is sky."""
+        the horizon elsewhere the mean surface's (the plane, or the round Earth's); 0 where the
+        pixel is sky."""
         from ..camera import pixel_rays
 
         t = self.renderer.read_distance()
         d = pixel_rays(camera)
-        below = d[..., 2] < 0.0
-        with np.errstate(divide="ignore", invalid="ignore"):
-            plane = np.where(below, camera.eye[2] / -d[..., 2], 0.0)
+        if self.air.curv > 0.0:
+            plane = sea_ray(d, camera.eye[2], self.air.curv)
+        else:
+            below = d[..., 2] < 0.0
+            with np.errstate(divide="ignore", invalid="ignore"):
+                plane = np.where(below, camera.eye[2] / -d[..., 2], 0.0)
         return np.where(t > 0.0, t, plane).astype(np.float32)
 
     def release(self) -> None:

@@ -1,7 +1,8 @@
 // The modern sea mesh: a projected grid built here from a static grid and the camera (no
 // per-vertex work on the CPU), lifted by every geometry cascade's height tile at a mip level
 // of the vertex spacing, so waves the mesh cannot carry fade instead of aliasing. Heights only:
-// each pixel's sea point is then its own rest point, where the band slopes are read.
+// each pixel's sea point is then its own rest point, where the band slopes are read. CURVED:
+// the rest points lie on the round Earth's surface (earth.glsl).
 #ifndef MAX_BANDS
 #define MAX_BANDS 8
 #endif
@@ -30,6 +31,6 @@ void main() {
         float lod = log2(foot * u_band[i].y) + 1.0;
         h += textureLod(u_geometry, vec3((rest + u_origin[i]) * u_band[i].x, float(i)), lod).r;
     }
-    v_ray = vec3(rest, h - u_eye.z);
+    v_ray = vec3(rest, h - u_eye.z - sea_drop(rest));  // on a round Earth, below its curve
     gl_Position = u_vp_eye * vec4(v_ray, 1.0);
 }

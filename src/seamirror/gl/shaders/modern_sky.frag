@@ -28,6 +28,9 @@ out vec4 frag;
 
 void main() {
     vec3 d = normalize(v_ray);
+    // on a round Earth the sky reaches below the horizontal, down to the dipped horizon: the
+    // horizon's sky (the map below the horizontal is the sea's reflection band)
+    if (d.z < 0.0) d = normalize(vec3(d.xy, 0.0));
 #if VIEW == VIEW_FINAL
     vec3 rgb = sky_radiance(d);
 #if TONE

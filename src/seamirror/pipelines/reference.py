@@ -25,6 +25,7 @@ from ..shading.glint import disc_solid_angle
 from ..shading.water import sky_cosine_mean, water_radiance
 from ..tonemap import to_uint8, tone_map
 from ..waves.ocean import OceanWaves
+from .air import AirModel, air_uniforms
 from .base import GroundTruth, Option, SceneInputs
 
 if TYPE_CHECKING:  # declaring a pipeline (and listing it for --help) loads no GL
@@ -65,9 +66,19 @@ class ReferencePipeline(GroundTruth, name="reference"):
         self.water = water_radiance(env.radiance, scene.sea.water_albedo, env.k)
         sun_radiance = inputs.sun_radiance if inputs.sun_disc else None
         cam = scene.camera
+        self.air = AirModel(scene)  # the same round Earth and air as the modern pipeline's
         self.tracer = Tracer(
-            ctx, cam.width, cam.height, env, inputs.sun_direction, sun_radiance, self.water
+            ctx,
+            cam.width,
+            cam.height,
+            env,
+            inputs.sun_direction,
+            sun_radiance,
+            self.water,
+            curv=self.air.curv,
+            aerial=self.air.aerial,
         )
+        self._air_height: float | None = None
         # the modern pipeline's foam field (same sea, same calibration), traced at each hit
         self.foam = (
             FoamField(waves)
@@ -110,6 +121,10 @@ class ReferencePipeline(GroundTruth, name="reference"):
                 None if self.foam is None else self.foam.fields(t), self._foam_uniforms
             )
             self._surface_t = t
+        table = self.air.table(camera.eye[2])
+        if table is not None and self._air_height != camera.eye[2]:
+            self.tracer.set_air(table.transmittance, table.inscatter, air_uniforms(table))
+            self._air_height = camera.eye[2]
         if progress is not None:
             rad, sun, _ = self.tracer.render(camera, self.spp, self.seed, progress=progress)
         else:

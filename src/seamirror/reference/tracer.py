@@ -67,11 +67,20 @@ class Tracer:
         water: np.ndarray,
         ior: float = OPTICS.water_ior,
         params: TraceParams = TRACE,
+        curv: float = 0.0,
+        aerial: bool = False,
     ) -> None:
+        """``curv``: the sea on a round Earth (1 / 2R; 0 flat); ``aerial``: the air between
+        the eye and the sea, from the table ``set_air`` is given."""
         self.ctx, self.size, self.params = ctx, (width, height), params
+        self.aerial = aerial
+        defines = {"CURVED": int(curv > 0.0), "AERIAL": int(aerial)}
         self.prog = program(
-            ctx, vertex_shader=source("fullscreen.vert"), fragment_shader=source("reference.frag")
+            ctx,
+            vertex_shader=source("fullscreen.vert"),
+            fragment_shader=source("reference.frag", defines),
         )
+        self.air: list[moderngl.Texture] = []
         self.vao = ctx.vertex_array(self.prog, [])
         self.targets = [ctx.texture((width, height), 4, dtype="f4") for _ in range(2)]
         self.fbo = ctx.framebuffer(color_attachments=self.targets)
@@ -102,6 +111,7 @@ class Tracer:
         self._set("u_bisect", params.bisect)
         self._set("u_secondary", int(params.secondary))
         self._set("u_size", (float(width), float(height)))
+        self._set("u_curv", float(curv))
         self.surface: Surface | None = None
 
     def _set(self, name: str, value) -> None:
@@ -132,6 +142,22 @@ class Tracer:
         for name, value in (uniforms or {}).items():
             self._set(name, value)
         self._set("u_foam_on", 1)
+
+    def set_air(self, transmittance: np.ndarray, inscatter: np.ndarray, uniforms: dict) -> None:
+        """Upload one aerial-perspective table (``sky.aerial.AerialTable``'s T and L_in, rows
+        from the eye) and aerial.glsl's uniforms: the same lookup as the modern pipeline's."""
+        for tex in self.air:
+            tex.release()
+        rows, cols = transmittance.shape[:2]
+        self.air = [
+            self.ctx.texture((cols, rows), 3, np.ascontiguousarray(a, np.float32).tobytes(), dtype="f4")
+            for a in (transmittance, inscatter)
+        ]
+        for tex in self.air:
+            tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            tex.repeat_x = tex.repeat_y = False
+        for name, value in uniforms.items():
+            self._set(name, value)
 
     def set_surface(self, surface: Surface) -> None:
         """Upload the sea of one time (every band's exact samples) and its step bounds."""
@@ -213,6 +239,11 @@ class Tracer:
         if self._foam is not None:
             self._foam.use(3)
             self._set("u_foam_tex", 3)
+        if self.aerial and not self.air:
+            raise RuntimeError("Tracer.set_air must run before render with aerial")
+        for unit, (name, tex) in enumerate(zip(("u_air_t", "u_air_in"), self.air, strict=False)):
+            tex.use(4 + unit)
+            self._set(name, 4 + unit)
         ctx = self.ctx
         self.fbo.use()
         self.fbo.viewport = (0, 0, *self.size)
@@ -249,6 +280,7 @@ class Tracer:
 
     def release(self) -> None:
         for obj in (
+            *self.air,
             self._geo,
             self._bump,
             self._foam,

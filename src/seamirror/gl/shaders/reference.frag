@@ -4,6 +4,8 @@
 #include "polar.glsl"
 #include "fresnel.glsl"
 #include "foam.glsl"
+#include "earth.glsl"
+#include "aerial.glsl"
 
 #ifndef MAX_BANDS
 #define MAX_BANDS 8
@@ -121,6 +123,16 @@ vec3 normal_at(vec2 xy, vec2 x0) {
     return normalize(vec3(-g, 1.0));
 }
 
+// the sea's height over world point xy below the eye's horizontal plane: the waves on the
+// mean surface (the round Earth's when CURVED: it drops sea_drop from the eye's foot)
+float sea_height(vec2 xy, out vec2 x0) {
+#if CURVED
+    return height(xy, x0) - sea_drop(xy - u_eye.xy);
+#else
+    return height(xy, x0);
+#endif
+}
+
 // the longest step along a ray (vertical rate dz < 0, horizontal rate q) that provably stays
 // above the surface from a point f above it: band c changes by at most min(2 A_c, L_c q s)
 float safe_step(float f, float dz, float q) {
@@ -144,23 +156,40 @@ float safe_step(float f, float dz, float q) {
 // one lands below, and that step is bisected (u_bisect halvings) back to the crossing.
 float march(vec3 o, vec3 d, float t_max, int steps, float eps_scale, out vec2 x0) {
     x0 = o.xy;
-    if (d.z >= 0.0 && o.z >= u_hmax) return -1.0;
     float t = 0.0;
+#if CURVED
+    // every crest lies below z = u_hmax - c |xy - eye|^2: march only where the ray is under
+    // that bound (a ray that never gets under it misses the sea: above the horizon)
+    vec3 rel = o - vec3(u_eye.xy, u_hmax);
+    float qa = u_curv * dot(d.xy, d.xy);
+    float qb = 2.0 * u_curv * dot(rel.xy, d.xy) + d.z;
+    float qc = u_curv * dot(rel.xy, rel.xy) + rel.z;
+    float disc = qb * qb - 4.0 * qa * qc;
+    if (disc < 0.0) return -1.0;
+    float qq = -0.5 * (qb - sqrt(disc));  // qb < 0 where it matters: no cancellation
+    if (qc > 0.0) {  // above the bound: enter at the near root
+        if (qb >= 0.0) return -1.0;
+        t = qc / qq;
+    }
+    if (qa > 0.0) t_max = min(t_max, qq / qa);  // out through the far root
+#else
+    if (d.z >= 0.0 && o.z >= u_hmax) return -1.0;
     if (o.z > u_hmax) t = (o.z - u_hmax) / -d.z;  // the slab above every crest
+#endif
     float q = length(d.xy);
     float t_prev = t;
     for (int i = 0; i < steps; ++i) {
         vec3 p = o + t * d;
         if (p.z > u_hmax && d.z >= 0.0) return -1.0;
         if (t > t_max) return -1.0;
-        float f = p.z - height(p.xy, x0);
+        float f = p.z - sea_height(p.xy, x0);
         float eps = eps_scale * (u_eps.x + u_eps.y * t);
         if (f < 0.0 && i > 0) {
             float a = t_prev, b = t;
             for (int k = 0; k < u_bisect; ++k) {
                 float mid = 0.5 * (a + b);
                 vec3 pm = o + mid * d;
-                if (pm.z - height(pm.xy, x0) > 0.0) a = mid; else b = mid;
+                if (pm.z - sea_height(pm.xy, x0) > 0.0) a = mid; else b = mid;
             }
             t = 0.5 * (a + b);
             vec3 pm = o + t * d;
@@ -225,11 +254,18 @@ void main() {
     vec2 x0;
     float t = march(u_eye, d, 1.0e7, u_max_steps, 1.0, x0);
     if (t < 0.0) {
+#if CURVED
+        // between the horizontal and the dipped horizon: the horizon's sky
+        if (d.z < 0.0) d = normalize(vec3(d.xy, 0.0));
+#endif
         o_rad = vec4(env(d) + sun_disc(d), 1.0);
         o_sun = vec4(0.0);
         return;
     }
     vec3 p = u_eye + t * d;
+#if CURVED
+    d = normalize(local_ray(p - u_eye));  // shaded in the sea point's own frame
+#endif
     vec3 n = normal_at(p.xy, x0);
     float c = dot(-d, n);
     float f = fresnel(c, u_ior);
@@ -282,6 +318,6 @@ void main() {
         total = foam_mix(total, wr);
         sun *= 1.0 - wr.x;  // the glitter the foam leaves uncovered
     }
-    o_rad = vec4(total, 1.0);
+    o_rad = vec4(aerial(total, p.xy - u_eye.xy), 1.0);  // through the air to the eye
     o_sun = vec4(sun, t);
 }

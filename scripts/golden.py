@@ -3,6 +3,7 @@
     python scripts/golden.py record [FILE]   # render every case, write their SHA-256s
     python scripts/golden.py check [FILE]    # render again, exit 1 on any difference
     python scripts/golden.py check --no-foam  # the same with the whitecaps off (render cases)
+    python scripts/golden.py check --seed-air  # ... with a flat Earth and no aerial perspective
 
 Every pipeline, both built-in skies, an HDRI (a synthetic panorama made here, so the case
 needs no file from outside), the classic passes, the wave tiles and both map formats. Bytes
@@ -125,9 +126,12 @@ def run_all(extra: tuple[str, ...] = ()) -> dict[str, dict[str, str]]:
 
 
 def main(argv: list[str]) -> int:
-    # --no-foam: the whitecaps off, so a record made before them still checks the pure mirror
+    # --no-foam: the whitecaps off, so a record made before them still checks the pure mirror;
+    # --seed-air: a flat Earth without aerial perspective (issue 16's switches), the same
     extra = tuple(a for a in argv if a == "--no-foam")
-    argv = [a for a in argv if a != "--no-foam"]
+    if "--seed-air" in argv:
+        extra += ("--earth", "flat", "--no-aerial")
+    argv = [a for a in argv if a not in ("--no-foam", "--seed-air")]
     mode = argv[0] if argv else "check"
     path = Path(argv[1]) if len(argv) > 1 else DEFAULT
     got = {"renderer": _renderer(), "outputs": run_all(extra)}

@@ -17,6 +17,7 @@ from ..camera import basis
 from ..fieldcheck import parse_utc
 from ..polar.mapping import direction
 from ..scene import Camera, Scene
+from ..sea import earth
 
 
 def intrinsics(cam: Camera) -> np.ndarray:
@@ -66,10 +67,11 @@ def horizon_line(
     """The horizon's end points at the image's left and right edges (x = -0.5, W - 0.5), or
     None when it is not in view.
 
-    The horizon is where the rays dip ``dip_rad`` below the horizontal. Today's sea is flat to
-    infinity, so the dip is 0 and the horizon is the image of the eye's horizontal plane, a
-    straight line; a curved Earth puts it sqrt(2 h / R) lower (pass that as ``dip_rad``: on
-    each edge the row solves for that ray elevation exactly, and the line joins the two)."""
+    The horizon is where the rays dip ``dip_rad`` below the horizontal: 0 on a flat sea (the
+    image of the eye's horizontal plane, a straight line); on the round Earth atan(sqrt(2h/R))
+    (``horizon_dip``): a cone of rays whose image bends between the edges by a fraction of a
+    pixel from a ship and up to tens of pixels from 10 km (``horizon_curve`` holds it); on each
+    edge the row solves for that ray elevation exactly."""
     k_inv = np.linalg.inv(intrinsics(cam))
     to_world = world_to_camera(cam)[:3, :3].T
     s = math.sin(dip_rad)
@@ -109,12 +111,31 @@ def _row_at_elevation(a: np.ndarray, b: np.ndarray, s: float) -> float | None:
 
 
 def horizon_row(cam: Camera, x: float, dip_rad: float = 0.0) -> float | None:
-    """The horizon's row at column ``x`` (a straight line between the end points)."""
-    line = horizon_line(cam, dip_rad)
-    if line is None:
+    """The horizon's row at column ``x``: the exact row of the rays ``dip_rad`` below the
+    horizontal there (None when it is not in view)."""
+    if horizon_line(cam, dip_rad) is None:
         return None
-    (x0, y0), (x1, y1) = line
-    return y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+    k_inv = np.linalg.inv(intrinsics(cam))
+    to_world = world_to_camera(cam)[:3, :3].T
+    a = to_world @ (k_inv @ np.array([x, 0.0, 1.0]))
+    b = to_world @ (k_inv @ np.array([0.0, 1.0, 0.0]))
+    return _row_at_elevation(a, b, math.sin(dip_rad))
+
+
+def horizon_dip(scene: Scene) -> float:
+    """Radians the scene's horizon lies below the horizontal: atan(sqrt(2h/R)) from the eye's
+    height h on the round Earth (``[sea] earth``), 0 on a flat one."""
+    return earth.horizon_dip(scene.camera.eye[2], earth.scene_curvature(scene))
+
+
+def horizon_curve(cam: Camera, dip_rad: float, points: int = 9) -> list[list[float]] | None:
+    """[x, y] of the horizon at ``points`` columns evenly across the image (edges included),
+    each row exact; None when the horizon is not in view."""
+    if horizon_line(cam, dip_rad) is None:
+        return None
+    xs = np.linspace(-0.5, cam.width - 0.5, points)
+    rows = [horizon_row(cam, float(x), dip_rad) for x in xs]
+    return [[float(x), float(y)] for x, y in zip(xs, rows, strict=True) if y is not None]
 
 
 def body_pixel(cam: Camera, d: np.ndarray, dip_rad: float = 0.0) -> list[float] | None:
@@ -141,9 +162,12 @@ def moon_direction(scene: Scene) -> np.ndarray | None:
     return direction(pos.azimuth, pos.elevation)
 
 
-def geometry_labels(scene: Scene, dip_rad: float = 0.0) -> dict:
-    """The per-sample labels that need no rendering, JSON-ready."""
+def geometry_labels(scene: Scene, dip_rad: float | None = None) -> dict:
+    """The per-sample labels that need no rendering, JSON-ready. ``dip_rad``: the horizon's
+    dip below the horizontal (None: the scene's, ``horizon_dip``)."""
     cam = scene.camera
+    if dip_rad is None:
+        dip_rad = horizon_dip(scene)
     line = horizon_line(cam, dip_rad)
     moon = moon_direction(scene)
     return {
@@ -151,6 +175,7 @@ def geometry_labels(scene: Scene, dip_rad: float = 0.0) -> dict:
         "world_to_camera": world_to_camera(cam).tolist(),
         "horizon": None if line is None else [list(line[0]), list(line[1])],
         "horizon_dip_deg": math.degrees(dip_rad),
+        "horizon_curve": horizon_curve(cam, dip_rad),
         "sun_pixel": body_pixel(cam, sun_direction(scene), dip_rad),
         "moon_pixel": None if moon is None else body_pixel(cam, moon, dip_rad),
     }

@@ -48,4 +48,3 @@ def air_uniforms(table: AerialTable) -> dict:
         "u_air": (1.0 / table.q_max, float(rows), float(cols)),
         "u_air_sun": tuple(float(c) for c in table.sun_xy),
     }
-

@@ -150,7 +150,9 @@ class Tracer:
             tex.release()
         rows, cols = transmittance.shape[:2]
         self.air = [
-            self.ctx.texture((cols, rows), 3, np.ascontiguousarray(a, np.float32).tobytes(), dtype="f4")
+            self.ctx.texture(
+                (cols, rows), 3, np.ascontiguousarray(a, np.float32).tobytes(), dtype="f4"
+            )
             for a in (transmittance, inscatter)
         ]
         for tex in self.air:

@@ -42,6 +42,9 @@ class AerialSizes:
     distance: int = 32  # rows: q = q_max x^2 (dense near the eye, where the path turns steep)
     azimuth: int = 16  # columns: azimuth from the sun's = pi x^2 (dense toward the sun's glow)
     steps: int = 16  # segments along each path (each integrated exactly as uniform air)
+    # segments of the transmittance's own march (per distance only: cheap), so a path's T is
+    # exact to 0.1 % even from 10 km, where the air's density changes e-fold 8 times along it
+    transmittance_steps: int = 256
     # how far the table reaches: on a round Earth past the horizon by this fraction (crests
     # beyond it), on a flat one this many eye heights, at least FLAT_MIN_M
     past_horizon: float = 0.05
@@ -139,9 +142,11 @@ def build_aerial(
     q = q_max * np.linspace(0.0, 1.0, nq) ** 2
     d, alt, ds, length = path_samples(h, q, curv, sizes.steps)  # (Q, S)
     tau_in, tau_path = optical_depth_along(atm, alt, ds)  # (Q, S, L), (Q, L)
+    _, fine_alt, fine_ds, _ = path_samples(h, q, curv, sizes.transmittance_steps)
+    _, tau_fine = optical_depth_along(atm, fine_alt, fine_ds)
     solar = atm.solar
     white = tables.spectrum_to_srgb(solar)
-    trans = tables.spectrum_to_srgb(solar * np.exp(-tau_path)) / white  # (Q, 3)
+    trans = tables.spectrum_to_srgb(solar * np.exp(-tau_fine)) / white  # (Q, 3)
     trans = np.broadcast_to(trans[:, None, :], (nq, na, 3))
     inscatter = np.zeros((nq, na, 3))
     sun_xy = (0.0, 0.0)
@@ -174,9 +179,9 @@ def _inscatter(atm, q, d, alt, ds, tau_in, tau_path, length, sun_el, curv, na) -
     cos_gamma = cos_h * np.cos(az)[None, :] * ce - sin_down * se  # (Q, A)
     # the sun's elevation at each sample, from the local vertical tilted by 2 c d
     tilt = 2.0 * curv * d  # (Q, S)
-    mu_s = (tilt[:, None, :] * np.cos(az)[None, :, None] * ce + se) / np.sqrt(
-        1.0 + tilt * tilt
-    )[:, None, :]  # (Q, A, S)
+    mu_s = (tilt[:, None, :] * np.cos(az)[None, :, None] * ce + se) / np.sqrt(1.0 + tilt * tilt)[
+        :, None, :
+    ]  # (Q, A, S)
     r = np.broadcast_to((p.earth_radius_m + np.maximum(alt, 0.0))[:, None, :], mu_s.shape)
     t_sun = atm.sun_transmittance(r, mu_s)  # (Q, A, S, L)
     psi = atm.multiple_scattering(r, mu_s)

@@ -13,6 +13,7 @@ import dataclasses
 
 from ..pipelines import registry
 from ..scene import Scene
+from .air import time_air_table
 from .frames import breakdown, machine, time_pipeline, time_weather
 from .maps import time_maps
 from .spheremap import time_rebuild
@@ -73,6 +74,24 @@ def run_all(
             "on_ms_median": on["ms_median"],
             "off_ms_median": off["ms_median"],
             "ratio": round(on["ms_median"] / off["ms_median"], 4),
+        }
+    if on is not None and (scene.sky.aerial_perspective or scene.sea.earth != "flat"):
+        # the air's and the round Earth's cost: the same modern frames on the seed's flat sea
+        # without aerial perspective
+        off = time_pipeline(
+            dataclasses.replace(
+                scene,
+                sky=dataclasses.replace(scene.sky, aerial_perspective=False),
+                sea=dataclasses.replace(scene.sea, earth="flat"),
+                render=dataclasses.replace(scene.render, pipeline="modern"),
+            ),
+            frames,
+        )
+        report["air"] = {
+            "on_ms_median": on["ms_median"],
+            "off_ms_median": off["ms_median"],
+            "ratio": round(on["ms_median"] / off["ms_median"], 4),
+            "table_ms_median": round(time_air_table(scene), 3),
         }
     if with_extras:
         report["extras"] = extras(scene)

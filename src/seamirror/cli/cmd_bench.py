@@ -150,6 +150,12 @@ def run(ns: argparse.Namespace) -> int:
             f"{'modern':>10} whitecaps: foam off median {f['off_ms_median']:8.2f} ms, "
             f"on / off {f['ratio']:.3f}"
         )
+    if "air" in report:  # the modern frames above draw the air and the round Earth
+        f = report["air"]
+        print(
+            f"{'modern':>10} air + round Earth: flat, no air median {f['off_ms_median']:8.2f} ms,"
+            f" on / off {f['ratio']:.3f}; air table {f['table_ms_median']:.2f} ms"
+        )
     for row in report.get("breakdown", []):
         delta = f"  (+{row['delta_ms']:.2f})" if "delta_ms" in row else ""
         print(f"{row['step']:>44}  median {row['ms_median']:8.2f} ms{delta}")

@@ -127,6 +127,23 @@ def optical_depth_along(
     return atm.extinction(cum - dens), atm.extinction(cum[..., -1, :])
 
 
+def path_depth(atm: Atmosphere, altitude: np.ndarray, ds: np.ndarray) -> np.ndarray:
+    """Spectral optical depth (..., L) of whole paths (samples over the last axis)."""
+    p = atm.p
+    h = np.maximum(altitude, 0.0)
+    column = np.stack(
+        [
+            (np.exp(-h / p.rayleigh_scale_height_m) * ds).sum(axis=-1),
+            (np.exp(-h / p.mie_scale_height_m) * ds).sum(axis=-1),
+            (np.maximum(0.0, 1.0 - np.abs(h - p.ozone_peak_m) / p.ozone_half_width_m) * ds).sum(
+                axis=-1
+            ),
+        ],
+        axis=-1,
+    )
+    return atm.extinction(column)
+
+
 def build_aerial(
     atm: Atmosphere,
     eye_height_m: float,
@@ -143,7 +160,7 @@ def build_aerial(
     d, alt, ds, length = path_samples(h, q, curv, sizes.steps)  # (Q, S)
     tau_in, tau_path = optical_depth_along(atm, alt, ds)  # (Q, S, L), (Q, L)
     _, fine_alt, fine_ds, _ = path_samples(h, q, curv, sizes.transmittance_steps)
-    _, tau_fine = optical_depth_along(atm, fine_alt, fine_ds)
+    tau_fine = path_depth(atm, fine_alt, fine_ds)
     solar = atm.solar
     white = tables.spectrum_to_srgb(solar)
     trans = tables.spectrum_to_srgb(solar * np.exp(-tau_fine)) / white  # (Q, 3)
@@ -188,17 +205,18 @@ def _inscatter(atm, q, d, alt, ds, tau_in, tau_path, length, sun_el, curv, na) -
     hh = np.maximum(alt, 0.0)
     ray_sca = np.exp(-hh / p.rayleigh_scale_height_m)[..., None] * atm.rayleigh  # (Q, S, L)
     mie_sca = np.exp(-hh / p.mie_scale_height_m)[..., None] * atm.mie_sca
-    cg = cos_gamma[:, :, None, None]
-    single = (
-        ray_sca[:, None] * rayleigh_phase(cg) + mie_sca[:, None] * cornette_shanks(cg, p.mie_g)
-    ) * t_sun
-    multi = (ray_sca + mie_sca)[:, None] * psi
     # each segment's light as if its air were uniform: e^-tau_start (1 - e^-dtau) / sigma_t,
     # exact however thick the segment (a midpoint rule loses 9 % where a segment is 1.5 thick)
     dtau = np.diff(tau_in, axis=1, append=tau_path[:, None, :])  # (Q, S, L)
     gain = np.where(dtau > 1e-6, -np.expm1(-dtau) / np.maximum(dtau, 1e-6), 1.0 - 0.5 * dtau)
-    weight = (np.exp(-tau_in) * gain * ds[..., None])[:, None]  # (Q, 1, S, L)
-    spectrum = ((single + multi) * weight).sum(axis=2) * atm.solar  # (Q, A, L)
+    weight = np.exp(-tau_in) * gain * ds[..., None]  # (Q, S, L)
+    # the phase functions depend on the path alone: sum the samples first, then weigh
+    ray_w, mie_w = ray_sca * weight, mie_sca * weight
+    spectrum = (
+        rayleigh_phase(cos_gamma)[..., None] * np.einsum("qsl,qasl->qal", ray_w, t_sun)
+        + cornette_shanks(cos_gamma, p.mie_g)[..., None] * np.einsum("qsl,qasl->qal", mie_w, t_sun)
+        + np.einsum("qsl,qasl->qal", ray_w + mie_w, psi)
+    ) * atm.solar  # (Q, A, L)
     return tables.spectrum_to_srgb(spectrum)
 
 

@@ -922,6 +922,85 @@ MUTANTS = [
         "dataset: truncated normal not truncated",
         ("test_dataset.py",),
     ),
+    # -- issue 16: the air and the round Earth ----------------------------------------------
+    M(
+        "sea/earth.py",
+        "return 0.5 / EARTH_RADIUS_M if earth",
+        "return 1.0 / EARTH_RADIUS_M if earth",
+        "round Earth: curvature twice too strong",
+        ("test_air.py",),
+    ),
+    M(
+        "gl/shaders/earth.glsl",
+        "return vec3(ray.xy, ray.z + 2.0 * sea_drop(ray.xy));",
+        "return vec3(ray.xy, ray.z + sea_drop(ray.xy));",
+        "round Earth: the local frame tilted half as much (GLSL)",
+        ("test_air.py",),
+    ),
+    M(
+        "gl/shaders/reference.frag",
+        "    d = normalize(local_ray(p - u_eye));  // shaded in the sea point's own frame",
+        "",
+        "round Earth: the reference shades in the eye's frame",
+        ("test_air.py",),
+    ),
+    M(
+        "gl/shaders/reference.frag",
+        "return height(xy, x0) - sea_drop(xy - u_eye.xy);",
+        "return height(xy, x0) + sea_drop(xy - u_eye.xy);",
+        "round Earth: the reference's sea bends up",
+        ("test_air.py",),
+    ),
+    M(
+        "gl/shaders/aerial.glsl",
+        "return rgb * texture(u_air_t, uv).rgb + texture(u_air_in, uv).rgb;",
+        "return rgb * texture(u_air_t, uv).rgb;",
+        "aerial perspective: in-scatter dropped (GLSL)",
+        ("test_air.py",),
+    ),
+    M(
+        "gl/shaders/reference.frag",
+        "o_rad = vec4(aerial(total, p.xy - u_eye.xy), 1.0);",
+        "o_rad = vec4(total, 1.0);",
+        "aerial perspective: the reference sees no air",
+        ("test_air.py",),
+    ),
+    M(
+        "sky/aerial.py",
+        "gain = np.where(dtau > 1e-6, -np.expm1(-dtau) / np.maximum(dtau, 1e-6), 1.0 - 0.5 * dtau)",
+        "gain = np.exp(-0.5 * dtau)",
+        "aerial perspective: midpoint rule instead of exact segments",
+        ("test_air.py",),
+    ),
+    M(
+        "sky/aerial.py",
+        "mie_sca = np.exp(-hh / p.mie_scale_height_m)[..., None] * atm.mie_sca",
+        "mie_sca = np.exp(-hh / p.rayleigh_scale_height_m)[..., None] * atm.mie_sca",
+        "aerial perspective: aerosol in-scatter with the air's scale height",
+        ("test_air.py",),
+    ),
+    M(
+        "sky/aerial.py",
+        "(np.exp(-h / p.mie_scale_height_m) * ds).sum(axis=-1),",
+        "(np.exp(-h / p.mie_scale_height_m) * ds).mean(axis=-1),",
+        "aerial perspective: transmittance's aerosol column wrong",
+        ("test_air.py",),
+    ),
+    M(
+        "dataset/labels.py",
+        "return earth.horizon_dip(scene.camera.eye[2], earth.scene_curvature(scene))",
+        "return 0.0",
+        "dataset: horizon label on a flat sea",
+        ("test_air.py",),
+    ),
+    M(
+        "pipelines/air.py",
+        'and not sky.env_path and sky.model == "atmosphere"',
+        "and not sky.env_path",
+        "aerial perspective drawn for a Preetham sky",
+        ("test_air.py",),
+    ),
+
 ]
 
 

@@ -330,3 +330,25 @@ def test_modern_frame_is_the_sea_seen_through_the_air(ctx, atm):
     # and the air matters there: the far sea is hazed by several per cent at least
     far = slice(row + 3, row + 10)
     assert np.abs(frames[True][far] / frames[False][far] - 1.0).mean() > 0.03
+
+
+@pytest.mark.parametrize("h", [6.0, 10_000.0])
+def test_reference_and_modern_see_the_same_far_sea(ctx, h):
+    # a calm mirror, the sun behind: both pipelines shade each sea point in its own frame and
+    # through the same air, so the rows near the horizon agree (a flat-frame or haze-free
+    # reference would differ by tens of per cent there from 10 km)
+    cam = Camera(eye=(0.0, 0.0, h), look_at=(0.0, 1000.0, h), fov_deg=8.0, width=16, height=400)
+    frames = {}
+    for pipeline in ("modern", "reference"):
+        scene = Scene(
+            camera=cam,
+            sea=Sea(calm=True, foam=False),
+            render=RenderSettings(pipeline=pipeline, spp=1),
+        )
+        scene.sun.azimuth_deg = 180.0
+        with Session(scene, ctx) as s:
+            frames[pipeline] = s.frame_linear().mean(axis=1)  # (rows, 3)
+            if pipeline == "modern":
+                row = _first_sea_row(s.sea_distance() > 0)
+    band = slice(row + 2, row + 40)
+    np.testing.assert_allclose(frames["reference"][band], frames["modern"][band], rtol=0.03)

@@ -946,9 +946,9 @@ MUTANTS = [
     ),
     M(
         "gl/shaders/reference.frag",
-        "return height(xy, x0) - sea_drop(xy - u_eye.xy);",
-        "return height(xy, x0) + sea_drop(xy - u_eye.xy);",
-        "round Earth: the reference's sea bends up",
+        "float qa = u_curv * dot(d.xy, d.xy);",
+        "float qa = 0.25 * u_curv * dot(d.xy, d.xy);",
+        "round Earth: the reference's crest bound too flat",
         ("test_air.py",),
     ),
     M(

@@ -332,16 +332,18 @@ def test_modern_frame_is_the_sea_seen_through_the_air(ctx, atm):
     assert np.abs(frames[True][far] / frames[False][far] - 1.0).mean() > 0.03
 
 
-@pytest.mark.parametrize("h", [6.0, 10_000.0])
-def test_reference_and_modern_see_the_same_far_sea(ctx, h):
+@pytest.mark.parametrize(("h", "aerial"), [(6.0, True), (10_000.0, False)])
+def test_reference_and_modern_see_the_same_far_sea(ctx, h, aerial):
     # a calm mirror, the sun behind: both pipelines shade each sea point in its own frame and
-    # through the same air, so the rows near the horizon agree (a flat-frame or haze-free
-    # reference would differ by tens of per cent there from 10 km)
+    # through the same air, so the rows near the horizon agree (a haze-free reference differs
+    # by several per cent from 6 m; one shading in the eye's frame by tens of per cent from
+    # 10 km, where the air alone would hide it: the far sea's T is 1e-6 there)
     cam = Camera(eye=(0.0, 0.0, h), look_at=(0.0, 1000.0, h), fov_deg=8.0, width=16, height=400)
     frames = {}
     for pipeline in ("modern", "reference"):
         scene = Scene(
             camera=cam,
+            sky=Sky(aerial_perspective=aerial),
             sea=Sea(calm=True, foam=False),
             render=RenderSettings(pipeline=pipeline, spp=1),
         )

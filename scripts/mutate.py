@@ -946,9 +946,9 @@ MUTANTS = [
     ),
     M(
         "gl/shaders/reference.frag",
-        "float qa = u_curv * dot(d.xy, d.xy);",
-        "float qa = 0.25 * u_curv * dot(d.xy, d.xy);",
-        "round Earth: the reference's crest bound too flat",
+        "        if (d.z < 0.0) d = normalize(vec3(d.xy, 0.0));\n",
+        "",
+        "round Earth: the reference's sky below the horizontal is the reflection band",
         ("test_air.py",),
     ),
     M(

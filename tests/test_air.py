@@ -332,12 +332,13 @@ def test_modern_frame_is_the_sea_seen_through_the_air(ctx, atm):
     assert np.abs(frames[True][far] / frames[False][far] - 1.0).mean() > 0.03
 
 
-@pytest.mark.parametrize(("h", "aerial"), [(6.0, True), (10_000.0, False)])
+@pytest.mark.parametrize(("h", "aerial"), [(1000.0, True), (10_000.0, False)])
 def test_reference_and_modern_see_the_same_far_sea(ctx, h, aerial):
     # a calm mirror, the sun behind: both pipelines shade each sea point in its own frame and
     # through the same air, so the rows near the horizon agree (a haze-free reference differs
-    # by several per cent from 6 m; one shading in the eye's frame by tens of per cent from
-    # 10 km, where the air alone would hide it: the far sea's T is 1e-6 there)
+    # from 1 km, where the far sea is all haze; one shading in the eye's frame by tens of per
+    # cent from 10 km, where the air would hide it: the far sea's T is 1e-6 there); the sky
+    # between the horizontal and the dipped horizon is the horizon's in both
     cam = Camera(eye=(0.0, 0.0, h), look_at=(0.0, 1000.0, h), fov_deg=8.0, width=16, height=400)
     frames = {}
     for pipeline in ("modern", "reference"):
@@ -354,3 +355,5 @@ def test_reference_and_modern_see_the_same_far_sea(ctx, h, aerial):
                 row = _first_sea_row(s.sea_distance() > 0)
     band = slice(row + 2, row + 40)
     np.testing.assert_allclose(frames["reference"][band], frames["modern"][band], rtol=0.03)
+    gap = slice(cam.height // 2 + 1, row - 3)
+    np.testing.assert_allclose(frames["reference"][gap], frames["modern"][gap], rtol=0.01)

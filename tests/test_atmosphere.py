@@ -140,7 +140,8 @@ def test_vertical_optical_depths_match_closed_forms():
     lam = atm.tables.WAVELENGTHS_NM[i550] / 1000
     tau_aerosol = depth[1] * a.mie_ext[i550]
     beta = 0.04608365822050 * 3.0 - 0.04586025928522  # Preetham's Angstrom beta at T = 3
-    assert tau_aerosol == pytest.approx(beta * lam**-1.3, rel=3e-3)
+    assert a.p.angstrom_alpha == 0.5  # maritime aerosol (Smirnov et al. 2002: 0.3-0.7)
+    assert tau_aerosol == pytest.approx(beta * lam**-0.5, rel=3e-3)
     # Rayleigh optical depth across the spectrum against Hansen & Travis (1974, eq. 2.29),
     # an independent fit (the model uses Bodhaine et al. 1999's)
     for i, lam_nm in enumerate(atm.tables.WAVELENGTHS_NM):
@@ -224,11 +225,12 @@ def test_the_sky_turns_with_the_sun():
 
 
 def test_the_low_sun_is_drawn_orange_red(ctx):
-    # classic pipeline, looking at the sun at 2 degrees through a 2-degree field: the disc's
-    # pixels show the transmitted hue, not white
+    # classic pipeline, looking at the sun at 0.5 degree through a 2-degree field: the disc's
+    # pixels show the transmitted hue, not white (through maritime aerosol the sun is still
+    # orange-yellow at 1-2 degrees)
     from seamirror import Camera, Scene, Sea, Session
 
-    el = math.radians(2.0)
+    el = math.radians(0.5)
     cam = Camera(
         eye=(0, 0, 5.0),
         look_at=(0.0, 1000.0, 5.0 + 1000 * math.tan(el)),
@@ -237,7 +239,7 @@ def test_the_low_sun_is_drawn_orange_red(ctx):
         height=96,
     )
     scene = Scene(camera=cam, sea=Sea(calm=True))
-    scene.sun.azimuth_deg, scene.sun.elevation_deg = 0.0, 2.0
+    scene.sun.azimuth_deg, scene.sun.elevation_deg = 0.0, 0.5
     scene.sky.map_size = 256
     scene.render.pipeline = "classic"  # its disc keeps the hue through the tone curve
     with Session(scene, ctx) as s:

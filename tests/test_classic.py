@@ -10,6 +10,7 @@ import pytest
 from seamirror import Camera, RenderSettings, Scene, Sea, Session
 from seamirror.camera import pixel_rays, view_projection
 from seamirror.polar.mapping import direction, polar_uv
+from seamirror.shading.disc import disc_colour
 from seamirror.testing.vertex_stage import reflect
 from seamirror.vertex.fresnel import fresnel
 
@@ -114,9 +115,11 @@ def test_the_sun_disc_has_its_angular_size(ctx):
     sc.sun.azimuth_deg, sc.sun.elevation_deg = 0.0, 30.0
     s = Session(sc, ctx)
     try:
-        # the disc shows its transmitted colour in the filmic shoulder (~ 245, 241, 232 at 30
-        # degrees), the sky around it ~ 158
-        white = (s.frame()[..., :3].min(axis=-1) >= 225).sum()
+        # the disc shows its transmitted colour held in the filmic shoulder (~ 245, 241, 232
+        # at 30 degrees); the aureole around it clips whiter, the sky beyond it ~ 158
+        colour = np.array(disc_colour(s.inputs.sun_radiance, s.inputs.exposure)) * 255
+        img = s.frame()[..., :3].astype(int)
+        white = (np.abs(img - colour).max(axis=-1) <= 2).sum()
     finally:
         s.close()
     px = H / 4.0  # pixels per degree

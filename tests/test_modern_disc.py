@@ -17,6 +17,7 @@ from seamirror.astro.moon import moon_position
 from seamirror.astro.sun import dated, sun_position
 from seamirror.camera import basis, pixel_rays
 from seamirror.polar import mapping
+from seamirror.shading.disc import disc_strip
 from seamirror.sky.atmosphere import atmosphere, sun_solid_angle
 from seamirror.tonemap import filmic, srgb_encode
 
@@ -70,12 +71,14 @@ def test_the_displayed_sun_keeps_the_atmospheres_hue(ctx, elevation):
     solar = atmosphere(3.0).sun_disc_radiance(90.0) / atmosphere(3.0).transmittance_rgb(90.0)
     x = solar * ratio
     assert exposure * (x.max() / 20000) > 2.0  # (cd/m^2 -> map units) it is held
-    # where the sky behind outshines the held disc in a channel (a low sun's blue) it shows
+    # the disc outshines the sky behind it (the aureole's core), which it hides: only the held
+    # disc shows, even where that core, exposed, passes the shoulder
     sun = mapping.direction(Scene().sun.azimuth_deg, elevation)
     n = env.radiance.shape[0]
     u, v = mapping.polar_uv(sun, env.k)
-    behind = env.radiance[int((1 - v) * n), int(u * n)] * exposure
-    want = np.round(255 * srgb_encode(filmic(np.maximum(2.0 * x / x.max(), behind))))
+    behind = env.radiance[int((1 - v) * n), int(u * n)]
+    assert behind.sum() < x.sum() / 20000
+    want = np.round(255 * srgb_encode(filmic(2.0 * x / x.max())))
     np.testing.assert_allclose(shown, np.broadcast_to(want, shown.shape), atol=2)
     r, g, b = shown.mean(axis=0)
     if elevation < 10:
@@ -87,8 +90,12 @@ def test_the_displayed_sun_keeps_the_atmospheres_hue(ctx, elevation):
 def test_the_linear_disc_keeps_its_radiance_and_energy(ctx):
     with Session(_sun_scene(30.0), ctx) as s:
         linear = s.frame_linear().astype(np.float64)
-        radiance, cam = s.inputs.sun_radiance, s.camera
-    np.testing.assert_allclose(_centre(linear), np.broadcast_to(radiance, (64, 3)), rtol=1e-5)
+        radiance, cam, env = s.inputs.sun_radiance, s.camera, s.inputs.env
+    # each pixel: its height's strip (the NumPy twin of disc.glsl's interpolation), which at
+    # 30 degrees differ from the mean by < 0.2 %
+    want = disc_strip(pixel_rays(cam), env.sun_direction, env.disc_radius, env.disc_rows)
+    np.testing.assert_allclose(_centre(linear), _centre(want), rtol=1e-5)
+    np.testing.assert_allclose(_centre(linear), np.broadcast_to(radiance, (64, 3)), rtol=3e-3)
     sky = np.median(linear[:4], axis=(0, 1))  # a strip of sky well off the disc
     energy = ((linear - sky) * _pixel_solid_angle(cam)[..., None]).sum((0, 1))
     np.testing.assert_allclose(energy, radiance * sun_solid_angle(), rtol=0.02)

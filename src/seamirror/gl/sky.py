@@ -12,7 +12,8 @@ NO_DISC = (0.0, 0.0, 1.0, 0.0)  # radius 0: no disc
 def set_sky_uniforms(prog: moderngl.Program, k: float, show: bool, sun_disc) -> None:
     """The polar map on unit 1 at ``k``, shown or black, and the analytic disc ``sun_disc``
     (``pipelines.base.sky_disc``: direction, angular radius[, display RGB[, direction to the
-    sun lighting a moon's phase, or None]]) or None for no disc."""
+    sun lighting a moon's phase, or None[, how much of the sky behind it shows]]]) or None for
+    no disc."""
     uniform(prog, "u_k").value = k
     uniform(prog, "u_env").value = 1
     uniform(prog, "u_show").value = int(show)
@@ -23,3 +24,5 @@ def set_sky_uniforms(prog: moderngl.Program, k: float, show: bool, sun_disc) -> 
     uniform(prog, "u_sun_rgb").value = tuple(float(c) for c in colour)
     lit = sun_disc[3] if sun_disc is not None and len(sun_disc) > 3 else None
     uniform(prog, "u_lit_from").value = NO_DISC if lit is None else (*(float(c) for c in lit), 1.0)
+    behind = sun_disc[4] if sun_disc is not None and len(sun_disc) > 4 else 1.0
+    uniform(prog, "u_sun_behind").value = float(behind)

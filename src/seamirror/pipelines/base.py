@@ -22,7 +22,7 @@ from ..errors import SeamirrorError
 from ..polar.envmap import PolarEnvMap
 from ..query import SURFACES
 from ..scene import Camera, RenderSettings, Scene
-from ..shading.disc import disc_colour
+from ..shading.disc import disc_colour, sky_behind
 from ..waves.model import WaveModel
 from .registry import register
 
@@ -212,9 +212,12 @@ def _check_declaration(cls: type[Pipeline], name: str) -> None:
 
 def sky_disc(inputs: SceneInputs) -> tuple | None:
     """The analytic disc the 8-bit pipelines draw in their sky pass, or None: (direction, angular
-    radius, display colour, direction to the sun lighting a moon's phase or None)."""
+    radius, display colour, direction to the sun lighting a moon's phase or None, how much of
+    the sky behind it shows: ``shading.disc.sky_behind``)."""
     if not inputs.sun_disc or inputs.sun_direction is None:
         return None
     radius = inputs.disc_radius or OPTICS.sun_radius_rad
     colour = disc_colour(inputs.sun_radiance, inputs.exposure)  # its hue kept
-    return (inputs.sun_direction, radius, colour, inputs.disc_lit_from)
+    env = inputs.env
+    behind = sky_behind(inputs.sun_radiance, env.radiance, inputs.sun_direction, env.k)
+    return (inputs.sun_direction, radius, colour, inputs.disc_lit_from, behind)

@@ -20,7 +20,14 @@ from ..errors import SeamirrorError
 from ..gl.views import MODERN_VIEWS
 from ..scene import Camera
 from ..sea.gpu_grid import GridFrame, grid_frame
-from ..shading.disc import display_radiance, lit_radiance
+from ..shading.disc import (
+    DISC_STRIPS,
+    disc_strips,
+    display_radiance,
+    lit_radiance,
+    sky_behind,
+    visible_solid_angle,
+)
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
@@ -179,8 +186,9 @@ class ModernPipeline(Pipeline, name="modern"):
             "u_var_total": total,
             "u_lambda_sun": 0.0,
             "u_lit_from": (0.0, 0.0, 1.0, 0.0),
-            "u_disc_radiance": (0.0, 0.0, 0.0),
-            "u_disc_display": (0.0, 0.0, 0.0),
+            "u_disc_strips": np.zeros((DISC_STRIPS, 3)),
+            "u_disc_display": np.zeros((DISC_STRIPS, 3)),
+            "u_disc_behind": 1.0,
             "u_ior": OPTICS.water_ior,
         }
         if sun is not None and sun_radiance is not None:  # the disc is drawn
@@ -189,12 +197,17 @@ class ModernPipeline(Pipeline, name="modern"):
             # lit part, a crescent as bright as that energy over its area, and the display
             # image the same held at the shoulder so its hue survives the tone curve
             self.shading["u_sun_radiance"] = tuple(float(c) for c in sun_radiance)
+            # ... over the part of the disc above the sea horizon (its mean radiance's)
+            self.shading["u_sun_solid"] = visible_solid_angle(sun, radius)
             lit_from = inputs.disc_lit_from
             lit = lit_radiance(sun_radiance, np.asarray(sun), lit_from)
-            self.shading["u_disc_radiance"] = tuple(float(c) for c in lit)
-            self.shading["u_disc_display"] = tuple(
-                float(c) for c in display_radiance(lit, inputs.exposure)
+            # by strips: a low sun's lower limb redder and dimmer (the moon: one radiance)
+            strips = disc_strips(env.disc_rows if lit_from is None else None, lit)
+            self.shading["u_disc_strips"] = strips
+            self.shading["u_disc_display"] = np.stack(
+                [display_radiance(x, inputs.exposure) for x in strips]
             )
+            self.shading["u_disc_behind"] = sky_behind(sun_radiance, env.radiance, sun, env.k)
             if lit_from is not None:
                 self.shading["u_lit_from"] = (*(float(c) for c in lit_from), 1.0)
             if not calm:
@@ -206,7 +219,7 @@ class ModernPipeline(Pipeline, name="modern"):
             light = foam_light(
                 self.foam.params.albedo,
                 sun_radiance if on else None,
-                disc_solid_angle(radius),
+                visible_solid_angle(sun, radius) if on else disc_solid_angle(radius),
                 sun if on else None,
                 sky_cosine_mean(env.radiance[..., :3], env.k),
             )

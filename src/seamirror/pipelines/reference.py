@@ -20,6 +20,7 @@ from ..errors import SeamirrorError
 from ..progress import Progress
 from ..reference.surface import ocean_surface
 from ..scene import Camera
+from ..shading.disc import visible_solid_angle
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle
 from ..shading.water import sky_cosine_mean, water_radiance
@@ -85,7 +86,11 @@ class ReferencePipeline(GroundTruth, name="reference"):
             light = foam_light(
                 self.foam.params.albedo,
                 inputs.sun_radiance if on else None,
-                disc_solid_angle(radius),
+                (
+                    visible_solid_angle(inputs.sun_direction, radius)
+                    if on
+                    else disc_solid_angle(radius)
+                ),
                 inputs.sun_direction if on else None,
                 sky_cosine_mean(env.radiance[..., :3], env.k),
             )

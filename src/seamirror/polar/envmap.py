@@ -35,6 +35,10 @@ class PolarEnvMap:
     # (renderers may shade the crescent; sun_radiance stays the whole disc's mean radiance,
     # so a disc drawn whole carries the moon's light exactly); None: a fully lit disc
     disc_lit_from: np.ndarray | None = None
+    # (rows, 3) linear radiance (map units) of that analytic disc's horizontal strips of equal
+    # height, lower limb first: near the horizon the air reddens and dims its lower part (each
+    # strip's mean above the sea horizon, 0 below it); None: the whole disc at sun_radiance
+    disc_rows: np.ndarray | None = None
 
     @property
     def size(self) -> int:

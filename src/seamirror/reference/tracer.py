@@ -17,6 +17,7 @@ from ..gl.uniforms import uniform
 from ..polar.envmap import PolarEnvMap
 from ..progress import Progress
 from ..scene import Camera
+from ..shading.disc import DISC_STRIPS, disc_strips, visible_solid_angle
 from .surface import Surface
 
 
@@ -89,7 +90,12 @@ class Tracer:
         self._set("u_sun", tuple(s / np.linalg.norm(s)))
         self._set("u_sun_rad", tuple(np.asarray(sun_radiance, float)) if sun_on else (0, 0, 0))
         self._set("u_sun_cos", math.cos(radius))
-        self._set("u_sun_omega", 2 * math.pi * (1 - math.cos(radius)))
+        # the glint's light: the mean radiance of the part above the sea horizon over its solid
+        # angle; the disc itself by strips (a low sun's lower limb redder and dimmer)
+        self._set("u_sun_omega", visible_solid_angle(s / np.linalg.norm(s), radius))
+        strips = disc_strips(env.disc_rows, sun_radiance) if sun_on else np.zeros((DISC_STRIPS, 3))
+        if "u_sun_strips" in self.prog:
+            uniform(self.prog, "u_sun_strips").write(strips.astype(np.float32).tobytes())
         # a uniform disc of slope radius R/2 has variance (R/2)^2 / 4 per axis
         self._set("u_disc_sigma2", (radius / 2) ** 2 / 4)
         self._set("u_k", env.k)

@@ -4,10 +4,13 @@ and modern pipelines; GLSL of the disc's shape and phase in ``gl/shaders/disc.gl
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from ..polar.below import sample_bilinear
+from ..polar.mapping import polar_uv
 from ..tonemap import tone_map
 
 
@@ -21,6 +24,8 @@ class DiscDisplay:
 
 
 DISC = DiscDisplay()
+# strips across a disc the renderers draw (disc.glsl's DISC_STRIPS), lower limb first
+DISC_STRIPS = 16
 
 
 def held(exposed: np.ndarray) -> np.ndarray:
@@ -63,3 +68,52 @@ def disc_colour(radiance: np.ndarray | None, exposure: float) -> tuple[float, fl
         return (1.0, 1.0, 1.0)
     r, g, b = (float(c) for c in np.clip(tone_map(held(np.asarray(radiance) * exposure)), 0.0, 1.0))
     return r, g, b
+
+
+def sky_behind(radiance: np.ndarray | None, sky: np.ndarray, direction, k: float) -> float:
+    """How much of the sky behind a disc its displayed (held) image lets through: 0 where the
+    disc's mean radiance outshines the sky map at its centre (the disc hides the aureole
+    behind it, so a held disc keeps its hue where the aureole around it clips white), 1 where
+    the sky is the brighter (a disc fading into a hazy horizon is then no darker than it)."""
+    if radiance is None or direction is None:
+        return 1.0
+    behind = sample_bilinear(sky, polar_uv(np.asarray(direction, np.float64), k))
+    return 0.0 if float(np.sum(radiance)) > float(np.sum(behind[..., :3])) else 1.0
+
+
+def disc_strips(strips: np.ndarray | None, radiance: np.ndarray) -> np.ndarray:
+    """(DISC_STRIPS, 3) radiance of a disc's horizontal strips, lower limb first: ``strips``
+    (a map's ``disc_rows``, any count, resampled) or, without them, ``radiance`` throughout."""
+    if strips is None:
+        return np.tile(np.asarray(radiance, np.float64), (DISC_STRIPS, 1))
+    src = np.asarray(strips, np.float64)
+    if len(src) == DISC_STRIPS:
+        return src.copy()
+    x = (np.arange(DISC_STRIPS) + 0.5) / DISC_STRIPS
+    xs = (np.arange(len(src)) + 0.5) / len(src)
+    return np.stack([np.interp(x, xs, src[:, c]) for c in range(3)], axis=-1)
+
+
+def visible_solid_angle(direction, radius: float) -> float:
+    """Solid angle (sr) of the part of a disc of angular ``radius`` at unit ``direction``
+    above the sea horizon: what its mean visible radiance lights the sea with."""
+    h = float(np.clip(np.asarray(direction, np.float64)[2], -1.0, 1.0))
+    x = min(max(math.asin(h) / radius, -1.0), 1.0)
+    visible = (math.acos(-x) + x * math.sqrt(1.0 - x * x)) / math.pi
+    return 2.0 * math.pi * (1.0 - math.cos(radius)) * visible
+
+
+def disc_strip(dirs: np.ndarray, centre, radius: float, strips: np.ndarray) -> np.ndarray:
+    """NumPy twin of disc.glsl's disc_strip: the radiance (..., 3) of a disc (unit ``centre``,
+    angular ``radius``) along unit ``dirs`` inside it, from its (DISC_STRIPS, 3) ``strips``,
+    interpolated by the height across the disc, (elevation - the centre's) / radius."""
+    d = np.asarray(dirs, np.float64)
+    c = np.asarray(centre, np.float64)
+    y = (np.arcsin(np.clip(d[..., 2], -1.0, 1.0)) - math.asin(float(np.clip(c[2], -1, 1)))) / radius
+    n = len(strips)
+    f = np.clip((y + 1.0) * (0.5 * n) - 0.5, 0.0, n - 1.0)
+    i = np.floor(f).astype(np.intp)
+    j = np.minimum(i + 1, n - 1)
+    w = (f - i)[..., None]
+    s = np.asarray(strips, np.float64)
+    return s[i] * (1.0 - w) + s[j] * w

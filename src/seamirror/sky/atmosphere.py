@@ -54,9 +54,19 @@ class AtmosphereParams:
     # level, 1013.25 hPa; 0.0973 at 550 nm) spread over an exponential layer of this height
     rayleigh_scale_height_m: float = 8000.0
     mie_scale_height_m: float = 1200.0  # continental aerosol in the boundary layer
-    angstrom_alpha: float = 1.3  # wavelength exponent of the aerosol optical depth (Preetham)
+    # wavelength exponent of the aerosol optical depth: maritime aerosol (sea salt, a coarse
+    # mode) is nearly grey, 0.3-0.7 over the open ocean (Smirnov et al. 2002, J. Atmos. Sci.
+    # 59, 501); Preetham's continental 1.3 leaves a horizon so opaque that the sun sets into
+    # it (an optical depth of 18 at 550 nm along the grazing path, turbidity 3)
+    angstrom_alpha: float = 0.5
     mie_single_scattering_albedo: float = 0.9  # scattering / extinction of the aerosol
-    mie_g: float = 0.8  # asymmetry of the Cornette-Shanks phase function
+    # the aerosol phase function, two terms: a broad Cornette-Shanks lobe ...
+    mie_g: float = 0.70
+    # ... plus this fraction in a narrow forward Henyey-Greenstein lobe, the diffraction peak of
+    # the coarse particles that makes the circumsolar aureole (radiance falling roughly as
+    # theta^-2 within a few degrees of the sun, as measured clear skies do)
+    mie_peak_weight: float = 0.25
+    mie_peak_g: float = 0.996
     ozone_column_du: float = 300.0  # total ozone, Dobson units (mid-latitude mean)
     ozone_peak_m: float = 25_000.0  # ozone density: a tent peaking here ...
     ozone_half_width_m: float = 15_000.0  # ... falling to zero this far above and below
@@ -104,6 +114,11 @@ class NightSky:
 
 
 NIGHT = NightSky()
+
+# The disc's strips for renderers (bottom to top) and the chords each is averaged over: at the
+# horizon the transmittance changes ~50x from the lower limb to the upper one (turbidity 3)
+DISC_ROWS = 16
+DISC_STRIP_SAMPLES = 8
 
 
 def _density(h: np.ndarray, p: AtmosphereParams) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -160,6 +175,7 @@ class Atmosphere:
         # the tables (empty until precompute): optical depths, Psi_ms, and their float32 forms
         self.depth_lut = self.depth32 = np.zeros((0, 0, 3))
         self.ms_lut = self.log_ms = np.zeros((0, 0, tables.BIN_COUNT))
+        self._aureole_source: dict[float, np.ndarray] = {}  # per sun elevation (sky_view's)
 
     # ---- keys and caching -------------------------------------------------------------------
     def key(self) -> str:
@@ -358,10 +374,28 @@ class Atmosphere:
         ray_sca = air[..., None] * self.rayleigh
         mie_sca = aer[..., None] * self.mie_sca
         cg = cos_gamma[..., None, None]
-        single = (ray_sca * rayleigh_phase(cg) + mie_sca * cornette_shanks(cg, p.mie_g)) * t_sun
+        # the aerosol's forward peak is held flat inside AUREOLE_CONE: the table's rows are too
+        # far apart there (0.9 deg at 10 deg up); aureole_view's source adds the rest per texel
+        mie_phase = aerosol_phase(cg, p, cone=AUREOLE_CONE)
+        single = (ray_sca * rayleigh_phase(cg) + mie_sca * mie_phase) * t_sun
         multi = (ray_sca + mie_sca) * self.multiple_scattering(rs, mu_s)
-        spectrum = ((single + multi) * t_view * dt[..., None]).sum(axis=-2) * self.solar
+        tv = t_view * dt[..., None]
+        spectrum = ((single + multi) * tv).sum(axis=-2) * self.solar
+        # the aerosol's single scattering without its phase (cd/m^2 per sr^-1 of phase)
+        source = (mie_sca * t_sun * tv).sum(axis=-2) * self.solar
+        if len(self._aureole_source) >= AUREOLE_SOURCES_KEPT:  # a dataset's many suns
+            self._aureole_source.pop(next(iter(self._aureole_source)))
+        self._aureole_source[round(float(sun_elevation_deg), 6)] = tables.spectrum_to_srgb(source)
         return tables.spectrum_to_srgb(spectrum)
+
+    def aureole_source(self, sun_elevation_deg: float) -> np.ndarray:
+        """The aerosol's single scattering without its phase function, linear sRGB cd/m^2 per
+        sr^-1 (view_el, view_az, 3), on sky_view's grid: times aerosol_peak_excess(angle from
+        the sun) it is the aureole the sky-view table leaves out (smooth: no phase in it)."""
+        key = round(float(sun_elevation_deg), 6)
+        if key not in self._aureole_source:
+            self.sky_view(sun_elevation_deg)
+        return self._aureole_source[key]
 
     def night_glow(self) -> np.ndarray:
         """Natural night-sky radiance, linear sRGB cd/m^2 (view_el, 3): a flat (sun-coloured)
@@ -378,13 +412,40 @@ class Atmosphere:
         lum = tables.spectrum_luminance(self.solar)
         return NIGHT.zenith_cd_m2 * gain[:, None] * colour / lum
 
-    def sun_disc_radiance(self, elevation_deg: float) -> np.ndarray:
-        """Linear sRGB radiance of the sun's disc (3,), cd/m^2, seen from the observer: the
-        top-of-atmosphere spectrum over the disc's solid angle, times the transmittance."""
+    def direct_transmittance(self, elevation_deg) -> np.ndarray:
+        """Spectral transmittance (..., BIN_COUNT) from the observer to space along geometric
+        elevations (degrees): the Rayleigh, aerosol and ozone optical depths of the straight
+        path through the spherical atmosphere (at 0 deg the grazing path, ~35 air masses)."""
         self.precompute()
-        mu = math.sin(math.radians(elevation_deg))
-        t = np.exp(-self.extinction(self.optical_depth(self.r_obs, mu)))
-        return tables.spectrum_to_srgb(self.solar * t) / sun_solid_angle()
+        mu = np.sin(np.radians(np.asarray(elevation_deg, float)))
+        return np.exp(-self.extinction(self.optical_depth(np.full(mu.shape, self.r_obs), mu)))
+
+    def sun_disc_rows(
+        self, elevation_deg: float, rows: int = DISC_ROWS
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The sun's disc near the horizon, where the transmittance changes across it: linear
+        sRGB radiance (rows, 3), cd/m^2, of horizontal strips of equal height from the lower
+        limb up (each strip's mean over its part above the sea horizon, 0 for a strip wholly
+        below), and the mean radiance (3,) of the visible part (its light: times the disc's
+        solid angle and disc_fraction_above). Each strip is DISC_STRIP_SAMPLES chords."""
+        m = DISC_STRIP_SAMPLES
+        y = -1.0 + (np.arange(rows * m) + 0.5) * (2.0 / (rows * m))  # chord heights, radii
+        el = elevation_deg + math.degrees(SUN_RADIUS) * y
+        w = np.sqrt(1.0 - y * y) * (el > 0.0)  # chord lengths above the sea horizon
+        spec = self.solar * self.direct_transmittance(el)  # (rows * m, bins)
+        strip_w = w.reshape(rows, m).sum(axis=1)
+        strip = (spec * w[:, None]).reshape(rows, m, -1).sum(axis=1)
+        strip = strip / np.maximum(strip_w, 1e-300)[:, None]
+        total = float(strip_w.sum())
+        mean = (spec * w[:, None]).sum(axis=0) / total if total > 0 else spec[0] * 0.0
+        omega = sun_solid_angle()
+        return tables.spectrum_to_srgb(strip) / omega, tables.spectrum_to_srgb(mean) / omega
+
+    def sun_disc_radiance(self, elevation_deg: float) -> np.ndarray:
+        """Linear sRGB mean radiance (3,), cd/m^2, of the part of the sun's disc above the sea
+        horizon seen from the observer: the top-of-atmosphere spectrum over the disc's solid
+        angle, times the transmittance of each chord's grazing path (sun_disc_rows)."""
+        return self.sun_disc_rows(elevation_deg)[1]
 
     def transmittance_rgb(self, elevation_deg: float) -> np.ndarray:
         """Transmittance of a white source at that elevation, in linear sRGB terms (3,)."""
@@ -421,6 +482,35 @@ def cornette_shanks(cos_gamma, g: float):
     """Cornette & Shanks (1992) phase function (normalised over the sphere)."""
     k = 3.0 / (8.0 * np.pi) * (1.0 - g * g) / (2.0 + g * g)
     return k * (1.0 + cos_gamma * cos_gamma) / (1.0 + g * g - 2.0 * g * cos_gamma) ** 1.5
+
+
+# Inside this angle from the sun the sky-view table holds the aerosol's forward lobe flat at
+# its value here; the aureole (polar map texels, renderers) adds the excess exactly.
+AUREOLE_CONE = math.radians(15.0)
+AUREOLE_SOURCES_KEPT = 16  # aureole sources an Atmosphere keeps (one per sun elevation)
+
+
+def henyey_greenstein(cos_gamma, g: float):
+    """Henyey & Greenstein (1941) phase function (normalised over the sphere)."""
+    return (1.0 - g * g) / (4.0 * np.pi * (1.0 + g * g - 2.0 * g * cos_gamma) ** 1.5)
+
+
+def aerosol_phase(cos_gamma, p: AtmosphereParams = DEFAULT, cone: float = 0.0):
+    """The aerosol's two-term phase function (sr^-1, normalised): (1 - w) Cornette-Shanks(g)
+    + w Henyey-Greenstein(g_peak); with ``cone`` (radians) the peak is held at its value at
+    that angle for scattering angles inside it (see AUREOLE_CONE)."""
+    c = np.asarray(cos_gamma, float)
+    w = p.mie_peak_weight
+    peak = henyey_greenstein(np.minimum(c, math.cos(cone)), p.mie_peak_g)
+    return (1.0 - w) * cornette_shanks(c, p.mie_g) + w * peak
+
+
+def aerosol_peak_excess(cos_gamma, p: AtmosphereParams = DEFAULT, cone: float = AUREOLE_CONE):
+    """What aerosol_phase(cone=cone) leaves out: w (HG(gamma) - HG(cone)) inside the cone, 0
+    outside (continuous at its edge)."""
+    c = np.maximum(np.asarray(cos_gamma, float), math.cos(cone))
+    g = p.mie_peak_g
+    return p.mie_peak_weight * (henyey_greenstein(c, g) - henyey_greenstein(math.cos(cone), g))
 
 
 def fibonacci_sphere(n: int) -> np.ndarray:

@@ -31,6 +31,7 @@ from ..polar.envmap import CD_PER_UNIT, PolarEnvMap, check_size
 from ..polar.mapping import direction, texel_directions
 from . import atmosphere_tables as tables
 from .atmosphere import SIZES, SUN_RADIUS, atmosphere
+from .aureole import add_aureole
 from .starlight import add_stars
 
 # Below this sun elevation its scattered light is under 1 % of the night glow: not computed.
@@ -142,13 +143,18 @@ def atmosphere_map(
         light += scale * (moon_sky - _sky_view(t, None)[0, 0])  # the glow only once
     rad = np.zeros((n, n, 3), np.float32)
     rad[computed] = np.maximum(light, 0.0) * np.float32(1.0 / CD_PER_UNIT)
+    sun = direction(sun_azimuth_deg, sun_elevation_deg)
+    if sun_el is not None:  # the aerosol's forward lobe at each texel's own angle (the sun's:
+        # the moon's aureole is left out, so a night frame shows its phase)
+        add_aureole(rad, k, computed, dirs, atm, sun, sun_el)
     if stars and when is not None:
         add_stars(rad, k, when, lat_deg, lon_deg, atm)
     rad = apply_below(rad, k, below, dirs)
     # the analytic disc: the sun, or once it has set the moon
-    sun = direction(sun_azimuth_deg, sun_elevation_deg)
     disc_dir = sun
-    disc_rgb = np.maximum(atm.sun_disc_radiance(sun_elevation_deg) / CD_PER_UNIT, 0.0)
+    strips, mean = atm.sun_disc_rows(sun_elevation_deg)
+    disc_rgb = np.maximum(mean / CD_PER_UNIT, 0.0)
+    rows: np.ndarray | None = np.maximum(strips / CD_PER_UNIT, 0.0).astype(np.float32)
     disc_r, lit_from = SUN_RADIUS, None
     if moon is not None:
         moon_dir = direction(moon.azimuth, moon.elevation)
@@ -158,10 +164,11 @@ def atmosphere_map(
             add_sun_disc(rad, k, moon_dir, moon_rgb, radius=moon_r)
         else:  # the night's analytic disc is the moon
             disc_dir, disc_rgb, disc_r, lit_from = moon_dir, moon_rgb, moon_r, sun
+            rows = None  # the moon: one radiance (its phase is the renderers')
     radiance: np.ndarray | None = disc_rgb.astype(np.float32)
     if disc:
         add_sun_disc(rad, k, disc_dir, disc_rgb, radius=disc_r)
-        radiance = lit_from = None
+        radiance = lit_from = rows = None
     return PolarEnvMap(
         radiance=rad.astype(np.float32, copy=False),
         k=k,
@@ -169,4 +176,5 @@ def atmosphere_map(
         sun_radiance=radiance,
         disc_radius=disc_r,
         disc_lit_from=lit_from,
+        disc_rows=rows,
     )

@@ -17,3 +17,14 @@ float disc_phase(vec3 d, vec4 disc, vec3 s) {
     float facing = dot(q, s) - sqrt(max(1.0 - dot(q, q), 0.0)) * dot(m, s);
     return clamp(facing / max(fwidth(facing), 1e-7) + 0.5, 0.0, 1.0);
 }
+
+// The disc's radiance at unit d (inside it) from its DISC_STRIPS horizontal strips of equal
+// height, lower limb first (shading/disc.py's disc_strips: the air reddens and dims the lower
+// part of a low sun), interpolated by the height of d across the disc (xyz centre, w radius).
+#define DISC_STRIPS 16
+vec3 disc_strip(vec3 d, vec4 disc, vec3 strips[DISC_STRIPS]) {
+    float y = (asin(clamp(d.z, -1.0, 1.0)) - asin(clamp(disc.z, -1.0, 1.0))) / disc.w;
+    float f = clamp((y + 1.0) * (0.5 * float(DISC_STRIPS)) - 0.5, 0.0, float(DISC_STRIPS - 1));
+    int i = int(floor(f));
+    return mix(strips[i], strips[min(i + 1, DISC_STRIPS - 1)], f - float(i));
+}

@@ -4,6 +4,7 @@
 #include "polar.glsl"
 #include "fresnel.glsl"
 #include "foam.glsl"
+#include "disc.glsl"
 
 #ifndef MAX_BANDS
 #define MAX_BANDS 8
@@ -42,7 +43,8 @@ uniform float u_ior;
 uniform vec3 u_sun;      // unit direction to the sun
 uniform vec3 u_sun_rad;  // mean radiance of the analytic disc (0: none, or in the texels)
 uniform float u_sun_cos; // cos of the disc's angular radius
-uniform float u_sun_omega;  // the disc's solid angle
+uniform float u_sun_omega;  // the solid angle of the disc's part above the sea horizon
+uniform vec3 u_sun_strips[DISC_STRIPS];  // the disc's radiance by strips, lower limb first
 uniform float u_sigma2;  // residual slope variance per axis (0: a perfect mirror facet)
 uniform float u_disc_sigma2;  // the disc's own spread in slope space, per axis
 uniform vec3 u_water;    // W: light from the water body
@@ -186,7 +188,8 @@ vec3 env(vec3 d) {
 }
 
 vec3 sun_disc(vec3 d) {
-    return dot(d, u_sun) >= u_sun_cos ? u_sun_rad : vec3(0.0);
+    return dot(d, u_sun) >= u_sun_cos
+        ? disc_strip(d, vec4(u_sun, acos(u_sun_cos)), u_sun_strips) : vec3(0.0);
 }
 
 // erfc(x), x >= 0 (Abramowitz & Stegun 7.1.26, |error| < 1.5e-7)

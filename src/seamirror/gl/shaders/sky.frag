@@ -10,6 +10,7 @@ uniform int u_show;  // 1: the map's RGB (final image, env debug view); 0: black
 uniform vec4 u_sun;  // xyz: unit direction of a sun disc drawn here, w: its angular radius (0: none)
 uniform vec3 u_sun_rgb;  // its display colour (white unless the atmosphere dims it)
 uniform vec4 u_lit_from;  // xyz: toward the sun lighting a moon's phase; w: 1 = shade it
+uniform float u_sun_behind;  // 1: the sky behind the disc shows where brighter; 0: hidden
 
 out vec4 frag;
 
@@ -20,7 +21,8 @@ void main() {
         float a = disc_angle(d, u_sun.xyz);
         float cover = clamp((u_sun.w - a) / max(fwidth(a), 1e-7) + 0.5, 0.0, 1.0);
         if (u_lit_from.w > 0.0) cover *= disc_phase(d, u_sun, u_lit_from.xyz);
-        rgb = mix(rgb, max(rgb, u_sun_rgb), cover);  // the disc never darkens the sky behind
+        // the disc hides the sky behind it (the aureole's core) unless that outshines it
+        rgb = mix(rgb, max(rgb * u_sun_behind, u_sun_rgb), cover);
     }
     frag = vec4(u_show == 1 ? rgb : vec3(0.0), 0.0);
 }

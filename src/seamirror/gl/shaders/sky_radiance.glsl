@@ -4,8 +4,9 @@
 #include "disc.glsl"
 
 uniform vec4 u_lit_from;       // xyz: toward the sun lighting a moon's phase; w: 1 = shade it
-uniform vec3 u_disc_radiance;  // radiance of the disc's lit part (linear: exact)
-uniform vec3 u_disc_display;   // the same held at the tone curve's shoulder: its hue kept
+uniform vec3 u_disc_strips[DISC_STRIPS];   // radiance of the disc's lit part, by strips
+uniform vec3 u_disc_display[DISC_STRIPS];  // the same held at the tone curve's shoulder
+uniform float u_disc_behind;   // 1: the sky behind shows where brighter; 0: the disc hides it
 
 vec3 sky_radiance(vec3 d) {
     vec3 rgb = textureLod(u_env, polar_uv(d, u_k), 0.0).rgb;
@@ -14,9 +15,11 @@ vec3 sky_radiance(vec3 d) {
         float cover = clamp((u_sun.w - a) / u_pixel_angle + 0.5, 0.0, 1.0);
         if (u_lit_from.w > 0.0) cover *= disc_phase(d, u_sun, u_lit_from.xyz);
 #if TONE
-        rgb = mix(rgb, max(rgb, u_disc_display), cover);  // the held disc never darkens the sky
+        // the held disc hides the sky behind it (shading/disc.py's sky_behind: 0) unless
+        // the sky outshines it (1: then the disc never darkens it)
+        rgb = mix(rgb, max(rgb * u_disc_behind, disc_strip(d, u_sun, u_disc_display)), cover);
 #else
-        rgb = mix(rgb, u_disc_radiance, cover);
+        rgb = mix(rgb, disc_strip(d, u_sun, u_disc_strips), cover);
 #endif
     }
     return rgb;

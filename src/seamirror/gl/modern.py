@@ -15,14 +15,17 @@ partly covered block of pixels with the costly shader.
 
 from __future__ import annotations
 
+import math
+
 import moderngl
 import numpy as np
 
-from ..camera import view_projection
+from ..camera import basis, view_projection
 from ..constants import MAX_BANDS
 from ..scene import Camera
 from ..sea.gpu_grid import GridFrame, static_grid
 from ..sea.mesh import grid_indices
+from ..shading.points import pixel_centre_rays, point_pixels
 from .context import release_framebuffer
 from .shaders import program, source
 from .uniforms import set_depth, uniform
@@ -38,6 +41,7 @@ FOAM_STATS_UNITS = {
 }
 SEA_DEPTH = -1.0  # NDC depth the sea pass writes: in front of the sky
 SKY_DEPTH = 1.0 - 1.2e-7  # just in front of the clear value 1.0 (24-bit depth)
+STAR_DEPTH = 0.999  # the stars' points: behind the sea, clear of the cleared 1.0 in 24 bits
 SKY_MARGIN_ROWS = 2.0  # the sky pass starts this many rows below the horizon
 HORIZON_ROWS = 1.5  # the horizon pass covers this many rows either side of the horizon
 TONE_VIEWS = (None, "sun")  # through exposure and the tone map; other views are raw values
@@ -71,9 +75,13 @@ class ModernRenderer:
         grid: tuple[int, int],
         mirror: bool = False,
         foam: bool = False,
+        sky_env: np.ndarray | None = None,
+        stars: np.ndarray | None = None,
     ) -> None:
         """``mirror``: a calm sea (no slopes at all), whose sun image is the disc itself;
-        ``foam``: whitecaps from the Jacobian channels ``set_bands`` is given."""
+        ``foam``: whitecaps from the Jacobian channels ``set_bands`` is given; ``sky_env``:
+        the map the sky pass reads where it differs from ``env`` (without the ``stars``,
+        (M, 6) directions and energies, which it draws as points, one pixel each)."""
         self.ctx, self.size, self.k, self.mirror = ctx, (width, height), k, mirror
         self.foam = foam and not mirror
         self.foam_layers: list[moderngl.Texture] = []  # a per cascade, then a^2 per cascade
@@ -94,6 +102,18 @@ class ModernRenderer:
         self.env.filter = BAND_FILTER
         self.env.repeat_x = self.env.repeat_y = False
         self.env_size = n
+        self.env_sky: moderngl.Texture | None = None
+        self.star_vbo: moderngl.Buffer | None = None
+        self.star_count = 0
+        self.stars = np.zeros((0, 6))
+        if stars is not None and len(stars):
+            sky = np.ascontiguousarray(np.flipud(env if sky_env is None else sky_env), np.float32)
+            self.env_sky = ctx.texture((n, n), 3, sky.tobytes(), dtype="f4")
+            self.env_sky.filter = (moderngl.LINEAR, moderngl.LINEAR)  # read at level 0
+            self.env_sky.repeat_x = self.env_sky.repeat_y = False
+            self.stars = np.asarray(stars[:, :6], np.float64)
+            self.star_vbo = ctx.buffer(reserve=len(stars) * 24)  # per frame: the lit pixels
+            self.star_count = len(stars)
         self.env_uploads = 1  # counted so tests can prove moving the eye never re-uploads
         cols, rows = grid
         self.grid_vbo = ctx.buffer(static_grid(cols, rows).tobytes())
@@ -148,6 +168,9 @@ class ModernRenderer:
                         },
                     ),
                 )
+            elif kind == "stars":
+                vert = source("modern_star.vert")
+                frag = source("modern_star.frag", {"TONE": tone})
             else:
                 vert, frag = screen, source("modern_sky.frag", {"VIEW": view, "TONE": tone})
             prog = program(self.ctx, vertex_shader=vert, fragment_shader=frag)
@@ -155,6 +178,10 @@ class ModernRenderer:
             if kind == "mesh":  # (the foam pass draws one triangle without buffers)
                 self._vaos[key] = self.ctx.vertex_array(
                     prog, [(self.grid_vbo, "2f", "in_grid")], index_buffer=self.grid_ibo
+                )
+            elif kind == "stars":
+                self._vaos[key] = self.ctx.vertex_array(
+                    prog, [(self.star_vbo, "3f 3f", "a_dir", "a_energy")]
                 )
             else:
                 self._vaos[key] = self.ctx.vertex_array(prog, [])
@@ -378,10 +405,15 @@ class ModernRenderer:
         # horizon up (the camera never rolls), so the rows below cost nothing
         sky_rows = (max(-1.0, grid.horizon - SKY_MARGIN_ROWS * 2.0 / h), 1.0)
         if sky_rows[0] < 1.0:
+            if self.env_sky is not None:
+                self.env_sky.use(2)  # the sky without the stars it draws as points
             prog, vao = self._program("sky", v, tone)
             set_depth(ctx, False, "<")
             self._set(prog, {**common, **extra, "u_depth": SKY_DEPTH, "u_rows": sky_rows})
             vao.render(moderngl.TRIANGLES, vertices=6)
+            if self.star_count and view is None:
+                self._draw_stars(cam, common, extra, tone)
+            self.env.use(2)
         set_depth(ctx, True, "<")
         ctx.disable(moderngl.DEPTH_TEST)
         px = 2.0 / h  # NDC per row
@@ -396,6 +428,27 @@ class ModernRenderer:
             return np.ascontiguousarray(np.flipud(rgba[..., :3]))
         data = self.ldr.read(components=4)
         return np.flipud(np.frombuffer(data, np.uint8).reshape(h, w, 4))
+
+    def _draw_stars(self, cam: Camera, common: dict, extra: dict, tone: int) -> None:
+        """The stars as points over the sky pass (depth test: the sea hides them): one point
+        per pixel that holds any (``shading.points``: at its centre, energies summed)."""
+        rows, cols, energy = point_pixels(cam, self.stars)
+        if not len(rows):
+            return
+        lit = np.hstack([pixel_centre_rays(cam, rows, cols), energy]).astype(np.float32)
+        assert self.star_vbo is not None
+        self.star_vbo.write(lit.tobytes())
+        w, h = self.size
+        prog, vao = self._program("stars", 0, tone)
+        pitch = 2.0 * math.tan(math.radians(cam.fov_deg) / 2.0) / h
+        star = {
+            "u_depth": STAR_DEPTH,
+            "u_size": (float(w), float(h)),
+            "u_cam_forward": tuple(float(c) for c in basis(cam)[0]),
+            "u_pitch2": pitch * pitch,
+        }
+        self._set(prog, {**common, **extra, **star})
+        vao.render(moderngl.POINTS, vertices=len(rows))
 
     def read_distance(self) -> np.ndarray:
         """(H, W) float32: the last draw's mesh distance from the eye per pixel (0 where the
@@ -420,6 +473,8 @@ class ModernRenderer:
         for obj in (
             self.bump,
             self.env,
+            self.env_sky,
+            self.star_vbo,
             self.hdr,
             self.distance,
             self.depth,

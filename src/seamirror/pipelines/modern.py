@@ -18,6 +18,7 @@ import numpy as np
 from ..constants import OPTICS
 from ..errors import SeamirrorError
 from ..gl.views import MODERN_VIEWS
+from ..polar.points import without_points
 from ..scene import Camera
 from ..sea.gpu_grid import GridFrame, grid_frame
 from ..shading.disc import (
@@ -168,6 +169,9 @@ class ModernPipeline(Pipeline, name="modern"):
             scene.render.grid,
             mirror=calm,
             foam=self.foam is not None,
+            # the sky's stars as points from a map without them (the sea reflects the map's)
+            sky_env=without_points(env.radiance, env.k, env.stars),
+            stars=env.stars,
         )
         # the disc's own size: at night the moon's, for its image in the sky and its glitter
         radius = inputs.disc_radius or OPTICS.sun_radius_rad

@@ -116,10 +116,11 @@ class ReferencePipeline(GroundTruth, name="reference"):
             )
             self._surface_t = t
         if progress is not None:
-            rad, sun, _ = self.tracer.render(camera, self.spp, self.seed, progress=progress)
+            rad, sun, dist = self.tracer.render(camera, self.spp, self.seed, progress=progress)
         else:
             with Progress(self.spp, "samples", "reference", quiet=self.quiet) as bar:
-                rad, sun, _ = self.tracer.render(camera, self.spp, self.seed, progress=bar)
+                rad, sun, dist = self.tracer.render(camera, self.spp, self.seed, progress=bar)
+        self.tracer.stars_into(camera, rad, dist)  # the sky's stars: points, one pixel each
         self._last = (key, rad, sun)
         return rad, sun
 

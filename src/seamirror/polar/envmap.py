@@ -39,6 +39,9 @@ class PolarEnvMap:
     # height, lower limb first: near the horizon the air reddens and dims its lower part (each
     # strip's mean above the sea horizon, 0 below it); None: the whole disc at sun_radiance
     disc_rows: np.ndarray | None = None
+    # (M, 6) float32 point sources painted into the texels (``polar.points``): unit direction
+    # and energy (map units x sr); renderers may draw them as points from a map without them
+    stars: np.ndarray | None = None
 
     @property
     def size(self) -> int:

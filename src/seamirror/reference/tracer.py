@@ -15,9 +15,11 @@ from ..gl.context import release_framebuffer
 from ..gl.shaders import program, source
 from ..gl.uniforms import uniform
 from ..polar.envmap import PolarEnvMap
+from ..polar.points import without_points
 from ..progress import Progress
 from ..scene import Camera
 from ..shading.disc import DISC_STRIPS, disc_strips, visible_solid_angle
+from ..shading.points import pixel_centre_rays, pixel_solid_angles, point_pixels
 from .surface import Surface
 
 
@@ -80,6 +82,15 @@ class Tracer:
         self.env = ctx.texture((env.size, env.size), 3, rad.tobytes(), dtype="f4")
         self.env.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self.env.repeat_x = self.env.repeat_y = False
+        # the sky seen directly: without the stars (drawn as points: ``stars_into``)
+        self.stars = env.stars if env.stars is not None and len(env.stars) else None
+        self.env_sky = self.env
+        if self.stars is not None:
+            sky = without_points(env.radiance, env.k, self.stars)
+            data = np.ascontiguousarray(np.flipud(sky), dtype=np.float32).tobytes()
+            self.env_sky = ctx.texture((env.size, env.size), 3, data, dtype="f4")
+            self.env_sky.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            self.env_sky.repeat_x = self.env_sky.repeat_y = False
         self._geo: moderngl.TextureArray | None = None
         self._bump: moderngl.Texture | None = None
         self._foam: moderngl.TextureArray | None = None
@@ -213,9 +224,11 @@ class Tracer:
         self._geo.use(0)
         self._bump.use(1)
         self.env.use(2)
+        self.env_sky.use(4)
         self._set("u_geo", 0)
         self._set("u_bump", 1)
         self._set("u_env", 2)
+        self._set("u_env_sky", 4)
         if self._foam is not None:
             self._foam.use(3)
             self._set("u_foam_tex", 3)
@@ -253,12 +266,25 @@ class Tracer:
             np.ascontiguousarray(out[1][..., 3]),
         )
 
+    def stars_into(self, camera: Camera, radiance: np.ndarray, distance: np.ndarray) -> None:
+        """Add the sky's stars to a traced linear frame in place, each in the one pixel its
+        direction falls in (``shading.points``), where that pixel is all sky (mean hit
+        distance 0): its energy over the pixel's solid angle."""
+        if self.stars is None:
+            return
+        rows, cols, energy = point_pixels(camera, self.stars)
+        sky = distance[rows, cols] == 0.0
+        rows, cols, energy = rows[sky], cols[sky], energy[sky]
+        omega = pixel_solid_angles(camera, pixel_centre_rays(camera, rows, cols))
+        radiance[rows, cols] += (energy / omega[:, None]).astype(radiance.dtype)
+
     def release(self) -> None:
         for obj in (
             self._geo,
             self._bump,
             self._foam,
             self.env,
+            self.env_sky if self.env_sky is not self.env else None,
             self.vao,
             self.prog,
             *self.targets,

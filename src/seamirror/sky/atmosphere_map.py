@@ -141,6 +141,7 @@ def atmosphere_map(
         scale = np.float32(moon.illuminance_lx / tables.spectrum_luminance(atm.solar))
         moon_sky = _lookup(_sky_view(t, round(moon.elevation, 6)), coords, moon.azimuth)
         light += scale * (moon_sky - _sky_view(t, None)[0, 0])  # the glow only once
+    star_list: np.ndarray | None = None
     rad = np.zeros((n, n, 3), np.float32)
     rad[computed] = np.maximum(light, 0.0) * np.float32(1.0 / CD_PER_UNIT)
     sun = direction(sun_azimuth_deg, sun_elevation_deg)
@@ -148,7 +149,7 @@ def atmosphere_map(
         # the moon's aureole is left out, so a night frame shows its phase)
         add_aureole(rad, k, computed, dirs, atm, sun, sun_el)
     if stars and when is not None:
-        add_stars(rad, k, when, lat_deg, lon_deg, atm)
+        star_list = add_stars(rad, k, when, lat_deg, lon_deg, atm)
     rad = apply_below(rad, k, below, dirs)
     # the analytic disc: the sun, or once it has set the moon
     disc_dir = sun
@@ -177,4 +178,5 @@ def atmosphere_map(
         disc_radius=disc_r,
         disc_lit_from=lit_from,
         disc_rows=rows,
+        stars=star_list,
     )

@@ -7,7 +7,10 @@ horizon painted as point sources.
 - Colour: a black body at the temperature of its B-V (Ballesteros 2012), on the atmosphere's
   wavelength bins, normalised to the star's luminance.
 - Each star's energy is split bilinearly among the four texels around it (radiance =
-  E / texel solid angle), so the map holds the star's light exactly at any map size.
+  E / texel solid angle, ``polar.points``), so the map holds the star's light exactly at any
+  map size (what the classic pipeline and every reflection read); the map also lists them
+  (``PolarEnvMap.stars``), so the modern and reference pipelines draw the sky's stars as
+  points, each in one pixel with its whole energy, from a map without them.
 """
 
 from __future__ import annotations
@@ -17,8 +20,8 @@ from datetime import datetime
 import numpy as np
 
 from ..astro.stars import catalogue, star_directions
-from ..polar import mapping
 from ..polar.envmap import CD_PER_UNIT
+from ..polar.points import paint_points
 from . import atmosphere_tables as tables
 
 ZERO_MAG_LX = 2.54e-6  # illuminance of a V = 0 star outside the atmosphere
@@ -39,38 +42,28 @@ def star_colours(bv: np.ndarray) -> np.ndarray:
     return rgb / tables.spectrum_luminance(planck)[:, None]
 
 
-def add_stars(
-    radiance: np.ndarray, k: float, when: datetime, lat_deg: float, lon_deg: float, atm
-) -> None:
-    """Add the catalogue's stars above the horizon to an (N, N, 3) map in place (map units)."""
+def star_points(when: datetime, lat_deg: float, lon_deg: float, atm) -> np.ndarray:
+    """The catalogue's stars above the horizon as points (M, 6) float32: unit direction, and
+    energy (illuminance as map units x sr, linear sRGB) after the atmosphere's transmittance."""
     cat = catalogue()
     d = star_directions(when, lat_deg, lon_deg, cat["ra"], cat["dec"])
     up = d[:, 2] > 0.0
     d, mag, bv = d[up], cat["hp"][up], cat["bv"][up]
-    depth = atm.optical_depth(np.full(len(d), atm.r_obs), d[:, 2])
-    t = np.exp(-atm.extinction(depth))  # (M, bins)
+    t = atm.direct_transmittance(np.degrees(np.arcsin(d[:, 2])))  # (M, bins)
     solar = tables.spectrum_luminance(atm.solar)
     # the transmittance of each star's light, weighted by a sun-like spectrum (the colour
     # below sets the hue; this sets how much of its luminance survives)
     survive = tables.spectrum_luminance(atm.solar * t) / solar
     lux = ZERO_MAG_LX * 10.0 ** (-0.4 * mag) * survive
     energy = (lux / CD_PER_UNIT)[:, None] * np.maximum(star_colours(bv), 0.0)
-    n = radiance.shape[0]
-    px = mapping.uv_to_pixel(mapping.polar_uv(d, k), n)
-    col = np.clip(px[:, 0], 0.0, n - 1.001)
-    row = np.clip(px[:, 1], 0.0, n - 1.001)
-    c0, r0 = col.astype(np.intp), row.astype(np.intp)
-    fc, fr = col - c0, row - r0
-    omega = mapping.texel_solid_angle(n, k)
-    for dr, dc, w in (
-        (0, 0, (1 - fr) * (1 - fc)),
-        (0, 1, (1 - fr) * fc),
-        (1, 0, fr * (1 - fc)),
-        (1, 1, fr * fc),
-    ):
-        rr, cc = r0 + dr, c0 + dc
-        np.add.at(
-            radiance,
-            (rr, cc),
-            (energy * w[:, None] / omega[rr, cc][:, None]).astype(radiance.dtype),
-        )
+    return np.concatenate([d, energy], axis=1).astype(np.float32)
+
+
+def add_stars(
+    radiance: np.ndarray, k: float, when: datetime, lat_deg: float, lon_deg: float, atm
+) -> np.ndarray:
+    """Add the catalogue's stars above the horizon to an (N, N, 3) map in place (map units);
+    returns them as ``star_points`` (renderers that draw points take them out again)."""
+    points = star_points(when, lat_deg, lon_deg, atm)
+    paint_points(radiance, k, points[:, :3].astype(np.float64), points[:, 3:6])
+    return points

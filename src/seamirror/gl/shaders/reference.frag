@@ -19,6 +19,7 @@
 uniform sampler2DArray u_geo;  // layer 2c: (h, dx, dy, hx); 2c + 1: (hy, dxx, dyy, dxy)
 uniform sampler2D u_bump;      // (h, hx, hy)
 uniform sampler2D u_env;       // linear polar map, RGB32F, GL order
+uniform sampler2D u_env_sky;   // the same without the stars (the sky seen directly)
 uniform int u_ncas;
 uniform float u_tile[MAX_BANDS];
 uniform float u_half[MAX_BANDS];  // half a texel in texture units: texel i sits at x = i L / m
@@ -187,6 +188,13 @@ vec3 env(vec3 d) {
     return texture(u_env, uv + 0.5).rgb;
 }
 
+vec3 env_sky(vec3 d) {  // the sky seen directly: its stars are points, added after the trace
+    vec2 uv = polar_uv(d, u_k) - 0.5;
+    float r = length(uv);
+    if (r > 0.499) uv *= 0.499 / r;
+    return texture(u_env_sky, uv + 0.5).rgb;
+}
+
 vec3 sun_disc(vec3 d) {
     return dot(d, u_sun) >= u_sun_cos
         ? disc_strip(d, vec4(u_sun, acos(u_sun_cos)), u_sun_strips) : vec3(0.0);
@@ -228,7 +236,7 @@ void main() {
     vec2 x0;
     float t = march(u_eye, d, 1.0e7, u_max_steps, 1.0, x0);
     if (t < 0.0) {
-        o_rad = vec4(env(d) + sun_disc(d), 1.0);
+        o_rad = vec4(env_sky(d) + sun_disc(d), 1.0);
         o_sun = vec4(0.0);
         return;
     }

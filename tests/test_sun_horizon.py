@@ -166,9 +166,8 @@ def test_the_aureole_falls_off_as_measured_clear_skies_do(ctx):
     # the profile over the sun, in 0.1 deg rings read back from the pixels
     edges = np.radians(np.arange(0.3, 10.05, 0.1))
     mid = 0.5 * (edges[1:] + edges[:-1])
-    prof = np.array(
-        [np.median(lin[above & (theta >= a) & (theta < b)]) for a, b in zip(edges[:-1], edges[1:], strict=True)]
-    )
+    rings = zip(edges[:-1], edges[1:], strict=True)
+    prof = np.array([np.median(lin[above & (theta >= a) & (theta < b)]) for a, b in rings])
     disc = float(env.sun_radiance @ LUMA) * CD
     # the model's own circumsolar ratio out to 2.5 deg (Buie's definition) ...
     lim = math.radians(2.5)

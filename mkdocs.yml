@@ -52,6 +52,7 @@ nav:
       - Install: guide/install.md
       - Render and passes: guide/render.md
       - Skies: guide/skies.md
+      - The sun at the horizon: guide/sun.md
       - Waves: guide/waves.md
       - Weather (depth, swell, Beaufort): guide/weather.md
       - The surface as data: guide/surface.md

@@ -381,8 +381,11 @@ class Atmosphere:
         multi = (ray_sca + mie_sca) * self.multiple_scattering(rs, mu_s)
         tv = t_view * dt[..., None]
         spectrum = ((single + multi) * tv).sum(axis=-2) * self.solar
-        # the aerosol's single scattering without its phase (cd/m^2 per sr^-1 of phase)
-        source = (mie_sca * t_sun * tv).sum(axis=-2) * self.solar
+        # the aerosol's single scattering without its phase (cd/m^2 per sr^-1 of phase), in
+        # the columns the aureole reads (within AUREOLE_CONE of the sun, and a margin)
+        nc = min(int(math.ceil((s.view_az - 1) * math.sqrt(AUREOLE_CONE / math.pi))) + 2, s.view_az)
+        source = np.zeros(spectrum.shape)
+        source[:, :nc] = (mie_sca[:, :nc] * t_sun[:, :nc] * tv[:, :nc]).sum(axis=-2) * self.solar
         if len(self._aureole_source) >= AUREOLE_SOURCES_KEPT:  # a dataset's many suns
             self._aureole_source.pop(next(iter(self._aureole_source)))
         self._aureole_source[round(float(sun_elevation_deg), 6)] = tables.spectrum_to_srgb(source)

@@ -922,6 +922,77 @@ MUTANTS = [
         "dataset: truncated normal not truncated",
         ("test_dataset.py",),
     ),
+    # -- issue 16, the sun at the horizon, the aureole, the stars (helper sun) --------------
+    M(
+        "sky/atmosphere.py",
+        "w = np.sqrt(1.0 - y * y) * (el > 0.0)",
+        "w = np.sqrt(1.0 - y * y) * (el > -1.0)",
+        "sunset: the disc below the sea horizon not cut",
+        ("test_sun_horizon.py",),
+    ),
+    M(
+        "sky/atmosphere.py",
+        "el = elevation_deg + math.degrees(SUN_RADIUS) * y",
+        "el = elevation_deg - math.degrees(SUN_RADIUS) * y",
+        "sunset: the disc's strips upside down",
+        ("test_sun_horizon.py",),
+    ),
+    M(
+        "sky/atmosphere.py",
+        "angstrom_alpha: float = 0.5",
+        "angstrom_alpha: float = 1.3",
+        "sunset: continental aerosol (the sun sets into the haze)",
+        ("test_sun_horizon.py", "test_atmosphere.py"),
+    ),
+    M(
+        "sky/atmosphere_map.py",
+        "        add_aureole(rad, k, computed, dirs, atm, sun, sun_el)\n",
+        "        pass\n",
+        "sunset: the aureole's excess never added to the texels",
+        ("test_sun_horizon.py",),
+    ),
+    M(
+        "sky/atmosphere.py",
+        "peak = henyey_greenstein(np.minimum(c, math.cos(cone)), p.mie_peak_g)",
+        "peak = henyey_greenstein(c, p.mie_peak_g)",
+        "sunset: the forward lobe in the table as well as in the texels",
+        ("test_sun_horizon.py",),
+    ),
+    M(
+        "gl/shaders/disc.glsl",
+        "float f = clamp((y + 1.0) * (0.5 * float(DISC_STRIPS)) - 0.5",
+        "float f = clamp((1.0 - y) * (0.5 * float(DISC_STRIPS)) - 0.5",
+        "sunset: the GLSL strips read upside down",
+        ("test_sun_horizon.py", "test_modern_disc.py"),
+    ),
+    M(
+        "gl/shaders/sky_radiance.glsl",
+        "max(rgb * u_disc_behind, disc_strip(d, u_sun, u_disc_display))",
+        "max(rgb, disc_strip(d, u_sun, u_disc_display))",
+        "sunset: the held disc lost in the aureole's clipped core",
+        ("test_sun_horizon.py", "test_modern_disc.py"),
+    ),
+    M(
+        "gl/shaders/modern_star.frag",
+        "v_energy / (u_pitch2 * c * c * c)",
+        "v_energy / (u_pitch2 * c * c)",
+        "sunset: a star's pixel solid angle without one cosine",
+        ("test_sun_horizon.py",),
+    ),
+    M(
+        "shading/points.py",
+        "row = np.floor((1.0 - y) * 0.5 * h)",
+        "row = np.round((1.0 - y) * 0.5 * h)",
+        "sunset: stars in the nearest pixel row, not the one they fall in",
+        ("test_sun_horizon.py",),
+    ),
+    M(
+        "reference/tracer.py",
+        "radiance[rows, cols] += (energy / omega[:, None]).astype(radiance.dtype)",
+        "radiance[rows, cols] += (energy / omega[:, None] / 2).astype(radiance.dtype)",
+        "sunset: the reference's stars with half their energy",
+        ("test_sun_horizon.py",),
+    ),
 ]
 
 

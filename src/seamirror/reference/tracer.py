@@ -15,8 +15,11 @@ from ..gl.context import release_framebuffer
 from ..gl.shaders import program, source
 from ..gl.uniforms import uniform
 from ..polar.envmap import PolarEnvMap
+from ..polar.points import without_points
 from ..progress import Progress
 from ..scene import Camera
+from ..shading.disc import DISC_STRIPS, disc_strips, visible_solid_angle
+from ..shading.points import pixel_centre_rays, pixel_solid_angles, point_pixels
 from .surface import Surface
 
 
@@ -88,6 +91,15 @@ class Tracer:
         self.env = ctx.texture((env.size, env.size), 3, rad.tobytes(), dtype="f4")
         self.env.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self.env.repeat_x = self.env.repeat_y = False
+        # the sky seen directly: without the stars (drawn as points: ``stars_into``)
+        self.stars = env.stars if env.stars is not None and len(env.stars) else None
+        self.env_sky = self.env
+        if self.stars is not None:
+            sky = without_points(env.radiance, env.k, self.stars)
+            data = np.ascontiguousarray(np.flipud(sky), dtype=np.float32).tobytes()
+            self.env_sky = ctx.texture((env.size, env.size), 3, data, dtype="f4")
+            self.env_sky.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            self.env_sky.repeat_x = self.env_sky.repeat_y = False
         self._geo: moderngl.TextureArray | None = None
         self._bump: moderngl.Texture | None = None
         self._foam: moderngl.TextureArray | None = None
@@ -98,7 +110,12 @@ class Tracer:
         self._set("u_sun", tuple(s / np.linalg.norm(s)))
         self._set("u_sun_rad", tuple(np.asarray(sun_radiance, float)) if sun_on else (0, 0, 0))
         self._set("u_sun_cos", math.cos(radius))
-        self._set("u_sun_omega", 2 * math.pi * (1 - math.cos(radius)))
+        # the glint's light: the mean radiance of the part above the sea horizon over its solid
+        # angle; the disc itself by strips (a low sun's lower limb redder and dimmer)
+        self._set("u_sun_omega", visible_solid_angle(s / np.linalg.norm(s), radius))
+        strips = disc_strips(env.disc_rows, sun_radiance) if sun_on else np.zeros((DISC_STRIPS, 3))
+        if "u_sun_strips" in self.prog:
+            uniform(self.prog, "u_sun_strips").write(strips.astype(np.float32).tobytes())
         # a uniform disc of slope radius R/2 has variance (R/2)^2 / 4 per axis
         self._set("u_disc_sigma2", (radius / 2) ** 2 / 4)
         self._set("u_k", env.k)
@@ -235,17 +252,19 @@ class Tracer:
         self._geo.use(0)
         self._bump.use(1)
         self.env.use(2)
+        self.env_sky.use(4)
         self._set("u_geo", 0)
         self._set("u_bump", 1)
         self._set("u_env", 2)
+        self._set("u_env_sky", 4)
         if self._foam is not None:
             self._foam.use(3)
             self._set("u_foam_tex", 3)
         if self.aerial and not self.air:
             raise RuntimeError("Tracer.set_air must run before render with aerial")
         for unit, (name, tex) in enumerate(zip(("u_air_t", "u_air_in"), self.air, strict=False)):
-            tex.use(4 + unit)
-            self._set(name, 4 + unit)
+            tex.use(5 + unit)  # 4 is the sky without its stars
+            self._set(name, 5 + unit)
         ctx = self.ctx
         self.fbo.use()
         self.fbo.viewport = (0, 0, *self.size)
@@ -280,6 +299,18 @@ class Tracer:
             np.ascontiguousarray(out[1][..., 3]),
         )
 
+    def stars_into(self, camera: Camera, radiance: np.ndarray, distance: np.ndarray) -> None:
+        """Add the sky's stars to a traced linear frame in place, each in the one pixel its
+        direction falls in (``shading.points``), where that pixel is all sky (mean hit
+        distance 0): its energy over the pixel's solid angle."""
+        if self.stars is None:
+            return
+        rows, cols, energy = point_pixels(camera, self.stars)
+        sky = distance[rows, cols] == 0.0
+        rows, cols, energy = rows[sky], cols[sky], energy[sky]
+        omega = pixel_solid_angles(camera, pixel_centre_rays(camera, rows, cols))
+        radiance[rows, cols] += (energy / omega[:, None]).astype(radiance.dtype)
+
     def release(self) -> None:
         for obj in (
             *self.air,
@@ -287,6 +318,7 @@ class Tracer:
             self._bump,
             self._foam,
             self.env,
+            self.env_sky if self.env_sky is not self.env else None,
             self.vao,
             self.prog,
             *self.targets,

@@ -6,6 +6,7 @@
 #include "foam.glsl"
 #include "earth.glsl"
 #include "aerial.glsl"
+#include "disc.glsl"
 
 #ifndef MAX_BANDS
 #define MAX_BANDS 8
@@ -20,6 +21,7 @@
 uniform sampler2DArray u_geo;  // layer 2c: (h, dx, dy, hx); 2c + 1: (hy, dxx, dyy, dxy)
 uniform sampler2D u_bump;      // (h, hx, hy)
 uniform sampler2D u_env;       // linear polar map, RGB32F, GL order
+uniform sampler2D u_env_sky;   // the same without the stars (the sky seen directly)
 uniform int u_ncas;
 uniform float u_tile[MAX_BANDS];
 uniform float u_half[MAX_BANDS];  // half a texel in texture units: texel i sits at x = i L / m
@@ -44,7 +46,8 @@ uniform float u_ior;
 uniform vec3 u_sun;      // unit direction to the sun
 uniform vec3 u_sun_rad;  // mean radiance of the analytic disc (0: none, or in the texels)
 uniform float u_sun_cos; // cos of the disc's angular radius
-uniform float u_sun_omega;  // the disc's solid angle
+uniform float u_sun_omega;  // the solid angle of the disc's part above the sea horizon
+uniform vec3 u_sun_strips[DISC_STRIPS];  // the disc's radiance by strips, lower limb first
 uniform float u_sigma2;  // residual slope variance per axis (0: a perfect mirror facet)
 uniform float u_disc_sigma2;  // the disc's own spread in slope space, per axis
 uniform vec3 u_water;    // W: light from the water body
@@ -214,8 +217,16 @@ vec3 env(vec3 d) {
     return texture(u_env, uv + 0.5).rgb;
 }
 
+vec3 env_sky(vec3 d) {  // the sky seen directly: its stars are points, added after the trace
+    vec2 uv = polar_uv(d, u_k) - 0.5;
+    float r = length(uv);
+    if (r > 0.499) uv *= 0.499 / r;
+    return texture(u_env_sky, uv + 0.5).rgb;
+}
+
 vec3 sun_disc(vec3 d) {
-    return dot(d, u_sun) >= u_sun_cos ? u_sun_rad : vec3(0.0);
+    return dot(d, u_sun) >= u_sun_cos
+        ? disc_strip(d, vec4(u_sun, acos(u_sun_cos)), u_sun_strips) : vec3(0.0);
 }
 
 // erfc(x), x >= 0 (Abramowitz & Stegun 7.1.26, |error| < 1.5e-7)
@@ -258,7 +269,7 @@ void main() {
         // between the horizontal and the dipped horizon: the horizon's sky
         if (d.z < 0.0) d = normalize(vec3(d.xy, 0.0));
 #endif
-        o_rad = vec4(env(d) + sun_disc(d), 1.0);
+        o_rad = vec4(env_sky(d) + sun_disc(d), 1.0);
         o_sun = vec4(0.0);
         return;
     }

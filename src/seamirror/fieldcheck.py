@@ -75,6 +75,22 @@ def check_turbidity(turbidity: float) -> float:
     return float(turbidity)
 
 
+# the case-1 water relations' range of chlorophyll, mg/m^3 (Bricaud et al. 1998 fitted
+# 0.02..25; seamirror.water.optics)
+CHLOROPHYLL_RANGE = (0.01, 30.0)
+
+
+def check_chlorophyll(chl: float) -> float:
+    """Chlorophyll (mg/m^3) as a float, or one line naming it: a number in CHLOROPHYLL_RANGE."""
+    lo, hi = CHLOROPHYLL_RANGE
+    ok = isinstance(chl, (int, float)) and not isinstance(chl, bool)
+    if not ok or not (lo <= chl <= hi):  # (NaN fails the comparison)
+        raise SeamirrorError(
+            f"chlorophyll must be in [{lo:g}, {hi:g}] mg/m^3 (case-1 water), not {chl!r}"
+        )
+    return float(chl)
+
+
 def check_exposure(value) -> str | float:
     """``"auto"`` or a finite EV100 in the accepted range (numbers given as text accepted)."""
     if isinstance(value, str):

@@ -16,6 +16,7 @@ from .constants import BEAUFORT_PRESETS, LIMITS
 from .errors import SeamirrorError
 from .fieldcheck import (
     check_exposure,
+    check_chlorophyll,
     check_fields,
     check_latlon,
     check_time,
@@ -25,6 +26,7 @@ from .fieldcheck import (
 
 SKY_MODELS = ("atmosphere", "preetham")
 RIDES = ("fixed", "buoy")
+WATER_MODELS = ("case1", "albedo")
 
 
 @dataclass
@@ -200,9 +202,18 @@ class Sea:
     wind_speed: float = 7.0  # m/s at 10 m
     wind_direction_deg: float = 200.0  # where the wind blows FROM, clockwise from north
     seed: int = 1
-    # deep-water body colour as a fraction of the sky's mean brightness (classic pass 6);
+    # the light from the water body: "case1" (modern, reference) scatters the sun and sky that
+    # cross the surface back up through case-1 water of chlorophyll_mg_m3 (seamirror.water);
+    # "albedo" (and classic, spheremap always) is water_albedo x the sky's mean brightness. A
+    # scene file that sets water_albedo but not water means "albedo"
+    water: str = "case1"
+    chlorophyll_mg_m3: float = 0.1  # 0.01..30: clear open ocean ~0.03-0.1, blooms 3-30
+    # deep-water body colour as a fraction of the sky's mean brightness (water = "albedo");
     # (0, 0, 0) leaves the seed's pure mirror
     water_albedo: tuple[float, float, float] = (0.05, 0.12, 0.17)
+    # Fresnel and the reflected sky averaged over the facet slopes a pixel does not resolve
+    # (modern, reference); false takes them at the pixel's mean normal (before issue 16)
+    facet_fresnel: bool = True
     # seconds after which the sea repeats exactly (wave frequencies rounded to multiples of
     # 2 pi / period: a looping clip); None leaves the deep-water dispersion as it is
     period_s: float | None = None
@@ -239,6 +250,11 @@ class Sea:
             raise SeamirrorError(f"wind speed must be in [0, 40] m/s, not {self.wind_speed!r}")
         if not math.isfinite(self.wind_direction_deg):
             raise SeamirrorError(f"wind direction must be finite, not {self.wind_direction_deg!r}")
+        if self.water not in WATER_MODELS:
+            raise SeamirrorError(
+                f"sea water must be one of {', '.join(WATER_MODELS)}, not {self.water!r}"
+            )
+        check_chlorophyll(self.chlorophyll_mg_m3)
         if not all(0.0 <= c <= 1.0 for c in self.water_albedo):
             raise SeamirrorError(
                 f"water albedo must be three numbers in [0, 1], not {self.water_albedo!r}"

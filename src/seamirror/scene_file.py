@@ -44,6 +44,9 @@ def load_scene(path: str | Path) -> Scene:
             elif default is None and "int" in str(part.__dataclass_fields__[key].type):
                 default = 0  # an optional integer (sea beaufort)
             setattr(part, key, _typed(value, default, f"[{table}] {key}", p))
+    sea = data.get("sea", {})
+    if "water_albedo" in sea and "water" not in sea:
+        scene.sea.water = "albedo"  # an explicit albedo is the fixed model it always meant
     return scene.validate()
 
 

@@ -12,7 +12,7 @@ from ..scene import RIDES, SKY_MODELS, Scene, Sun
 from ..scene_file import load_scene
 from . import args as a
 from .options import add_sun_options, sun_from_args
-from .sea_options import add_weather_options, sea_from_args
+from .sea_options import add_water_options, add_weather_options, sea_from_args
 
 # the namespace attribute of a pipeline's own option: this prefix and its RenderSettings field
 OPTION_DEST = "pipeline_option_"
@@ -136,6 +136,7 @@ def add_scene_options(p: argparse.ArgumentParser) -> None:
         action="store_true",
         help="no whitecaps: the pure mirror of sky and sun (as [sea] foam = false)",
     )
+    add_water_options(p, d.sea)
     add_weather_options(p)
     p.add_argument(
         "--grid",
@@ -209,6 +210,10 @@ def scene_from_args(ns: argparse.Namespace) -> Scene:
         seed=ns.seed,
         calm=True if ns.calm else None,
         foam=False if getattr(ns, "no_foam", False) else None,
+        # a chlorophyll given means the case-1 model (a scene file's "albedo" left otherwise)
+        water=ns.water or ("case1" if ns.chlorophyll is not None else None),
+        chlorophyll_mg_m3=ns.chlorophyll,
+        facet_fresnel=False if ns.no_facet_fresnel else None,
     )
     sea = sea_from_args(sea, ns)
     own = {k[len(OPTION_DEST) :]: v for k, v in vars(ns).items() if k.startswith(OPTION_DEST)}

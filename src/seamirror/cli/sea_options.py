@@ -8,7 +8,8 @@ import argparse
 import dataclasses
 import math
 
-from ..scene import Sea, Swell
+from ..fieldcheck import CHLOROPHYLL_RANGE
+from ..scene import WATER_MODELS, Sea, Swell
 from . import args as a
 
 
@@ -89,6 +90,29 @@ def add_weather_options(p: argparse.ArgumentParser, fetch: bool = True) -> None:
             metavar="KM",
             help="wind fetch, km (JONSWAP fetch laws; default: fully developed)",
         )
+
+
+def add_water_options(p: argparse.ArgumentParser, d: Sea) -> None:
+    """The water body's light and the facet-averaged Fresnel (commands that render)."""
+    p.add_argument(
+        "--water",
+        choices=WATER_MODELS,
+        help=f"the water body's light: case1 (from --chlorophyll) or albedo (the fixed "
+        f"[sea] water_albedo x the sky's mean; default {d.water})",
+    )
+    p.add_argument(
+        "--chlorophyll",
+        type=a.ranged(*CHLOROPHYLL_RANGE),
+        metavar="MG/M3",
+        help="chlorophyll of the case-1 water, mg/m^3: 0.03 clear blue, 0.3 blue-green, "
+        f"3 green (default {d.chlorophyll_mg_m3:g})",
+    )
+    p.add_argument(
+        "--no-facet-fresnel",
+        action="store_true",
+        help="Fresnel and the reflected sky at each pixel's mean normal, not averaged over "
+        "the facets it does not resolve (as [sea] facet_fresnel = false)",
+    )
 
 
 def sea_from_args(sea: Sea, ns: argparse.Namespace) -> Sea:

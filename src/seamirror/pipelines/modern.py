@@ -24,7 +24,8 @@ from ..shading.disc import display_radiance, lit_radiance
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
-from ..shading.water import sky_cosine_mean, water_radiance
+from ..shading.water import sky_cosine_mean
+from ..water.model import water_light
 from ..waves.ocean import OceanWaves
 from .base import Pipeline, SceneInputs
 
@@ -168,7 +169,9 @@ class ModernPipeline(Pipeline, name="modern"):
         if not inputs.sun_disc:
             sun = sun_radiance = None  # no analytic disc: the sun, if any, is in the map
         wind, residual, total = wind_variances(waves)
-        self.water = water_radiance(env.radiance, scene.sea.water_albedo, env.k)
+        self.water = water_light(
+            scene.sea, env.radiance, env.k, sun, sun_radiance, disc_solid_angle(radius)
+        )
         self.shading = {
             "u_sun": (0.0, 0.0, 1.0, 0.0),
             "u_sun_radiance": (0.0, 0.0, 0.0),

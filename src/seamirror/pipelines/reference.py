@@ -22,8 +22,9 @@ from ..reference.surface import ocean_surface
 from ..scene import Camera
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle
-from ..shading.water import sky_cosine_mean, water_radiance
+from ..shading.water import sky_cosine_mean
 from ..tonemap import to_uint8, tone_map
+from ..water.model import water_light
 from ..waves.ocean import OceanWaves
 from .base import GroundTruth, Option, SceneInputs
 
@@ -62,8 +63,15 @@ class ReferencePipeline(GroundTruth, name="reference"):
                 "the reference pipeline traces the spectral sea "
                 f"(OceanWaves), not a {type(waves).__name__}"
             )
-        self.water = water_radiance(env.radiance, scene.sea.water_albedo, env.k)
         sun_radiance = inputs.sun_radiance if inputs.sun_disc else None
+        self.water = water_light(
+            scene.sea,
+            env.radiance,
+            env.k,
+            inputs.sun_direction if sun_radiance is not None else None,
+            sun_radiance,
+            disc_solid_angle(inputs.disc_radius or OPTICS.sun_radius_rad),
+        )
         cam = scene.camera
         self.tracer = Tracer(
             ctx, cam.width, cam.height, env, inputs.sun_direction, sun_radiance, self.water

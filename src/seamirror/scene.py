@@ -15,8 +15,8 @@ from dataclasses import dataclass, field
 from .constants import BEAUFORT_PRESETS, LIMITS
 from .errors import SeamirrorError
 from .fieldcheck import (
-    check_exposure,
     check_chlorophyll,
+    check_exposure,
     check_fields,
     check_latlon,
     check_time,

@@ -50,7 +50,7 @@ def water(radiance: np.ndarray, albedo, k=0.29) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def calm(_gl_context):
-    s = Session(scene(calm=True), _gl_context)
+    s = Session(scene(calm=True, water="albedo"), _gl_context)  # the fixed water model
     yield s
     s.close()
 

@@ -23,12 +23,14 @@ from ..constants import MAX_BANDS
 from ..scene import Camera
 from ..sea.gpu_grid import GridFrame, static_grid
 from ..sea.mesh import grid_indices
+from ..shading.facets import facet_table
 from .context import release_framebuffer
 from .shaders import program, source
 from .uniforms import set_depth, uniform
 from .views import MODERN_VIEWS
 
-MOMENT_UNIT = 6  # texture units: 1 bump moments, 2 map, 3 heights, 4 distances
+MOMENT_UNIT = 6  # texture units: 1 bump moments, 2 map, 3 heights, 4 distances, 5 facets
+FACET_UNIT = 5  # the averaged-Fresnel table (shading.facets)
 # the foam (shaders/foam.glsl): the cascades' Jacobian channels and their squares (read by the
 # mesh), and the mesh's per-pixel mean and variance of J (read by the sea pass)
 FOAM_A_UNIT = MOMENT_UNIT + MAX_BANDS  # cascade i's a on FOAM_A_UNIT + i, a^2 on + MAX_BANDS
@@ -71,10 +73,18 @@ class ModernRenderer:
         grid: tuple[int, int],
         mirror: bool = False,
         foam: bool = False,
+        facets: bool = False,
     ) -> None:
         """``mirror``: a calm sea (no slopes at all), whose sun image is the disc itself;
-        ``foam``: whitecaps from the Jacobian channels ``set_bands`` is given."""
+        ``foam``: whitecaps from the Jacobian channels ``set_bands`` is given; ``facets``:
+        Fresnel and the reflected sky averaged over the unresolved facets (a wind sea)."""
         self.ctx, self.size, self.k, self.mirror = ctx, (width, height), k, mirror
+        self.facets: moderngl.Texture | None = None
+        if facets and not mirror:
+            table = facet_table()
+            self.facets = ctx.texture(table.shape[1::-1], 2, table.tobytes(), dtype="f4")
+            self.facets.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            self.facets.repeat_x = self.facets.repeat_y = False
         self.foam = foam and not mirror
         self.foam_layers: list[moderngl.Texture] = []  # a per cascade, then a^2 per cascade
         self.foam_texels = 1.0
@@ -145,6 +155,7 @@ class ModernRenderer:
                             "FOAM": int(self.foam),
                             "TONE": tone,
                             "HORIZON": int(kind == "horizon"),
+                            "FACETS": int(self.facets is not None),
                         },
                     ),
                 )
@@ -302,6 +313,7 @@ class ModernRenderer:
             "u_env": 2,
             "u_geometry": 3,
             "u_distance": 4,
+            "u_facets": FACET_UNIT,
             **FOAM_STATS_UNITS,
             "u_foam_a": None,
             "u_foam_a2": None,
@@ -339,6 +351,8 @@ class ModernRenderer:
             raise RuntimeError("ModernRenderer.set_bands must run before draw")
         bump.use(1)
         self.env.use(2)
+        if self.facets is not None:
+            self.facets.use(FACET_UNIT)
         geometry.use(3)
         frame = {
             "u_forward": grid.forward,
@@ -427,6 +441,7 @@ class ModernRenderer:
             *self.foam_stats,
             self.grid_vbo,
             self.grid_ibo,
+            self.facets,
         ):
             if obj is not None:
                 obj.release()

@@ -14,6 +14,7 @@ from collections.abc import Mapping
 
 from .. import tonemap
 from ..constants import MAX_BANDS
+from ..shading.facets import FACETS
 from ..shading.filtering import FILTERING
 from ..shading.moments import CODE_MAX, MOMENT_SLOPE, MOMENT_ZERO
 from ..vertex.emboss import MIN_GAIN
@@ -35,6 +36,9 @@ SHARED: dict[str, int | float] = {
     "ACES_C": tonemap.ACES_C,
     "ACES_D": tonemap.ACES_D,
     "ACES_E": tonemap.ACES_E,
+    "FACET_MU_NODES": FACETS.mu_nodes,  # facets.glsl: the averaged-Fresnel table
+    "FACET_SIGMA_NODES": FACETS.sigma_nodes,
+    "FACET_SIGMA_MAX": FACETS.sigma_max,
     "PI": math.pi,  # glint.glsl, reference.frag
     "TWO_PI": math.tau,
     "SQRT_PI": math.sqrt(math.pi),

@@ -162,6 +162,7 @@ class ModernPipeline(Pipeline, name="modern"):
             scene.render.grid,
             mirror=calm,
             foam=self.foam is not None,
+            facets=scene.sea.facet_fresnel,
         )
         # the disc's own size: at night the moon's, for its image in the sky and its glitter
         radius = inputs.disc_radius or OPTICS.sun_radius_rad

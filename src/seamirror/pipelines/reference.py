@@ -74,7 +74,14 @@ class ReferencePipeline(GroundTruth, name="reference"):
         )
         cam = scene.camera
         self.tracer = Tracer(
-            ctx, cam.width, cam.height, env, inputs.sun_direction, sun_radiance, self.water
+            ctx,
+            cam.width,
+            cam.height,
+            env,
+            inputs.sun_direction,
+            sun_radiance,
+            self.water,
+            facets=scene.sea.facet_fresnel,
         )
         # the modern pipeline's foam field (same sea, same calibration), traced at each hit
         self.foam = (

@@ -67,7 +67,11 @@ class Tracer:
         water: np.ndarray,
         ior: float = OPTICS.water_ior,
         params: TraceParams = TRACE,
+        facets: bool = False,
     ) -> None:
+        """``facets``: the residual's facets weighted by what the eye sees of them (projected
+        area, Smith masking), Fresnel and the water's light per facet; False: every facet
+        facing the eye alike, the water's light at the resolved normal's Fresnel."""
         self.ctx, self.size, self.params = ctx, (width, height), params
         self.prog = program(
             ctx, vertex_shader=source("fullscreen.vert"), fragment_shader=source("reference.frag")
@@ -95,6 +99,7 @@ class Tracer:
         self._set("u_k", env.k)
         self._set("u_ior", ior)
         self._set("u_water", tuple(float(c) for c in water))
+        self._set("u_facets", int(facets))
         self._set("u_max_steps", params.max_steps)
         self._set("u_max_steps2", params.max_steps_reflected)
         self._set("u_eps", (params.eps0, params.eps1))

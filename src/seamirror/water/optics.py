@@ -46,6 +46,8 @@ class Case1:
 
 
 CASE1 = Case1()
+
+
 @functools.lru_cache(maxsize=1)
 def tables() -> np.ndarray:
     """(31, 4) rows of wavelength nm, a_w, A_ph, E_ph as published (read once)."""

@@ -23,6 +23,9 @@
 #ifndef FOAM
 #define FOAM 1  // whitecaps mixed in (0: the pure mirror)
 #endif
+#ifndef FACETS
+#define FACETS 1  // Fresnel over the unresolved facets (0: at the mean normal)
+#endif
 #include "modern_shade.glsl"
 #include "tonemap.glsl"
 #include "sky_radiance.glsl"

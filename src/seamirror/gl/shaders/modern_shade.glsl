@@ -6,6 +6,12 @@
 #include "polar.glsl"
 #include "glint.glsl"
 #include "filtering.glsl"
+#ifndef FACETS
+#define FACETS 0  // 1: Fresnel averaged over the unresolved facets (gl/modern.py sets it)
+#endif
+#if FACETS
+#include "facets.glsl"
+#endif
 #if FOAM
 #include "foam.glsl"
 #endif
@@ -152,7 +158,14 @@ vec3 shade_sea(vec3 ray) {
     vec3 N = world_normal(s.mean);
     float cos_i = clamp(dot(E, N), 0.0, 1.0);
     float F = fresnel(cos_i, u_ior);
+#if FACETS
+    // Fresnel and the reflected sky over the facets the pixel does not resolve
+    vec2 facet = facet_fresnel(cos_i, view_variance(E, u_wind, s.var));
+    F *= facet.x;
+    vec3 R = reflect(V, facet_normal(N, E, facet.y));
+#else
     vec3 R = reflect(V, N);
+#endif
     vec2 etex = polar_uv(R, u_k);
     vec3 sky = textureGrad(u_env, etex, vec2(sky_grad(s.var, u_k, u_pixel_angle), 0.0),
                            vec2(0.0, sky_grad(s.var, u_k, u_pixel_angle))).rgb;

@@ -47,6 +47,7 @@ uniform float u_sigma2;  // residual slope variance per axis (0: a perfect mirro
 uniform float u_disc_sigma2;  // the disc's own spread in slope space, per axis
 uniform vec3 u_water;    // W: light from the water body
 uniform int u_secondary; // 1: reflected rays are traced against the sea too
+uniform int u_facets;    // 1: residual facets weighted by their visible area (Smith masking)
 uniform int u_foam_on;   // 1: whitecaps (the modern pipeline's foam field, in float)
 uniform sampler2DArray u_foam_tex;     // layer c: cascade c's a in the 4 channels
 uniform float u_foam_half[MAX_BANDS];  // half a texel of the foam tiles
@@ -204,6 +205,15 @@ float smith_lambda(float mu, float s2) {
     return (exp(-v * v) - v * SQRT_PI * erfc_pos(v)) / (2.0 * v * SQRT_PI);
 }
 
+// a residual facet's weight, slope drawn from its Gaussian (mt: its unnormalised normal about
+// the resolved n): the eye sees it in proportion to its projected area, e.mt, whose mean over
+// the slopes is e.n (1 + Lambda) (Smith); 1 without u_facets, or where n faces away
+float facet_weight(vec3 e, vec3 n, vec3 mt, float s2) {
+    float cv = dot(e, n);
+    if (u_facets == 0 || cv <= 0.0) return 1.0;
+    return max(dot(e, mt), 0.0) / (cv * (1.0 + smith_lambda(cv, s2)));
+}
+
 void frame_of(vec3 n, out vec3 t1, out vec3 t2) {
     vec3 a = abs(n.z) < 0.999 ? vec3(0.0, 0.0, 1.0) : vec3(1.0, 0.0, 0.0);
     t1 = normalize(cross(a, n));
@@ -238,11 +248,13 @@ void main() {
     vec3 t1, t2;
     frame_of(n, t1, t2);
     vec3 m = n;
+    float w = 1.0;  // the facet's weight (u_facets: what the eye sees of it, mean 1)
     if (u_sigma2 > 0.0) {
         float u1 = max(rnd(), 1e-7), u2 = rnd();
         vec2 z = sqrt(-2.0 * u_sigma2 * log(u1)) * vec2(cos(TWO_PI * u2), sin(TWO_PI * u2));
-        vec3 mm = normalize(n - z.x * t1 - z.y * t2);
-        if (dot(-d, mm) > 0.0) m = mm;
+        vec3 mm = n - z.x * t1 - z.y * t2;
+        w = facet_weight(-d, n, mm, u_sigma2);
+        if (dot(-d, mm) > 0.0) m = normalize(mm);
     }
     vec3 r = reflect(d, m);
     float fm = fresnel(dot(-d, m), u_ior);
@@ -272,7 +284,8 @@ void main() {
                      * (1.0 + smith_lambda(cv, s2) + smith_lambda(dot(u_sun, n), s2)));
         }
     }
-    vec3 total = fm * sky + sun + (1.0 - f) * u_water;
+    vec3 total = u_facets == 1 ? w * (fm * sky + (1.0 - fm) * u_water) + sun
+                               : fm * sky + sun + (1.0 - f) * u_water;
     if (u_foam_on == 1) {
         // the foam of the rest point the hit came from, as sharp as a point sample is
         Foam fo = foam_start();

@@ -8,8 +8,8 @@
    0.03..3 mg/m^3, and the chlorophyll OC4v4 (O'Reilly et al. 2000, the global empirical
    band-ratio relation fitted to in-situ spectra) retrieves from it.
 2. The nadir colour the modern pipeline renders of a calm sea, per chlorophyll.
-3. The band 0-4 degrees below the horizon: modern's mean luminance over the reference's, with
-   the facet-averaged Fresnel on and off, in the compare suite's wind-sea scenes.
+3. The band 0-4 degrees below the horizon (glitter left out): modern's mean luminance over the
+   reference's, with the facet-averaged Fresnel on and off, in the compare suite's wind seas.
 """
 
 from __future__ import annotations
@@ -28,6 +28,7 @@ BANDS_NM = (412, 443, 490, 510, 555, 670)
 CHLOROPHYLLS = (0.03, 0.1, 0.3, 1.0, 3.0)
 OC4V4 = (0.366, -3.067, 1.930, 0.649, -1.532)  # log10 Chl = sum a_i x^i, x = log10 ratio
 LUMA = np.array([0.2126, 0.7152, 0.0722])
+GLITTER = 0.05  # a pixel whose reference sun term is this part of its radiance is glitter
 FAR_SCENES = ("low_sun_ahead", "high_sun", "sun_behind", "wind_10", "wind_20")
 
 
@@ -102,13 +103,16 @@ def far_band(size=(160, 90), spp=16) -> dict:
             dip = np.degrees(np.arcsin(np.clip(-d[..., 2], -1, 1)))
             band = (dip > 0.0) & (dip < 4.0)
             sky = (dip < 0.0) & (dip > -1.0)
-            lum = {}
-            for name in ("modern", "reference"):
+            imgs = {}
+            for name in ("reference", "modern"):
                 s.set_pipeline(name)
                 if name == "reference":
                     s.pipeline.quiet = True
-                img = s.pipeline.draw_linear(s.camera, 0.0) @ LUMA
-                lum[name] = (float(img[band].mean()), float(img[sky].mean()))
+                    sun = s.pipeline.draw_linear(s.camera, 0.0, "sun") @ LUMA
+                imgs[name] = s.pipeline.draw_linear(s.camera, 0.0) @ LUMA
+            # the sun's glitter is the glint model's, not the water's: left out
+            band &= sun < GLITTER * imgs["reference"]
+            lum = {k: (float(v[band].mean()), float(v[sky].mean())) for k, v in imgs.items()}
             s.close()
             key = "facets" if facets else "mean_normal"
             row[key] = {

@@ -8,8 +8,9 @@
    0.03..3 mg/m^3, and the chlorophyll OC4v4 (O'Reilly et al. 2000, the global empirical
    band-ratio relation fitted to in-situ spectra) retrieves from it.
 2. The nadir colour the modern pipeline renders of a calm sea, per chlorophyll.
-3. The band 0-4 degrees below the horizon (glitter left out): modern's mean luminance over the
-   reference's, with the facet-averaged Fresnel on and off, in the compare suite's wind seas.
+3. The band 0-4 degrees below the horizon: modern's mean luminance over the reference's, with
+   the facet-averaged Fresnel on and off, in the compare suite's wind seas (whitecaps off),
+   also with each pipeline's sun term taken out (the glint model's, not the water's).
 """
 
 from __future__ import annotations
@@ -28,7 +29,6 @@ BANDS_NM = (412, 443, 490, 510, 555, 670)
 CHLOROPHYLLS = (0.03, 0.1, 0.3, 1.0, 3.0)
 OC4V4 = (0.366, -3.067, 1.930, 0.649, -1.532)  # log10 Chl = sum a_i x^i, x = log10 ratio
 LUMA = np.array([0.2126, 0.7152, 0.0722])
-GLITTER = 0.05  # a pixel whose reference sun term is this part of its radiance is glitter
 FAR_SCENES = ("low_sun_ahead", "high_sun", "sun_behind", "wind_10", "wind_20")
 
 
@@ -95,8 +95,9 @@ def far_band(size=(160, 90), spp=16) -> dict:
         row = {}
         for facets in (True, False):
             scene = entry.build(base)
+            # whitecaps off: the foam hides glitter differently in the two (the weather's)
             scene = dataclasses.replace(
-                scene, sea=dataclasses.replace(scene.sea, facet_fresnel=facets)
+                scene, sea=dataclasses.replace(scene.sea, facet_fresnel=facets, foam=False)
             )
             s = Session(scene)
             d = pixel_rays(s.camera)
@@ -108,15 +109,17 @@ def far_band(size=(160, 90), spp=16) -> dict:
                 s.set_pipeline(name)
                 if name == "reference":
                     s.pipeline.quiet = True
-                    sun = s.pipeline.draw_linear(s.camera, 0.0, "sun") @ LUMA
-                imgs[name] = s.pipeline.draw_linear(s.camera, 0.0) @ LUMA
-            # the sun's glitter is the glint model's, not the water's: left out
-            band &= sun < GLITTER * imgs["reference"]
-            lum = {k: (float(v[band].mean()), float(v[sky].mean())) for k, v in imgs.items()}
+                sun = s.pipeline.draw_linear(s.camera, 0.0, "sun") @ LUMA
+                total = s.pipeline.draw_linear(s.camera, 0.0) @ LUMA
+                imgs[name] = (total, total - sun)
+            lum = {k: (float(v[0][band].mean()), float(v[0][sky].mean())) for k, v in imgs.items()}
+            # the sun's glitter is the glint model's, not the water's: also without it
+            dark = {k: float(v[1][band].mean()) for k, v in imgs.items()}
             s.close()
             key = "facets" if facets else "mean_normal"
             row[key] = {
                 "modern_over_reference": lum["modern"][0] / lum["reference"][0],
+                "without_sun": dark["modern"] / dark["reference"],
                 "sea_over_sky_modern": lum["modern"][0] / lum["modern"][1],
                 "sea_over_sky_reference": lum["reference"][0] / lum["reference"][1],
             }

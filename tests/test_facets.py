@@ -105,3 +105,68 @@ def test_glsl_twins(ctx):
         assert got[:, 1:4] == pytest.approx(tilt, abs=1e-5)
     finally:
         tex.release()
+
+
+def wind_scene(facets_on: bool, pipeline: str = "modern"):
+    from seamirror import RenderSettings, Scene, Sea
+
+    scene = Scene(
+        sea=Sea(facet_fresnel=facets_on, foam=False), render=RenderSettings(pipeline=pipeline)
+    )
+    scene.camera.width, scene.camera.height = 96, 54
+    scene.camera.look_at = (0.0, 400.0, -60.0)  # horizon near the top, steep rows below
+    scene.sky.map_size = 256
+    return scene
+
+
+def test_modern_averages_fresnel_far_away_and_keeps_it_near(_gl_context):
+    from seamirror import Session
+    from seamirror.camera import pixel_rays
+
+    views = []
+    for on in (True, False):
+        s = Session(wind_scene(on), _gl_context)
+        try:
+            views.append(s.frame_linear(debug_view="fresnel")[..., 0])
+            d = pixel_rays(s.camera)
+        finally:
+            s.close()
+    dip = np.degrees(np.arcsin(np.clip(-d[..., 2], -1, 1)))
+    far, near = (dip > 0.3) & (dip < 2.0), dip > 25.0
+    assert far.sum() > 50 and near.sum() > 500
+    on, off = views
+    # near the horizon the mean normal's F is 0.6-0.9; the visible facets' much less
+    assert off[far].mean() > 0.5
+    assert on[far].mean() < 0.7 * off[far].mean()
+    # steeper views: close to the mean normal's (a little above: F is convex in cos)
+    assert 1.0 <= on[near].mean() / off[near].mean() < 1.1
+
+
+def test_reference_facet_weights_conserve_light(tmp_path, _gl_context):
+    # a uniform sky (below the horizon too) over water that returns the same radiance: every
+    # sample is w L, and the weights' mean over the slopes is 1, so the sea renders L
+    from seamirror import Session
+    from seamirror.polar.envmap import PolarEnvMap
+    from seamirror.polar.mapfile import write_polar_map
+
+    rad = np.full((128, 128, 3), 0.05, np.float32)
+    path = write_polar_map(tmp_path / "grey.exr", PolarEnvMap(rad))
+    scene = wind_scene(True, "reference")
+    scene.camera.width, scene.camera.height = 48, 27
+    scene.sky.env_path = str(path)
+    scene.sun.elevation_deg = -30.0
+    scene.sea.water, scene.sea.water_albedo = "albedo", (1.0, 1.0, 1.0)
+    scene.render.spp = 16
+    s = Session(scene, _gl_context)
+    try:
+        s.pipeline.quiet = True
+        img = s.frame_linear()[..., 0]
+        from seamirror.camera import pixel_rays
+
+        d = pixel_rays(s.camera)
+    finally:
+        s.close()
+    dip = np.degrees(np.arcsin(np.clip(-d[..., 2], -1, 1)))
+    for lo, hi in ((0.2, 3.0), (3.0, 90.0)):
+        band = (dip > lo) & (dip < hi)
+        assert img[band].mean() == pytest.approx(0.05, rel=0.03)

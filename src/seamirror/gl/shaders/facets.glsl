@@ -36,3 +36,4 @@ vec3 facet_normal(vec3 N, vec3 E, float z) {
     float len = length(t);
     return len > 1.0e-6 ? normalize(N + z * t / len) : N;
 }
+

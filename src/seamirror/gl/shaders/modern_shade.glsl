@@ -167,8 +167,8 @@ vec3 shade_sea(vec3 ray) {
     vec3 R = reflect(V, N);
 #endif
     vec2 etex = polar_uv(R, u_k);
-    vec3 sky = textureGrad(u_env, etex, vec2(sky_grad(s.var, u_k, u_pixel_angle), 0.0),
-                           vec2(0.0, sky_grad(s.var, u_k, u_pixel_angle))).rgb;
+    float grad = sky_grad(s.var, u_k, u_pixel_angle);
+    vec3 sky = textureGrad(u_env, etex, vec2(grad, 0.0), vec2(0.0, grad)).rgb;
     vec3 sun = vec3(0.0);
     if (u_sun.w > 0.0) {
         vec3 L = u_sun.xyz;

@@ -922,6 +922,77 @@ MUTANTS = [
         "dataset: truncated normal not truncated",
         ("test_dataset.py",),
     ),
+    # -- issue 16: the water body and the facet-averaged Fresnel ------------------------------
+    M(
+        "water/optics.py",
+        "a_cdm = c.cdm_fraction * a_ph440",
+        "a_cdm = 0.0 * a_ph440",
+        "water: no dissolved and detrital absorption",
+        ("test_water.py",),
+    ),
+    M(
+        "water/optics.py",
+        "return CASE1.g1 * u + CASE1.g2 * u * u",
+        "return CASE1.g1 * u",
+        "water: Lee's quadratic term dropped",
+        ("test_water.py",),
+    ),
+    M(
+        "water/optics.py",
+        "0.416 * chl**0.766",
+        "0.416 * chl**0.666",
+        "water: particle backscatter exponent",
+        ("test_water.py",),
+    ),
+    M(
+        "water/lighting.py",
+        "w = texel_solid_angle(n, k) * c * (1.0 - fresnel(c))",
+        "w = texel_solid_angle(n, k) * c",
+        "water: sky light not transmitted through the surface",
+        ("test_water.py",),
+    ),
+    M(
+        "water/lighting.py",
+        "solid_angle * mu * (1.0 - float(fresnel(mu)))",
+        "solid_angle * (1.0 - float(fresnel(mu)))",
+        "water: sun irradiance without its cosine",
+        ("test_water.py",),
+    ),
+    M(
+        "water/lighting.py",
+        "b @ np.linalg.solve(bins.SPECTRUM_TO_SRGB.T @ b, np.asarray(rgb, np.float64))",
+        "b @ np.linalg.solve(bins.SPECTRUM_TO_SRGB.T @ b, np.asarray(rgb, np.float64)[::-1])",
+        "water: light spectrum from the wrong RGB",
+        ("test_water.py",),
+    ),
+    M(
+        "shading/facets.py",
+        "vis = np.maximum(m + a, 0.0) * gauss",
+        "vis = gauss",
+        "water: facets not weighted by their visible area",
+        ("test_facets.py",),
+    ),
+    M(
+        "gl/shaders/facets.glsl",
+        "return texture(u_facets, (x * (n - 1.0) + 0.5) / n).rg;",
+        "return texture(u_facets, x).rg;",
+        "water: facet table read off its texel centres",
+        ("test_facets.py",),
+    ),
+    M(
+        "gl/shaders/modern_shade.glsl",
+        "    F *= facet.x;\n",
+        "    F *= 1.0;\n",
+        "water: modern's Fresnel at the mean normal despite FACETS",
+        ("test_facets.py",),
+    ),
+    M(
+        "gl/shaders/reference.frag",
+        "return max(dot(e, mt), 0.0) / (cv * (1.0 + smith_lambda(cv, s2)));",
+        "return max(dot(e, mt), 0.0) / cv;",
+        "water: reference facet weights without Smith's normalisation",
+        ("test_facets.py",),
+    ),
 ]
 
 

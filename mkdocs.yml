@@ -54,6 +54,7 @@ nav:
       - Skies: guide/skies.md
       - Waves: guide/waves.md
       - Weather (depth, swell, Beaufort): guide/weather.md
+      - Water colour and Fresnel: guide/water.md
       - The surface as data: guide/surface.md
       - Clips: guide/animate.md
       - The viewer: guide/view.md

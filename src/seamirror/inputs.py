@@ -16,6 +16,7 @@ from .polar.envmap import PolarEnvMap
 from .scene import Scene, Sea
 from .sea.frame import unresolved_mss
 from .sky.environment import scene_environment
+from .water.model import metered_albedo
 from .waves.model import WaveModel
 from .waves.ocean import OceanWaves
 
@@ -70,7 +71,7 @@ def scene_exposure(scene: Scene, env: PolarEnvMap) -> float:
     """The scene's EV100: its fixed value, or metered from its camera's view of ``env``."""
     value = check_exposure(scene.sky.exposure)
     if value == "auto":
-        return meter(env, scene.camera, scene.sea.water_albedo)
+        return meter(env, scene.camera, metered_albedo(scene.sea, env))
     return float(value)
 
 

@@ -16,7 +16,6 @@ from .polar.envmap import PolarEnvMap
 from .scene import Scene, Sea
 from .sea.frame import unresolved_mss
 from .sky.environment import scene_environment
-from .water.model import metered_albedo
 from .waves.model import WaveModel
 from .waves.ocean import OceanWaves
 
@@ -71,7 +70,9 @@ def scene_exposure(scene: Scene, env: PolarEnvMap) -> float:
     """The scene's EV100: its fixed value, or metered from its camera's view of ``env``."""
     value = check_exposure(scene.sky.exposure)
     if value == "auto":
-        return meter(env, scene.camera, metered_albedo(scene.sea, env))
+        # (the meter models the water as water_albedo x the sky, also for case-1 water: the
+        # same exposure as before for every pipeline)
+        return meter(env, scene.camera, scene.sea.water_albedo)
     return float(value)
 
 

@@ -124,7 +124,6 @@ def run(ns: argparse.Namespace) -> int:
     from ..hdri.panorama import read_panorama
     from ..hdri.panorama_map import panorama_map
     from ..sky.environment import scene_environment
-    from ..water.model import metered_albedo
 
     d = Scene()
     out = check_output(ns.output, (".exr", ".png"), "output")
@@ -174,8 +173,7 @@ def run(ns: argparse.Namespace) -> int:
         )
         with _Bar("rows", ns.quiet) as bar:
             env = scene_environment(Sun(azimuth_deg=az, elevation_deg=el), sky, on_progress=bar)
-    auto = ns.exposure == "auto"
-    ev = meter(env, d.camera, metered_albedo(d.sea, env)) if auto else ns.exposure
+    ev = meter(env, d.camera, d.sea.water_albedo) if ns.exposure == "auto" else ns.exposure
     # files hold the sun disc in their texels (any reader sees it); the EXR also names it in
     # its metadata, so that load_polar_map takes exactly that disc out again
     if out.suffix.lower() == ".png":

@@ -946,8 +946,8 @@ MUTANTS = [
     ),
     M(
         "water/lighting.py",
-        "w = texel_solid_angle(n, k) * c * (1.0 - fresnel(c))",
-        "w = texel_solid_angle(n, k) * c",
+        "w = (texel_solid_angle(n, k) * c * (1.0 - fresnel(c))).astype(np.float32)",
+        "w = (texel_solid_angle(n, k) * c).astype(np.float32)",
         "water: sky light not transmitted through the surface",
         ("test_water.py",),
     ),

@@ -69,7 +69,7 @@ def _transmitted_weights(n: int, k: float) -> np.ndarray:
     # per texel of the upper hemisphere: solid angle x cos x (1 - F(cos)); once per map size
     d = texel_directions(n, k)
     c = np.clip(d[..., 2], 0.0, None)
-    w = texel_solid_angle(n, k) * c * (1.0 - fresnel(c))
+    w = (texel_solid_angle(n, k) * c * (1.0 - fresnel(c))).astype(np.float32)
     w.flags.writeable = False
     return w
 
@@ -78,7 +78,9 @@ def sky_transmitted(radiance: np.ndarray, k: float) -> np.ndarray:
     """(3,) sky irradiance that crosses a flat surface into the sea: the map's radiance over
     the upper hemisphere, weighted by cos (1 - F)."""
     w = _transmitted_weights(radiance.shape[0], k)
-    return np.tensordot(w, np.asarray(radiance[..., :3], np.float64), axes=([0, 1], [0, 1]))
+    # float32 like the map (a 1024^2 map in ~3 ms; BLAS sums in blocks, ~1e-6 relative)
+    rgb = np.asarray(radiance[..., :3], np.float32).reshape(-1, 3)
+    return (w.reshape(-1) @ rgb).astype(np.float64)
 
 
 def sun_transmitted(direction, radiance, solid_angle: float) -> np.ndarray:

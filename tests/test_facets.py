@@ -156,6 +156,7 @@ def test_reference_facet_weights_conserve_light(tmp_path, _gl_context):
     scene.sky.env_path = str(path)
     scene.sun.elevation_deg = -30.0
     scene.sea.water, scene.sea.water_albedo = "albedo", (1.0, 1.0, 1.0)
+    scene.sea.wind_speed = 15.0  # residual slopes large enough for masking to matter
     scene.render.spp = 16
     s = Session(scene, _gl_context)
     try:

@@ -64,6 +64,18 @@ def test_clear_open_ocean_reflectance():
     assert hi[0] < lo[0] and hi[1] > lo[1]
 
 
+@pytest.mark.parametrize("chl", [0.03, 0.3, 3.0])
+def test_particle_backscatter_is_morel_and_maritorena(chl):
+    # b_bp = [0.002 + 0.01 (0.5 - 0.25 log10 Chl) (l / 550)^v] b_p(550), b_p(550) = 0.416
+    # Chl^0.766, v = 0.5 (log10 Chl - 0.3) below 2 mg/m^3, 0 above (their eq. 13-14)
+    lg = math.log10(chl)
+    v = 0.5 * (lg - 0.3) if chl < 2 else 0.0
+    for lam in (450.0, 550.0, 650.0):
+        b_bw = 0.5 * 0.00288 * (lam / 500.0) ** -4.32
+        want = (0.002 + 0.01 * (0.5 - 0.25 * lg) * (lam / 550.0) ** v) * 0.416 * chl**0.766
+        assert optics.backscattering(chl, lam) == pytest.approx(b_bw + want, rel=1e-12)
+
+
 def test_lee_relations():
     # R_rs = 0.52 r / (1 - 1.7 r), r = 0.089 u + 0.125 u^2, u = bb / (a + bb)
     a, bb = optics.absorption(0.3, 500.0), optics.backscattering(0.3, 500.0)

@@ -3,8 +3,9 @@
 Linear HDR radiance from ``spp`` stratified, jittered rays a pixel (box filter), traced against
 every mode of the sea at the frame's time (``reference.surface``, ``reference.tracer``): exact
 Fresnel at the hit normal, the sky by direction from the linear polar map, the built-in sky's
-sun as its true 0.533-degree disc, the unresolved residual slopes as a Cox-Munk facet lobe, and
-(1 - F) W from the water body. ``draw`` tone-maps with the one tone map (``tonemap``);
+sun as its true 0.533-degree disc, the unresolved residual slopes as a Cox-Munk facet lobe and
+as sampled facets weighted by what the eye sees of them (``[sea] facet_fresnel``), and (1 - F) W
+from the water body (``seamirror.water``). ``draw`` tone-maps with the one tone map (``tonemap``);
 ``draw_linear`` gives the radiance; the ``sun`` debug view is the sun's reflection alone.
 """
 

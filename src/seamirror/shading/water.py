@@ -1,5 +1,6 @@
-"""Light scattered up from the water body: W = albedo x the cosine-weighted mean of the sky above
-the horizon, in linear radiance (modern, reference) or display values (classic, spheremap)."""
+"""The fixed model of the water body's light: W = albedo x the cosine-weighted mean of the sky
+above the horizon, in linear radiance (modern and reference with ``[sea] water = "albedo"``)
+or display values (classic, spheremap). Case-1 water from its optics is ``seamirror.water``."""
 
 from __future__ import annotations
 

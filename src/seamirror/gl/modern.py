@@ -25,13 +25,16 @@ from ..constants import MAX_BANDS
 from ..scene import Camera
 from ..sea.gpu_grid import GridFrame, static_grid
 from ..sea.mesh import grid_indices
+from ..shading.facets import facet_table
 from ..shading.points import pixel_centre_rays, point_pixels
 from .context import release_framebuffer
 from .shaders import program, source
+from .textures import air_texture
 from .uniforms import set_depth, uniform
 from .views import MODERN_VIEWS
 
-MOMENT_UNIT = 6  # texture units: 1 bump moments, 2 map, 3 heights, 4 distances
+MOMENT_UNIT = 6  # texture units: 1 bump moments, 2 map, 3 heights, 4 distances, 5 facets
+FACET_UNIT = 5  # the averaged-Fresnel table (shading.facets)
 # the foam (shaders/foam.glsl): the cascades' Jacobian channels and their squares (read by the
 # mesh), and the mesh's per-pixel mean and variance of J (read by the sea pass)
 FOAM_A_UNIT = MOMENT_UNIT + MAX_BANDS  # cascade i's a on FOAM_A_UNIT + i, a^2 on + MAX_BANDS
@@ -39,7 +42,7 @@ FOAM_STATS_UNITS = {
     "u_foam_mu": FOAM_A_UNIT + 2 * MAX_BANDS,
     "u_foam_var": FOAM_A_UNIT + 2 * MAX_BANDS + 1,
 }
-AIR_UNITS = {"u_air_t": 0, "u_air_in": 5}  # aerial.glsl's tables (units the rest leaves free)
+AIR_UNITS = {"u_air_tables": 0}  # aerial.glsl's tables (the one unit the rest leaves free)
 SEA_DEPTH = -1.0  # NDC depth the sea pass writes: in front of the sky
 SKY_DEPTH = 1.0 - 1.2e-7  # just in front of the clear value 1.0 (24-bit depth)
 STAR_DEPTH = 0.999  # the stars' points: behind the sea, clear of the cleared 1.0 in 24 bits
@@ -80,17 +83,25 @@ class ModernRenderer:
         aerial: bool = False,
         sky_env: np.ndarray | None = None,
         stars: np.ndarray | None = None,
+        facets: bool = False,
     ) -> None:
         """``mirror``: a calm sea (no slopes at all), whose sun image is the disc itself;
         ``foam``: whitecaps from the Jacobian channels ``set_bands`` is given; ``curved``: the
         sea on a round Earth (the frame's ``GridFrame.curv``); ``aerial``: the air between the
         eye and the sea, from the table ``set_air`` is given; ``sky_env``: the map the sky pass
         reads where it differs from ``env`` (without the ``stars``, (M, 6) directions and
-        energies, which it draws as points, one pixel each)."""
+        energies, which it draws as points, one pixel each); ``facets``: Fresnel and the
+        reflected sky averaged over the unresolved facets (a wind sea)."""
         self.ctx, self.size, self.k, self.mirror = ctx, (width, height), k, mirror
         self.curved, self.aerial = curved, aerial
-        self.air: list[moderngl.Texture] = []  # T and L_in (aerial.glsl), once set_air ran
+        self.air: list[moderngl.TextureArray] = []  # T and L_in (aerial.glsl), once set_air ran
         self.air_uniforms: dict = {}
+        self.facets: moderngl.Texture | None = None
+        if facets and not mirror:
+            table = facet_table()
+            self.facets = ctx.texture(table.shape[1::-1], 2, table.tobytes(), dtype="f4")
+            self.facets.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            self.facets.repeat_x = self.facets.repeat_y = False
         self.foam = foam and not mirror
         self.foam_layers: list[moderngl.Texture] = []  # a per cascade, then a^2 per cascade
         self.foam_texels = 1.0
@@ -176,6 +187,7 @@ class ModernRenderer:
                             "HORIZON": int(kind == "horizon"),
                             "AERIAL": int(self.aerial),
                             **curved,
+                            "FACETS": int(self.facets is not None),
                         },
                     ),
                 )
@@ -264,16 +276,9 @@ class ModernRenderer:
     def set_air(self, transmittance: np.ndarray, inscatter: np.ndarray, uniforms: dict) -> None:
         """Upload one aerial-perspective table (``sky.aerial.AerialTable``): T and L_in, each
         (rows, cols, 3) float32 with row 0 at the eye, and aerial.glsl's uniforms."""
-        rows, cols = transmittance.shape[:2]
-        if not self.air or self.air[0].size != (cols, rows):
-            for tex in self.air:
-                tex.release()
-            self.air = [self.ctx.texture((cols, rows), 3, dtype="f4") for _ in range(2)]
-            for tex in self.air:
-                tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
-                tex.repeat_x = tex.repeat_y = False
-        for tex, data in zip(self.air, (transmittance, inscatter), strict=True):
-            tex.write(np.ascontiguousarray(data, np.float32).tobytes())
+        for tex in self.air:
+            tex.release()
+        self.air = [air_texture(self.ctx, transmittance, inscatter)]
         self.air_uniforms = dict(uniforms)
 
     def _write_foam(self, foam: tuple) -> None:
@@ -359,6 +364,7 @@ class ModernRenderer:
             **self.air_uniforms,
             "u_curv": grid.curv,
             "u_dip": grid.dip,
+            "u_facets": FACET_UNIT,
             **FOAM_STATS_UNITS,
             "u_foam_a": None,
             "u_foam_a2": None,
@@ -396,6 +402,8 @@ class ModernRenderer:
             raise RuntimeError("ModernRenderer.set_bands must run before draw")
         bump.use(1)
         self.env.use(2)
+        if self.facets is not None:
+            self.facets.use(FACET_UNIT)
         geometry.use(3)
         if self.aerial and not self.air:
             raise RuntimeError("ModernRenderer.set_air must run before draw with aerial")
@@ -518,6 +526,7 @@ class ModernRenderer:
             *self.foam_stats,
             self.grid_vbo,
             self.grid_ibo,
+            self.facets,
         ):
             if obj is not None:
                 obj.release()

@@ -65,3 +65,17 @@ def update_bump(tex: moderngl.Texture, b: np.ndarray) -> None:
 def quantise(b: np.ndarray) -> np.ndarray:
     """[0, 1] floats to the 8-bit codes the GPU sees (round to nearest), contiguous."""
     return np.ascontiguousarray(to_uint8(b))
+
+
+def air_texture(
+    ctx: moderngl.Context, transmittance: np.ndarray, inscatter: np.ndarray
+) -> moderngl.TextureArray:
+    """The aerial-perspective table (``sky.aerial.AerialTable``) as aerial.glsl reads it: one
+    two-layer float array (layer 0 T, layer 1 L_in, each (rows, cols, 3), row 0 at the eye),
+    one texture unit for both (the modern sea pass has one unit left)."""
+    rows, cols = transmittance.shape[:2]
+    data = np.ascontiguousarray(np.stack([transmittance, inscatter]), np.float32)
+    tex = ctx.texture_array((cols, rows, 2), 3, data.tobytes(), dtype="f4")
+    tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+    tex.repeat_x = tex.repeat_y = False
+    return tex

@@ -3,8 +3,9 @@
 Linear HDR radiance from ``spp`` stratified, jittered rays a pixel (box filter), traced against
 every mode of the sea at the frame's time (``reference.surface``, ``reference.tracer``): exact
 Fresnel at the hit normal, the sky by direction from the linear polar map, the built-in sky's
-sun as its true 0.533-degree disc, the unresolved residual slopes as a Cox-Munk facet lobe, and
-(1 - F) W from the water body. ``draw`` tone-maps with the one tone map (``tonemap``);
+sun as its true 0.533-degree disc, the unresolved residual slopes as a Cox-Munk facet lobe and
+as sampled facets weighted by what the eye sees of them (``[sea] facet_fresnel``), and (1 - F) W
+from the water body (``seamirror.water``). ``draw`` tone-maps with the one tone map (``tonemap``);
 ``draw_linear`` gives the radiance; the ``sun`` debug view is the sun's reflection alone.
 """
 
@@ -23,8 +24,9 @@ from ..scene import Camera
 from ..shading.disc import visible_solid_angle
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle
-from ..shading.water import sky_cosine_mean, water_radiance
+from ..shading.water import sky_cosine_mean
 from ..tonemap import to_uint8, tone_map
+from ..water.model import water_light
 from ..waves.ocean import OceanWaves
 from .air import AirModel, air_uniforms
 from .base import GroundTruth, Option, SceneInputs
@@ -64,8 +66,15 @@ class ReferencePipeline(GroundTruth, name="reference"):
                 "the reference pipeline traces the spectral sea "
                 f"(OceanWaves), not a {type(waves).__name__}"
             )
-        self.water = water_radiance(env.radiance, scene.sea.water_albedo, env.k)
         sun_radiance = inputs.sun_radiance if inputs.sun_disc else None
+        self.water = water_light(
+            scene.sea,
+            env.radiance,
+            env.k,
+            inputs.sun_direction if sun_radiance is not None else None,
+            sun_radiance,
+            disc_solid_angle(inputs.disc_radius or OPTICS.sun_radius_rad),
+        )
         cam = scene.camera
         self.air = AirModel(scene)  # the same round Earth and air as the modern pipeline's
         self.tracer = Tracer(
@@ -78,6 +87,7 @@ class ReferencePipeline(GroundTruth, name="reference"):
             self.water,
             curv=self.air.curv,
             aerial=self.air.aerial,
+            facets=scene.sea.facet_fresnel,
         )
         self._air_height: float | None = None
         # the modern pipeline's foam field (same sea, same calibration), traced at each hit

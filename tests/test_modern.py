@@ -13,6 +13,7 @@ from seamirror import Camera, RenderSettings, Scene, Sea, Session
 from seamirror.camera import pixel_rays
 from seamirror.errors import SeamirrorError
 from seamirror.polar.mapping import direction, polar_uv, texel_directions, texel_solid_angle
+from seamirror.shading.disc import disc_strip
 from seamirror.tonemap import to_uint8, tone_map
 from seamirror.vertex.fresnel import fresnel
 
@@ -75,7 +76,9 @@ def test_calm_sea_is_fresnel_times_the_reflected_sky_plus_the_water(calm):
     sky_up = bilinear(calm.env.radiance.astype(np.float64), polar_uv(rays))
     far_from_sun = np.degrees(np.arccos(np.clip(rays @ sun, -1, 1))) > 1.0
     m = up & far_from_sun
-    assert np.abs(img[m] - sky_up[m]).max() < 0.01 * sky_up[m].min()
+    # per pixel: the aureole 1-2 deg from the sun is 100x the far sky, and the GPU's bilinear
+    # weights are quantised (1/256 of a texel), so no frame-wide absolute bound fits both
+    assert np.all(np.abs(img[m] - sky_up[m]) < 0.01 * sky_up[m])
 
 
 def _look(at_direction, fov=4.0, w=160, h=90):
@@ -98,6 +101,7 @@ def test_the_calm_suns_mirror_image_is_the_skys_disc(_gl_context):
     with Session(dataclasses.replace(sc, camera=sky_cam), _gl_context) as s:
         disc = s.frame_linear()
         sky_rays = pixel_rays(s.camera)
+        env = s.inputs.env
     pixel = math.radians(4.0) / 90
     a = np.arccos(np.clip((rays * [1, 1, -1]) @ sun, -1, 1))  # reflected ray to the sun
     inside, outside = a < radius - pixel, a > radius + pixel
@@ -105,10 +109,13 @@ def test_the_calm_suns_mirror_image_is_the_skys_disc(_gl_context):
     np.testing.assert_allclose(glint[inside], f[inside] * radiance, rtol=1e-3)
     assert np.all(glint[outside] == 0)
     b = np.arccos(np.clip(sky_rays @ sun, -1, 1))
+    # the sky's disc by strips (the NumPy twin of disc.glsl's), whose mean is the mirror's
+    strips = disc_strip(sky_rays, env.sun_direction, env.disc_radius, env.disc_rows)
+    np.testing.assert_allclose(disc[b < radius - pixel], strips[b < radius - pixel], rtol=1e-4)
     np.testing.assert_allclose(
         disc[b < radius - pixel],
         np.broadcast_to(radiance, disc[b < radius - pixel].shape),
-        rtol=1e-5,
+        rtol=0.04,  # 10 deg up the lower limb is 3 % dimmer than the upper
     )
     # the same round disc: as many pixels (F removed) within the antialiased rim
     assert (

@@ -56,6 +56,7 @@ nav:
       - Waves: guide/waves.md
       - Weather (depth, swell, Beaufort): guide/weather.md
       - The air and the round Earth: guide/air.md
+      - Water colour and Fresnel: guide/water.md
       - The surface as data: guide/surface.md
       - Clips: guide/animate.md
       - The viewer: guide/view.md

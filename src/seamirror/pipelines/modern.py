@@ -33,7 +33,8 @@ from ..shading.disc import (
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
-from ..shading.water import sky_cosine_mean, water_radiance
+from ..shading.water import sky_cosine_mean
+from ..water.model import water_light
 from ..waves.ocean import OceanWaves
 from .air import AirModel, air_uniforms
 from .base import Pipeline, SceneInputs
@@ -172,11 +173,12 @@ class ModernPipeline(Pipeline, name="modern"):
             scene.render.grid,
             mirror=calm,
             foam=self.foam is not None,
+            curved=self.air.curv > 0.0,
+            aerial=self.air.aerial,
             # the sky's stars as points from a map without them (the sea reflects the map's)
             sky_env=without_points(env.radiance, env.k, env.stars),
             stars=env.stars,
-            curved=self.air.curv > 0.0,
-            aerial=self.air.aerial,
+            facets=scene.sea.facet_fresnel,
         )
         self._air_height: float | None = None
         # the disc's own size: at night the moon's, for its image in the sky and its glitter
@@ -185,7 +187,9 @@ class ModernPipeline(Pipeline, name="modern"):
         if not inputs.sun_disc:
             sun = sun_radiance = None  # no analytic disc: the sun, if any, is in the map
         wind, residual, total = wind_variances(waves)
-        self.water = water_radiance(env.radiance, scene.sea.water_albedo, env.k)
+        self.water = water_light(
+            scene.sea, env.radiance, env.k, sun, sun_radiance, disc_solid_angle(radius)
+        )
         self.shading = {
             "u_sun": (0.0, 0.0, 1.0, 0.0),
             "u_sun_radiance": (0.0, 0.0, 0.0),

@@ -214,8 +214,6 @@ def _inscatter(atm, q, d, alt, ds, tau_in, tau_path, length, sun_el, curv, na) -
     ray_w, mie_w = ray_sca * weight, mie_sca * weight
     spectrum = (
         rayleigh_phase(cos_gamma)[..., None] * np.einsum("qsl,qasl->qal", ray_w, t_sun)
-        # the aerosol's phase as the sky-view table has it (its narrow forward lobe held flat
-        # near the sun: this table's azimuths are too coarse for it)
         + aerosol_phase(cos_gamma, p, cone=AUREOLE_CONE)[..., None]
         * np.einsum("qsl,qasl->qal", mie_w, t_sun)
         + np.einsum("qsl,qasl->qal", ray_w + mie_w, psi)

@@ -9,8 +9,8 @@
 #define PI 3.141592653589793
 #endif
 
-uniform sampler2D u_air_t;   // T, linear RGB: x the azimuth, y the distance
-uniform sampler2D u_air_in;  // L_in, map units
+uniform sampler2DArray u_air_tables;  // layer 0 T (linear RGB), layer 1 L_in (map units):
+                                      // x the azimuth, y the distance
 uniform vec3 u_air;          // (1 / q_max, rows, columns)
 uniform vec2 u_air_sun;      // unit horizontal direction to the sun; (0, 0): overhead
 
@@ -26,7 +26,7 @@ vec2 air_uv(vec2 xy) {
 vec3 aerial(vec3 rgb, vec2 xy) {
 #if AERIAL
     vec2 uv = air_uv(xy);
-    return rgb * texture(u_air_t, uv).rgb + texture(u_air_in, uv).rgb;
+    return rgb * texture(u_air_tables, vec3(uv, 0.0)).rgb + texture(u_air_tables, vec3(uv, 1.0)).rgb;
 #else
     return rgb;
 #endif

@@ -6,6 +6,9 @@ Two kinds of figure, both from one run:
   loaded machine slows both arms alike): "before" is a 1024^2 map and the per-value
   ``math.lgamma`` loop in the spreading function with uncached map weights, "after" is the
   map size suited to the image, the vectorised lgamma and the cached weights;
+- where one sample's time goes, in one process (``time_stages``): the sky map, the waves, the
+  exposure, the pipeline's build (and the foam calibration in it), the frame, the label views,
+  the PNG encoding and the record, each summed over samples of the default config;
 - images/s of whole datasets (the default config at 640x360, PNG and record, modern) on the
   local engine with 1 and 2 workers and on a local Ray cluster with 2 actors, in steady state
   (from the first samples done to the last, so process start-up is left out) and overall.
@@ -25,13 +28,15 @@ from collections.abc import Iterator
 import numpy as np
 
 from .. import inputs
+from ..dataset import sample
 from ..dataset.config import load_config
 from ..dataset.draw import draw_scene
 from ..dataset.engine_local import LocalEngine
 from ..dataset.engine_ray import RayEngine
 from ..dataset.run import plan, run
-from ..dataset.sample import Options
+from ..dataset.sample import Options, SampleRenderer
 from ..dataset.shards import open_store
+from ..pipelines import modern
 from ..session import Session
 from ..shading import water
 from ..sky import environment
@@ -91,6 +96,71 @@ def time_rebuilds(samples: int = 6, seed: int = 0) -> dict:
         "before_map_size": 1024,
         "after_map_size": scenes[1].sky.map_size,
     }
+
+
+# (object, attribute, stage): what time_stages times, each call summed into its stage
+_STAGES = (
+    (sample, "draw_scene", "draw"),
+    (inputs, "build_environment", "sky"),
+    (inputs, "build_waves", "waves"),
+    (inputs, "scene_exposure", "exposure"),
+    (modern.ModernPipeline, "__init__", "pipeline"),
+    (modern, "FoamField", "pipeline_foam"),
+    (Session, "frame", "frame"),
+    (Session, "frame_linear", "label_views"),
+    (Session, "sea_distance", "sea_distance"),
+    (sample, "png_bytes", "encode"),
+    (SampleRenderer, "record", "record"),
+    (SampleRenderer, "render", "total"),
+)
+
+
+@contextlib.contextmanager
+def _stage_timers(totals: dict[str, float]) -> Iterator[None]:
+    saved = [(obj, name, getattr(obj, name)) for obj, name, _ in _STAGES]
+
+    def timed(f, stage):
+        def call(*args, **kwargs):
+            t0 = time.perf_counter()
+            try:
+                return f(*args, **kwargs)
+            finally:
+                totals[stage] = totals.get(stage, 0.0) + time.perf_counter() - t0
+
+        return call
+
+    for (obj, name, f), (_, _, stage) in zip(saved, _STAGES, strict=True):
+        setattr(obj, name, timed(f, stage))
+    try:
+        yield
+    finally:
+        for obj, name, f in saved:
+            setattr(obj, name, f)
+
+
+def time_stages(samples: int = 12, seed: int = 1, warm: int = 2) -> dict:
+    """Mean milliseconds per sample of each stage of ``SampleRenderer.render`` in this process
+    (the default config at 640x360, samples ``warm``.. after ``warm`` untimed ones: shader
+    compiles and first tables). ``pipeline`` includes ``pipeline_foam`` (the whitecaps'
+    calibration); ``label_views`` is the debug views drawn for the record (the foam coverage);
+    ``other`` is what no stage holds (the session's bookkeeping, the camera's placement)."""
+    config = load_config().with_size(*SIZE)
+    renderer = SampleRenderer(config, Options(seed=seed))
+    totals: dict[str, float] = {}
+    days = 0
+    try:
+        for i in range(warm):
+            renderer.render(i)
+        with _stage_timers(totals):
+            for i in range(warm, warm + samples):
+                renderer.render(i)
+                days += draw_scene(config, seed, i).sun.elevation_deg > 0.0
+    finally:
+        renderer.close()
+    ms = {k: round(1000.0 * v / samples, 1) for k, v in totals.items()}
+    nested = ("total", "pipeline_foam")
+    ms["other"] = round(ms["total"] - sum(v for k, v in ms.items() if k not in nested), 1)
+    return {"samples": samples, "daylight_samples": days, "ms": ms}
 
 
 def _clear_input_caches() -> None:
@@ -168,6 +238,7 @@ def run_dataset_bench(count: int = 16, with_ray: bool = True) -> dict:
         "size": list(SIZE),
         "pipeline": "modern",
         "rebuild": time_rebuilds(),
+        "stages": time_stages(),
         "engines": time_engines(count, with_ray=with_ray),
     }
     rates = {(r["engine"], r.get("workers")): r.get("images_per_s") for r in report["engines"]}

@@ -25,12 +25,13 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from ..constants import LIMITS
+from ..constants import EARTH, LIMITS
 from ..errors import SeamirrorError
 from ..fieldcheck import parse_utc
 from ..pipelines import registry
-from ..scene import Camera, RenderSettings, Scene, Sea, Sky, Sun
+from ..scene import Camera, RenderSettings, Scene, Sea, Sky, Sun, Swell
 from ..scene_file import _typed, read_small_text
+from ..waves.ocean import longest_swell_m
 
 # the [camera] keys of a config and their values when a config leaves them out
 CAMERA_DEFAULTS: dict[str, float] = {
@@ -65,6 +66,9 @@ class Spec:
     weights: tuple[float, ...] | None = None
     within: tuple[float, float] | None = None
     time: bool = False  # a uniform over two ISO-8601 instants (sky.time_utc)
+    # a number drawn, then snapped to the nearest multiple of ``step`` inside its range (a
+    # field whose every value has tables of its own, like turbidity, keeps them few)
+    step: float | None = None
 
     def to_toml(self) -> Any:
         """The spec as written in a config (the manifest keeps the config in this form)."""
@@ -75,11 +79,36 @@ class Spec:
             out["weights"] = list(self.weights)
         if self.within is not None:
             out["within"] = list(self.within)
+        if self.step is not None:
+            out["step"] = self.step
         return out
+
+    def bounds(self) -> tuple[float, float]:
+        """The range a number spec draws from (a normal's ``within``)."""
+        lo, hi = self.within if self.kind == "normal" and self.within else self.args
+        return float(lo), float(hi)
 
 
 def _plain(v: Any) -> Any:
     return list(v) if isinstance(v, tuple) else v
+
+
+SWELL_TABLE = "sea.swell"  # the specs of one [[sea.swell]] entry are checked as this table
+
+
+@dataclass(frozen=True)
+class SwellSpec:
+    """One ``[[sea.swell]]`` entry of a config: the share of samples that have it and how each
+    of its fields (those of ``seamirror.scene.Swell``) is drawn; fields not named keep Swell's
+    defaults."""
+
+    probability: float = 1.0
+    specs: tuple[tuple[str, Spec], ...] = ()
+
+    def to_toml(self) -> dict:
+        out: dict[str, Any] = {"probability": self.probability}
+        out.update((k, spec.to_toml()) for k, spec in self.specs)
+        return dict(sorted(out.items()))
 
 
 @dataclass
@@ -89,6 +118,7 @@ class DatasetConfig:
     specs: dict[tuple[str, str], Spec] = field(default_factory=dict)
     labels: dict[str, float] = field(default_factory=lambda: dict(LABEL_DEFAULTS))
     source: str = "<default>"
+    swells: tuple[SwellSpec, ...] = ()  # [[sea.swell]] entries, in order
 
     def spec(self, table: str, key: str) -> Spec | None:
         return self.specs.get((table, key))
@@ -105,6 +135,9 @@ class DatasetConfig:
         out: dict[str, dict] = {}
         for (table, key), spec in sorted(self.specs.items()):
             out.setdefault(table, {})[key] = spec.to_toml()
+        if self.swells:
+            out.setdefault("sea", {})["swell"] = [sw.to_toml() for sw in self.swells]
+            out["sea"] = dict(sorted(out["sea"].items()))
         out["labels"] = dict(sorted(self.labels.items()))
         return out
 
@@ -117,6 +150,8 @@ def allowed_keys(table: str) -> tuple[str, ...]:
     if table == "render":
         names = [f.name for f in dataclasses.fields(RenderSettings)]
         return (*[n for n in names if n not in _RENDER_EXCLUDED], "size")
+    if table == SWELL_TABLE:
+        return tuple(f.name for f in dataclasses.fields(Swell))
     return tuple(f.name for f in dataclasses.fields(_PARTS[table]))
 
 
@@ -165,15 +200,65 @@ def parse_config(text: str, where: str) -> DatasetConfig:
                     raise SeamirrorError(f"{name} must be a number > 0, not {value!r}")
                 config.labels[key] = float(value)
                 continue
+            if (table, key) == ("sea", "swell"):
+                config.swells = _parse_swells(value, where)
+                continue
             config.specs[(table, key)] = _parse_spec(table, key, value, name)
     _check_combinations(config)
     return config
 
 
+def _parse_swells(value: Any, where: str) -> tuple[SwellSpec, ...]:
+    """``[[sea.swell]]`` entries: each key of Swell fixed or drawn, plus ``probability``."""
+    if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
+        raise SeamirrorError(
+            f"[sea] swell of dataset config {where} must be [[sea.swell]] tables, not {value!r}"
+        )
+    keys = (*allowed_keys(SWELL_TABLE), "probability")
+    out = []
+    for i, entry in enumerate(value):
+        table = f"[[sea.swell]] {i + 1}"
+        specs = []
+        probability = 1.0
+        for key, v in entry.items():
+            if key not in keys:
+                raise SeamirrorError(
+                    f"unknown key {key!r} in {table} of dataset config {where} "
+                    f"(keys: {', '.join(keys)})"
+                )
+            if key == "probability":
+                if (
+                    isinstance(v, bool)
+                    or not isinstance(v, (int, float))
+                    or not 0.0 <= v <= 1.0  # NaN fails too
+                ):
+                    raise SeamirrorError(f"{table} probability must be in [0, 1], not {v!r}")
+                probability = float(v)
+                continue
+            specs.append((key, _parse_spec(SWELL_TABLE, key, v, f"{table} {key}")))
+        _check_swell_fits(dict(specs).get("tp_s"), table)
+        out.append(SwellSpec(probability, tuple(specs)))
+    return tuple(out)
+
+
+def _check_swell_fits(spec: Spec | None, table: str) -> None:
+    """The longest period a swell spec can draw must fit the wave cascades (deep water, where a
+    period's wavelength is longest), said before anything renders."""
+    tp = max(_candidates(spec)) if spec is not None else Swell().tp_s
+    wavelength = EARTH.g * tp * tp / (2.0 * math.pi)
+    longest = longest_swell_m()
+    if wavelength > longest:
+        t_fit = math.sqrt(2.0 * math.pi * longest / EARTH.g)
+        raise SeamirrorError(
+            f"{table} tp_s = {tp:g}: a swell peak of {wavelength:.0f} m is longer than the "
+            f"cascades hold (periods up to {t_fit:.1f} s in deep water)"
+        )
+
+
 def _parse_spec(table: str, key: str, value: Any, name: str) -> Spec:
     if isinstance(value, dict):
         kinds = [k for k in value if k in DISTRIBUTIONS]
-        extra = sorted(set(value) - set(DISTRIBUTIONS) - {"weights", "within"})
+        extra = sorted(set(value) - set(DISTRIBUTIONS) - {"weights", "within", "step"})
         if len(kinds) != 1 or extra:
             raise SeamirrorError(
                 f"{name} must be a value or one of "
@@ -207,11 +292,32 @@ def _numbers(args: Any, count: int, name: str, what: str) -> tuple[float, ...]:
 
 
 def _distribution(table: str, key: str, kind: str, value: dict, name: str) -> Spec:
-    args = value[kind]
     if "weights" in value and kind != "choice":
         raise SeamirrorError(f"{name}: weights belong to a choice, not a {kind}")
     if "within" in value and kind != "normal":
         raise SeamirrorError(f"{name}: within belongs to a normal, not a {kind}")
+    if "step" in value and (kind == "choice" or (table, key) == ("sky", "time_utc")):
+        raise SeamirrorError(f"{name}: step belongs to a number's uniform, loguniform or normal")
+    spec = _distribution_spec(table, key, kind, value, name)
+    if "step" in value:
+        spec = dataclasses.replace(spec, step=_step(value["step"], spec, name))
+    return spec
+
+
+def _step(step: Any, spec: Spec, name: str) -> float:
+    if isinstance(step, bool) or not isinstance(step, (int, float)) or not math.isfinite(step):
+        raise SeamirrorError(f"{name} step must be a number > 0, not {step!r}")
+    step = float(step)
+    lo, hi = spec.bounds()
+    if not (step > 0 and math.floor(hi / step + 1e-9) >= math.ceil(lo / step - 1e-9)):
+        raise SeamirrorError(
+            f"{name} step must be > 0 with a multiple of it in [{lo:g}, {hi:g}], not {step!r}"
+        )
+    return step
+
+
+def _distribution_spec(table: str, key: str, kind: str, value: dict, name: str) -> Spec:
+    args = value[kind]
     if kind == "choice":
         if not isinstance(args, list) or not args:
             raise SeamirrorError(f"{name} choice must be a non-empty list, not {args!r}")
@@ -260,6 +366,9 @@ def _default(table: str, key: str) -> Any:
         return 0.0
     if (table, key) == ("sky", "exposure"):
         return "auto"
+    if table == SWELL_TABLE:  # an optional number (ochi_lambda) is drawn as a number
+        value = getattr(Swell(), key)
+        return 0.0 if value is None else value
     value = getattr(_PARTS[table](), key)
     if value is None:  # an optional field: drawn as what its annotation holds besides None
         kind = str(next(f.type for f in dataclasses.fields(_PARTS[table]) if f.name == key))
@@ -320,6 +429,9 @@ def _check_value(table: str, key: str, value: Any, name: str) -> None:
             return
         if (table, key) == ("render", "pipeline"):
             registry.get(value)
+        if table == SWELL_TABLE:
+            dataclasses.replace(Swell(), **{key: value}).validate("swell")
+            return
         part = _PARTS[table]()
         setattr(part, key, value)
         if (table, key) == ("sky", "env_path") and value:

@@ -19,7 +19,7 @@ from ..errors import SeamirrorError
 from ..fieldcheck import parse_utc
 from ..pipelines import registry
 from ..polar.mapping import direction
-from ..scene import Camera, RenderSettings, Scene, Sea, Sky, Sun
+from ..scene import Camera, RenderSettings, Scene, Sea, Sky, Sun, Swell
 from .config import CAMERA_DEFAULTS, DatasetConfig, Spec, size_of
 
 MAX_SEED = 2**63 - 1
@@ -40,6 +40,20 @@ def field_rng(seed: int, index: int, table: str, key: str) -> np.random.Generato
 
 def draw_value(spec: Spec, rng: np.random.Generator):
     """One value of ``spec``; Python scalars (the same floats on every platform NumPy runs)."""
+    value = _drawn(spec, rng)
+    if spec.step is not None:
+        return snapped(value, spec.step, *spec.bounds())
+    return value
+
+
+def snapped(value: float, step: float, lo: float, hi: float) -> float:
+    """``value`` rounded to the nearest multiple of ``step`` in [lo, hi], as a short decimal
+    (0.1 steps give 2.3, not 2.3000000000000003)."""
+    k = min(max(round(value / step), math.ceil(lo / step - 1e-9)), math.floor(hi / step + 1e-9))
+    return float(f"{k * step:.12g}")
+
+
+def _drawn(spec: Spec, rng: np.random.Generator):
     if spec.kind == "fixed":
         return spec.args[0]
     if spec.kind == "choice":
@@ -91,6 +105,19 @@ def suited_map_size(height: int) -> int:
     return int(min(1024, max(128, round(1024 * height / 720 / 64) * 64)))
 
 
+def draw_swells(config: DatasetConfig, seed: int, index: int) -> tuple[Swell, ...]:
+    """Sample ``index``'s swell systems: each ``[[sea.swell]]`` entry present with its
+    probability, its fields drawn from streams of their own ("sea.swell.N.key")."""
+    out = []
+    for n, entry in enumerate(config.swells, start=1):
+        table = f"sea.swell.{n}"
+        present = field_rng(seed, index, table, "probability").random() < entry.probability
+        values = {k: draw_value(spec, field_rng(seed, index, table, k)) for k, spec in entry.specs}
+        if present:
+            out.append(Swell(**values))
+    return tuple(out)
+
+
 def draw_scene(config: DatasetConfig, seed: int, index: int) -> Scene:
     """Sample ``index``'s scene, validated."""
     seed = check_seed(seed)
@@ -119,6 +146,7 @@ def draw_scene(config: DatasetConfig, seed: int, index: int) -> Scene:
         sea.seed = value("sea", "seed", 1)
     if sea.period_s == 0.0:
         sea.period_s = None
+    sea.swell = draw_swells(config, seed, index)
     render = part(RenderSettings, "render", skip=("debug_view",))
     width, height = size_of(value("render", "size", "640x360"))
     if config.spec("sky", "map_size") is None and not sky.env_path:

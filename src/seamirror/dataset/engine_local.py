@@ -21,7 +21,8 @@ from .run import Job, render_job
 from .sample import SampleRenderer
 from .shards import open_store
 
-_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+# the BLAS and OpenMP pools: one thread each per worker
+THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 def available_cores() -> int:
@@ -41,7 +42,7 @@ def thread_plan(workers: int | None, cores: int | None = None) -> tuple[int, int
 @contextlib.contextmanager
 def worker_environment(lp_threads: int) -> Iterator[None]:
     """Set the variables spawned children inherit (restored afterwards)."""
-    values = {"LP_NUM_THREADS": str(lp_threads), **{v: "1" for v in _THREAD_VARS}}
+    values = {"LP_NUM_THREADS": str(lp_threads), **{v: "1" for v in THREAD_VARS}}
     saved = {k: os.environ.get(k) for k in values}
     os.environ.update(values)
     try:

@@ -21,6 +21,7 @@ import os
 from collections.abc import Callable
 
 from ..errors import SeamirrorError
+from .engine_local import THREAD_VARS
 from .run import Job, render_job
 
 RAY_HINT = "pip install 'seamirror[ray]'"
@@ -37,15 +38,21 @@ def import_ray():
     return ray
 
 
+def actor_environment(lp_threads: int) -> dict[str, str]:
+    """The variables an actor's process starts with (Ray's runtime_env, merged with the job's):
+    llvmpipe's rasteriser threads and one BLAS thread, set before NumPy or the GL driver loads,
+    as the local engine's spawned workers get them."""
+    return {"LP_NUM_THREADS": str(lp_threads), **{v: "1" for v in THREAD_VARS}}
+
+
 class ShardActor:
     """The body of the Ray actor (decorated in :meth:`RayEngine.run`)."""
 
     def __init__(self, config, options, lp_threads: int) -> None:
         import ray
 
-        os.environ["LP_NUM_THREADS"] = str(lp_threads)
-        for v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-            os.environ.setdefault(v, "1")
+        for k, v in actor_environment(lp_threads).items():  # a process Ray started earlier
+            os.environ.setdefault(k, v)
         gpus = ray.get_gpu_ids()
         if gpus:  # render on the GPU Ray gave this actor
             os.environ["GLCONTEXT_DEVICE_INDEX"] = str(int(gpus[0]))
@@ -67,15 +74,23 @@ class ShardActor:
 
 
 class Counter:
-    """A tiny actor the shard actors report each sample to (for the progress bar)."""
+    """A tiny async actor the shard actors report each sample to (for the progress bar): the
+    driver keeps one ``take`` waiting, answered as soon as a sample is done, so the bar (and
+    ``bench --dataset``'s clock) hears of each sample when it happens, without polling."""
 
     def __init__(self) -> None:
+        import asyncio
+
         self.n = 0
+        self.ready = asyncio.Event()
 
-    def add(self, k: int) -> None:
+    async def add(self, k: int) -> None:
         self.n += k
+        self.ready.set()
 
-    def take(self) -> int:
+    async def take(self) -> int:
+        await self.ready.wait()
+        self.ready.clear()
         n, self.n = self.n, 0
         return n
 
@@ -128,37 +143,46 @@ class RayEngine:
         self._connect()
         k, num_cpus, num_gpus = self.plan()
         k = min(k, len(jobs))
-        actor_cls = ray.remote(ShardActor).options(num_cpus=num_cpus, num_gpus=num_gpus)
+        lp_threads = max(1, int(num_cpus))
+        actor_cls = ray.remote(ShardActor).options(
+            num_cpus=num_cpus,
+            num_gpus=num_gpus,
+            runtime_env={"env_vars": actor_environment(lp_threads)},
+        )
         counter = ray.remote(Counter).options(num_cpus=0).remote()
         first = jobs[0]
-        actors = [
-            actor_cls.remote(first.config, first.options, max(1, int(num_cpus))) for _ in range(k)
-        ]
+        actors = [actor_cls.remote(first.config, first.options, lp_threads) for _ in range(k)]
         pending: dict = {}
         queue = list(jobs)
         idle = list(actors)
+        ticked = rendered = 0
+        take = counter.take.remote()
         try:
             while queue or pending:
                 while queue and idle:
-                    actor = idle.pop()
-                    ref = actor.render.remote(queue.pop(0), counter)
-                    pending[ref] = actor
-                ready, _ = ray.wait(list(pending), num_returns=1, timeout=0.2)
-                n = ray.get(counter.take.remote())
-                if n:
-                    tick(n)
+                    actor, job = idle.pop(), queue.pop(0)
+                    pending[actor.render.remote(job, counter)] = (actor, len(job.indices))
+                ready, _ = ray.wait([take, *pending], num_returns=1)
                 for ref in ready:
-                    idle.append(pending.pop(ref))
+                    if ref == take:
+                        n = ray.get(take)
+                        ticked += n
+                        tick(n)
+                        take = counter.take.remote()
+                        continue
+                    actor, samples = pending.pop(ref)
+                    idle.append(actor)
                     try:
-                        done(ray.get(ref))
+                        entry = ray.get(ref)
                     except ray.exceptions.RayTaskError as exc:
                         cause = exc.cause if hasattr(exc, "cause") else exc
                         if isinstance(cause, SeamirrorError):
                             raise SeamirrorError(str(cause)) from None
                         raise
-            n = ray.get(counter.take.remote())
-            if n:
-                tick(n)
+                    rendered += samples
+                    done(entry)
+            if rendered > ticked:  # ticks still on their way when the last shard came back
+                tick(rendered - ticked)
         finally:
             for actor in actors:
                 ray.kill(actor)

@@ -33,6 +33,9 @@ MAPS = ("mask", "glint", "distance", "normal", "foam")
 # the debug view each map needs (mask and distance read the distance buffer of the final frame)
 MAP_VIEWS = {"glint": "sun", "normal": "normal", "foam": "foam"}
 RECORD_VERSION = 1
+# zlib level of the PNGs: 3 encodes a 640x360 sea in ~13 ms against ~30 ms at PIL's default
+# 6, for files ~18 % larger (the pixels are the same: PNG is lossless)
+PNG_LEVEL = 3
 
 
 @dataclass(frozen=True)
@@ -85,7 +88,7 @@ def png_bytes(image: np.ndarray) -> bytes:
     from PIL import Image
 
     buf = io.BytesIO()
-    Image.fromarray(np.ascontiguousarray(image)).save(buf, format="PNG")
+    Image.fromarray(np.ascontiguousarray(image)).save(buf, format="PNG", compress_level=PNG_LEVEL)
     return buf.getvalue()
 
 
@@ -136,32 +139,33 @@ class SampleRenderer:
         files["png"] = png_bytes(image)
         folder = Path(self._tmp.name)
         distance = None
-        if {"mask", "distance"} & set(opts.maps):
-            distance = session.sea_distance()  # of the frame just drawn
-            sea = distance > 0.0
-            if "mask" in opts.maps:
-                files["mask.png"] = png_bytes(np.where(sea, 255, 0).astype(np.uint8))
-            if "distance" in opts.maps:
-                files["distance.exr"] = exr_bytes(distance, ("Z",), folder)
+        if hasattr(session.pipeline, "sea_distance"):
+            # of the frame just drawn; every map and label below reuses it (a debug view drawn
+            # for the same camera and time leaves the same distances)
+            distance = session.sea_distance()
+        sea = None if distance is None else distance > 0.0
+        if sea is not None and "mask" in opts.maps:
+            files["mask.png"] = png_bytes(np.where(sea, 255, 0).astype(np.uint8))
+        if distance is not None and "distance" in opts.maps:
+            files["distance.exr"] = exr_bytes(distance, ("Z",), folder)
         if opts.linear:
             files["exr"] = exr_bytes(session.frame_linear(), ("R", "G", "B"), folder)
         threshold = self.config.labels["glint_threshold"]
         if "glint" in opts.maps:
             sun = session.frame_linear(debug_view="sun")  # reflected sun radiance, linear
             glint = sun.max(axis=-1) * session.inputs.exposure >= threshold
-            if distance is not None:
-                glint &= distance > 0.0
+            if sea is not None:
+                glint &= sea
             files["glint.png"] = png_bytes(np.where(glint, 255, 0).astype(np.uint8))
         if "normal" in opts.maps:
             encoded = session.frame_linear(debug_view="normal")  # N * 0.5 + 0.5 on the sea
             normal = encoded * 2.0 - 1.0
-            mask = session.sea_distance() > 0.0
-            normal[~mask] = 0.0
+            assert sea is not None  # check_maps: a pipeline with a normal view keeps distances
+            normal[~sea] = 0.0
             files["normal.exr"] = exr_bytes(normal, ("X", "Y", "Z"), folder)
         whitecap = None
-        if "foam" in views:
+        if "foam" in views and sea is not None:  # the mean over the view's sea pixels
             foam = session.frame_linear(debug_view="foam")[..., 0]  # coverage in [0, 1]
-            sea = session.sea_distance() > 0.0
             whitecap = float(foam[sea].mean()) if sea.any() else 0.0
             if "foam" in opts.maps:
                 files["foam.exr"] = exr_bytes(foam, ("Y",), folder)

@@ -922,6 +922,34 @@ MUTANTS = [
         "dataset: truncated normal not truncated",
         ("test_dataset.py",),
     ),
+    M(
+        "dataset/draw.py",
+        "random() < entry.probability",
+        "random() > entry.probability",
+        "dataset: a swell present with the complement of its probability",
+        ("test_dataset_draws.py",),
+    ),
+    M(
+        "dataset/draw.py",
+        "math.ceil(lo / step - 1e-9)",
+        "math.floor(lo / step - 1e-9)",
+        "dataset: a stepped draw snaps below its range",
+        ("test_dataset_draws.py",),
+    ),
+    M(
+        "dataset/config.py",
+        '        _check_swell_fits(dict(specs).get("tp_s"), table)',
+        "        pass",
+        "dataset: a swell too long for the cascades accepted by the config",
+        ("test_dataset_draws.py",),
+    ),
+    M(
+        "dataset/engine_ray.py",
+        "ticked += n",
+        "n = 0",
+        "dataset: ray ticks only at the end",
+        ("test_dataset_engines.py",),
+    ),
 ]
 
 

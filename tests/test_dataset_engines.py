@@ -23,12 +23,12 @@ from seamirror.dataset.shards import open_store
 MAPS = ("mask", "glint", "distance")
 
 
-def _make(out: Path, engine, count=6, shard_size=2) -> dict[str, bytes]:
+def _make(out: Path, engine, count=6, shard_size=2, ticks=None) -> dict[str, bytes]:
     config = parse_config(TINY, "tiny")
     p = plan(
         open_store(str(out)), config, Options(seed=11, maps=MAPS), count, "webdataset", shard_size
     )
-    run_plan(p, engine)
+    run_plan(p, engine, on_sample=None if ticks is None else ticks.append)
     return {f.name: f.read_bytes() for f in sorted(out.iterdir())}
 
 
@@ -45,8 +45,10 @@ def test_thread_plan_fills_the_cores_without_oversubscribing():
 
 
 def test_one_and_two_spawned_workers_write_identical_bytes(tmp_path, reference):
+    ticks: list[int] = []
     one = _make(tmp_path / "one", LocalEngine(1))
-    two = _make(tmp_path / "two", LocalEngine(2))
+    two = _make(tmp_path / "two", LocalEngine(2), ticks=ticks)
+    assert sum(ticks) == 6  # the progress bar hears of every sample once
     assert set(one) == {"manifest.json", "shard-000000.tar", "shard-000001.tar", "shard-000002.tar"}
     assert one == reference  # the in-process renderer (other LP_NUM_THREADS) too
     assert two == reference
@@ -67,10 +69,13 @@ def test_a_real_local_ray_cluster_writes_identical_bytes(tmp_path, reference):
     try:
         engine = RayEngine(workers=2)
         assert engine.plan() == (2, 1, 0.0)  # two actors of one CPU, no GPU here
-        got = _make(tmp_path / "ray", engine)
+        ticks: list[int] = []
+        got = _make(tmp_path / "ray", engine, ticks=ticks)
     finally:
         ray.shutdown()
     assert got == reference
+    # each sample heard of as it is done, not all at the end
+    assert sum(ticks) == 6 and len([n for n in ticks if n]) >= 3
 
 
 def test_ctrl_c_exits_130_and_the_rerun_resumes_to_the_same_bytes(tmp_path, reference):

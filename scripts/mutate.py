@@ -950,6 +950,13 @@ MUTANTS = [
         "dataset: ray ticks only at the end",
         ("test_dataset_engines.py",),
     ),
+    M(
+        "waves/synth.py",
+        "np.abs(ux[:, None] + offsets)",
+        "np.abs(ux[:, None] - offsets)",
+        "waves: the lattice's |k| table built from mirrored offsets",
+        ("test_waves_synth_lattice.py",),
+    ),
 ]
 
 

@@ -4,6 +4,7 @@ like every other field, checked before anything renders."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -47,7 +48,9 @@ def test_a_step_puts_every_draw_on_its_grid_inside_the_range():
     turb = np.array([s.sky.turbidity for s in scenes])
     assert turb.min() == 2.1 and turb.max() == 5.9  # the multiples inside [2.05, 5.95]
     assert np.allclose(turb * 10, np.round(turb * 10), rtol=0, atol=1e-9)
-    assert all(repr(s.sky.turbidity) == f"{s.sky.turbidity:.1f}" for s in scenes)  # short decimals in the records: 2.3
+    assert all(
+        repr(s.sky.turbidity) == f"{s.sky.turbidity:.1f}" for s in scenes
+    )  # short decimals in the records: 2.3
     assert len(set(turb.tolist())) == 39  # every value of the grid is drawn
     heights = np.array([s.camera.eye[2] for s in scenes])
     assert np.all(heights * 2 == np.round(heights * 2)) and heights.min() >= 2.0
@@ -196,3 +199,14 @@ def test_the_longest_period_allowed_is_the_one_the_cascades_hold():
     OceanWaves.from_sea(Sea(wind_speed=5.0, swell=(Swell(tp_s=ok),)))
     with pytest.raises(SeamirrorError):
         parse_config(f"[[sea.swell]]\ntp_s = {math.ceil(t_fit * 10) / 10}\n", "too long")
+
+
+def test_the_documented_example_config_parses_and_draws():
+    page = (Path(__file__).resolve().parents[1] / "docs" / "guide" / "dataset.md").read_text()
+    text = page.split("An example of one's own", 1)[1].split("```toml", 1)[1].split("```", 1)[0]
+    config = parse_config(text, "the documented example")
+    scenes = [draw_scene(config, 0, i) for i in range(300)]
+    assert {s.sky.turbidity * 4 % 1 for s in scenes} == {0.0}  # on its 0.25 grid
+    share = np.mean([bool(s.sea.swell) for s in scenes])
+    assert abs(share - 0.67) < 0.08
+    assert all(180.0 <= sw.from_deg <= 360.0 for s in scenes for sw in s.sea.swell)

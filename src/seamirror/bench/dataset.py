@@ -1,11 +1,12 @@
 """``seamirror bench --dataset``: what a dataset costs here, a new sun and a new wind a sample.
 
-Two kinds of figure, both from one run:
+Three kinds of figure, all from one run:
 - the rebuild of a sample's inputs (sky map, waves, pipeline) before and after this project's
   speed-ups, as a ratio measured in alternating blocks of the same scenes in one process (a
   loaded machine slows both arms alike): "before" is a 1024^2 map and the per-value
-  ``math.lgamma`` loop in the spreading function with uncached map weights, "after" is the
-  map size suited to the image, the vectorised lgamma and the cached weights;
+  ``math.lgamma`` loop in the spreading function with uncached map weights and psi in full at
+  every lattice subsample, "after" is the map size suited to the image, the vectorised lgamma,
+  the cached weights and F(|k|) once per distinct |k|;
 - where one sample's time goes, in one process (``time_stages``): the sky map, the waves, the
   exposure, the pipeline's build (and the foam calibration in it), the frame, the label views,
   the PNG encoding and the record, each summed over samples of the default config;
@@ -18,6 +19,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
 import math
 import os
 import statistics
@@ -40,7 +42,7 @@ from ..pipelines import modern
 from ..session import Session
 from ..shading import water
 from ..sky import environment
-from ..waves import spectrum
+from ..waves import spectrum, synth
 from .frames import machine
 
 SIZE = (640, 360)
@@ -48,15 +50,17 @@ SIZE = (640, 360)
 
 @contextlib.contextmanager
 def before_speedups() -> Iterator[None]:
-    """The inputs' code paths as they were: per-value lgamma, weights computed per call."""
+    """The inputs' code paths as they were: per-value lgamma, weights computed per call, psi's
+    F(|k|) at every lattice subsample."""
 
-    saved = spectrum._lgamma, water._cosine_weights
+    saved = spectrum._lgamma, water._cosine_weights, synth.cell_power
     spectrum._lgamma = np.vectorize(math.lgamma, otypes=[float])
     water._cosine_weights = water._cosine_weights.__wrapped__  # type: ignore[assignment]
+    synth.cell_power = functools.partial(synth.cell_power, radial_table=False)
     try:
         yield
     finally:
-        spectrum._lgamma, water._cosine_weights = saved
+        spectrum._lgamma, water._cosine_weights, synth.cell_power = saved
 
 
 def time_rebuilds(samples: int = 6, seed: int = 0) -> dict:

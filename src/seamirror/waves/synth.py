@@ -42,7 +42,13 @@ CELL_SUBSAMPLES = 4  # per axis: psi is integrated over each lattice cell on a 4
 
 
 def cell_power(
-    sea: WindSea, kx: np.ndarray, ky: np.ndarray, dk: float, k_lo: float, k_hi: float
+    sea: WindSea,
+    kx: np.ndarray,
+    ky: np.ndarray,
+    dk: float,
+    k_lo: float,
+    k_hi: float,
+    radial_table: bool = True,
 ) -> np.ndarray:
     """The spectrum's variance in each lattice cell's share of the annulus k_lo <= |k| < k_hi.
 
@@ -50,6 +56,8 @@ def cell_power(
     band hold exactly its annulus, so bands that share edges add up to the whole spectrum:
     none counted twice, none lost. A cell straddling an edge is split between the bands on
     either side; its mode sits at the cell centre, at most dk / sqrt(2) outside the annulus.
+    ``radial_table=False`` calls ``sea.psi`` at every subsample: the same bits, slower (what
+    the table is tested and timed against).
     """
     kk = np.hypot(kx, ky)
     reach = dk / math.sqrt(2.0)
@@ -59,15 +67,70 @@ def cell_power(
         return power
     cx, cy = kx[near], ky[near]
     offsets = ((np.arange(CELL_SUBSAMPLES) + 0.5) / CELL_SUBSAMPLES - 0.5) * dk
+    if radial_table:
+        psi = _RadialTable(sea, cx, cy, offsets).psi
+    else:
+
+        def psi(sx: np.ndarray, sy: np.ndarray, a: int, b: int) -> np.ndarray:
+            return sea.psi(sx, sy)
+
     total = np.zeros(cx.shape)
-    for ox in offsets:
-        for oy in offsets:
+    for a, ox in enumerate(offsets):
+        for b, oy in enumerate(offsets):
             sx, sy = cx + ox, cy + oy
             ks = np.hypot(sx, sy)
             inside = (ks >= k_lo) & (ks < k_hi) & (ks > 0)
-            total += np.where(inside, sea.psi(sx, sy), 0.0)
+            total += np.where(inside, psi(sx, sy, a, b), 0.0)
     power[near] = total * (dk / CELL_SUBSAMPLES) ** 2
     return power
+
+
+class _RadialTable:
+    """``sea.psi`` at the cells' subsamples with the wind sea's omnidirectional F(|k|) computed
+    once per distinct |k|, the same bits as ``WindSea.psi``.
+
+    Every subsample coordinate is a lattice value plus an offset, q dk + o, and the lattice and
+    the offsets are symmetric about 0, so |k| = hypot(|x|, |y|) takes each value at up to 8
+    points (hypot ignores signs and order, exactly): F, a third of psi's cost, is evaluated on
+    the distinct (|x|, |y|) pairs only. The rest of ``WindSea.psi`` (direction, spreading,
+    swells) runs per point as there; ``tests/test_waves_synth_lattice.py`` holds the two to the
+    same bits, so a change to one must reach the other.
+    """
+
+    def __init__(self, sea: WindSea, cx: np.ndarray, cy: np.ndarray, offsets: np.ndarray) -> None:
+        self.sea = sea
+        # each subsample's coordinate along x (and y) is X = c + offsets[a] as the loop above
+        # adds them: number the distinct |X| (a few hundred) and give every point its index
+        ux, inv_x = np.unique(cx, return_inverse=True)  # the lattice columns met
+        uy, inv_y = np.unique(cy, return_inverse=True)
+        fx, fy = np.abs(ux[:, None] + offsets), np.abs(uy[:, None] + offsets)
+        values, inverse = np.unique(np.concatenate([fx.ravel(), fy.ravel()]), return_inverse=True)
+        m = len(values)
+        ix = inverse[: fx.size].reshape(fx.shape)[inv_x].T  # (S, N): |X| index at offset a
+        iy = inverse[fx.size :].reshape(fy.shape)[inv_y].T
+        # the distinct unordered pairs met by any subsample: F once for each
+        ix, iy = ix[:, None, :], iy[None, :, :]
+        pair = np.minimum(ix, iy) * m + np.maximum(ix, iy)  # (S, S, N): offsets (a, b)
+        needed = np.zeros(m * m, bool)
+        needed[pair] = True
+        ids = np.flatnonzero(needed)
+        k = np.hypot(values[ids // m], values[ids % m])
+        table = np.zeros(m * m)
+        table[ids] = sea.f_wind(k)
+        self.f = table[pair]  # (S, S, N): F at the points of offsets (a, b), contiguous
+
+    def psi(self, kx: np.ndarray, ky: np.ndarray, a: int, b: int) -> np.ndarray:
+        """``sea.psi(kx, ky)`` for the subsamples of offsets (a, b), F from the table."""
+        sea = self.sea
+        k = np.hypot(kx, ky)
+        d = sea.downwind
+        theta = np.arctan2(d[0] * ky - d[1] * kx, d[0] * kx + d[1] * ky)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out = self.f[a, b] * sea.spreading(theta, k) / k
+        out = np.where(k > 0, out, 0.0)
+        for sw in sea.swells:
+            out = out + sw.psi(kx, ky)
+        return out
 
 
 class TileSynth:

@@ -11,6 +11,22 @@ ROOT = Path(__file__).resolve().parents[1]
 PAGE = ROOT / "docs" / "guide" / "dataset.md"
 DATA = ROOT / "docs" / "guide" / "dataset_bench.json"
 BEGIN, END = "<!-- dataset-bench:begin -->", "<!-- dataset-bench:end -->"
+# bench.dataset.time_stages' keys, in the order of a sample
+STAGES = (
+    ("draw", "draw the scene"),
+    ("sky", "sky map (a sky-view table per new sun or moon)"),
+    ("waves", "wave lattice of the new wind (and swell)"),
+    ("exposure", "auto exposure"),
+    ("pipeline", "pipeline build"),
+    ("pipeline_foam", "... of which the whitecaps' calibration"),
+    ("frame", "frame (bands at t, draw, read back)"),
+    ("sea_distance", "sea mask (distance buffer)"),
+    ("label_views", "label views (foam coverage)"),
+    ("encode", "PNG encoding"),
+    ("record", "record"),
+    ("other", "the rest"),
+    ("total", "total"),
+)
 
 
 def table(report: dict) -> str:
@@ -39,6 +55,18 @@ def table(report: dict) -> str:
     q = report["ratios"]
     lines.append(f"| 2 workers / 1 worker | {q['two_workers_over_one']} |")
     lines.append(f"| Ray / local (2 each) | {q['ray_over_local']} |")
+    stages = report.get("stages")
+    if stages:
+        lines += [
+            "",
+            f"One sample's time by stage, one process (mean of {stages['samples']} samples of the "
+            f"default config, {stages['daylight_samples']} in daylight):",
+            "",
+            "| stage | ms |",
+            "|---|---|",
+        ]
+        ms = stages["ms"]
+        lines += [f"| {label} | {ms[key]:.1f} |" for key, label in STAGES if key in ms]
     return "\n".join(lines)
 
 

@@ -951,6 +951,13 @@ MUTANTS = [
         ("test_dataset_engines.py",),
     ),
     M(
+        "dataset/engine_ray.py",
+        "WORKER_NICENESS = 0",
+        "WORKER_NICENESS = 15",
+        "dataset: ray renders at nice 15",
+        ("test_dataset_engines.py",),
+    ),
+    M(
         "waves/synth.py",
         "np.abs(ux[:, None] + offsets)",
         "np.abs(ux[:, None] - offsets)",

@@ -57,7 +57,7 @@ def test_one_and_two_spawned_workers_write_identical_bytes(tmp_path, reference):
 @pytest.mark.slow
 def test_a_real_local_ray_cluster_writes_identical_bytes(tmp_path, reference):
     ray = pytest.importorskip("ray")
-    from seamirror.dataset.engine_ray import RayEngine
+    from seamirror.dataset.engine_ray import RayEngine, local_cluster_config
 
     src = str(Path(__file__).resolve().parents[1] / "src")
     ray.init(
@@ -65,10 +65,18 @@ def test_a_real_local_ray_cluster_writes_identical_bytes(tmp_path, reference):
         include_dashboard=False,
         log_to_driver=False,
         runtime_env={"env_vars": {"PYTHONPATH": src}},
+        **local_cluster_config(),
     )
     try:
         engine = RayEngine(workers=2)
         assert engine.plan() == (2, 1, 0.0)  # two actors of one CPU, no GPU here
+
+        @ray.remote(num_cpus=0)
+        def niceness() -> tuple[int, str | None]:
+            return os.nice(0), os.environ.get("PYTHONPATH")
+
+        # Ray's workers at the command's priority (not nice 15), the job's environment kept
+        assert ray.get(niceness.remote()) == (os.nice(0), src)
         ticks: list[int] = []
         got = _make(tmp_path / "ray", engine, ticks=ticks)
     finally:

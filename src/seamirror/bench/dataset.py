@@ -34,7 +34,7 @@ from ..dataset import sample
 from ..dataset.config import load_config
 from ..dataset.draw import draw_scene
 from ..dataset.engine_local import LocalEngine
-from ..dataset.engine_ray import RayEngine
+from ..dataset.engine_ray import RayEngine, local_cluster_config
 from ..dataset.run import plan, run
 from ..dataset.sample import Options, SampleRenderer
 from ..dataset.shards import open_store
@@ -42,6 +42,7 @@ from ..pipelines import modern
 from ..session import Session
 from ..shading import water
 from ..sky import environment
+from ..sky.atmosphere import atmosphere
 from ..waves import spectrum, synth
 from .frames import machine
 
@@ -78,6 +79,7 @@ def time_rebuilds(samples: int = 6, seed: int = 0) -> dict:
         for i, s in enumerate(scenes)
     ]
     big = [dataclasses.replace(s, sky=dataclasses.replace(s.sky, map_size=1024)) for s in scenes]
+    warm_tables(scenes)  # the turbidities' tables: once per machine, not per sample
     times: dict[str, list[float]] = {"before": [], "after": []}
     with Session(scenes[0]) as session:
         session.frame()
@@ -199,12 +201,14 @@ def _time_engine(name: str, workers: int, count: int) -> dict:
             include_dashboard=False,
             log_to_driver=False,
             runtime_env={"env_vars": {"PYTHONPATH": src}},
+            **local_cluster_config(),
         )
         engine: object = RayEngine(workers)
     else:
         engine = LocalEngine(workers)
     config = load_config().with_size(*SIZE)
     stamps: list[float] = []
+    load = os.getloadavg()[0]  # the 1-minute load: what else shared the cores
     try:
         with tempfile.TemporaryDirectory(prefix="seamirror-bench-") as tmp:
             # one shard per worker-sized block, so every worker stays busy to the end
@@ -227,6 +231,7 @@ def _time_engine(name: str, workers: int, count: int) -> dict:
     return {
         "engine": name,
         "workers": workers,
+        "load_average": [round(load, 2), round(os.getloadavg()[0], 2)],  # before, after
         "samples": count,
         "images_per_s": round(steady, 3),
         "images_per_s_overall": round(count / total, 3),
@@ -235,8 +240,21 @@ def _time_engine(name: str, workers: int, count: int) -> dict:
     }
 
 
+def warm_tables(scenes) -> int:
+    """Build (or read) the atmosphere tables of every turbidity these scenes use, as a dataset's
+    first samples on a machine do once, so that what is timed is the steady state. The number
+    of distinct turbidities."""
+    turbidities = {s.sky.turbidity for s in scenes if s.sky.model == "atmosphere"}
+    for t in sorted(turbidities):
+        atmosphere(t)
+    return len(turbidities)
+
+
 def run_dataset_bench(count: int = 16, with_ray: bool = True) -> dict:
 
+    config = load_config().with_size(*SIZE)
+    warm_tables([draw_scene(config, 1, i) for i in range(max(count, 14) + 2)])
+    start_load = os.getloadavg()[0]
     report = {
         "machine": machine(),
         "size": list(SIZE),
@@ -247,6 +265,7 @@ def run_dataset_bench(count: int = 16, with_ray: bool = True) -> dict:
     }
     rates = {(r["engine"], r.get("workers")): r.get("images_per_s") for r in report["engines"]}
     one, two, ray_rate = rates.get(("local", 1)), rates.get(("local", 2)), rates.get(("ray", 2))
+    report["load_average"] = [round(start_load, 2), round(os.getloadavg()[0], 2)]
     report["ratios"] = {
         "two_workers_over_one": round(two / one, 3) if one and two else None,
         "ray_over_local": round(ray_rate / two, 3) if ray_rate and two else None,

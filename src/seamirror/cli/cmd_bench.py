@@ -108,6 +108,10 @@ def _run_dataset(ns: argparse.Namespace) -> int:
         )
     q = report["ratios"]
     print(f"two workers / one: {q['two_workers_over_one']}, ray / local: {q['ray_over_local']}")
+    st = report["stages"]
+    parts = ", ".join(f"{k} {v:.0f}" for k, v in st["ms"].items() if k != "total")
+    total = st["ms"]["total"]
+    print(f"one sample, ms by stage ({st['samples']} samples): {parts}; total {total:.0f}")
     return 0
 
 

@@ -25,6 +25,16 @@ from .engine_local import THREAD_VARS
 from .run import Job, render_job
 
 RAY_HINT = "pip install 'seamirror[ray]'"
+# Ray starts its workers at nice 15 (so that its own daemons stay responsive): on a machine
+# shared with anything else, the renderers then get a sliver of the cores the local engine's
+# workers get. A cluster this engine starts itself runs them at the priority of the command;
+# on a cluster started with `ray start`, RAY_worker_niceness=0 there does the same.
+WORKER_NICENESS = 0
+
+
+def local_cluster_config() -> dict:
+    """``ray.init`` options for a local cluster started here (also for tests and the bench)."""
+    return {"_system_config": {"worker_niceness": WORKER_NICENESS}}
 
 
 def import_ray():
@@ -117,7 +127,7 @@ class RayEngine:
             if self.address:
                 ray.init(address=self.address, log_to_driver=False)
             else:
-                ray.init(log_to_driver=False)
+                ray.init(log_to_driver=False, **local_cluster_config())
         except Exception as exc:  # noqa: BLE001 - Ray raises many kinds: one line
             where = self.address or "a local cluster"
             raise SeamirrorError(

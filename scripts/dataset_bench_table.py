@@ -44,8 +44,10 @@ def table(report: dict) -> str:
         if "skipped" in e:
             lines.append(f"| {e['engine']} | skipped: {e['skipped']} |")
             continue
+        load = e.get("load_average")
+        at = f", load {load[0]:.1f}-{load[1]:.1f}" if load else ""
         lines.append(
-            f"| {e['engine']}, {e['workers']} worker(s): images/s steady (per worker) "
+            f"| {e['engine']}, {e['workers']} worker(s): images/s steady (per worker){at} "
             f"| {e['images_per_s']:.2f} ({e['images_per_s_per_worker']:.2f}) |"
         )
         lines.append(
@@ -60,13 +62,18 @@ def table(report: dict) -> str:
         lines += [
             "",
             f"One sample's time by stage, one process (mean of {stages['samples']} samples of the "
-            f"default config, {stages['daylight_samples']} in daylight):",
+            f"default config, {stages['daylight_samples']} in daylight; CPU time of every "
+            f"thread, and wall time at a load average of {stages.get('load_average', '?')}):",
             "",
-            "| stage | ms |",
-            "|---|---|",
+            "| stage | CPU ms | wall ms |",
+            "|---|---|---|",
         ]
-        ms = stages["ms"]
-        lines += [f"| {label} | {ms[key]:.1f} |" for key, label in STAGES if key in ms]
+        ms, cpu = stages["ms"], stages.get("cpu_ms", {})
+        lines += [
+            f"| {label} | {cpu.get(key, float('nan')):.1f} | {ms[key]:.1f} |"
+            for key, label in STAGES
+            if key in ms
+        ]
     return "\n".join(lines)
 
 

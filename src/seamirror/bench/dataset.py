@@ -122,16 +122,17 @@ _STAGES = (
 
 
 @contextlib.contextmanager
-def _stage_timers(totals: dict[str, float]) -> Iterator[None]:
+def _stage_timers(totals: dict[str, float], cpu: dict[str, float]) -> Iterator[None]:
     saved = [(obj, name, getattr(obj, name)) for obj, name, _ in _STAGES]
 
     def timed(f, stage):
         def call(*args, **kwargs):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             try:
                 return f(*args, **kwargs)
             finally:
                 totals[stage] = totals.get(stage, 0.0) + time.perf_counter() - t0
+                cpu[stage] = cpu.get(stage, 0.0) + time.process_time() - c0
 
         return call
 
@@ -149,24 +150,38 @@ def time_stages(samples: int = 12, seed: int = 1, warm: int = 2) -> dict:
     (the default config at 640x360, samples ``warm``.. after ``warm`` untimed ones: shader
     compiles and first tables). ``pipeline`` includes ``pipeline_foam`` (the whitecaps'
     calibration); ``label_views`` is the debug views drawn for the record (the foam coverage);
-    ``other`` is what no stage holds (the session's bookkeeping, the camera's placement)."""
+    ``other`` is what no stage holds (the session's bookkeeping, the camera's placement).
+    ``ms`` is wall time, ``cpu_ms`` this process's CPU time (every thread, llvmpipe's
+    included): on a machine shared with other work the CPU time is what a sample costs, the
+    wall time what it took."""
     config = load_config().with_size(*SIZE)
     renderer = SampleRenderer(config, Options(seed=seed))
     totals: dict[str, float] = {}
+    cpu: dict[str, float] = {}
     days = 0
     try:
         for i in range(warm):
             renderer.render(i)
-        with _stage_timers(totals):
+        with _stage_timers(totals, cpu):
             for i in range(warm, warm + samples):
                 renderer.render(i)
                 days += draw_scene(config, seed, i).sun.elevation_deg > 0.0
     finally:
         renderer.close()
-    ms = {k: round(1000.0 * v / samples, 1) for k, v in totals.items()}
     nested = ("total", "pipeline_foam")
-    ms["other"] = round(ms["total"] - sum(v for k, v in ms.items() if k not in nested), 1)
-    return {"samples": samples, "daylight_samples": days, "ms": ms}
+
+    def per_sample(t: dict[str, float]) -> dict[str, float]:
+        ms = {k: round(1000.0 * v / samples, 1) for k, v in t.items()}
+        ms["other"] = round(ms["total"] - sum(v for k, v in ms.items() if k not in nested), 1)
+        return ms
+
+    return {
+        "samples": samples,
+        "daylight_samples": days,
+        "ms": per_sample(totals),
+        "cpu_ms": per_sample(cpu),
+        "load_average": round(os.getloadavg()[0], 2),
+    }
 
 
 def _clear_input_caches() -> None:

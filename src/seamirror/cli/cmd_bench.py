@@ -109,9 +109,9 @@ def _run_dataset(ns: argparse.Namespace) -> int:
     q = report["ratios"]
     print(f"two workers / one: {q['two_workers_over_one']}, ray / local: {q['ray_over_local']}")
     st = report["stages"]
-    parts = ", ".join(f"{k} {v:.0f}" for k, v in st["ms"].items() if k != "total")
-    total = st["ms"]["total"]
-    print(f"one sample, ms by stage ({st['samples']} samples): {parts}; total {total:.0f}")
+    parts = ", ".join(f"{k} {v:.0f}" for k, v in st["cpu_ms"].items() if k != "total")
+    total = st["cpu_ms"]["total"]
+    print(f"one sample, CPU ms by stage ({st['samples']} samples): {parts}; total {total:.0f}")
     return 0
 
 

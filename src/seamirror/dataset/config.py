@@ -9,10 +9,13 @@ A config has the scene file's tables, ``[camera] [sun] [sky] [sea] [render]``, p
     pitch_deg = { normal = [-4.0, 5.0], within = [-30.0, 10.0] }   # truncated to `within`
     model = { choice = ["atmosphere", "preetham"], weights = [3, 1] }
     time_utc = { uniform = ["2026-01-01T00:00:00Z", "2027-01-01T00:00:00Z"] }
+    turbidity = { uniform = [2.0, 6.0], step = 0.1 }                # on a grid of 0.1
 
 ``[camera]`` is described the way a dataset wants it (height, heading, pitch, fov, position),
 not by eye/look-at; every other table takes the fields of its ``seamirror.scene`` part, so a
 field a newer scene gains is drawable without a change here. ``[render] size = "WxH"``.
+``[[sea.swell]]`` entries draw swell systems the same way (each field of ``Swell``), each
+present in a ``probability`` share of the samples.
 """
 
 from __future__ import annotations

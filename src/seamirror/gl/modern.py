@@ -15,20 +15,26 @@ partly covered block of pixels with the costly shader.
 
 from __future__ import annotations
 
+import math
+
 import moderngl
 import numpy as np
 
-from ..camera import view_projection
+from ..camera import basis, view_projection
 from ..constants import MAX_BANDS
 from ..scene import Camera
 from ..sea.gpu_grid import GridFrame, static_grid
 from ..sea.mesh import grid_indices
+from ..shading.facets import facet_table
+from ..shading.points import pixel_centre_rays, point_pixels
 from .context import release_framebuffer
 from .shaders import program, source
+from .textures import air_texture
 from .uniforms import set_depth, uniform
 from .views import MODERN_VIEWS
 
-MOMENT_UNIT = 6  # texture units: 1 bump moments, 2 map, 3 heights, 4 distances
+MOMENT_UNIT = 6  # texture units: 1 bump moments, 2 map, 3 heights, 4 distances, 5 facets
+FACET_UNIT = 5  # the averaged-Fresnel table (shading.facets)
 # the foam (shaders/foam.glsl): the cascades' Jacobian channels and their squares (read by the
 # mesh), and the mesh's per-pixel mean and variance of J (read by the sea pass)
 FOAM_A_UNIT = MOMENT_UNIT + MAX_BANDS  # cascade i's a on FOAM_A_UNIT + i, a^2 on + MAX_BANDS
@@ -36,8 +42,10 @@ FOAM_STATS_UNITS = {
     "u_foam_mu": FOAM_A_UNIT + 2 * MAX_BANDS,
     "u_foam_var": FOAM_A_UNIT + 2 * MAX_BANDS + 1,
 }
+AIR_UNITS = {"u_air_tables": 0}  # aerial.glsl's tables (the one unit the rest leaves free)
 SEA_DEPTH = -1.0  # NDC depth the sea pass writes: in front of the sky
 SKY_DEPTH = 1.0 - 1.2e-7  # just in front of the clear value 1.0 (24-bit depth)
+STAR_DEPTH = 0.999  # the stars' points: behind the sea, clear of the cleared 1.0 in 24 bits
 SKY_MARGIN_ROWS = 2.0  # the sky pass starts this many rows below the horizon
 HORIZON_ROWS = 1.5  # the horizon pass covers this many rows either side of the horizon
 TONE_VIEWS = (None, "sun")  # through exposure and the tone map; other views are raw values
@@ -71,10 +79,29 @@ class ModernRenderer:
         grid: tuple[int, int],
         mirror: bool = False,
         foam: bool = False,
+        curved: bool = False,
+        aerial: bool = False,
+        sky_env: np.ndarray | None = None,
+        stars: np.ndarray | None = None,
+        facets: bool = False,
     ) -> None:
         """``mirror``: a calm sea (no slopes at all), whose sun image is the disc itself;
-        ``foam``: whitecaps from the Jacobian channels ``set_bands`` is given."""
+        ``foam``: whitecaps from the Jacobian channels ``set_bands`` is given; ``curved``: the
+        sea on a round Earth (the frame's ``GridFrame.curv``); ``aerial``: the air between the
+        eye and the sea, from the table ``set_air`` is given; ``sky_env``: the map the sky pass
+        reads where it differs from ``env`` (without the ``stars``, (M, 6) directions and
+        energies, which it draws as points, one pixel each); ``facets``: Fresnel and the
+        reflected sky averaged over the unresolved facets (a wind sea)."""
         self.ctx, self.size, self.k, self.mirror = ctx, (width, height), k, mirror
+        self.curved, self.aerial = curved, aerial
+        self.air: list[moderngl.TextureArray] = []  # T and L_in (aerial.glsl), once set_air ran
+        self.air_uniforms: dict = {}
+        self.facets: moderngl.Texture | None = None
+        if facets and not mirror:
+            table = facet_table()
+            self.facets = ctx.texture(table.shape[1::-1], 2, table.tobytes(), dtype="f4")
+            self.facets.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            self.facets.repeat_x = self.facets.repeat_y = False
         self.foam = foam and not mirror
         self.foam_layers: list[moderngl.Texture] = []  # a per cascade, then a^2 per cascade
         self.foam_texels = 1.0
@@ -94,6 +121,18 @@ class ModernRenderer:
         self.env.filter = BAND_FILTER
         self.env.repeat_x = self.env.repeat_y = False
         self.env_size = n
+        self.env_sky: moderngl.Texture | None = None
+        self.star_vbo: moderngl.Buffer | None = None
+        self.star_count = 0
+        self.stars = np.zeros((0, 6))
+        if stars is not None and len(stars):
+            sky = np.ascontiguousarray(np.flipud(env if sky_env is None else sky_env), np.float32)
+            self.env_sky = ctx.texture((n, n), 3, sky.tobytes(), dtype="f4")
+            self.env_sky.filter = (moderngl.LINEAR, moderngl.LINEAR)  # read at level 0
+            self.env_sky.repeat_x = self.env_sky.repeat_y = False
+            self.stars = np.asarray(stars[:, :6], np.float64)
+            self.star_vbo = ctx.buffer(reserve=len(stars) * 24)  # per frame: the lit pixels
+            self.star_count = len(stars)
         self.env_uploads = 1  # counted so tests can prove moving the eye never re-uploads
         cols, rows = grid
         self.grid_vbo = ctx.buffer(static_grid(cols, rows).tobytes())
@@ -128,11 +167,12 @@ class ModernRenderer:
         key = (kind, view, tone)
         if key not in self._programs:
             screen = source("modern_screen.vert")
+            curved = {"CURVED": int(self.curved)}
             if kind == "mesh":
-                vert, frag = source("modern_sea.vert"), source("modern_position.frag")
+                vert, frag = source("modern_sea.vert", curved), source("modern_position.frag")
             elif kind == "foam":
                 vert = source("fullscreen.vert")
-                frag = source("foam_grid.frag", {"BANDS": len(self.bands)})
+                frag = source("foam_grid.frag", {"BANDS": len(self.bands), **curved})
             elif kind in ("sea", "horizon"):
                 vert, frag = (
                     screen,
@@ -145,9 +185,15 @@ class ModernRenderer:
                             "FOAM": int(self.foam),
                             "TONE": tone,
                             "HORIZON": int(kind == "horizon"),
+                            "AERIAL": int(self.aerial),
+                            **curved,
+                            "FACETS": int(self.facets is not None),
                         },
                     ),
                 )
+            elif kind == "stars":
+                vert = source("modern_star.vert")
+                frag = source("modern_star.frag", {"TONE": tone})
             else:
                 vert, frag = screen, source("modern_sky.frag", {"VIEW": view, "TONE": tone})
             prog = program(self.ctx, vertex_shader=vert, fragment_shader=frag)
@@ -155,6 +201,10 @@ class ModernRenderer:
             if kind == "mesh":  # (the foam pass draws one triangle without buffers)
                 self._vaos[key] = self.ctx.vertex_array(
                     prog, [(self.grid_vbo, "2f", "in_grid")], index_buffer=self.grid_ibo
+                )
+            elif kind == "stars":
+                self._vaos[key] = self.ctx.vertex_array(
+                    prog, [(self.star_vbo, "3f 3f", "a_dir", "a_energy")]
                 )
             else:
                 self._vaos[key] = self.ctx.vertex_array(prog, [])
@@ -222,6 +272,14 @@ class ModernRenderer:
         self.bump_tile = tile
         self.bump_scale = (su, sc)
         self.band_uploads += 1
+
+    def set_air(self, transmittance: np.ndarray, inscatter: np.ndarray, uniforms: dict) -> None:
+        """Upload one aerial-perspective table (``sky.aerial.AerialTable``): T and L_in, each
+        (rows, cols, 3) float32 with row 0 at the eye, and aerial.glsl's uniforms."""
+        for tex in self.air:
+            tex.release()
+        self.air = [air_texture(self.ctx, transmittance, inscatter)]
+        self.air_uniforms = dict(uniforms)
 
     def _write_foam(self, foam: tuple) -> None:
         levels_a, levels_a2 = foam
@@ -302,6 +360,11 @@ class ModernRenderer:
             "u_env": 2,
             "u_geometry": 3,
             "u_distance": 4,
+            **AIR_UNITS,
+            **self.air_uniforms,
+            "u_curv": grid.curv,
+            "u_dip": grid.dip,
+            "u_facets": FACET_UNIT,
             **FOAM_STATS_UNITS,
             "u_foam_a": None,
             "u_foam_a2": None,
@@ -339,7 +402,13 @@ class ModernRenderer:
             raise RuntimeError("ModernRenderer.set_bands must run before draw")
         bump.use(1)
         self.env.use(2)
+        if self.facets is not None:
+            self.facets.use(FACET_UNIT)
         geometry.use(3)
+        if self.aerial and not self.air:
+            raise RuntimeError("ModernRenderer.set_air must run before draw with aerial")
+        for tex, unit in zip(self.air, AIR_UNITS.values(), strict=False):
+            tex.use(unit)
         frame = {
             "u_forward": grid.forward,
             "u_right": grid.right,
@@ -376,19 +445,25 @@ class ModernRenderer:
         vao.render(moderngl.TRIANGLES, vertices=6)
         # the sky only where the sea pass can have left a pixel: the rows from just below the
         # horizon up (the camera never rolls), so the rows below cost nothing
-        sky_rows = (max(-1.0, grid.horizon - SKY_MARGIN_ROWS * 2.0 / h), 1.0)
+        low, high = grid.horizon_rows  # one row on a flat sea; a curve on a round Earth's
+        sky_rows = (max(-1.0, low - SKY_MARGIN_ROWS * 2.0 / h), 1.0)
         if sky_rows[0] < 1.0:
+            if self.env_sky is not None:
+                self.env_sky.use(2)  # the sky without the stars it draws as points
             prog, vao = self._program("sky", v, tone)
             set_depth(ctx, False, "<")
             self._set(prog, {**common, **extra, "u_depth": SKY_DEPTH, "u_rows": sky_rows})
             vao.render(moderngl.TRIANGLES, vertices=6)
+            if self.star_count and view is None:
+                self._draw_stars(cam, common, extra, tone)
+            self.env.use(2)
         set_depth(ctx, True, "<")
         ctx.disable(moderngl.DEPTH_TEST)
         px = 2.0 / h  # NDC per row
-        if view is None and -1.0 - px < grid.horizon < 1.0 + px:
+        if view is None and -1.0 - px < high and low < 1.0 + px:
             # the rows the horizon crosses: sea and sky by the part of each pixel they cover
             prog, vao = self._program("horizon", v, tone)
-            rows = (grid.horizon - HORIZON_ROWS * px, grid.horizon + HORIZON_ROWS * px)
+            rows = (low - HORIZON_ROWS * px, high + HORIZON_ROWS * px)
             self._set(prog, {**common, **extra, **frame, "u_depth": 0.0, "u_rows": rows})
             vao.render(moderngl.TRIANGLES, vertices=6)
         if linear:
@@ -396,6 +471,27 @@ class ModernRenderer:
             return np.ascontiguousarray(np.flipud(rgba[..., :3]))
         data = self.ldr.read(components=4)
         return np.flipud(np.frombuffer(data, np.uint8).reshape(h, w, 4))
+
+    def _draw_stars(self, cam: Camera, common: dict, extra: dict, tone: int) -> None:
+        """The stars as points over the sky pass (depth test: the sea hides them): one point
+        per pixel that holds any (``shading.points``: at its centre, energies summed)."""
+        rows, cols, energy = point_pixels(cam, self.stars)
+        if not len(rows):
+            return
+        lit = np.hstack([pixel_centre_rays(cam, rows, cols), energy]).astype(np.float32)
+        assert self.star_vbo is not None
+        self.star_vbo.write(lit.tobytes())
+        w, h = self.size
+        prog, vao = self._program("stars", 0, tone)
+        pitch = 2.0 * math.tan(math.radians(cam.fov_deg) / 2.0) / h
+        star = {
+            "u_depth": STAR_DEPTH,
+            "u_size": (float(w), float(h)),
+            "u_cam_forward": tuple(float(c) for c in basis(cam)[0]),
+            "u_pitch2": pitch * pitch,
+        }
+        self._set(prog, {**common, **extra, **star})
+        vao.render(moderngl.POINTS, vertices=len(rows))
 
     def read_distance(self) -> np.ndarray:
         """(H, W) float32: the last draw's mesh distance from the eye per pixel (0 where the
@@ -418,8 +514,11 @@ class ModernRenderer:
         ):
             release_framebuffer(fbo)
         for obj in (
+            *self.air,
             self.bump,
             self.env,
+            self.env_sky,
+            self.star_vbo,
             self.hdr,
             self.distance,
             self.depth,
@@ -427,6 +526,7 @@ class ModernRenderer:
             *self.foam_stats,
             self.grid_vbo,
             self.grid_ibo,
+            self.facets,
         ):
             if obj is not None:
                 obj.release()

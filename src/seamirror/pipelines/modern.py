@@ -18,14 +18,25 @@ import numpy as np
 from ..constants import OPTICS
 from ..errors import SeamirrorError
 from ..gl.views import MODERN_VIEWS
+from ..polar.points import without_points
 from ..scene import Camera
+from ..sea.earth import sea_ray
 from ..sea.gpu_grid import GridFrame, grid_frame
-from ..shading.disc import display_radiance, lit_radiance
+from ..shading.disc import (
+    DISC_STRIPS,
+    disc_strips,
+    display_radiance,
+    lit_radiance,
+    sky_behind,
+    visible_solid_angle,
+)
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
-from ..shading.water import sky_cosine_mean, water_radiance
+from ..shading.water import sky_cosine_mean
+from ..water.model import water_light
 from ..waves.ocean import OceanWaves
+from .air import AirModel, air_uniforms
 from .base import Pipeline, SceneInputs
 
 if TYPE_CHECKING:  # (moderngl: declaring a pipeline, and listing it for --help, loads no GL)
@@ -152,6 +163,7 @@ class ModernPipeline(Pipeline, name="modern"):
             if scene.sea.foam and waves is not None and not calm and waves.choppiness != 0.0
             else None
         )
+        self.air = AirModel(scene)  # the round Earth and the air between eye and sea
         self.renderer = ModernRenderer(
             ctx,
             cam.width,
@@ -161,14 +173,23 @@ class ModernPipeline(Pipeline, name="modern"):
             scene.render.grid,
             mirror=calm,
             foam=self.foam is not None,
+            curved=self.air.curv > 0.0,
+            aerial=self.air.aerial,
+            # the sky's stars as points from a map without them (the sea reflects the map's)
+            sky_env=without_points(env.radiance, env.k, env.stars),
+            stars=env.stars,
+            facets=scene.sea.facet_fresnel,
         )
+        self._air_height: float | None = None
         # the disc's own size: at night the moon's, for its image in the sky and its glitter
         radius = inputs.disc_radius or OPTICS.sun_radius_rad
         sun, sun_radiance = inputs.sun_direction, inputs.sun_radiance
         if not inputs.sun_disc:
             sun = sun_radiance = None  # no analytic disc: the sun, if any, is in the map
         wind, residual, total = wind_variances(waves)
-        self.water = water_radiance(env.radiance, scene.sea.water_albedo, env.k)
+        self.water = water_light(
+            scene.sea, env.radiance, env.k, sun, sun_radiance, disc_solid_angle(radius)
+        )
         self.shading = {
             "u_sun": (0.0, 0.0, 1.0, 0.0),
             "u_sun_radiance": (0.0, 0.0, 0.0),
@@ -179,8 +200,9 @@ class ModernPipeline(Pipeline, name="modern"):
             "u_var_total": total,
             "u_lambda_sun": 0.0,
             "u_lit_from": (0.0, 0.0, 1.0, 0.0),
-            "u_disc_radiance": (0.0, 0.0, 0.0),
-            "u_disc_display": (0.0, 0.0, 0.0),
+            "u_disc_strips": np.zeros((DISC_STRIPS, 3)),
+            "u_disc_display": np.zeros((DISC_STRIPS, 3)),
+            "u_disc_behind": 1.0,
             "u_ior": OPTICS.water_ior,
         }
         if sun is not None and sun_radiance is not None:  # the disc is drawn
@@ -189,12 +211,17 @@ class ModernPipeline(Pipeline, name="modern"):
             # lit part, a crescent as bright as that energy over its area, and the display
             # image the same held at the shoulder so its hue survives the tone curve
             self.shading["u_sun_radiance"] = tuple(float(c) for c in sun_radiance)
+            # ... over the part of the disc above the sea horizon (its mean radiance's)
+            self.shading["u_sun_solid"] = visible_solid_angle(sun, radius)
             lit_from = inputs.disc_lit_from
             lit = lit_radiance(sun_radiance, np.asarray(sun), lit_from)
-            self.shading["u_disc_radiance"] = tuple(float(c) for c in lit)
-            self.shading["u_disc_display"] = tuple(
-                float(c) for c in display_radiance(lit, inputs.exposure)
+            # by strips: a low sun's lower limb redder and dimmer (the moon: one radiance)
+            strips = disc_strips(env.disc_rows if lit_from is None else None, lit)
+            self.shading["u_disc_strips"] = strips
+            self.shading["u_disc_display"] = np.stack(
+                [display_radiance(x, inputs.exposure) for x in strips]
             )
+            self.shading["u_disc_behind"] = sky_behind(sun_radiance, env.radiance, sun, env.k)
             if lit_from is not None:
                 self.shading["u_lit_from"] = (*(float(c) for c in lit_from), 1.0)
             if not calm:
@@ -206,7 +233,7 @@ class ModernPipeline(Pipeline, name="modern"):
             light = foam_light(
                 self.foam.params.albedo,
                 sun_radiance if on else None,
-                disc_solid_angle(radius),
+                visible_solid_angle(sun, radius) if on else disc_solid_angle(radius),
                 sun if on else None,
                 sky_cosine_mean(env.radiance[..., :3], env.k),
             )
@@ -229,11 +256,18 @@ class ModernPipeline(Pipeline, name="modern"):
         self._t = t
 
     def grid(self, camera: Camera) -> GridFrame:
-        return grid_frame(camera, self.reach)
+        return grid_frame(camera, self.reach, curv=self.air.curv)
+
+    def _upload_air(self, camera: Camera) -> None:
+        table = self.air.table(camera.eye[2])
+        if table is not None and self._air_height != camera.eye[2]:
+            self.renderer.set_air(table.transmittance, table.inscatter, air_uniforms(table))
+            self._air_height = camera.eye[2]
 
     def _draw(self, camera: Camera, t: float, view: str | None, linear: bool) -> np.ndarray:
         if self._waves is not None and not self._waves.flat:
             self._upload(t)
+        self._upload_air(camera)
         return self.renderer.draw(
             camera,
             self.grid(camera),
@@ -255,14 +289,18 @@ class ModernPipeline(Pipeline, name="modern"):
     def sea_distance(self, camera: Camera) -> np.ndarray:
         """(H, W) float32 metres from the eye to the sea along each pixel's centre ray, as the
         last draw's sea pass took it (modern_sea.frag): the mesh's point where it drew, below
-        the horizon elsewhere the mean plane's; 0 where the pixel is sky."""
+        the horizon elsewhere the mean surface's (the plane, or the round Earth's); 0 where the
+        pixel is sky."""
         from ..camera import pixel_rays
 
         t = self.renderer.read_distance()
         d = pixel_rays(camera)
-        below = d[..., 2] < 0.0
-        with np.errstate(divide="ignore", invalid="ignore"):
-            plane = np.where(below, camera.eye[2] / -d[..., 2], 0.0)
+        if self.air.curv > 0.0:
+            plane = sea_ray(d, camera.eye[2], self.air.curv)
+        else:
+            below = d[..., 2] < 0.0
+            with np.errstate(divide="ignore", invalid="ignore"):
+                plane = np.where(below, camera.eye[2] / -d[..., 2], 0.0)
         return np.where(t > 0.0, t, plane).astype(np.float32)
 
     def release(self) -> None:

@@ -4,6 +4,9 @@
 #include "polar.glsl"
 #include "fresnel.glsl"
 #include "foam.glsl"
+#include "earth.glsl"
+#include "aerial.glsl"
+#include "disc.glsl"
 
 #ifndef MAX_BANDS
 #define MAX_BANDS 8
@@ -18,6 +21,7 @@
 uniform sampler2DArray u_geo;  // layer 2c: (h, dx, dy, hx); 2c + 1: (hy, dxx, dyy, dxy)
 uniform sampler2D u_bump;      // (h, hx, hy)
 uniform sampler2D u_env;       // linear polar map, RGB32F, GL order
+uniform sampler2D u_env_sky;   // the same without the stars (the sky seen directly)
 uniform int u_ncas;
 uniform float u_tile[MAX_BANDS];
 uniform float u_half[MAX_BANDS];  // half a texel in texture units: texel i sits at x = i L / m
@@ -42,11 +46,13 @@ uniform float u_ior;
 uniform vec3 u_sun;      // unit direction to the sun
 uniform vec3 u_sun_rad;  // mean radiance of the analytic disc (0: none, or in the texels)
 uniform float u_sun_cos; // cos of the disc's angular radius
-uniform float u_sun_omega;  // the disc's solid angle
+uniform float u_sun_omega;  // the solid angle of the disc's part above the sea horizon
+uniform vec3 u_sun_strips[DISC_STRIPS];  // the disc's radiance by strips, lower limb first
 uniform float u_sigma2;  // residual slope variance per axis (0: a perfect mirror facet)
 uniform float u_disc_sigma2;  // the disc's own spread in slope space, per axis
 uniform vec3 u_water;    // W: light from the water body
 uniform int u_secondary; // 1: reflected rays are traced against the sea too
+uniform int u_facets;    // 1: residual facets weighted by their visible area (Smith masking)
 uniform int u_foam_on;   // 1: whitecaps (the modern pipeline's foam field, in float)
 uniform sampler2DArray u_foam_tex;     // layer c: cascade c's a in the 4 channels
 uniform float u_foam_half[MAX_BANDS];  // half a texel of the foam tiles
@@ -121,6 +127,16 @@ vec3 normal_at(vec2 xy, vec2 x0) {
     return normalize(vec3(-g, 1.0));
 }
 
+// the sea's height over world point xy below the eye's horizontal plane: the waves on the
+// mean surface (the round Earth's when CURVED: it drops sea_drop from the eye's foot)
+float sea_height(vec2 xy, out vec2 x0) {
+#if CURVED
+    return height(xy, x0) - sea_drop(xy - u_eye.xy);
+#else
+    return height(xy, x0);
+#endif
+}
+
 // the longest step along a ray (vertical rate dz < 0, horizontal rate q) that provably stays
 // above the surface from a point f above it: band c changes by at most min(2 A_c, L_c q s)
 float safe_step(float f, float dz, float q) {
@@ -144,23 +160,40 @@ float safe_step(float f, float dz, float q) {
 // one lands below, and that step is bisected (u_bisect halvings) back to the crossing.
 float march(vec3 o, vec3 d, float t_max, int steps, float eps_scale, out vec2 x0) {
     x0 = o.xy;
-    if (d.z >= 0.0 && o.z >= u_hmax) return -1.0;
     float t = 0.0;
+#if CURVED
+    // every crest lies below z = u_hmax - c |xy - eye|^2: march only where the ray is under
+    // that bound (a ray that never gets under it misses the sea: above the horizon)
+    vec3 rel = o - vec3(u_eye.xy, u_hmax);
+    float qa = u_curv * dot(d.xy, d.xy);
+    float qb = 2.0 * u_curv * dot(rel.xy, d.xy) + d.z;
+    float qc = u_curv * dot(rel.xy, rel.xy) + rel.z;
+    float disc = qb * qb - 4.0 * qa * qc;
+    if (disc < 0.0) return -1.0;
+    float qq = -0.5 * (qb - sqrt(disc));  // qb < 0 where it matters: no cancellation
+    if (qc > 0.0) {  // above the bound: enter at the near root
+        if (qb >= 0.0) return -1.0;
+        t = qc / qq;
+    }
+    if (qa > 0.0) t_max = min(t_max, qq / qa);  // out through the far root
+#else
+    if (d.z >= 0.0 && o.z >= u_hmax) return -1.0;
     if (o.z > u_hmax) t = (o.z - u_hmax) / -d.z;  // the slab above every crest
+#endif
     float q = length(d.xy);
     float t_prev = t;
     for (int i = 0; i < steps; ++i) {
         vec3 p = o + t * d;
         if (p.z > u_hmax && d.z >= 0.0) return -1.0;
         if (t > t_max) return -1.0;
-        float f = p.z - height(p.xy, x0);
+        float f = p.z - sea_height(p.xy, x0);
         float eps = eps_scale * (u_eps.x + u_eps.y * t);
         if (f < 0.0 && i > 0) {
             float a = t_prev, b = t;
             for (int k = 0; k < u_bisect; ++k) {
                 float mid = 0.5 * (a + b);
                 vec3 pm = o + mid * d;
-                if (pm.z - height(pm.xy, x0) > 0.0) a = mid; else b = mid;
+                if (pm.z - sea_height(pm.xy, x0) > 0.0) a = mid; else b = mid;
             }
             t = 0.5 * (a + b);
             vec3 pm = o + t * d;
@@ -185,8 +218,16 @@ vec3 env(vec3 d) {
     return texture(u_env, uv + 0.5).rgb;
 }
 
+vec3 env_sky(vec3 d) {  // the sky seen directly: its stars are points, added after the trace
+    vec2 uv = polar_uv(d, u_k) - 0.5;
+    float r = length(uv);
+    if (r > 0.499) uv *= 0.499 / r;
+    return texture(u_env_sky, uv + 0.5).rgb;
+}
+
 vec3 sun_disc(vec3 d) {
-    return dot(d, u_sun) >= u_sun_cos ? u_sun_rad : vec3(0.0);
+    return dot(d, u_sun) >= u_sun_cos
+        ? disc_strip(d, vec4(u_sun, acos(u_sun_cos)), u_sun_strips) : vec3(0.0);
 }
 
 // erfc(x), x >= 0 (Abramowitz & Stegun 7.1.26, |error| < 1.5e-7)
@@ -202,6 +243,15 @@ float smith_lambda(float mu, float s2) {
     float v = mu / sqrt(2.0 * s2 * max(1.0 - mu * mu, 1e-12));
     if (v > 10.0) return 0.0;
     return (exp(-v * v) - v * SQRT_PI * erfc_pos(v)) / (2.0 * v * SQRT_PI);
+}
+
+// a residual facet's weight, slope drawn from its Gaussian (mt: its unnormalised normal about
+// the resolved n): the eye sees it in proportion to its projected area, e.mt, whose mean over
+// the slopes is e.n (1 + Lambda) (Smith); 1 without u_facets, or where n faces away
+float facet_weight(vec3 e, vec3 n, vec3 mt, float s2) {
+    float cv = dot(e, n);
+    if (u_facets == 0 || cv <= 0.0) return 1.0;
+    return max(dot(e, mt), 0.0) / (cv * (1.0 + smith_lambda(cv, s2)));
 }
 
 void frame_of(vec3 n, out vec3 t1, out vec3 t2) {
@@ -225,11 +275,18 @@ void main() {
     vec2 x0;
     float t = march(u_eye, d, 1.0e7, u_max_steps, 1.0, x0);
     if (t < 0.0) {
-        o_rad = vec4(env(d) + sun_disc(d), 1.0);
+#if CURVED
+        // between the horizontal and the dipped horizon: the horizon's sky
+        if (d.z < 0.0) d = normalize(vec3(d.xy, 0.0));
+#endif
+        o_rad = vec4(env_sky(d) + sun_disc(d), 1.0);
         o_sun = vec4(0.0);
         return;
     }
     vec3 p = u_eye + t * d;
+#if CURVED
+    d = normalize(local_ray(p - u_eye));  // shaded in the sea point's own frame
+#endif
     vec3 n = normal_at(p.xy, x0);
     float c = dot(-d, n);
     float f = fresnel(c, u_ior);
@@ -238,11 +295,13 @@ void main() {
     vec3 t1, t2;
     frame_of(n, t1, t2);
     vec3 m = n;
+    float w = 1.0;  // the facet's weight (u_facets: what the eye sees of it, mean 1)
     if (u_sigma2 > 0.0) {
         float u1 = max(rnd(), 1e-7), u2 = rnd();
         vec2 z = sqrt(-2.0 * u_sigma2 * log(u1)) * vec2(cos(TWO_PI * u2), sin(TWO_PI * u2));
-        vec3 mm = normalize(n - z.x * t1 - z.y * t2);
-        if (dot(-d, mm) > 0.0) m = mm;
+        vec3 mm = n - z.x * t1 - z.y * t2;
+        w = facet_weight(-d, n, mm, u_sigma2);
+        if (dot(-d, mm) > 0.0) m = normalize(mm);
     }
     vec3 r = reflect(d, m);
     float fm = fresnel(dot(-d, m), u_ior);
@@ -272,7 +331,8 @@ void main() {
                      * (1.0 + smith_lambda(cv, s2) + smith_lambda(dot(u_sun, n), s2)));
         }
     }
-    vec3 total = fm * sky + sun + (1.0 - f) * u_water;
+    vec3 total = u_facets == 1 ? w * (fm * sky + (1.0 - fm) * u_water) + sun
+                               : fm * sky + sun + (1.0 - f) * u_water;
     if (u_foam_on == 1) {
         // the foam of the rest point the hit came from, as sharp as a point sample is
         Foam fo = foam_start();
@@ -282,6 +342,6 @@ void main() {
         total = foam_mix(total, wr);
         sun *= 1.0 - wr.x;  // the glitter the foam leaves uncovered
     }
-    o_rad = vec4(total, 1.0);
+    o_rad = vec4(aerial(total, p.xy - u_eye.xy), 1.0);  // through the air to the eye
     o_sun = vec4(sun, t);
 }

@@ -11,6 +11,22 @@ ROOT = Path(__file__).resolve().parents[1]
 PAGE = ROOT / "docs" / "guide" / "dataset.md"
 DATA = ROOT / "docs" / "guide" / "dataset_bench.json"
 BEGIN, END = "<!-- dataset-bench:begin -->", "<!-- dataset-bench:end -->"
+# bench.dataset.time_stages' keys, in the order of a sample
+STAGES = (
+    ("draw", "draw the scene"),
+    ("sky", "sky map (a sky-view table per new sun or moon)"),
+    ("waves", "wave lattice of the new wind (and swell)"),
+    ("exposure", "auto exposure"),
+    ("pipeline", "pipeline build"),
+    ("pipeline_foam", "... of which the whitecaps' calibration"),
+    ("frame", "frame (bands at t, draw, read back)"),
+    ("sea_distance", "sea mask (distance buffer)"),
+    ("label_views", "label views (foam coverage)"),
+    ("encode", "PNG encoding"),
+    ("record", "record"),
+    ("other", "the rest"),
+    ("total", "total"),
+)
 
 
 def table(report: dict) -> str:
@@ -28,8 +44,10 @@ def table(report: dict) -> str:
         if "skipped" in e:
             lines.append(f"| {e['engine']} | skipped: {e['skipped']} |")
             continue
+        load = e.get("load_average")
+        at = f", load {load[0]:.1f}-{load[1]:.1f}" if load else ""
         lines.append(
-            f"| {e['engine']}, {e['workers']} worker(s): images/s steady (per worker) "
+            f"| {e['engine']}, {e['workers']} worker(s): images/s steady (per worker){at} "
             f"| {e['images_per_s']:.2f} ({e['images_per_s_per_worker']:.2f}) |"
         )
         lines.append(
@@ -39,6 +57,23 @@ def table(report: dict) -> str:
     q = report["ratios"]
     lines.append(f"| 2 workers / 1 worker | {q['two_workers_over_one']} |")
     lines.append(f"| Ray / local (2 each) | {q['ray_over_local']} |")
+    stages = report.get("stages")
+    if stages:
+        lines += [
+            "",
+            f"One sample's time by stage, one process (mean of {stages['samples']} samples of the "
+            f"default config, {stages['daylight_samples']} in daylight; CPU time of every "
+            f"thread, and wall time at a load average of {stages.get('load_average', '?')}):",
+            "",
+            "| stage | CPU ms | wall ms |",
+            "|---|---|---|",
+        ]
+        ms, cpu = stages["ms"], stages.get("cpu_ms", {})
+        lines += [
+            f"| {label} | {cpu.get(key, float('nan')):.1f} | {ms[key]:.1f} |"
+            for key, label in STAGES
+            if key in ms
+        ]
     return "\n".join(lines)
 
 

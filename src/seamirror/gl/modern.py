@@ -30,12 +30,9 @@ from .views import MODERN_VIEWS
 
 MOMENT_UNIT = 6  # texture units: 1 bump moments, 2 map, 3 heights, 4 distances
 # the foam (shaders/foam.glsl): the cascades' Jacobian channels and their squares (read by the
-# mesh), and the mesh's per-pixel mean and variance of J (read by the sea pass)
+# grid pass), and the grid points' statistics (grid_stats.frag, read by the sea pass)
 FOAM_A_UNIT = MOMENT_UNIT + MAX_BANDS  # cascade i's a on FOAM_A_UNIT + i, a^2 on + MAX_BANDS
-FOAM_STATS_UNITS = {
-    "u_foam_mu": FOAM_A_UNIT + 2 * MAX_BANDS,
-    "u_foam_var": FOAM_A_UNIT + 2 * MAX_BANDS + 1,
-}
+GRID_UNIT = FOAM_A_UNIT + 2 * MAX_BANDS
 SEA_DEPTH = -1.0  # NDC depth the sea pass writes: in front of the sky
 SKY_DEPTH = 1.0 - 1.2e-7  # just in front of the clear value 1.0 (24-bit depth)
 SKY_MARGIN_ROWS = 2.0  # the sky pass starts this many rows below the horizon
@@ -53,8 +50,8 @@ def view_index(view: str | None) -> int:
 
 def _pairs(values, count: int) -> bytes:
     a = np.zeros((count, 2), np.float32)
-    if values:
-        a[: len(values)] = values
+    if values:  # the linker keeps an array up to its last element used: ``count`` of them
+        a[: min(len(values), count)] = values[:count]
     return a.tobytes()
 
 
@@ -71,11 +68,15 @@ class ModernRenderer:
         grid: tuple[int, int],
         mirror: bool = False,
         foam: bool = False,
+        grid_bands: int = 0,
     ) -> None:
         """``mirror``: a calm sea (no slopes at all), whose sun image is the disc itself;
-        ``foam``: whitecaps from the Jacobian channels ``set_bands`` is given."""
+        ``foam``: whitecaps from the Jacobian channels ``set_bands`` is given;
+        ``grid_bands``: the coarsest cascades whose slopes the sea pass reads from the grid
+        points (grid_stats.frag) instead of one texture each per pixel."""
         self.ctx, self.size, self.k, self.mirror = ctx, (width, height), k, mirror
         self.foam = foam and not mirror
+        self.grid_bands = 0 if mirror else int(grid_bands)
         self.foam_layers: list[moderngl.Texture] = []  # a per cascade, then a^2 per cascade
         self.foam_texels = 1.0
         self.depth = ctx.depth_renderbuffer((width, height))
@@ -100,15 +101,15 @@ class ModernRenderer:
         self.grid_ibo = ctx.buffer(grid_indices(cols, rows).tobytes())
         self.grid_step = (1.0 / (cols - 1), 1.0 / (rows - 1))
         self.grid_size = (cols, rows)
-        # per grid point: mean and variance of J (foam_grid.frag), read bilinearly per pixel
-        self.foam_stats: list[moderngl.Texture] = []
-        self.fbo_foam: moderngl.Framebuffer | None = None
-        if self.foam:
-            self.foam_stats = [ctx.texture((cols, rows), 4, dtype="f4") for _ in range(2)]
-            for tex in self.foam_stats:
-                tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
-                tex.repeat_x = tex.repeat_y = False
-            self.fbo_foam = ctx.framebuffer(self.foam_stats)
+        # per grid point: the foam (W, rho) and the coarse cascades' mean slope
+        # (grid_stats.frag), read bilinearly per pixel
+        self.grid_stats: moderngl.Texture | None = None
+        self.fbo_grid: moderngl.Framebuffer | None = None
+        if self.foam or self.grid_bands:
+            self.grid_stats = ctx.texture((cols, rows), 4, dtype="f4")
+            self.grid_stats.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            self.grid_stats.repeat_x = self.grid_stats.repeat_y = False
+            self.fbo_grid = ctx.framebuffer([self.grid_stats])
         self._programs: dict[tuple[str, int, int], moderngl.Program] = {}
         self._vaos: dict[tuple[str, int, int], moderngl.VertexArray] = {}
         self.geometry: moderngl.TextureArray | None = None  # heights, one layer a cascade
@@ -130,9 +131,16 @@ class ModernRenderer:
             screen = source("modern_screen.vert")
             if kind == "mesh":
                 vert, frag = source("modern_sea.vert"), source("modern_position.frag")
-            elif kind == "foam":
+            elif kind == "grid":
                 vert = source("fullscreen.vert")
-                frag = source("foam_grid.frag", {"BANDS": len(self.bands)})
+                frag = source(
+                    "grid_stats.frag",
+                    {
+                        "BANDS": len(self.bands),
+                        "FOAM": int(self.foam),
+                        "GRID_BANDS": self.grid_bands,
+                    },
+                )
             elif kind in ("sea", "horizon"):
                 vert, frag = (
                     screen,
@@ -143,6 +151,7 @@ class ModernRenderer:
                             "BANDS": len(self.bands),
                             "MIRROR": int(self.mirror),
                             "FOAM": int(self.foam),
+                            "GRID_BANDS": self.grid_bands,
                             "TONE": tone,
                             "HORIZON": int(kind == "horizon"),
                         },
@@ -302,7 +311,7 @@ class ModernRenderer:
             "u_env": 2,
             "u_geometry": 3,
             "u_distance": 4,
-            **FOAM_STATS_UNITS,
+            "u_grid_stats": GRID_UNIT,
             "u_foam_a": None,
             "u_foam_a2": None,
             "u_foam_texels": self.foam_texels,
@@ -332,8 +341,8 @@ class ModernRenderer:
         c = len(self.foam_layers) // 2
         for i, tex in enumerate(self.foam_layers):
             tex.use(FOAM_A_UNIT + i + (MAX_BANDS - c if i >= c else 0))
-        for tex, unit in zip(self.foam_stats, FOAM_STATS_UNITS.values(), strict=False):
-            tex.use(unit)
+        if self.grid_stats is not None:
+            self.grid_stats.use(GRID_UNIT)
         bump, geometry = self.bump, self.geometry
         if bump is None or geometry is None:
             raise RuntimeError("ModernRenderer.set_bands must run before draw")
@@ -348,12 +357,17 @@ class ModernRenderer:
             "u_extent": grid.extent,
             "u_tan_dip": grid.tan_dip,
             "u_step": self.grid_step,
+            # pixels per grid cell (the grid's footprint over a pixel's)
+            "u_grid_cell": max(
+                w * (grid.extent[1] - grid.extent[0]) / 2.0 / (self.grid_size[0] - 1),
+                h * (grid.extent[3] - grid.extent[2]) / 2.0 / (self.grid_size[1] - 1),
+            ),
         }
-        if self.fbo_foam is not None and not grid.empty:
-            self.fbo_foam.use()  # the grid points' foam statistics
+        if self.fbo_grid is not None and not grid.empty:
+            self.fbo_grid.use()  # the grid points' statistics
             ctx.viewport = (0, 0, *self.grid_size)
             ctx.disable(moderngl.DEPTH_TEST)
-            prog, vao = self._program("foam")
+            prog, vao = self._program("grid")
             self._set(prog, {**common, **frame})
             vao.render(moderngl.TRIANGLES, vertices=3)
             ctx.viewport = (0, 0, w, h)
@@ -414,7 +428,7 @@ class ModernRenderer:
             self.fbo_distance,
             self.fbo,
             self.ldr,
-            *([self.fbo_foam] if self.fbo_foam else []),
+            *([self.fbo_grid] if self.fbo_grid else []),
         ):
             release_framebuffer(fbo)
         for obj in (
@@ -424,7 +438,7 @@ class ModernRenderer:
             self.distance,
             self.depth,
             self.ldr_colour,
-            *self.foam_stats,
+            self.grid_stats,
             self.grid_vbo,
             self.grid_ibo,
         ):

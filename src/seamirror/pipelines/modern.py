@@ -35,6 +35,38 @@ if TYPE_CHECKING:  # (moderngl: declaring a pipeline, and listing it for --help,
     from ..waves.model import WaveModel
 
 GEOMETRY_FIELDS = ("h", "hx", "hy")
+# cascades whose shortest wave is at least this long (a long swell's) are resolved by the grid
+# wherever it is finer than a quarter of them: the sea pass reads their slopes from the grid
+# points (grid_stats.frag) in one texel, not one texture a cascade
+GRID_WAVE_M = 100.0
+
+
+def grid_cascades(waves: OceanWaves | None) -> int:
+    """How many of the coarsest cascades the grid carries (their shortest wave >= GRID_WAVE_M);
+    none for a calm sea. At the defaults (7 m/s, no swell) none: a swell adds them."""
+    if waves is None or waves.spectrum is None or waves.flat:
+        return 0
+    n = 0
+    for band in waves.cascades:
+        if 2 * math.pi / band.k_hi < GRID_WAVE_M:
+            break
+        n += 1
+    return n
+
+
+def grid_band_stats(waves: OceanWaves, count: int) -> tuple[tuple[float, float], float]:
+    """The slope variance (along, across the wind) of the ``count`` coarsest cascades, as the
+    spectrum gives it, and half their slope-weighted mean square wavenumber: the variance a
+    footprint f removes from them is about var (1 - exp(-k2 f^2))."""
+    if count == 0 or waves.spectrum is None:
+        return (0.0, 0.0), 0.0
+    along, across = waves.spectrum.band_slope_split(0.0, waves.cascades[count - 1].k_hi)
+    k2w = w = 0.0
+    for synth in waves._synths[:count]:
+        power = synth.k**2 * (np.abs(synth._h0) ** 2 + np.abs(synth._h0m) ** 2)
+        k2w += float(np.sum(power * synth.k**2))
+        w += float(np.sum(power))
+    return (float(along), float(across)), 0.5 * k2w / max(w, 1e-30)
 
 
 class BandData:
@@ -152,6 +184,7 @@ class ModernPipeline(Pipeline, name="modern"):
             if scene.sea.foam and waves is not None and not calm and waves.choppiness != 0.0
             else None
         )
+        self.grid_bands = grid_cascades(waves)
         self.renderer = ModernRenderer(
             ctx,
             cam.width,
@@ -161,6 +194,7 @@ class ModernPipeline(Pipeline, name="modern"):
             scene.render.grid,
             mirror=calm,
             foam=self.foam is not None,
+            grid_bands=self.grid_bands,
         )
         # the disc's own size: at night the moon's, for its image in the sky and its glitter
         radius = inputs.disc_radius or OPTICS.sun_radius_rad
@@ -182,7 +216,11 @@ class ModernPipeline(Pipeline, name="modern"):
             "u_disc_radiance": (0.0, 0.0, 0.0),
             "u_disc_display": (0.0, 0.0, 0.0),
             "u_ior": OPTICS.water_ior,
+            "u_foam_far": (0.0, 0.0),
         }
+        if self.grid_bands and waves is not None:
+            grid_var, grid_k2 = grid_band_stats(waves, self.grid_bands)
+            self.shading["u_grid_var"], self.shading["u_grid_k2"] = grid_var, grid_k2
         if sun is not None and sun_radiance is not None:  # the disc is drawn
             self.shading["u_sun"] = (*(float(c) for c in sun), radius)
             # the glitter takes the whole disc's mean radiance (its energy); the sky draws the

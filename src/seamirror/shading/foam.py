@@ -332,10 +332,21 @@ class FoamField:
             )
         return [lv[0] for lv in levels], [lv[1] for lv in levels]
 
+    def far(self) -> tuple[float, float]:
+        """(W, rho) of a footprint far larger than any wave: the whole sea's statistics (what
+        the modern sea pass takes where its mesh drew nothing, foam.glsl's foam_far)."""
+        eps, var = self.calibration.eps, self.params.sigma_floor**2 + np.diag(self.cov)
+        mu = np.ones(CHANNELS)
+        cov, rho = cover(
+            below(eps, mu, np.sqrt(var)), self.decay, self.calibration.union, is_clear(eps, mu, var)
+        )
+        return float(cov), float(rho)
+
     def uniforms(self, light: np.ndarray) -> dict:
         """The uniforms of foam.glsl (``light`` = A E / pi from :func:`foam_light`)."""
         c = self.calibration
         return {
+            "u_foam_far": self.far(),
             "u_foam_eps": tuple(float(e) for e in c.eps),
             "u_foam_decay": tuple(float(d) for d in self.decay),
             "u_foam_union": tuple(float(e) for e in c.union),

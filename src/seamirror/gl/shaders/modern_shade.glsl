@@ -23,6 +23,10 @@
 #ifndef MOMENT_SLOPE
 #define MOMENT_SLOPE 127.0
 #endif
+#ifndef GRID_BANDS
+#define GRID_BANDS 0  // the coarsest cascades read from the grid (grid_stats.frag), not per pixel
+#endif
+#define GRID_STATS (FOAM || GRID_BANDS > 0)
 #define VIEW_FINAL 0
 #define VIEW_FRESNEL 1
 #define VIEW_ENV 2
@@ -78,13 +82,43 @@ vec4 band_at(sampler2D tex, vec2 uv, float g) {
     return textureGrad(tex, uv, vec2(g, 0.0), vec2(0.0, g));
 }
 
+#if GRID_STATS
+#include "grid.glsl"
+uniform sampler2D u_grid_stats;  // the grid points' (W, rho, coarse slope) (grid_stats.frag)
+uniform vec2 u_grid;             // cols, rows
+uniform vec2 u_foam_far;         // (W, rho) of the whole sea's statistics (foam_far)
+uniform vec2 u_grid_var;         // the coarse cascades' slope variance, along / across
+uniform float u_grid_k2;         // half their mean square wavenumber, rad^2/m^2
+uniform float u_grid_cell;       // pixels per grid cell
+vec4 g_grid = vec4(0.0);         // this pixel's grid statistics (shade_sea sets them)
+bool g_on_grid = false;
+
+// the grid's statistics at the sea point whose rest point is p (relative to the eye, z = 0),
+// bilinearly between its points; off the grid the whole sea's: its foam, no coarse slope
+vec4 grid_here(vec3 p) {
+    vec2 g = grid_of(p);
+    vec2 uv = (g * (u_grid - 1.0) + 0.5) / u_grid;
+    g_on_grid = dot(p, u_forward) > 0.0 && all(greaterThanEqual(g, vec2(0.0)))
+                && all(lessThanEqual(g, vec2(1.0)));
+    return g_on_grid ? texture(u_grid_stats, uv) : vec4(u_foam_far, 0.0, 0.0);
+}
+
+// the coarse cascades: the grid's mean slope, and the variance the grid's footprint (about
+// u_grid_cell pixels) removed from them, 1 - exp(-k^2 f^2 / 2) of theirs (all of it off grid)
+void grid_slopes(inout Slopes s, float footprint) {
+    float f = footprint * u_grid_cell;
+    s.mean += g_grid.zw;
+    s.var += u_grid_var * (g_on_grid ? 1.0 - exp(-u_grid_k2 * f * f) : 1.0);
+}
+#endif
+
 // `offset`: the sea point's xy minus the eye's
 Slopes sea_slopes(vec2 offset, float footprint) {
     Slopes s;
     s.mean = vec2(0.0);
     s.var = u_residual;
 // (one line: GLSL 3.30 has no line continuation)
-#define BAND(i) add_band(s, band_at(u_moments[i], (offset + u_origin[i]) * u_band[i].x, footprint * u_band[i].x), u_scale[i]);
+#define BAND(i) if (i >= GRID_BANDS) add_band(s, band_at(u_moments[i], (offset + u_origin[i]) * u_band[i].x, footprint * u_band[i].x), u_scale[i]);
 #if BANDS > 0
     BAND(0)
 #endif
@@ -111,6 +145,9 @@ Slopes sea_slopes(vec2 offset, float footprint) {
 #endif
     add_band(s, band_at(u_bump_moments, (offset + u_bump_origin) * u_bump.x,
                         footprint * u_bump.x), u_bump_scale);
+#if GRID_BANDS > 0
+    grid_slopes(s, footprint);
+#endif
     return s;
 }
 
@@ -120,35 +157,15 @@ vec3 world_normal(vec2 mean) {
     return normalize(vec3(-slope, 1.0));
 }
 
-#if FOAM
-#include "grid.glsl"
-uniform sampler2D u_foam_mu;   // the grid points' Jacobian statistics (foam_grid.frag)
-uniform sampler2D u_foam_var;
-uniform vec2 u_grid;           // cols, rows
-
-// the foam statistics of the sea point whose rest point is p (relative to the eye, z = 0):
-// the grid's, bilinearly between its points; off the grid, the whole sea's
-Foam foam_stats(vec3 p) {
-    vec2 g = grid_of(p);
-    if (dot(p, u_forward) <= 0.0 || any(lessThan(g, vec2(0.0))) || any(greaterThan(g, vec2(1.0))))
-        return foam_far();
-    vec2 uv = (g * (u_grid - 1.0) + 0.5) / u_grid;
-    Foam f;
-    f.mu = texture(u_foam_mu, uv);
-    f.var = u_foam_floor2 + texture(u_foam_var, uv);
-    return f;
-}
-#endif
-
 // the sea point at `ray` from the eye (its rest point: heights only, no sideways motion)
 vec3 shade_sea(vec3 ray) {
     float r = length(ray);
     vec3 V = ray / r;
     vec3 E = -V;
-    Slopes s = sea_slopes(ray.xy, pixel_footprint(r, V.z, u_pixel_angle));
-#if FOAM
-    Foam g_foam = foam_stats(vec3(ray.xy, -u_eye.z));
+#if GRID_STATS
+    g_grid = grid_here(vec3(ray.xy, -u_eye.z));
 #endif
+    Slopes s = sea_slopes(ray.xy, pixel_footprint(r, V.z, u_pixel_angle));
     vec3 N = world_normal(s.mean);
     float cos_i = clamp(dot(E, N), 0.0, 1.0);
     float F = fresnel(cos_i, u_ior);
@@ -171,13 +188,13 @@ vec3 shade_sea(vec3 ray) {
     }
 #if VIEW == VIEW_FINAL
 #if FOAM
-    return foam_mix(F * sky + sun + (1.0 - F) * u_water, foam_cover(g_foam));
+    return foam_mix(F * sky + sun + (1.0 - F) * u_water, g_grid.xy);
 #else
     return F * sky + sun + (1.0 - F) * u_water;
 #endif
 #elif VIEW == VIEW_FOAM
 #if FOAM
-    return vec3(foam_cover(g_foam).x);  // the coverage W, linear: 1 = all white
+    return vec3(g_grid.x);  // the coverage W, linear: 1 = all white
 #else
     return vec3(0.0);
 #endif

@@ -1,0 +1,133 @@
+// What the modern sea's grid points carry for the sea pass, one texel a vertex (cols x rows),
+// read bilinearly at each pixel's grid coordinate (modern_shade.glsl grid_here):
+// - the foam (FOAM): summed over cascades, the mean of J = 1 + a and the variance of a over the
+//   vertex's footprint, per channel (foam.glsl), from the mipmapped channels and their squares,
+//   and from them the coverage W and reflectance weight rho: the probabilities cost once a
+//   grid point, not once a pixel;
+// - the mean slope of the GRID_BANDS coarsest cascades at the vertex's footprint: waves of
+//   100 m and more (a long swell's) that the grid resolves, so the sea pass reads them in the
+//   same texel instead of one texture a cascade.
+#ifndef MAX_BANDS
+#define MAX_BANDS 8
+#endif
+#ifndef BANDS
+#define BANDS 4  // the cascade count (gl/modern.py sets it)
+#endif
+#ifndef FOAM
+#define FOAM 1
+#endif
+#ifndef GRID_BANDS
+#define GRID_BANDS 0  // the coarsest cascades whose slopes the grid carries
+#endif
+#ifndef CODE_MAX
+#define CODE_MAX 255.0
+#endif
+#ifndef MOMENT_ZERO
+#define MOMENT_ZERO 128.0
+#endif
+#ifndef MOMENT_SLOPE
+#define MOMENT_SLOPE 127.0
+#endif
+uniform vec3 u_eye;
+#include "grid.glsl"
+
+uniform vec2 u_step;     // one grid step in grid units
+uniform vec2 u_grid;     // cols, rows
+uniform vec2 u_band[MAX_BANDS];    // (1 / tile metres, texels per metre)
+uniform vec2 u_origin[MAX_BANDS];  // the eye's xy modulo each tile
+uniform vec2 u_scale[MAX_BANDS];   // slope range (S_u, S_c) of the moment codes
+uniform sampler2D u_moments[MAX_BANDS];  // per cascade: the slope moments' 8-bit codes
+#if FOAM
+uniform sampler2D u_foam_a[MAX_BANDS];   // per cascade: a in each channel, mipmapped
+uniform sampler2D u_foam_a2[MAX_BANDS];  // per cascade: a^2
+uniform float u_foam_texels;       // texels per foam tile edge
+#include "foam.glsl"
+
+// one cascade's mean and variance of a over the footprint ``foot`` (metres) at ``rest``
+void foam_band(sampler2D a_tex, sampler2D a2_tex, int i, vec2 rest, float foot,
+               inout vec4 mu, inout vec4 var) {
+    float lod = log2(foot * u_band[i].x * u_foam_texels);
+    vec2 uv = (rest + u_origin[i]) * u_band[i].x;
+    vec4 a = textureLod(a_tex, uv, lod);
+    mu += a;
+    var += max(textureLod(a2_tex, uv, lod) - a * a, 0.0);
+}
+#endif
+
+// one cascade's mean slope (wind frame) over the footprint: the mip level the sea pass would
+// take for a footprint ``foot`` (band_at), decoded as its add_band does
+vec2 slope_band(sampler2D tex, int i, vec2 rest, float foot) {
+    vec4 m = textureLod(tex, (rest + u_origin[i]) * u_band[i].x, log2(foot * u_band[i].y));
+    return (m.xy * CODE_MAX - MOMENT_ZERO) / MOMENT_SLOPE * u_scale[i];
+}
+
+out vec4 o_grid;  // (W, rho, mean slope along and across the wind of the coarse cascades)
+
+void main() {
+    vec2 g = (gl_FragCoord.xy - 0.5) / (u_grid - 1.0);
+    vec2 rest = ground(g);
+    float foot = max(distance(ground(g + vec2(u_step.x, 0.0)), rest),
+                     distance(ground(g + vec2(0.0, u_step.y)), rest));
+    vec2 slope = vec2(0.0);
+    // samplers indexed by constants (GLSL 3.30): one line a cascade, unrolled
+#define GRID_SLOPE(i) slope += slope_band(u_moments[i], i, rest, foot);
+#if GRID_BANDS > 0
+    GRID_SLOPE(0)
+#endif
+#if GRID_BANDS > 1
+    GRID_SLOPE(1)
+#endif
+#if GRID_BANDS > 2
+    GRID_SLOPE(2)
+#endif
+#if GRID_BANDS > 3
+    GRID_SLOPE(3)
+#endif
+#if GRID_BANDS > 4
+    GRID_SLOPE(4)
+#endif
+#if GRID_BANDS > 5
+    GRID_SLOPE(5)
+#endif
+#if GRID_BANDS > 6
+    GRID_SLOPE(6)
+#endif
+#if GRID_BANDS > 7
+    GRID_SLOPE(7)
+#endif
+    vec2 wr = vec2(0.0);
+#if FOAM
+    vec4 mu = vec4(1.0);
+    vec4 var = u_foam_floor2;
+#define FOAM_GRID_BAND(i) foam_band(u_foam_a[i], u_foam_a2[i], i, rest, foot, mu, var);
+#if BANDS > 0
+    FOAM_GRID_BAND(0)
+#endif
+#if BANDS > 1
+    FOAM_GRID_BAND(1)
+#endif
+#if BANDS > 2
+    FOAM_GRID_BAND(2)
+#endif
+#if BANDS > 3
+    FOAM_GRID_BAND(3)
+#endif
+#if BANDS > 4
+    FOAM_GRID_BAND(4)
+#endif
+#if BANDS > 5
+    FOAM_GRID_BAND(5)
+#endif
+#if BANDS > 6
+    FOAM_GRID_BAND(6)
+#endif
+#if BANDS > 7
+    FOAM_GRID_BAND(7)
+#endif
+    Foam f;
+    f.mu = mu;
+    f.var = var;
+    wr = foam_cover(f);
+#endif
+    o_grid = vec4(wr, slope);
+}

@@ -58,22 +58,14 @@ def run_all(
         for p in realtime_pipelines()
     ]
     report = {"results": results, "weather": time_weather(scene, frames), "machine": machine()}
-    on = next((r for r in results if r["pipeline"] == "modern"), None)
-    if on is not None and scene.sea.foam:
-        # the whitecaps' cost: the modern frames above have foam; the same with it off
-        off = time_pipeline(
-            dataclasses.replace(
-                scene,
-                sea=dataclasses.replace(scene.sea, foam=False),
-                render=dataclasses.replace(scene.render, pipeline="modern"),
-            ),
-            frames,
-        )
-        report["foam"] = {
-            "on_ms_median": on["ms_median"],
-            "off_ms_median": off["ms_median"],
-            "ratio": round(on["ms_median"] / off["ms_median"], 4),
-        }
+    w = report["weather"]
+    # the whitecaps' cost, from the same alternating blocks (the modern row above draws the
+    # scene as given: with foam unless it is switched off)
+    report["foam"] = {
+        "on_ms_median": w["ms_median_with_foam"],
+        "off_ms_median": w["ms_median_without_swell"],
+        "ratio": w["foam_ratio"],
+    }
     if with_extras:
         report["extras"] = extras(scene)
     if with_breakdown:

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import datetime
 import functools
 import os
 import platform
+import time
 from collections.abc import Callable
 
 from ..camera import view_projection
@@ -36,53 +38,85 @@ def time_pipeline(scene: Scene, frames: int = 40, warmup: int = 5, fps: float = 
 
 
 BENCH_SWELL = (1.5, 12.0, 270.0)  # the swell added when the scene has none: HS m, TP s, from
-
-
-def _shifted(fn: Callable[[int], object], start: int, i: int) -> object:
-    # frame i of a timed block that starts at frame ``start`` of the run
-    return fn(start + i)
+WEATHER_BUDGET = 1.15  # foam and a swell together: at most 15 % on today's modern frame
 
 
 def time_weather(scene: Scene, frames: int = 40, block: int = 5, fps: float = 30.0) -> dict:
-    """The modern frame with a swell against the same frame without (the scene's swells, or
-    ``BENCH_SWELL`` if it has none), and the frame without the clearance query (the pipeline
-    drawn from the scene's camera directly), in alternating blocks of ``block`` frames of one
-    run so the machine's drift hits all three alike. Medians in ms and their ratios."""
+    """What the weather costs the modern frame, in alternating blocks of ``block`` frames of
+    one run so the machine's drift hits every variant alike: today's frame (no foam, no swell)
+    against it with the whitecaps, with a swell (the scene's swells, or ``BENCH_SWELL`` if it
+    has none), with both (the issue's budget: at most 1.15), and the frame without the
+    clearance query (the pipeline drawn from the scene's camera directly). Medians in ms and
+    their ratios to today's frame."""
     import numpy as np
 
     base = dataclasses.replace(scene, render=dataclasses.replace(scene.render, pipeline="modern"))
     swell = tuple(scene.sea.swell) or (Swell(*BENCH_SWELL),)
-    plain = dataclasses.replace(base, sea=dataclasses.replace(base.sea, swell=()))
-    with_swell = dataclasses.replace(base, sea=dataclasses.replace(base.sea, swell=swell))
+
+    def sea(foam: bool, swells: tuple) -> Scene:
+        return dataclasses.replace(base, sea=dataclasses.replace(base.sea, foam=foam, swell=swells))
+
+    scenes = {
+        "plain": sea(False, ()),
+        "foam": sea(True, ()),
+        "swell": sea(False, swell),
+        "both": sea(True, swell),
+    }
     t0 = scene.render.time
-    times: dict[str, list[float]] = {"plain": [], "swell": [], "no_clearance": []}
-    with Session(plain) as a, Session(with_swell) as b:
-        runs = {
-            "plain": lambda i: a.frame(t0 + i / fps),
-            "swell": lambda i: b.frame(t0 + i / fps),
-            "no_clearance": lambda i: a.pipeline.draw(a.camera, t0 + i / fps),
+    times: dict[str, list[float]] = {k: [] for k in (*scenes, "no_clearance")}
+    cpu: dict[str, list[float]] = {k: [] for k in times}
+    with contextlib.ExitStack() as stack:
+        sessions = {k: stack.enter_context(Session(v)) for k, v in scenes.items()}
+        a = sessions["plain"]
+        runs: dict[str, Callable[[int], object]] = {
+            k: functools.partial(_frame_at, s, t0, fps) for k, s in sessions.items()
         }
+        runs["no_clearance"] = lambda i: a.pipeline.draw(a.camera, t0 + i / fps)
         for fn in runs.values():
             time_ms(fn, 1, 3)
         done = 0
         while done < frames:
             n = min(block, frames - done)
             for name, fn in runs.items():
-                times[name] += time_ms(functools.partial(_shifted, fn, done), n, 0)
+                for i in range(done, done + n):
+                    wall, used = time.perf_counter(), time.process_time()
+                    fn(i)
+                    times[name].append((time.perf_counter() - wall) * 1e3)
+                    cpu[name].append((time.process_time() - used) * 1e3)
             done += n
     med = {k: float(np.median(v)) for k, v in times.items()}
+    used = {k: float(np.median(v)) for k, v in cpu.items()}
+    plain = med["plain"]
     return {
         "pipeline": "modern",
         "width": scene.camera.width,
         "height": scene.camera.height,
+        "grid": list(scene.render.grid),
         "swell": [dataclasses.astuple(s) for s in swell],
         "frames": frames,
-        "ms_median_without_swell": round(med["plain"], 3),
+        "ms_median_without_swell": round(plain, 3),
         "ms_median_with_swell": round(med["swell"], 3),
-        "swell_ratio": round(med["swell"] / med["plain"], 4),
+        "swell_ratio": round(med["swell"] / plain, 4),
+        "ms_median_with_foam": round(med["foam"], 3),
+        "foam_ratio": round(med["foam"] / plain, 4),
+        "ms_median_with_foam_and_swell": round(med["both"], 3),
+        "foam_swell_ratio": round(med["both"] / plain, 4),
+        "budget_ratio": WEATHER_BUDGET,
         "ms_median_without_clearance": round(med["no_clearance"], 3),
-        "clearance_ratio": round(med["plain"] / med["no_clearance"], 4),
+        "clearance_ratio": round(plain / med["no_clearance"], 4),
+        # the same ratios of the process's CPU time (every driver thread): on a machine shared
+        # with other work they move less than wall-clock ones
+        "cpu_ratios": {
+            "foam": round(used["foam"] / used["plain"], 4),
+            "swell": round(used["swell"] / used["plain"], 4),
+            "foam_swell": round(used["both"] / used["plain"], 4),
+            "clearance": round(used["plain"] / used["no_clearance"], 4),
+        },
     }
+
+
+def _frame_at(session: Session, t0: float, fps: float, i: int) -> object:
+    return session.frame(t0 + i / fps)
 
 
 def breakdown(scene: Scene, frames: int = 20) -> list[dict]:

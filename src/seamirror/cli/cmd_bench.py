@@ -138,17 +138,26 @@ def run(ns: argparse.Namespace) -> int:
         )
     w = report.get("weather")
     if w:
+        plain = w["ms_median_without_swell"]
         print(
-            f"{'modern + swell':>18} {w['width']}x{w['height']}  median "
-            f"{w['ms_median_with_swell']:8.2f} ms  without {w['ms_median_without_swell']:.2f}"
-            f" ms  ratio {w['swell_ratio']:.3f}  (clearance query: ratio "
-            f"{w['clearance_ratio']:.3f})"
+            f"{'modern weather':>18} {w['width']}x{w['height']}  no foam, no swell "
+            f"{plain:8.2f} ms"
         )
-    if "foam" in report:  # the modern frames above draw the whitecaps
-        f = report["foam"]
+        for label, ms, ratio in (
+            ("+ foam", w["ms_median_with_foam"], w["foam_ratio"]),
+            ("+ swell", w["ms_median_with_swell"], w["swell_ratio"]),
+            ("+ foam + swell", w["ms_median_with_foam_and_swell"], w["foam_swell_ratio"]),
+        ):
+            print(f"{label:>33} {ms:8.2f} ms  ratio {ratio:.3f}")
         print(
-            f"{'modern':>10} whitecaps: foam off median {f['off_ms_median']:8.2f} ms, "
-            f"on / off {f['ratio']:.3f}"
+            f"{'foam + swell budget':>33} {w['budget_ratio']:.2f}  "
+            f"({'met' if w['foam_swell_ratio'] <= w['budget_ratio'] else 'NOT met'}); "
+            f"clearance query ratio {w['clearance_ratio']:.3f}"
+        )
+        c = w["cpu_ratios"]
+        print(
+            f"{'CPU-time ratios':>33} foam {c['foam']:.3f}, swell {c['swell']:.3f}, "
+            f"foam + swell {c['foam_swell']:.3f}, clearance {c['clearance']:.3f}"
         )
     for row in report.get("breakdown", []):
         delta = f"  (+{row['delta_ms']:.2f})" if "delta_ms" in row else ""

@@ -39,6 +39,7 @@ def time_pipeline(scene: Scene, frames: int = 40, warmup: int = 5, fps: float = 
 
 BENCH_SWELL = (1.5, 12.0, 270.0)  # the swell added when the scene has none: HS m, TP s, from
 WEATHER_BUDGET = 1.15  # foam and a swell together: at most 15 % on today's modern frame
+VARIANT_GAP_S = 1000.0  # how far apart the variants' times are
 
 
 def time_weather(scene: Scene, frames: int = 40, block: int = 5, fps: float = 30.0) -> dict:
@@ -68,10 +69,14 @@ def time_weather(scene: Scene, frames: int = 40, block: int = 5, fps: float = 30
     with contextlib.ExitStack() as stack:
         sessions = {k: stack.enter_context(Session(v)) for k, v in scenes.items()}
         a = sessions["plain"]
+        # every variant at times of its own: sessions of one sea share its per-time wave tiles,
+        # and a variant drawn at another's times would find them made
         runs: dict[str, Callable[[int], object]] = {
-            k: functools.partial(_frame_at, s, t0, fps) for k, s in sessions.items()
+            k: functools.partial(_frame_at, s, t0 + VARIANT_GAP_S * n, fps)
+            for n, (k, s) in enumerate(sessions.items())
         }
-        runs["no_clearance"] = lambda i: a.pipeline.draw(a.camera, t0 + i / fps)
+        late = t0 + VARIANT_GAP_S * len(sessions)
+        runs["no_clearance"] = lambda i: a.pipeline.draw(a.camera, late + i / fps)
         for fn in runs.values():
             time_ms(fn, 1, 3)
         done = 0

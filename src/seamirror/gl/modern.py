@@ -191,7 +191,8 @@ class ModernRenderer:
             raise ValueError(f"at most {MAX_BANDS} cascades, not {c}")
         shape = (n, n, c)
         geometry = self.geometry
-        if geometry is None or geometry.size != shape[:2] or geometry.layers != shape[2]:
+        # (a texture array's size is (width, height, layers))
+        if geometry is None or geometry.size != shape:
             self._release_bands()
             geometry = self.geometry = ctx.texture_array(shape, 1, dtype="f4")
             self.moments = []

@@ -604,6 +604,41 @@ MUTANTS = [
     ),
     # -- whitecaps (issue 15) ---------------------------------------------------------------
     M(
+        "shading/foam.py",
+        "    want = params.koepke / params.albedo",
+        "    want = 0.31 / params.albedo",
+        "foam: fading calibrated to 0.31 instead of Koepke's 0.22",
+        ("test_foam.py",),
+    ),
+    M(
+        "shading/foam.py",
+        "        self.decay = self.calibration.decay",
+        "        self.decay = decay_weights(params)",
+        "foam: the fixed 1.6 s fading instead of the calibrated one (Koepke off at high wind)",
+        ("test_foam.py",),
+    ),
+    M(
+        "gl/shaders/modern_shade.glsl",
+        "    s.mean += g_grid.zw;",
+        "    s.mean -= g_grid.zw;",
+        "grid cascades: the coarse slope read from the grid with its sign flipped",
+        ("test_sea_weather.py",),
+    ),
+    M(
+        "gl/shaders/grid_stats.frag",
+        "    vec4 var = u_foam_floor2;",
+        "    vec4 var = 4.0 * u_foam_floor2;",
+        "foam: grid points' spread floor 4x (edges blurred)",
+        ("test_foam.py",),
+    ),
+    M(
+        "gl/modern.py",
+        "        if geometry is None or geometry.size != shape:",
+        "        if True:",
+        "modern: band textures re-made every frame",
+        ("test_modern.py",),
+    ),
+    M(
         "gl/shaders/foam.glsl",
         "    return z >= 0.0 ? h : 1.0 - h;",
         "    return z >= 0.0 ? 1.0 - h : h;",
@@ -633,8 +668,8 @@ MUTANTS = [
     ),
     M(
         "shading/foam.py",
-        "return np.exp(-np.arange(CHANNELS) * params.step_s / params.decay_s)",
-        "return np.exp(np.arange(CHANNELS) * params.step_s / params.decay_s)",
+        "return np.exp(-np.arange(CHANNELS) * params.step_s / tau)",
+        "return np.exp(np.arange(CHANNELS) * params.step_s / tau)",
         "foam: decay sign (older foam brighter)",
         ("test_foam.py",),
     ),

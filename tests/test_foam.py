@@ -66,12 +66,14 @@ def test_rendered_coverage_between_the_laws(u):
     assert in_band(u, got), (u, got)
 
 
-def test_koepke_effective_reflectance():
-    """Area-averaged reflectance of the whitecaps over their coverage ~0.22 (Koepke 1984)."""
-    for u in (10.0, 25.0):
-        got = surface_coverage(waves(u), n=60_000)
-        ratio = got["reflectance"] / got["coverage"]
-        assert 0.15 <= ratio <= 0.32, (u, ratio)
+@pytest.mark.parametrize("u", [7.0, 15.0, 30.0])
+def test_koepke_effective_reflectance(u):
+    """The area-averaged reflectance of the whitecap field over its coverage, measured on the
+    sea surface with the twin: Koepke's (1984) 0.22 at every wind (it averages fresh and
+    decaying foam), within the sampling's 15 %; fresh foam itself stays at 0.55."""
+    got = surface_coverage(waves(u), n=120_000)
+    assert got["reflectance"] / got["coverage"] == pytest.approx(0.22, rel=0.15), u
+    assert F.FOAM.albedo == 0.55 and got["calibration"].decay[0] == 1.0
 
 
 def test_calibration_is_monotone_in_wind():

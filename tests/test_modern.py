@@ -200,6 +200,21 @@ def test_the_map_is_uploaded_once_whatever_the_eye_does(_gl_context):
         assert s.pipeline.renderer.band_uploads == 3  # one per time, not per view
 
 
+def test_band_textures_are_made_once_and_rewritten_each_time(_gl_context):
+    """A new time writes the cascades', the bump's and the foam's textures; it does not make
+    them (and their mip chains) again."""
+    with Session(scene(calm=False), _gl_context) as s:
+        s.frame(0.0)
+        r = s.pipeline.renderer
+        assert r.foam and r.foam_layers
+        made = [t.glo for t in (r.geometry, *r.moments, r.bump, *r.foam_layers)]
+        first = s.frame(0.0).copy()
+        s.frame(1.5)
+        assert [t.glo for t in (r.geometry, *r.moments, r.bump, *r.foam_layers)] == made
+        assert r.band_uploads == 2
+        np.testing.assert_array_equal(s.frame(0.0), first)
+
+
 def test_debug_views_are_the_pipelines_own(_gl_context):
     with Session(scene(calm=True), _gl_context) as s:
         with pytest.raises(SeamirrorError, match="bump"):

@@ -124,3 +124,38 @@ def test_a_buoy_from_a_scene_file_and_the_command_line(tmp_path):
     )
     with seamirror.Session(calm) as s:
         assert s.frame_camera(3.0).eye == pytest.approx((0.0, 0.0, 2.0))
+
+
+def test_the_clearance_query_reuses_the_frames_waves(ctx, monkeypatch):
+    """Keeping the eye out of the water asks the surface the pipeline draws at that instant:
+    it reads the very tiles the frame synthesises (no inverse FFT of its own) and its answer
+    is the one a fresh query gives."""
+    import numpy.fft
+
+    scene = Scene(
+        camera=Camera(width=64, height=36, eye=(0.0, 0.0, 1.0), look_at=(0.0, 50.0, 0.0)),
+        sea=Sea(wind_speed=25.0, foam=False),
+        sky=Sky(exposure=0.0),
+    ).validate()
+    calls = []
+    real = numpy.fft.irfft2
+
+    def counted(*args, **kwargs):
+        calls.append(1)
+        return real(*args, **kwargs)
+
+    with seamirror.Session(scene, ctx) as s:
+        s.frame(0.25)
+        monkeypatch.setattr(numpy.fft, "irfft2", counted)
+        s.pipeline.draw(s.camera, 7.25)  # a new time, no query: the frame's own FFTs
+        alone = len(calls)
+        calls.clear()
+        s.frame(9.75)  # a new time with the query
+        assert alone > 0 and len(calls) == alone
+        cam = s.frame_camera(9.75)
+        assert len(calls) == alone  # asked again: nothing new
+        monkeypatch.setattr(numpy.fft, "irfft2", real)
+        x, y, _ = scene.camera.eye
+        fresh = SurfaceQuery(s.inputs.waves, "mesh").at(x, y, 9.75)
+    want = max(scene.camera.eye[2], float(fresh.height) + scene.camera.clearance_m)
+    assert cam.eye[2] == pytest.approx(want, abs=1e-9)

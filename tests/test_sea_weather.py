@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from seamirror.cli import main
-from seamirror.scene import Scene, Sea, Swell
+from seamirror.scene import Camera, Scene, Sea, Swell
+from seamirror.session import Session
 from seamirror.waves.beaufort import BEAUFORT, preset
 from seamirror.waves.ocean import OceanWaves
 from seamirror.waves.spectrum import WindSea
@@ -330,9 +331,51 @@ def test_bench_reports_the_frame_with_swell(capsys):
         )
         == 0
     )
-    w = json.loads(capsys.readouterr().out)["weather"]
+    report = json.loads(capsys.readouterr().out)
+    w = report["weather"]
     assert w["swell"] == [[1.5, 12.0, 270.0, 30.0, 7.0, None]] and w["frames"] == 2
-    assert w["ms_median_with_swell"] > 0 and w["ms_median_without_swell"] > 0
-    assert w["swell_ratio"] == pytest.approx(
-        w["ms_median_with_swell"] / w["ms_median_without_swell"], rel=1e-3
-    )
+    plain = w["ms_median_without_swell"]
+    assert plain > 0 and w["budget_ratio"] == 1.15
+    # today's frame (no foam, no swell) against foam, swell and both, from one run
+    for key, ratio in (
+        ("ms_median_with_swell", "swell_ratio"),
+        ("ms_median_with_foam", "foam_ratio"),
+        ("ms_median_with_foam_and_swell", "foam_swell_ratio"),
+    ):
+        assert w[key] > 0 and w[ratio] == pytest.approx(w[key] / plain, rel=1e-3)
+    assert set(w["cpu_ratios"]) == {"foam", "swell", "foam_swell", "clearance"}
+    assert report["foam"]["ratio"] == w["foam_ratio"]
+
+
+def test_the_grid_carries_a_long_swell_as_the_pixels_would():
+    """The coarsest cascades (shortest wave >= 100 m: a 14 s swell's) come to the sea pass from
+    the grid points (grid_stats.frag) instead of one texture each per pixel: the shaded
+    normals agree with the per-pixel path to well under the swell's own slope (~0.02)."""
+    import seamirror.pipelines.modern as modern
+
+    scene = Scene(
+        camera=Camera(width=160, height=90, eye=(0.0, 0.0, 8.0), look_at=(0.0, 200.0, -4.0)),
+        sea=Sea(wind_speed=7.0, foam=False, swell=(Swell(2.0, 14.0, 270.0),)),
+    ).validate()
+
+    def normals(limit: float) -> tuple[int, np.ndarray]:
+        old, modern.GRID_WAVE_M = modern.GRID_WAVE_M, limit
+        try:
+            with Session(scene) as s:
+                n = s.pipeline.draw_linear(s.camera, 3.0, "normal")[..., :2] * 2.0 - 1.0
+                return s.pipeline.grid_bands, n
+        finally:
+            modern.GRID_WAVE_M = old
+
+    count_pixel, per_pixel = normals(1e9)
+    count_grid, grid = normals(modern.GRID_WAVE_M)
+    assert count_pixel == 0 and count_grid == 2
+    sea = np.abs(per_pixel).sum(axis=-1) > 0
+    near = sea.copy()
+    near[: scene.camera.height // 2] = False
+    assert near.mean() > 0.3
+    assert np.abs(grid - per_pixel)[near].mean() < 5e-4
+    assert np.abs(grid - per_pixel)[sea].mean() < 1e-3
+    # the defaults' sea has no such cascade: its pixels are drawn as before
+    with Session(Scene(camera=scene.camera).validate()) as s:
+        assert s.pipeline.grid_bands == 0

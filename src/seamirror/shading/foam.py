@@ -42,9 +42,12 @@ SIZE_DIVISOR = 2
 class FoamParams:
     # Spacing of the persistence channels, s: channel m holds the foam born about m dt ago.
     step_s: float = 1.0
-    # e-folding time of the foam's brightness, s: with dt = 1 s the area-averaged reflectance
-    # of the whitecaps is ~0.4 of fresh foam's, Koepke's (1984) 0.22 over 0.55.
+    # e-folding time of the foam's brightness, s, before calibration (``decay_weights``'s
+    # default); each sea's own is solved so its whitecaps' effective reflectance is ``koepke``
     decay_s: float = 1.6
+    # area-averaged effective reflectance of a whitecap field in the visible (Koepke 1984:
+    # 0.22, fresh and decaying foam together): E[rho] albedo / E[W] of every sea
+    koepke: float = 0.22
     # Albedo of fresh foam (Whitlock et al. 1982, Koepke 1984: 0.5-0.6 in the visible).
     albedo: float = 0.55
     # The foam's drift downwind as a fraction of U10 (wind drift of the surface ~3 %).
@@ -167,9 +170,11 @@ def channel_factors(
     return out
 
 
-def decay_weights(params: FoamParams = FOAM) -> np.ndarray:
-    """d_m = exp(-m dt / tau): how bright channel m's foam still is."""
-    return np.exp(-np.arange(CHANNELS) * params.step_s / params.decay_s)
+def decay_weights(params: FoamParams = FOAM, decay_s: float | None = None) -> np.ndarray:
+    """d_m = exp(-m dt / tau): how bright channel m's foam still is (tau ``decay_s``, default
+    the params')."""
+    tau = params.decay_s if decay_s is None else decay_s
+    return np.exp(-np.arange(CHANNELS) * params.step_s / tau)
 
 
 class BandJacobian:
@@ -237,6 +242,8 @@ class Calibration:
     target: float  # the law's coverage it was solved for
     z: float  # the threshold in channel rms below the mean
     sigma_j: float  # rms of a over the sea (channel 0)
+    decay_s: float  # the foam's e-folding time that gives Koepke's effective reflectance
+    decay: np.ndarray  # (CHANNELS,) d_m of that time
 
 
 def _expect(eps: np.ndarray, a: np.ndarray, floor: float, decay: np.ndarray) -> tuple[float, float]:
@@ -268,12 +275,27 @@ def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Cal
             hi = mid
     z = 0.5 * (lo + hi)
     eps = 1.0 - z * sigma_m
+    # the fading: the e-folding time whose whitecaps reflect Koepke's effective reflectance,
+    # E[rho] A / E[W] (rho grows with tau, from the fresh channel alone to the whole union)
+    want = params.koepke / params.albedo
+    lo_t, hi_t = math.log(0.02), math.log(200.0)
+    for _ in range(24):
+        mid = 0.5 * (lo_t + hi_t)
+        c, r = _expect(eps, a, floor, decay_weights(params, math.exp(mid)))
+        if r > want * c:
+            hi_t = mid
+        else:
+            lo_t = mid
+    tau = math.exp(0.5 * (lo_t + hi_t))
+    decay = decay_weights(params, tau)
     cov, rho = _expect(eps, a, floor, decay)
     # far pixels: every channel a probability p_m; the exponent makes their union the true one
     p_far = below(eps, 1.0, np.sqrt(sigma_m**2 + floor * floor))
     e_w = _exponent(cov, p_far)
     e_r = _exponent(rho, decay * p_far)
-    return Calibration(eps, (e_w, e_r), cov, rho * params.albedo, target, z, float(sigma_m[0]))
+    return Calibration(
+        eps, (e_w, e_r), cov, rho * params.albedo, target, z, float(sigma_m[0]), tau, decay
+    )
 
 
 def _exponent(union: float, p: np.ndarray) -> float:
@@ -297,7 +319,7 @@ class FoamField:
         self.bands = [BandJacobian(s, waves.choppiness, self.drift, params) for s in waves._synths]
         self.cov = joint_cov(self.bands)
         self.calibration = _calibrated(self.cov.tobytes(), target_coverage(self.wind_speed), params)
-        self.decay = decay_weights(params)
+        self.decay = self.calibration.decay
 
     def _stack(self, t: float) -> np.ndarray:
         """(C, n, n, CHANNELS) float32: every cascade's channels, one batched inverse FFT."""

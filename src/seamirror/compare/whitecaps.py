@@ -149,6 +149,7 @@ def measure(winds=(5.0, 7.0, 10.0, 15.0, 20.0, 25.0, 30.0), render: bool = True)
             "surface_per_time": surf["per_time"],
             "reflectance": surf["reflectance"],
             "koepke_ratio": surf["reflectance"] / max(surf["coverage"], 1e-12),
+            "decay_s": cal.decay_s,
         }
         if render:
             row["rendered"] = rendered_coverage(u, times=(0.0, 11.3, 23.1, 37.7))

@@ -42,17 +42,65 @@ float foam_erfc(float x) {
     return poly * exp(-x * x);
 }
 
-// P(J < eps) for J ~ N(mu, var): 1/2 erfc((mu - eps) / sqrt(2 var))
-float foam_below(float eps, float mu, float var) {
-    float z = (mu - eps) * inversesqrt(2.0 * var);
+// past FOAM_CLEAR (in sqrt(2) sigma) above the threshold a probability is below 1e-8: none
+#define FOAM_CLEAR 3.9
+
+// 1/2 erfc(z), any z
+float foam_half_erfc(float z) {
     float h = 0.5 * foam_erfc(abs(z));
     return z >= 0.0 ? h : 1.0 - h;
+}
+
+// P(J < eps) for J ~ N(mu, var): 1/2 erfc((mu - eps) / sqrt(2 var))
+float foam_below(float eps, float mu, float var) {
+    return foam_half_erfc((mu - eps) * inversesqrt(2.0 * var));
+}
+
+// the z with 1/2 erfc(z) = w (erfinv(1 - 2w), Giles 2010's single-precision fit); FOAM_CLEAR
+// and beyond for no foam at all. The grid points store it: between them the coverage is
+// 1/2 erfc of its interpolation, an edge as sharp as the statistics' (a probability
+// interpolated between grid points would smear a small patch over every cell it touches)
+#define FOAM_NONE 8.0
+float foam_probit(float w) {
+    if (w <= 0.0) return FOAM_NONE;
+    float x = clamp(1.0 - 2.0 * w, -0.9999999, 0.9999999);
+    float v = -log((1.0 - x) * (1.0 + x));
+    float p;
+    if (v < 5.0) {
+        v -= 2.5;
+        p = 2.81022636e-08;
+        p = 3.43273939e-07 + p * v;
+        p = -3.5233877e-06 + p * v;
+        p = -4.39150654e-06 + p * v;
+        p = 0.00021858087 + p * v;
+        p = -0.00125372503 + p * v;
+        p = -0.00417768164 + p * v;
+        p = 0.246640727 + p * v;
+        p = 1.50140941 + p * v;
+    } else {
+        v = sqrt(v) - 3.0;
+        p = -0.000200214257;
+        p = 0.000100950558 + p * v;
+        p = 0.00134934322 + p * v;
+        p = -0.00367342844 + p * v;
+        p = 0.00573950773 + p * v;
+        p = -0.0076224613 + p * v;
+        p = 0.00943887047 + p * v;
+        p = 1.00167406 + p * v;
+        p = 2.83297682 + p * v;
+    }
+    return p * x;
+}
+
+// (W, rho) from a grid point's (probit of W, rho / W) interpolated to a pixel
+vec2 foam_unprobit(vec2 zr) {
+    float w = zr.x >= FOAM_CLEAR ? 0.0 : foam_half_erfc(zr.x);
+    return vec2(w, w * zr.y);
 }
 
 // (coverage W, reflectance weight rho): the union of the channels' probabilities; nothing
 // where every channel lies more than FOAM_CLEAR (in sqrt(2) sigma) above its threshold (its
 // probability below 1e-8): most of the sea, which then skips the rest
-#define FOAM_CLEAR 3.9
 vec2 foam_cover(Foam f) {
     if (all(greaterThan((f.mu - u_foam_eps) * inversesqrt(2.0 * f.var), vec4(FOAM_CLEAR))))
         return vec2(0.0);

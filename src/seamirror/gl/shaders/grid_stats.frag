@@ -2,8 +2,9 @@
 // read bilinearly at each pixel's grid coordinate (modern_shade.glsl grid_here):
 // - the foam (FOAM): summed over cascades, the mean of J = 1 + a and the variance of a over the
 //   vertex's footprint, per channel (foam.glsl), from the mipmapped channels and their squares,
-//   and from them the coverage W and reflectance weight rho: the probabilities cost once a
-//   grid point, not once a pixel;
+//   and from them the coverage W and reflectance weight rho, stored as the probit of W
+//   (foam.glsl foam_probit) and rho / W: the union of the channels' probabilities costs once
+//   a grid point, and a pixel takes one erfc of the interpolated probit;
 // - the mean slope of the GRID_BANDS coarsest cascades at the vertex's footprint: waves of
 //   100 m and more (a long swell's) that the grid resolves, so the sea pass reads them in the
 //   same texel instead of one texture a cascade.
@@ -61,7 +62,9 @@ vec2 slope_band(sampler2D tex, int i, vec2 rest, float foot) {
     return (m.xy * CODE_MAX - MOMENT_ZERO) / MOMENT_SLOPE * u_scale[i];
 }
 
-out vec4 o_grid;  // (W, rho, mean slope along and across the wind of the coarse cascades)
+#define FOAM_NONE_GRID 8.0  // foam.glsl's FOAM_NONE: no foam
+// (the probit of W, rho / W, mean slope along and across the wind of the coarse cascades)
+out vec4 o_grid;
 
 void main() {
     vec2 g = (gl_FragCoord.xy - 0.5) / (u_grid - 1.0);
@@ -95,7 +98,7 @@ void main() {
 #if GRID_BANDS > 7
     GRID_SLOPE(7)
 #endif
-    vec2 wr = vec2(0.0);
+    vec2 wr = vec2(FOAM_NONE_GRID, 0.0);
 #if FOAM
     vec4 mu = vec4(1.0);
     vec4 var = u_foam_floor2;
@@ -127,7 +130,9 @@ void main() {
     Foam f;
     f.mu = mu;
     f.var = var;
-    wr = foam_cover(f);
+    vec2 cover = foam_cover(f);
+    // what interpolates well: the probit of W, and rho's share of W
+    wr = vec2(foam_probit(cover.x), cover.x > 0.0 ? cover.y / cover.x : 0.0);
 #endif
     o_grid = vec4(wr, slope);
 }

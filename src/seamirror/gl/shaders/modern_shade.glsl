@@ -84,7 +84,7 @@ vec4 band_at(sampler2D tex, vec2 uv, float g) {
 
 #if GRID_STATS
 #include "grid.glsl"
-uniform sampler2D u_grid_stats;  // the grid points' (W, rho, coarse slope) (grid_stats.frag)
+uniform sampler2D u_grid_stats;  // the grid points' foam and coarse slope (grid_stats.frag)
 uniform vec2 u_grid;             // cols, rows
 uniform vec2 u_foam_far;         // (W, rho) of the whole sea's statistics (foam_far)
 uniform vec2 u_grid_var;         // the coarse cascades' slope variance, along / across
@@ -94,13 +94,20 @@ vec4 g_grid = vec4(0.0);         // this pixel's grid statistics (shade_sea sets
 bool g_on_grid = false;
 
 // the grid's statistics at the sea point whose rest point is p (relative to the eye, z = 0),
-// bilinearly between its points; off the grid the whole sea's: its foam, no coarse slope
+// bilinearly between its points: (W, rho, coarse slope); off the grid the whole sea's: its
+// foam, no coarse slope
 vec4 grid_here(vec3 p) {
     vec2 g = grid_of(p);
     vec2 uv = (g * (u_grid - 1.0) + 0.5) / u_grid;
     g_on_grid = dot(p, u_forward) > 0.0 && all(greaterThanEqual(g, vec2(0.0)))
                 && all(lessThanEqual(g, vec2(1.0)));
-    return g_on_grid ? texture(u_grid_stats, uv) : vec4(u_foam_far, 0.0, 0.0);
+    if (!g_on_grid)
+        return vec4(u_foam_far, 0.0, 0.0);
+    vec4 stats = texture(u_grid_stats, uv);
+#if FOAM
+    stats.xy = foam_unprobit(stats.xy);
+#endif
+    return stats;
 }
 
 // the coarse cascades: the grid's mean slope, and the variance the grid's footprint (about

@@ -101,15 +101,19 @@ class ModernRenderer:
         self.grid_ibo = ctx.buffer(grid_indices(cols, rows).tobytes())
         self.grid_step = (1.0 / (cols - 1), 1.0 / (rows - 1))
         self.grid_size = (cols, rows)
-        # per grid point: the foam (W, rho) and the coarse cascades' mean slope
-        # (grid_stats.frag), read bilinearly per pixel
-        self.grid_stats: moderngl.Texture | None = None
-        self.fbo_grid: moderngl.Framebuffer | None = None
-        if self.foam or self.grid_bands:
-            self.grid_stats = ctx.texture((cols, rows), 4, dtype="f4")
-            self.grid_stats.filter = (moderngl.LINEAR, moderngl.LINEAR)
-            self.grid_stats.repeat_x = self.grid_stats.repeat_y = False
-            self.fbo_grid = ctx.framebuffer([self.grid_stats])
+        # per grid point (grid_stats.frag), read bilinearly per pixel: the foam's z per channel
+        # and the coarse cascades' mean slope
+        self.grid_stats: dict[str, moderngl.Texture] = {}
+        if self.foam:
+            self.grid_stats["u_grid_foam"] = ctx.texture((cols, rows), 4, dtype="f4")
+        if self.grid_bands:
+            self.grid_stats["u_grid_slope"] = ctx.texture((cols, rows), 2, dtype="f4")
+        for tex in self.grid_stats.values():
+            tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            tex.repeat_x = tex.repeat_y = False
+        self.fbo_grid = (
+            ctx.framebuffer(list(self.grid_stats.values())) if self.grid_stats else None
+        )
         self._programs: dict[tuple[str, int, int], moderngl.Program] = {}
         self._vaos: dict[tuple[str, int, int], moderngl.VertexArray] = {}
         self.geometry: moderngl.TextureArray | None = None  # heights, one layer a cascade
@@ -312,7 +316,8 @@ class ModernRenderer:
             "u_env": 2,
             "u_geometry": 3,
             "u_distance": 4,
-            "u_grid_stats": GRID_UNIT,
+            "u_grid_foam": GRID_UNIT,
+            "u_grid_slope": GRID_UNIT + 1,
             "u_foam_a": None,
             "u_foam_a2": None,
             "u_foam_texels": self.foam_texels,
@@ -342,8 +347,8 @@ class ModernRenderer:
         c = len(self.foam_layers) // 2
         for i, tex in enumerate(self.foam_layers):
             tex.use(FOAM_A_UNIT + i + (MAX_BANDS - c if i >= c else 0))
-        if self.grid_stats is not None:
-            self.grid_stats.use(GRID_UNIT)
+        for name, tex in self.grid_stats.items():
+            tex.use(GRID_UNIT + (name == "u_grid_slope"))
         bump, geometry = self.bump, self.geometry
         if bump is None or geometry is None:
             raise RuntimeError("ModernRenderer.set_bands must run before draw")
@@ -439,7 +444,7 @@ class ModernRenderer:
             self.distance,
             self.depth,
             self.ldr_colour,
-            self.grid_stats,
+            *self.grid_stats.values(),
             self.grid_vbo,
             self.grid_ibo,
         ):

@@ -1,9 +1,11 @@
 // Whitecaps (Dupuy & Bruneton 2012). Per cascade a mipmapped half-float texture array of the
 // first-order Jacobian term a = lam (Dxx + Dyy) in FOAM_CHANNELS persistence channels and one of
-// their squares (shading/foam.py says what each channel holds). The mesh pass reads both at
-// each vertex's footprint: summed over cascades, the mean mu_m of J = 1 + a and its variance
-// E[a^2] - E[a]^2 within the footprint, written per pixel for the sea pass. Where the mesh drew
-// nothing (below the horizon past its last row) the footprint is the whole sea.
+// their squares (shading/foam.py says what each channel holds). The grid pass reads both at
+// each grid point's footprint (grid_stats.frag): summed over cascades, the mean mu_m of
+// J = 1 + a and its variance E[a^2] - E[a]^2 within the footprint, stored as each channel's
+// z = (mu - eps) / sqrt(2 var); the sea pass takes the probabilities of the z interpolated to
+// each pixel. Where the mesh drew nothing (below the horizon past its last row) the footprint
+// is the whole sea.
 // NumPy twin: shading/foam.py (below, cover, mix).
 #define FOAM_CHANNELS 4
 
@@ -56,64 +58,30 @@ float foam_below(float eps, float mu, float var) {
     return foam_half_erfc((mu - eps) * inversesqrt(2.0 * var));
 }
 
-// the z with 1/2 erfc(z) = w (erfinv(1 - 2w), Giles 2010's single-precision fit); FOAM_CLEAR
-// and beyond for no foam at all. The grid points store it: between them the coverage is
-// 1/2 erfc of its interpolation, an edge as sharp as the statistics' (a probability
-// interpolated between grid points would smear a small patch over every cell it touches)
-#define FOAM_NONE 8.0
-float foam_probit(float w) {
-    if (w <= 0.0) return FOAM_NONE;
-    float x = clamp(1.0 - 2.0 * w, -0.9999999, 0.9999999);
-    float v = -log((1.0 - x) * (1.0 + x));
-    float p;
-    if (v < 5.0) {
-        v -= 2.5;
-        p = 2.81022636e-08;
-        p = 3.43273939e-07 + p * v;
-        p = -3.5233877e-06 + p * v;
-        p = -4.39150654e-06 + p * v;
-        p = 0.00021858087 + p * v;
-        p = -0.00125372503 + p * v;
-        p = -0.00417768164 + p * v;
-        p = 0.246640727 + p * v;
-        p = 1.50140941 + p * v;
-    } else {
-        v = sqrt(v) - 3.0;
-        p = -0.000200214257;
-        p = 0.000100950558 + p * v;
-        p = 0.00134934322 + p * v;
-        p = -0.00367342844 + p * v;
-        p = 0.00573950773 + p * v;
-        p = -0.0076224613 + p * v;
-        p = 0.00943887047 + p * v;
-        p = 1.00167406 + p * v;
-        p = 2.83297682 + p * v;
-    }
-    return p * x;
-}
-
-// (W, rho) from a grid point's (probit of W, rho / W) interpolated to a pixel
-vec2 foam_unprobit(vec2 zr) {
-    float w = zr.x >= FOAM_CLEAR ? 0.0 : foam_half_erfc(zr.x);
-    return vec2(w, w * zr.y);
-}
-
 // (coverage W, reflectance weight rho): the union of the channels' probabilities; nothing
 // where every channel lies more than FOAM_CLEAR (in sqrt(2) sigma) above its threshold (its
 // probability below 1e-8): most of the sea, which then skips the rest
-vec2 foam_cover(Foam f) {
-    if (all(greaterThan((f.mu - u_foam_eps) * inversesqrt(2.0 * f.var), vec4(FOAM_CLEAR))))
+// every channel's z = (mu - eps) / sqrt(2 var): what the grid points store (grid_stats.frag)
+vec4 foam_z(Foam f) {
+    return (f.mu - u_foam_eps) * inversesqrt(2.0 * f.var);
+}
+
+// from the channels' z (a pixel's: interpolated between grid points)
+vec2 foam_cover_z(vec4 z) {
+    if (all(greaterThan(z, vec4(FOAM_CLEAR))))
         return vec2(0.0);
-    vec4 w = vec4(foam_below(u_foam_eps.x, f.mu.x, f.var.x),
-                  foam_below(u_foam_eps.y, f.mu.y, f.var.y),
-                  foam_below(u_foam_eps.z, f.mu.z, f.var.z),
-                  foam_below(u_foam_eps.w, f.mu.w, f.var.w));
+    vec4 w = vec4(foam_half_erfc(z.x), foam_half_erfc(z.y), foam_half_erfc(z.z),
+                  foam_half_erfc(z.w));
     w = clamp(w, 0.0, 1.0);
     vec4 o = 1.0 - w;
     vec4 d = 1.0 - u_foam_decay * w;
     float cov = 1.0 - pow(o.x * o.y * o.z * o.w, u_foam_union.x);
     float rho = 1.0 - pow(d.x * d.y * d.z * d.w, u_foam_union.y);
     return vec2(cov, rho);
+}
+
+vec2 foam_cover(Foam f) {
+    return foam_cover_z(foam_z(f));
 }
 
 // L = (1 - W) L_sea + rho A E / pi: the foam hides the glitter and the sky it covers

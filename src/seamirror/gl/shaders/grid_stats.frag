@@ -2,12 +2,12 @@
 // read bilinearly at each pixel's grid coordinate (modern_shade.glsl grid_here):
 // - the foam (FOAM): summed over cascades, the mean of J = 1 + a and the variance of a over the
 //   vertex's footprint, per channel (foam.glsl), from the mipmapped channels and their squares,
-//   and from them the coverage W and reflectance weight rho, stored as the probit of W
-//   (foam.glsl foam_probit) and rho / W: the union of the channels' probabilities costs once
-//   a grid point, and a pixel takes one erfc of the interpolated probit;
+//   stored as each channel's z = (mu - eps) / sqrt(2 var) (foam.glsl foam_z), whose
+//   probabilities a pixel takes at the z interpolated to it (interpolating the probabilities
+//   instead would smear a small patch over every cell it touches: more foam than the sea has);
 // - the mean slope of the GRID_BANDS coarsest cascades at the vertex's footprint: waves of
 //   100 m and more (a long swell's) that the grid resolves, so the sea pass reads them in the
-//   same texel instead of one texture a cascade.
+//   grid's texture instead of one texture a cascade.
 #ifndef MAX_BANDS
 #define MAX_BANDS 8
 #endif
@@ -62,15 +62,21 @@ vec2 slope_band(sampler2D tex, int i, vec2 rest, float foot) {
     return (m.xy * CODE_MAX - MOMENT_ZERO) / MOMENT_SLOPE * u_scale[i];
 }
 
-#define FOAM_NONE_GRID 8.0  // foam.glsl's FOAM_NONE: no foam
-// (the probit of W, rho / W, mean slope along and across the wind of the coarse cascades)
-out vec4 o_grid;
+#if FOAM
+layout(location = 0) out vec4 o_foam_z;  // each channel's z
+#endif
+#if GRID_BANDS > 0 && FOAM
+layout(location = 1) out vec2 o_slope;  // mean slope along and across the wind, coarse cascades
+#elif GRID_BANDS > 0
+layout(location = 0) out vec2 o_slope;
+#endif
 
 void main() {
     vec2 g = (gl_FragCoord.xy - 0.5) / (u_grid - 1.0);
     vec2 rest = ground(g);
     float foot = max(distance(ground(g + vec2(u_step.x, 0.0)), rest),
                      distance(ground(g + vec2(0.0, u_step.y)), rest));
+#if GRID_BANDS > 0
     vec2 slope = vec2(0.0);
     // samplers indexed by constants (GLSL 3.30): one line a cascade, unrolled
 #define GRID_SLOPE(i) slope += slope_band(u_moments[i], i, rest, foot);
@@ -98,7 +104,8 @@ void main() {
 #if GRID_BANDS > 7
     GRID_SLOPE(7)
 #endif
-    vec2 wr = vec2(FOAM_NONE_GRID, 0.0);
+    o_slope = slope;
+#endif
 #if FOAM
     vec4 mu = vec4(1.0);
     vec4 var = u_foam_floor2;
@@ -130,9 +137,6 @@ void main() {
     Foam f;
     f.mu = mu;
     f.var = var;
-    vec2 cover = foam_cover(f);
-    // what interpolates well: the probit of W, and rho's share of W
-    wr = vec2(foam_probit(cover.x), cover.x > 0.0 ? cover.y / cover.x : 0.0);
+    o_foam_z = foam_z(f);
 #endif
-    o_grid = vec4(wr, slope);
 }

@@ -84,7 +84,8 @@ vec4 band_at(sampler2D tex, vec2 uv, float g) {
 
 #if GRID_STATS
 #include "grid.glsl"
-uniform sampler2D u_grid_stats;  // the grid points' foam and coarse slope (grid_stats.frag)
+uniform sampler2D u_grid_foam;   // the grid points' foam z per channel (grid_stats.frag)
+uniform sampler2D u_grid_slope;  // the grid points' mean slope of the coarse cascades
 uniform vec2 u_grid;             // cols, rows
 uniform vec2 u_foam_far;         // (W, rho) of the whole sea's statistics (foam_far)
 uniform vec2 u_grid_var;         // the coarse cascades' slope variance, along / across
@@ -101,11 +102,14 @@ vec4 grid_here(vec3 p) {
     vec2 uv = (g * (u_grid - 1.0) + 0.5) / u_grid;
     g_on_grid = dot(p, u_forward) > 0.0 && all(greaterThanEqual(g, vec2(0.0)))
                 && all(lessThanEqual(g, vec2(1.0)));
-    if (!g_on_grid)
-        return vec4(u_foam_far, 0.0, 0.0);
-    vec4 stats = texture(u_grid_stats, uv);
+    vec4 stats = vec4(u_foam_far, 0.0, 0.0);
 #if FOAM
-    stats.xy = foam_unprobit(stats.xy);
+    if (g_on_grid)
+        stats.xy = foam_cover_z(texture(u_grid_foam, uv));
+#endif
+#if GRID_BANDS > 0
+    if (g_on_grid)
+        stats.zw = texture(u_grid_slope, uv).xy;
 #endif
     return stats;
 }

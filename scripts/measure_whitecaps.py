@@ -94,15 +94,14 @@ and breaks. Every cascade stores the first-order Jacobian term a = λ(∂Dx/∂x
 (−λ|k|h per wave mode, from the same FFT as the heights) and its square, in mipmapped
 float textures. At every grid point of the sea mesh (one pass of cols × rows texels,
 `grid_stats.frag`) the mean μ of J = 1 + a and its variance σ² over the point's footprint are
-summed over cascades, and the probability that the footprint is white,
-W = P(J < ε) = ½[1 + erf((ε − μ)/(σ√2))], and the reflectance weight ρ (below) are taken
-there; each pixel reads (W, ρ) between grid points, bilinearly. Close to the eye σ is small
-and the foam's edge is as sharp as the grid resolves it (a grid cell, about 10 pixels); far
-away σ holds the whole sea's variance and the pixel carries the expected coverage. Where the
-mesh leaves a pixel empty (below the horizon) the pixel takes the whole sea's statistics.
-The probabilities (four erfc and two powers) cost once a grid point, not once a pixel: on
-the software rasteriser a fragment shader runs both sides of every branch, so a per-pixel
-evaluation cost about 10 % of a frame even where the sea is clear.
+summed over cascades and stored as each channel's z = (μ − ε)/(σ√2); each pixel reads the
+z between grid points, bilinearly, and takes the probability that its footprint is white,
+W = P(J < ε) = ½ erfc(z). Close to the eye σ is small and the edge is crisp within a grid
+cell; far away σ holds the whole sea's variance and the pixel carries the expected coverage.
+Where the mesh leaves a pixel empty (below the horizon) the pixel takes the whole sea's
+statistics (computed once, on the CPU). Interpolating the probabilities themselves between
+grid points would be cheaper but smears a small patch over every cell it touches: the
+rendered fraction then left the band at 7 and 10 m/s.
 
 ## Persistence
 

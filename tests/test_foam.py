@@ -174,8 +174,12 @@ def small(u: float = 25.0, **sea) -> Scene:
 
 def test_rendered_foam_mixes_by_the_coverage():
     """Per pixel: foam on = (1 - W) x foam off + rho A E / pi, with W the foam view and rho
-    from the same statistics; checked where the foam is nearly all fresh (rho ~ W x d_0)."""
-    on, off = small(), small(foam=False)
+    from the same statistics; checked where the foam is nearly all fresh (rho ~ W x d_0).
+    Without the air between the eye and the sea (it adds its in-scattered light to both)."""
+    on, off = (
+        dataclasses.replace(sc, sky=dataclasses.replace(sc.sky, aerial_perspective=False))
+        for sc in (small(), small(foam=False))
+    )
     with Session(on) as s:
         lin_on = s.pipeline.draw_linear(s.camera, 2.0)
         cov = s.pipeline.draw_linear(s.camera, 2.0, "foam")[..., 0]

@@ -70,6 +70,8 @@ def scene_exposure(scene: Scene, env: PolarEnvMap) -> float:
     """The scene's EV100: its fixed value, or metered from its camera's view of ``env``."""
     value = check_exposure(scene.sky.exposure)
     if value == "auto":
+        # (the meter models the water as water_albedo x the sky, also for case-1 water: the
+        # same exposure as before for every pipeline)
         return meter(env, scene.camera, scene.sea.water_albedo)
     return float(value)
 

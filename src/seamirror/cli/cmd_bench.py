@@ -159,6 +159,12 @@ def run(ns: argparse.Namespace) -> int:
             f"{'CPU-time ratios':>33} foam {c['foam']:.3f}, swell {c['swell']:.3f}, "
             f"foam + swell {c['foam_swell']:.3f}, clearance {c['clearance']:.3f}"
         )
+    if "air" in report:  # the modern frames above draw the air and the round Earth
+        f = report["air"]
+        print(
+            f"{'modern':>10} air + round Earth: flat, no air median {f['off_ms_median']:8.2f} ms,"
+            f" on / off {f['ratio']:.3f}; air table {f['table_ms_median']:.2f} ms"
+        )
     for row in report.get("breakdown", []):
         delta = f"  (+{row['delta_ms']:.2f})" if "delta_ms" in row else ""
         print(f"{row['step']:>44}  median {row['ms_median']:8.2f} ms{delta}")

@@ -3,8 +3,9 @@
 Linear HDR radiance from ``spp`` stratified, jittered rays a pixel (box filter), traced against
 every mode of the sea at the frame's time (``reference.surface``, ``reference.tracer``): exact
 Fresnel at the hit normal, the sky by direction from the linear polar map, the built-in sky's
-sun as its true 0.533-degree disc, the unresolved residual slopes as a Cox-Munk facet lobe, and
-(1 - F) W from the water body. ``draw`` tone-maps with the one tone map (``tonemap``);
+sun as its true 0.533-degree disc, the unresolved residual slopes as a Cox-Munk facet lobe and
+as sampled facets weighted by what the eye sees of them (``[sea] facet_fresnel``), and (1 - F) W
+from the water body (``seamirror.water``). ``draw`` tone-maps with the one tone map (``tonemap``);
 ``draw_linear`` gives the radiance; the ``sun`` debug view is the sun's reflection alone.
 """
 
@@ -20,11 +21,14 @@ from ..errors import SeamirrorError
 from ..progress import Progress
 from ..reference.surface import ocean_surface
 from ..scene import Camera
+from ..shading.disc import visible_solid_angle
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle
-from ..shading.water import sky_cosine_mean, water_radiance
+from ..shading.water import sky_cosine_mean
 from ..tonemap import to_uint8, tone_map
+from ..water.model import water_light
 from ..waves.ocean import OceanWaves
+from .air import AirModel, air_uniforms
 from .base import GroundTruth, Option, SceneInputs
 
 if TYPE_CHECKING:  # declaring a pipeline (and listing it for --help) loads no GL
@@ -62,12 +66,30 @@ class ReferencePipeline(GroundTruth, name="reference"):
                 "the reference pipeline traces the spectral sea "
                 f"(OceanWaves), not a {type(waves).__name__}"
             )
-        self.water = water_radiance(env.radiance, scene.sea.water_albedo, env.k)
         sun_radiance = inputs.sun_radiance if inputs.sun_disc else None
-        cam = scene.camera
-        self.tracer = Tracer(
-            ctx, cam.width, cam.height, env, inputs.sun_direction, sun_radiance, self.water
+        self.water = water_light(
+            scene.sea,
+            env.radiance,
+            env.k,
+            inputs.sun_direction if sun_radiance is not None else None,
+            sun_radiance,
+            disc_solid_angle(inputs.disc_radius or OPTICS.sun_radius_rad),
         )
+        cam = scene.camera
+        self.air = AirModel(scene)  # the same round Earth and air as the modern pipeline's
+        self.tracer = Tracer(
+            ctx,
+            cam.width,
+            cam.height,
+            env,
+            inputs.sun_direction,
+            sun_radiance,
+            self.water,
+            curv=self.air.curv,
+            aerial=self.air.aerial,
+            facets=scene.sea.facet_fresnel,
+        )
+        self._air_height: float | None = None
         # the modern pipeline's foam field (same sea, same calibration), traced at each hit
         self.foam = (
             FoamField(waves)
@@ -85,7 +107,11 @@ class ReferencePipeline(GroundTruth, name="reference"):
             light = foam_light(
                 self.foam.params.albedo,
                 inputs.sun_radiance if on else None,
-                disc_solid_angle(radius),
+                (
+                    visible_solid_angle(inputs.sun_direction, radius)
+                    if on
+                    else disc_solid_angle(radius)
+                ),
                 inputs.sun_direction if on else None,
                 sky_cosine_mean(env.radiance[..., :3], env.k),
             )
@@ -110,11 +136,16 @@ class ReferencePipeline(GroundTruth, name="reference"):
                 None if self.foam is None else self.foam.fields(t), self._foam_uniforms
             )
             self._surface_t = t
+        table = self.air.table(camera.eye[2])
+        if table is not None and self._air_height != camera.eye[2]:
+            self.tracer.set_air(table.transmittance, table.inscatter, air_uniforms(table))
+            self._air_height = camera.eye[2]
         if progress is not None:
-            rad, sun, _ = self.tracer.render(camera, self.spp, self.seed, progress=progress)
+            rad, sun, dist = self.tracer.render(camera, self.spp, self.seed, progress=progress)
         else:
             with Progress(self.spp, "samples", "reference", quiet=self.quiet) as bar:
-                rad, sun, _ = self.tracer.render(camera, self.spp, self.seed, progress=bar)
+                rad, sun, dist = self.tracer.render(camera, self.spp, self.seed, progress=bar)
+        self.tracer.stars_into(camera, rad, dist)  # the sky's stars: points, one pixel each
         self._last = (key, rad, sun)
         return rad, sun
 

@@ -13,10 +13,14 @@ from ..camera import basis
 from ..constants import MAX_BANDS, OPTICS
 from ..gl.context import release_framebuffer
 from ..gl.shaders import program, source
+from ..gl.textures import air_texture
 from ..gl.uniforms import uniform
 from ..polar.envmap import PolarEnvMap
+from ..polar.points import without_points
 from ..progress import Progress
 from ..scene import Camera
+from ..shading.disc import DISC_STRIPS, disc_strips, visible_solid_angle
+from ..shading.points import pixel_centre_rays, pixel_solid_angles, point_pixels
 from .surface import Surface
 
 
@@ -67,11 +71,24 @@ class Tracer:
         water: np.ndarray,
         ior: float = OPTICS.water_ior,
         params: TraceParams = TRACE,
+        curv: float = 0.0,
+        aerial: bool = False,
+        facets: bool = False,
     ) -> None:
+        """``curv``: the sea on a round Earth (1 / 2R; 0 flat); ``aerial``: the air between
+        the eye and the sea, from the table ``set_air`` is given; ``facets``: the residual's
+        facets weighted by what the eye sees of them (projected area, Smith masking), Fresnel
+        and the water's light per facet; False: every facet facing the eye alike, the water's
+        light at the resolved normal's Fresnel."""
         self.ctx, self.size, self.params = ctx, (width, height), params
+        self.aerial = aerial
+        defines = {"CURVED": int(curv > 0.0), "AERIAL": int(aerial)}
         self.prog = program(
-            ctx, vertex_shader=source("fullscreen.vert"), fragment_shader=source("reference.frag")
+            ctx,
+            vertex_shader=source("fullscreen.vert"),
+            fragment_shader=source("reference.frag", defines),
         )
+        self.air: list[moderngl.TextureArray] = []
         self.vao = ctx.vertex_array(self.prog, [])
         self.targets = [ctx.texture((width, height), 4, dtype="f4") for _ in range(2)]
         self.fbo = ctx.framebuffer(color_attachments=self.targets)
@@ -79,6 +96,15 @@ class Tracer:
         self.env = ctx.texture((env.size, env.size), 3, rad.tobytes(), dtype="f4")
         self.env.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self.env.repeat_x = self.env.repeat_y = False
+        # the sky seen directly: without the stars (drawn as points: ``stars_into``)
+        self.stars = env.stars if env.stars is not None and len(env.stars) else None
+        self.env_sky = self.env
+        if self.stars is not None:
+            sky = without_points(env.radiance, env.k, self.stars)
+            data = np.ascontiguousarray(np.flipud(sky), dtype=np.float32).tobytes()
+            self.env_sky = ctx.texture((env.size, env.size), 3, data, dtype="f4")
+            self.env_sky.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            self.env_sky.repeat_x = self.env_sky.repeat_y = False
         self._geo: moderngl.TextureArray | None = None
         self._bump: moderngl.Texture | None = None
         self._foam: moderngl.TextureArray | None = None
@@ -89,12 +115,18 @@ class Tracer:
         self._set("u_sun", tuple(s / np.linalg.norm(s)))
         self._set("u_sun_rad", tuple(np.asarray(sun_radiance, float)) if sun_on else (0, 0, 0))
         self._set("u_sun_cos", math.cos(radius))
-        self._set("u_sun_omega", 2 * math.pi * (1 - math.cos(radius)))
+        # the glint's light: the mean radiance of the part above the sea horizon over its solid
+        # angle; the disc itself by strips (a low sun's lower limb redder and dimmer)
+        self._set("u_sun_omega", visible_solid_angle(s / np.linalg.norm(s), radius))
+        strips = disc_strips(env.disc_rows, sun_radiance) if sun_on else np.zeros((DISC_STRIPS, 3))
+        if "u_sun_strips" in self.prog:
+            uniform(self.prog, "u_sun_strips").write(strips.astype(np.float32).tobytes())
         # a uniform disc of slope radius R/2 has variance (R/2)^2 / 4 per axis
         self._set("u_disc_sigma2", (radius / 2) ** 2 / 4)
         self._set("u_k", env.k)
         self._set("u_ior", ior)
         self._set("u_water", tuple(float(c) for c in water))
+        self._set("u_facets", int(facets))
         self._set("u_max_steps", params.max_steps)
         self._set("u_max_steps2", params.max_steps_reflected)
         self._set("u_eps", (params.eps0, params.eps1))
@@ -102,6 +134,7 @@ class Tracer:
         self._set("u_bisect", params.bisect)
         self._set("u_secondary", int(params.secondary))
         self._set("u_size", (float(width), float(height)))
+        self._set("u_curv", float(curv))
         self.surface: Surface | None = None
 
     def _set(self, name: str, value) -> None:
@@ -132,6 +165,15 @@ class Tracer:
         for name, value in (uniforms or {}).items():
             self._set(name, value)
         self._set("u_foam_on", 1)
+
+    def set_air(self, transmittance: np.ndarray, inscatter: np.ndarray, uniforms: dict) -> None:
+        """Upload one aerial-perspective table (``sky.aerial.AerialTable``'s T and L_in, rows
+        from the eye) and aerial.glsl's uniforms: the same lookup as the modern pipeline's."""
+        for tex in self.air:
+            tex.release()
+        self.air = [air_texture(self.ctx, transmittance, inscatter)]
+        for name, value in uniforms.items():
+            self._set(name, value)
 
     def set_surface(self, surface: Surface) -> None:
         """Upload the sea of one time (every band's exact samples) and its step bounds."""
@@ -207,12 +249,19 @@ class Tracer:
         self._geo.use(0)
         self._bump.use(1)
         self.env.use(2)
+        self.env_sky.use(4)
         self._set("u_geo", 0)
         self._set("u_bump", 1)
         self._set("u_env", 2)
+        self._set("u_env_sky", 4)
         if self._foam is not None:
             self._foam.use(3)
             self._set("u_foam_tex", 3)
+        if self.aerial and not self.air:
+            raise RuntimeError("Tracer.set_air must run before render with aerial")
+        for tex in self.air:
+            tex.use(5)  # 4 is the sky without its stars
+            self._set("u_air_tables", 5)
         ctx = self.ctx
         self.fbo.use()
         self.fbo.viewport = (0, 0, *self.size)
@@ -247,12 +296,26 @@ class Tracer:
             np.ascontiguousarray(out[1][..., 3]),
         )
 
+    def stars_into(self, camera: Camera, radiance: np.ndarray, distance: np.ndarray) -> None:
+        """Add the sky's stars to a traced linear frame in place, each in the one pixel its
+        direction falls in (``shading.points``), where that pixel is all sky (mean hit
+        distance 0): its energy over the pixel's solid angle."""
+        if self.stars is None:
+            return
+        rows, cols, energy = point_pixels(camera, self.stars)
+        sky = distance[rows, cols] == 0.0
+        rows, cols, energy = rows[sky], cols[sky], energy[sky]
+        omega = pixel_solid_angles(camera, pixel_centre_rays(camera, rows, cols))
+        radiance[rows, cols] += (energy / omega[:, None]).astype(radiance.dtype)
+
     def release(self) -> None:
         for obj in (
+            *self.air,
             self._geo,
             self._bump,
             self._foam,
             self.env,
+            self.env_sky if self.env_sky is not self.env else None,
             self.vao,
             self.prog,
             *self.targets,

@@ -245,17 +245,26 @@ def test_sun_pixel_is_where_the_disc_is_drawn_and_its_glint(ctx):
     assert rec["hs_m"] == 0.0 and rec["mss"] == 0.0  # calm
 
 
-def test_distance_buffer_of_a_calm_sea_is_the_plane_distance(ctx):
+@pytest.mark.parametrize("earth", ["flat", "round"])
+def test_distance_buffer_of_a_calm_sea_is_the_mean_surface_distance(ctx, earth):
     cam = Camera(eye=(0.0, 0.0, 7.0), look_at=(0.0, 500.0, -30.0), width=96, height=54)
-    with Session(Scene(camera=cam, sea=Sea(calm=True))) as s:
+    with Session(Scene(camera=cam, sea=Sea(calm=True, earth=earth))) as s:
         dist = s.sea_distance()
     from seamirror.camera import pixel_rays
 
     d = pixel_rays(cam)
-    sea = d[..., 2] < -1e-3
-    exact = 7.0 / -d[..., 2][sea]
+    dz, q2 = d[..., 2], d[..., 0] ** 2 + d[..., 1] ** 2
+    if earth == "flat":
+        sea = dz < -1e-3
+        exact = 7.0 / -dz[sea]
+    else:  # the paraboloid z = -d^2 / 2R: the nearer root of q^2 t^2 / 2R + dz t + h = 0
+        c = 0.5 / 6_371_000.0
+        disc = dz**2 - 4.0 * c * 7.0 * q2
+        sea = (dz < -1e-3) & (disc > 0.0)
+        exact = ((-dz - np.sqrt(np.maximum(disc, 0.0))) / (2.0 * c * q2))[sea]
+        assert np.all(exact > 7.0 / -dz[sea])  # farther than the plane: the sea curves away
     assert np.allclose(dist[sea], exact, rtol=1e-4)
-    assert (dist[d[..., 2] > 1e-3] == 0).all()
+    assert (dist[dz > 1e-3] == 0).all()
 
 
 # -- shards ------------------------------------------------------------------------------------

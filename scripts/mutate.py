@@ -632,6 +632,13 @@ MUTANTS = [
         ("test_foam.py",),
     ),
     M(
+        "query.py",
+        '            names = ("h", "hx", "hy")',
+        '            names = ("hx", "h", "hy")',
+        "clearance: the query synthesises tiles of its own instead of the frame's",
+        ("test_ride.py",),
+    ),
+    M(
         "gl/modern.py",
         "        if geometry is None or geometry.size != shape:",
         "        if True:",

@@ -1,11 +1,15 @@
 """``seamirror bench --dataset``: what a dataset costs here, a new sun and a new wind a sample.
 
-Two kinds of figure, both from one run:
+Three kinds of figure, all from one run:
 - the rebuild of a sample's inputs (sky map, waves, pipeline) before and after this project's
   speed-ups, as a ratio measured in alternating blocks of the same scenes in one process (a
   loaded machine slows both arms alike): "before" is a 1024^2 map and the per-value
-  ``math.lgamma`` loop in the spreading function with uncached map weights, "after" is the
-  map size suited to the image, the vectorised lgamma and the cached weights;
+  ``math.lgamma`` loop in the spreading function with uncached map weights and psi in full at
+  every lattice subsample, "after" is the map size suited to the image, the vectorised lgamma,
+  the cached weights and F(|k|) once per distinct |k|;
+- where one sample's time goes, in one process (``time_stages``): the sky map, the waves, the
+  exposure, the pipeline's build (and the foam calibration in it), the frame, the label views,
+  the PNG encoding and the record, each summed over samples of the default config;
 - images/s of whole datasets (the default config at 640x360, PNG and record, modern) on the
   local engine with 1 and 2 workers and on a local Ray cluster with 2 actors, in steady state
   (from the first samples done to the last, so process start-up is left out) and overall.
@@ -15,6 +19,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
 import math
 import os
 import statistics
@@ -25,17 +30,20 @@ from collections.abc import Iterator
 import numpy as np
 
 from .. import inputs
+from ..dataset import sample
 from ..dataset.config import load_config
 from ..dataset.draw import draw_scene
 from ..dataset.engine_local import LocalEngine
-from ..dataset.engine_ray import RayEngine
+from ..dataset.engine_ray import RayEngine, local_cluster_config
 from ..dataset.run import plan, run
-from ..dataset.sample import Options
+from ..dataset.sample import Options, SampleRenderer
 from ..dataset.shards import open_store
+from ..pipelines import modern
 from ..session import Session
 from ..shading import water
 from ..sky import environment
-from ..waves import spectrum
+from ..sky.atmosphere import atmosphere
+from ..waves import spectrum, synth
 from .frames import machine
 
 SIZE = (640, 360)
@@ -43,15 +51,17 @@ SIZE = (640, 360)
 
 @contextlib.contextmanager
 def before_speedups() -> Iterator[None]:
-    """The inputs' code paths as they were: per-value lgamma, weights computed per call."""
+    """The inputs' code paths as they were: per-value lgamma, weights computed per call, psi's
+    F(|k|) at every lattice subsample."""
 
-    saved = spectrum._lgamma, water._cosine_weights
+    saved = spectrum._lgamma, water._cosine_weights, synth.cell_power
     spectrum._lgamma = np.vectorize(math.lgamma, otypes=[float])
     water._cosine_weights = water._cosine_weights.__wrapped__  # type: ignore[assignment]
+    synth.cell_power = functools.partial(synth.cell_power, radial_table=False)
     try:
         yield
     finally:
-        spectrum._lgamma, water._cosine_weights = saved
+        spectrum._lgamma, water._cosine_weights, synth.cell_power = saved
 
 
 def time_rebuilds(samples: int = 6, seed: int = 0) -> dict:
@@ -69,6 +79,7 @@ def time_rebuilds(samples: int = 6, seed: int = 0) -> dict:
         for i, s in enumerate(scenes)
     ]
     big = [dataclasses.replace(s, sky=dataclasses.replace(s.sky, map_size=1024)) for s in scenes]
+    warm_tables(scenes)  # the turbidities' tables: once per machine, not per sample
     times: dict[str, list[float]] = {"before": [], "after": []}
     with Session(scenes[0]) as session:
         session.frame()
@@ -90,6 +101,86 @@ def time_rebuilds(samples: int = 6, seed: int = 0) -> dict:
         "ratio": round(before / after, 3),
         "before_map_size": 1024,
         "after_map_size": scenes[1].sky.map_size,
+    }
+
+
+# (object, attribute, stage): what time_stages times, each call summed into its stage
+_STAGES = (
+    (sample, "draw_scene", "draw"),
+    (inputs, "build_environment", "sky"),
+    (inputs, "build_waves", "waves"),
+    (inputs, "scene_exposure", "exposure"),
+    (modern.ModernPipeline, "__init__", "pipeline"),
+    (modern, "FoamField", "pipeline_foam"),
+    (Session, "frame", "frame"),
+    (Session, "frame_linear", "label_views"),
+    (Session, "sea_distance", "sea_distance"),
+    (sample, "png_bytes", "encode"),
+    (SampleRenderer, "record", "record"),
+    (SampleRenderer, "render", "total"),
+)
+
+
+@contextlib.contextmanager
+def _stage_timers(totals: dict[str, float], cpu: dict[str, float]) -> Iterator[None]:
+    saved = [(obj, name, getattr(obj, name)) for obj, name, _ in _STAGES]
+
+    def timed(f, stage):
+        def call(*args, **kwargs):
+            t0, c0 = time.perf_counter(), time.process_time()
+            try:
+                return f(*args, **kwargs)
+            finally:
+                totals[stage] = totals.get(stage, 0.0) + time.perf_counter() - t0
+                cpu[stage] = cpu.get(stage, 0.0) + time.process_time() - c0
+
+        return call
+
+    for (obj, name, f), (_, _, stage) in zip(saved, _STAGES, strict=True):
+        setattr(obj, name, timed(f, stage))
+    try:
+        yield
+    finally:
+        for obj, name, f in saved:
+            setattr(obj, name, f)
+
+
+def time_stages(samples: int = 12, seed: int = 1, warm: int = 2) -> dict:
+    """Mean milliseconds per sample of each stage of ``SampleRenderer.render`` in this process
+    (the default config at 640x360, samples ``warm``.. after ``warm`` untimed ones: shader
+    compiles and first tables). ``pipeline`` includes ``pipeline_foam`` (the whitecaps'
+    calibration); ``label_views`` is the debug views drawn for the record (the foam coverage);
+    ``other`` is what no stage holds (the session's bookkeeping, the camera's placement).
+    ``ms`` is wall time, ``cpu_ms`` this process's CPU time (every thread, llvmpipe's
+    included): on a machine shared with other work the CPU time is what a sample costs, the
+    wall time what it took."""
+    config = load_config().with_size(*SIZE)
+    renderer = SampleRenderer(config, Options(seed=seed))
+    totals: dict[str, float] = {}
+    cpu: dict[str, float] = {}
+    days = 0
+    try:
+        for i in range(warm):
+            renderer.render(i)
+        with _stage_timers(totals, cpu):
+            for i in range(warm, warm + samples):
+                renderer.render(i)
+                days += draw_scene(config, seed, i).sun.elevation_deg > 0.0
+    finally:
+        renderer.close()
+    nested = ("total", "pipeline_foam")
+
+    def per_sample(t: dict[str, float]) -> dict[str, float]:
+        ms = {k: round(1000.0 * v / samples, 1) for k, v in t.items()}
+        ms["other"] = round(ms["total"] - sum(v for k, v in ms.items() if k not in nested), 1)
+        return ms
+
+    return {
+        "samples": samples,
+        "daylight_samples": days,
+        "ms": per_sample(totals),
+        "cpu_ms": per_sample(cpu),
+        "load_average": round(os.getloadavg()[0], 2),
     }
 
 
@@ -125,12 +216,14 @@ def _time_engine(name: str, workers: int, count: int) -> dict:
             include_dashboard=False,
             log_to_driver=False,
             runtime_env={"env_vars": {"PYTHONPATH": src}},
+            **local_cluster_config(),
         )
         engine: object = RayEngine(workers)
     else:
         engine = LocalEngine(workers)
     config = load_config().with_size(*SIZE)
     stamps: list[float] = []
+    load = os.getloadavg()[0]  # the 1-minute load: what else shared the cores
     try:
         with tempfile.TemporaryDirectory(prefix="seamirror-bench-") as tmp:
             # one shard per worker-sized block, so every worker stays busy to the end
@@ -153,6 +246,7 @@ def _time_engine(name: str, workers: int, count: int) -> dict:
     return {
         "engine": name,
         "workers": workers,
+        "load_average": [round(load, 2), round(os.getloadavg()[0], 2)],  # before, after
         "samples": count,
         "images_per_s": round(steady, 3),
         "images_per_s_overall": round(count / total, 3),
@@ -161,17 +255,32 @@ def _time_engine(name: str, workers: int, count: int) -> dict:
     }
 
 
+def warm_tables(scenes) -> int:
+    """Build (or read) the atmosphere tables of every turbidity these scenes use, as a dataset's
+    first samples on a machine do once, so that what is timed is the steady state. The number
+    of distinct turbidities."""
+    turbidities = {s.sky.turbidity for s in scenes if s.sky.model == "atmosphere"}
+    for t in sorted(turbidities):
+        atmosphere(t)
+    return len(turbidities)
+
+
 def run_dataset_bench(count: int = 16, with_ray: bool = True) -> dict:
 
+    config = load_config().with_size(*SIZE)
+    warm_tables([draw_scene(config, 1, i) for i in range(max(count, 14) + 2)])
+    start_load = os.getloadavg()[0]
     report = {
         "machine": machine(),
         "size": list(SIZE),
         "pipeline": "modern",
         "rebuild": time_rebuilds(),
+        "stages": time_stages(),
         "engines": time_engines(count, with_ray=with_ray),
     }
     rates = {(r["engine"], r.get("workers")): r.get("images_per_s") for r in report["engines"]}
     one, two, ray_rate = rates.get(("local", 1)), rates.get(("local", 2)), rates.get(("ray", 2))
+    report["load_average"] = [round(start_load, 2), round(os.getloadavg()[0], 2)]
     report["ratios"] = {
         "two_workers_over_one": round(two / one, 3) if one and two else None,
         "ray_over_local": round(ray_rate / two, 3) if ray_rate and two else None,

@@ -203,10 +203,10 @@ CPU time (every driver thread: steadier on a shared machine); {len(runs)} runs o
 |---|---|---:|---:|---:|---:|---:|---:|
 {rows}
 
-A long swell adds coarse cascades (here {len(w0['swell'])} swell of peak wavelength over 100 m:
-two cascades of 1.1 and 3 km). Their waves (100 m and longer) are resolved by the grid, so the
-sea pass reads their slope from the grid points' texel it reads the foam from, instead of one
-texture per cascade per pixel; their unresolved variance is the spectrum's, times
+A long swell adds coarse cascades (the bench's {w0['swell'][0][1]:g} s swell adds two, of 1.1 and
+3 km). Their waves (100 m and longer) are resolved by the grid, so the
+sea pass reads their slope from one grid texture (bilinearly, like the foam's), instead of
+one texture per cascade per pixel; their unresolved variance is the spectrum's, times
 1 − exp(−k̄² f²/2) for the grid's footprint f.
 """
 

@@ -156,6 +156,14 @@ def test_slope_moments_recover_a_known_cox_munk_sea():
     # the weights are p(zeta) d zeta / 4: a density that integrates to one over the view
     assert 4 * m.w == pytest.approx(1.0, abs=0.01)
     assert m.mss() == pytest.approx(su + sc, rel=0.03)  # the view clips the far tails a little
+    # the fit undoes the clipping, along (here -y) and across the wind, even for a lobe twice
+    # as wide as the view
+    assert m.fitted_variances(np.array([0.0, -1.0])) == pytest.approx((su, sc), rel=1e-3)
+    wide = glitter.SlopeMoments()
+    p4 = np.exp(-(zx**2) / (8 * sc) - zy**2 / (8 * su))  # 4x the variances
+    wide.add(scene.camera, sun, np.where(d[..., 2] < 0, radiance / p * p4, 0.0))
+    assert wide.mss() < 0.7 * 4 * (su + sc)  # clipped
+    assert wide.fitted_variances(np.array([0.0, -1.0])) == pytest.approx((4 * su, 4 * sc), rel=0.03)
 
 
 @pytest.mark.slow

@@ -98,3 +98,25 @@ def test_time_averaged_glitter_is_the_cox_munk_column(_gl_context, wind, elevati
         return float(np.sqrt(np.average(var, weights=w.sum(1))))
 
     assert width(got) == pytest.approx(width(want), rel=0.3)
+
+
+@pytest.mark.parametrize("wind", [5.0, 10.0, 15.0, 25.0])
+def test_glitter_has_cox_munks_cross_to_up_wind_ratio(_gl_context, wind):
+    """From modern's images alone: the glitter estimator's Gaussian (clipped by the view as the
+    images are) has Cox & Munk's cross/up-wind variance ratio within 10 %, its total the sea's
+    mss within 30 %. Cox-Munk's U is at 12.5 m (the log profile from U10)."""
+    import dataclasses
+
+    from seamirror.compare import glitter
+    from seamirror.waves.spectrum import WindSea
+
+    setup = dataclasses.replace(
+        glitter.GLITTER, wind=wind, times=tuple(0.3 + 1.7 * i for i in range(8))
+    )
+    skip = [{"pipeline": "reference"}]  # not traced: only modern's images are read
+    row = glitter.measure(["modern"], Scene(), _gl_context, setup=setup, reference_row=skip)
+    got = row["pipelines"][1]
+    u = WindSea(wind).u12_5
+    want = (0.003 + 1.92e-3 * u) / (3.16e-3 * u)
+    assert got["cross_up"] == pytest.approx(want, rel=0.1)
+    assert got["along"] + got["across"] == pytest.approx(row["mss_total"], rel=0.3)

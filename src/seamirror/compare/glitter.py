@@ -74,7 +74,8 @@ def glitter_scene(base: Scene, setup: GlitterSetup = GLITTER) -> Scene:
         base,
         camera=cam,
         sun=Sun(azimuth_deg=setup.sun_azimuth_deg, elevation_deg=setup.sun_elevation_deg),
-        sea=Sea(wind_speed=setup.wind),
+        # no whitecaps: foam lit by the sun would add a pedestal as wide as the view
+        sea=Sea(wind_speed=setup.wind, foam=False),
         render=render,
     ).validate()
 
@@ -94,11 +95,15 @@ def linearise(display: np.ndarray, exposure: float) -> np.ndarray:
 
 @dataclass
 class SlopeMoments:
-    """Running weighted moments of the glittering slopes (over pixels and times)."""
+    """Running weighted moments of the glittering slopes (over pixels and times), and the
+    images' density itself for :meth:`fitted_variances` (summed over times, per pixel)."""
 
     w: float = 0.0
     m1: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(2))
     m2: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((2, 2)))
+    density: np.ndarray | None = None  # (H, W) sum over images of p(zeta) (unnormalised)
+    zeta: np.ndarray | None = None  # (H, W, 2) the pixels' facet slopes (world x, y)
+    area: np.ndarray | None = None  # (H, W) their slope-space areas (0: not sea)
 
     def add(self, camera: Camera, sun: np.ndarray, radiance: np.ndarray) -> None:
         """Add one image's glitter: ``radiance`` (H, W) or (H, W, 3) of the sun alone."""
@@ -119,6 +124,9 @@ class SlopeMoments:
             * area
         )
         weight = np.where(d[..., 2] < 0, weight, 0.0)
+        dens = np.where(area > 0, weight / np.maximum(area, 1e-300), 0.0)
+        self.density = dens if self.density is None else self.density + dens
+        self.zeta, self.area = zeta, np.where(d[..., 2] < 0, area, 0.0)
         self.w += float(weight.sum())
         self.m1 += np.einsum("ij,ijk->k", weight, zeta)
         self.m2 += np.einsum("ij,ijk,ijl->kl", weight, zeta, zeta)
@@ -130,6 +138,43 @@ class SlopeMoments:
         mean = self.m1 / self.w
         cov = self.m2 / self.w - np.outer(mean, mean)
         return float(np.trace(cov))
+
+    def fitted_variances(self, downwind: np.ndarray, steps: int = 40) -> tuple[float, float]:
+        """(sigma_u^2, sigma_c^2) along / across ``downwind`` of the Gaussian sea whose glitter,
+        seen through the same view, has the weighted slope covariance the images have.
+
+        :meth:`mss` is the covariance of the slopes the view holds: a lobe wider than the view
+        (25 m/s) is clipped at its edge and reads narrow, more so along the wind. Here the
+        model's density is weighed by the same pixels' slope-space areas, so it is clipped
+        the same way, and its covariance is moved until its clipped moments match the images'
+        (a fixed point: each step adds the difference); nan without any glitter."""
+        if self.density is None or self.zeta is None or self.area is None or self.w <= 0:
+            return math.nan, math.nan
+        u = np.asarray(downwind, np.float64) / np.linalg.norm(downwind)
+        rot = np.array([u, [-u[1], u[0]]])
+        z = self.zeta @ rot.T  # wind frame
+        area = self.area
+
+        def moments(weight: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            w = weight / weight.sum()
+            mean = np.einsum("ij,ijk->k", w, z)
+            dz = z - mean
+            return mean, np.einsum("ij,ijk,ijl->kl", w, dz, dz)
+
+        mean_obs, cov_obs = moments(self.density * area)
+        mean, cov = mean_obs.copy(), cov_obs.copy()
+        for _ in range(steps):
+            dz = z - mean
+            q = np.einsum("ijk,kl,ijl->ij", dz, np.linalg.inv(cov), dz)
+            model = np.where(area > 0, np.exp(-0.5 * q), 0.0) * area
+            if model.sum() <= 0:
+                return math.nan, math.nan
+            m_mean, m_cov = moments(model)
+            mean = mean + (mean_obs - m_mean)
+            cov = cov + (cov_obs - m_cov)
+            if np.linalg.det(cov) <= 0 or cov[0, 0] <= 0:
+                return math.nan, math.nan
+        return float(cov[0, 0]), float(cov[1, 1])
 
 
 def measure(
@@ -157,6 +202,7 @@ def measure(
             f"not {type(inputs.waves).__name__}"
         )
     total = float(inputs.waves.mss_total)
+    downwind = np.asarray(inputs.waves.spectrum.downwind, float)
     rows = list(reference_row or [])
     truth = registry.ground_truth().name
     for name in pipelines if reference_row else [truth, *pipelines]:
@@ -184,7 +230,17 @@ def measure(
             if unlit is not None:
                 unlit.release()
         mss = moments.mss()
-        rows.append({"pipeline": name, "mss": mss, "ratio": mss / total})
+        along, across = moments.fitted_variances(downwind)
+        rows.append(
+            {
+                "pipeline": name,
+                "mss": mss,
+                "ratio": mss / total,
+                "along": along,
+                "across": across,
+                "cross_up": across / along,
+            }
+        )
     return {
         "scene": (
             f"sun {setup.sun_elevation_deg:g} deg up, {setup.wind:g} m/s, seen from "

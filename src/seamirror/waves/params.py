@@ -42,6 +42,19 @@ class SpectrumParams:
     s_exp: float = -2.5
     s_low_exp: float = 5.0
     s_high_exp: float = -2.5
+    # Short waves: Elfouhaily et al. 1997's spreading, D = (1 + Delta(k) cos 2 theta) / 2 pi with
+    # Delta = tanh(a0 + ap (c/c_p)^2.5 + am (u*/c_m) (c_m/c)^2.5), built to give Cox & Munk's
+    # cross/up-wind slope ratio. Mitsuyasu's s falls below 1 above ~3 w_p, where cos-2s turns
+    # isotropic (a ratio of 0.95 at 15 m/s against Cox-Munk's 0.67); each k takes the narrower
+    # of the two, Elfouhaily's as the cos-2s of the same E[cos 2 theta] = Delta / 2 (so waves
+    # still travel downwind). ap = 4 is Elfouhaily's; a0 (ln 2 / 4 = 0.173 there) and am (0.13)
+    # are refitted to Cox & Munk's ratio sigma_c^2 / sigma_u^2 as the glitter estimator reads it
+    # from modern's images (compare.glitter.fitted_variances) at U10 = 5, 10, 15, 25 m/s: this
+    # spectrum's short-wave level is not theirs, and with their constants the images read -15 %
+    # at 5 m/s. The fit puts the whole isotropic floor in the wind term (a0 = 0).
+    spread_a0: float = 0.0
+    spread_ap: float = 4.0
+    spread_am: float = 0.23
     # Wind below this is glassy: no spectrum at all (the model is a flat mirror), m/s.
     min_wind: float = 0.5
     # Upper wavenumber of every integral: 30 k_m (lambda 0.6 mm), where Elfouhaily's capillary

@@ -1,5 +1,6 @@
 """A directional wind-sea spectrum: JONSWAP / Pierson-Moskowitz energy range, a calibrated
-Elfouhaily-shaped short-wave (gravity-capillary) tail, Mitsuyasu cos-2s spreading.
+Elfouhaily-shaped short-wave (gravity-capillary) tail, cos-2s spreading: Mitsuyasu's near the
+peak, Elfouhaily's (as the cos-2s of the same second harmonic) for the short waves.
 
 Omnidirectional wavenumber spectrum F(k) (m^3, variance = integral of F dk), curvature
 B(k) = k^3 F(k), directional Cartesian spectrum psi(kx, ky) = F(k) D(theta, k) / k (m^4).
@@ -165,11 +166,32 @@ class WindSea:
         return out
 
     # -- directions ------------------------------------------------------------------------
-    def spreading_s(self, k: np.ndarray) -> np.ndarray:
+    def mitsuyasu_s(self, k: np.ndarray) -> np.ndarray:
         """Mitsuyasu's s(w(k)): s_p (w/wp)^5 below the peak, s_p (w/wp)^-2.5 above."""
         ratio = np.maximum(self.omega(k), 1e-300) / self.omega_p
         p = self.params
         return self.s_p * np.where(ratio < 1.0, ratio**p.s_low_exp, ratio**p.s_high_exp)
+
+    def elfouhaily_delta(self, k: np.ndarray) -> np.ndarray:
+        """Elfouhaily et al. 1997's Delta(k) = tanh(a0 + ap (c/c_p)^2.5 + am (c_m/c)^2.5),
+        am = spread_am u*/c_m: D = (1 + Delta cos 2 theta) / 2 pi, so E[cos 2 theta] = Delta/2."""
+        p = self.params
+        k = np.maximum(np.asarray(k, float), 1e-300)
+        c = self.phase_speed(k)
+        c_p = self.omega_p / self.k_p
+        am = p.spread_am * self.u_star / p.c_m
+        with np.errstate(over="ignore"):
+            arg = p.spread_a0 + p.spread_ap * (c / c_p) ** 2.5 + am * (p.c_m / c) ** 2.5
+        return np.tanh(np.minimum(arg, 50.0))
+
+    def spreading_s(self, k: np.ndarray) -> np.ndarray:
+        """The cos-2s exponent at k: the larger (narrower) of Mitsuyasu's s and the s whose
+        E[cos 2 theta] = s (s - 1) / ((s + 1)(s + 2)) equals Elfouhaily's Delta / 2."""
+        m = self.elfouhaily_delta(k) / 2.0
+        # (1 - m) s^2 - (1 + 3 m) s - 2 m = 0, the root >= 1 (m in [0, 1/2])
+        b = 1.0 + 3.0 * m
+        s_elf = (b + np.sqrt(b * b + 8.0 * m * (1.0 - m))) / (2.0 * (1.0 - m))
+        return np.maximum(self.mitsuyasu_s(k), s_elf)
 
     def spreading(self, theta: np.ndarray, k: np.ndarray) -> np.ndarray:
         """D(theta; k), theta from downwind in (-pi, pi]: Mitsuyasu cos-2s, integral 1 (1/rad)."""

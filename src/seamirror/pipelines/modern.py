@@ -24,6 +24,7 @@ from ..shading.disc import display_radiance, lit_radiance
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
+from ..shading.sparkle import sparkle_uniforms
 from ..shading.water import sky_cosine_mean, water_radiance
 from ..waves.ocean import OceanWaves
 from .base import Pipeline, SceneInputs
@@ -182,6 +183,10 @@ class ModernPipeline(Pipeline, name="modern"):
             "u_disc_radiance": (0.0, 0.0, 0.0),
             "u_disc_display": (0.0, 0.0, 0.0),
             "u_ior": OPTICS.water_ior,
+            # no facets (a calm sea): the far hand-over everywhere
+            "u_facet": (1.0, 1.0, -2.0, -1.0),
+            "u_facet_origin": (0.0, 0.0),
+            "u_facet_salt": 0,
         }
         if sun is not None and sun_radiance is not None:  # the disc is drawn
             self.shading["u_sun"] = (*(float(c) for c in sun), radius)
@@ -234,6 +239,7 @@ class ModernPipeline(Pipeline, name="modern"):
     def _draw(self, camera: Camera, t: float, view: str | None, linear: bool) -> np.ndarray:
         if self._waves is not None and not self._waves.flat:
             self._upload(t)
+            self.shading.update(sparkle_uniforms(self._waves, camera.eye, t, self._waves.seed))
         return self.renderer.draw(
             camera,
             self.grid(camera),

@@ -6,6 +6,7 @@
 #include "polar.glsl"
 #include "glint.glsl"
 #include "filtering.glsl"
+#include "sparkle.glsl"
 #if FOAM
 #include "foam.glsl"
 #endif
@@ -167,6 +168,9 @@ vec3 shade_sea(vec3 ray) {
 #else
         sun = u_sun_radiance * sun_lobe(L, E, u_wind, s.mean, s.var, u_var_total,
                                         u_lambda_sun, u_sun.w, u_sun_solid, u_ior);
+        if (sun.g > 0.0)  // the facets the footprint holds, counted (sparkle.glsl)
+            sun *= sparkle(ray.xy, footprint_facets(r, V.z, u_pixel_angle),
+                           facet_probability(L, E, u_wind, s.mean, s.var, u_sun.w, u_sun_solid));
 #endif
     }
 #if VIEW == VIEW_FINAL

@@ -1,0 +1,94 @@
+// Sparkles: the residual's facets counted, not averaged (twin of shading/sparkle.py; the model
+// is described there). Needs glint.glsl (facet_slope, disc_covariance).
+#ifndef SPARKLE_MAX_COUNT
+#define SPARKLE_MAX_COUNT 64  // SPARKLE.max_count
+#endif
+
+uniform vec4 u_facet;         // facet edge l (m), lattice period (m), log2 near / far facets
+uniform vec2 u_facet_origin;  // the eye's xy on the drifting lattice, modulo its period
+uniform int u_facet_salt;     // the sea's seed: another sea, other facets
+
+uint sparkle_pcg(uint v) {
+    uint state = v * 747796405u + 2891336453u;
+    uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+// uniform in [0, 1) of lattice cell c at `level` (levels >= 100: the facets' own slopes)
+float cell_uniform(ivec2 c, int level) {
+    uint h = sparkle_pcg(uint(c.x) + sparkle_pcg(uint(c.y)
+                         + sparkle_pcg(uint(level) + uint(u_facet_salt))));
+    return float(h >> 8u) * (1.0 / 16777216.0);
+}
+
+// lattice coordinates (in facets, [0, period / l)) of the sea point `offset` from the eye
+vec2 facet_coords(vec2 offset) {
+    return mod(offset + u_facet_origin, u_facet.y) / u_facet.x;
+}
+
+// weight of the counted facets for a footprint of n facets (1 near, 0 far)
+float facet_handover(float n) {
+    return clamp((u_facet.w - log2(max(n, 1.0e-30))) / (u_facet.w - u_facet.z), 0.0, 1.0);
+}
+
+// facets a pixel holds: its footprint on the mean plane, (r alpha)^2 / |V_z|
+float footprint_facets(float r, float vz, float pixel_angle) {
+    float across = r * pixel_angle;
+    return across * across / max(abs(vz), 1.0e-6) / (u_facet.x * u_facet.x);
+}
+
+// the inverse CDF of Poisson(lam) at u, term by term
+float poisson_count(float u, float lam) {
+    float term = exp(-lam);
+    float cdf = term;
+    float k = 0.0;
+    for (int i = 1; i <= SPARKLE_MAX_COUNT; ++i) {
+        if (u < cdf) break;
+        k += 1.0;
+        term *= lam / float(i);
+        cdf += term;
+    }
+    return k;
+}
+
+// lit facets over their expected number in the cell of `level` (2^level facets an edge)
+// holding lattice point f, each facet lit with probability p
+float level_count(vec2 f, int level, float p) {
+    float size = exp2(float(level));
+    float cells = u_facet.y / u_facet.x / size;
+    ivec2 c = ivec2(mod(floor(f / size), cells));
+    float lam = size * size * p;
+    return poisson_count(cell_uniform(c, level), lam) / lam;
+}
+
+// chance that one facet of slope mean + N(0, var) (wind frame) mirrors the disc of radius r
+// (solid angle `solid`) from L into E: the lobe's density times the disc's slope-space area
+float facet_probability(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, float r, float solid) {
+    vec3 h = normalize(L + E);
+    vec2 d = facet_slope(L, E, wind) - mean;
+    vec3 c = disc_covariance(L, E, wind, r) + vec3(var.x, 0.0, var.y);
+    float det = max(c.x * c.z - c.y * c.y, 1.0e-30);
+    float q = (c.z * d.x * d.x - 2.0 * c.y * d.x * d.y + c.x * d.y * d.y) / det;
+    float density = exp(-0.5 * q) / (2.0 * PI * sqrt(det));
+    return density * solid / (4.0 * dot(h, L) * h.z * h.z * h.z);
+}
+
+// the factor (mean 1) by which the counted facets of a footprint of n facets at the sea point
+// `offset` from the eye scale the smooth lobe; 1 where the lobe has taken over
+float sparkle(vec2 offset, float n, float p) {
+    float w = facet_handover(n);
+    if (w <= 0.0 || p <= 0.0) return 1.0;
+    vec2 f = facet_coords(offset);
+    float lv = 0.5 * log2(max(n, 1.0));  // cells of 2^lv facets an edge match the footprint
+    int l0 = int(floor(lv));
+    float k = mix(level_count(f, l0, p), level_count(f, l0 + 1, p), lv - float(l0));
+    return mix(1.0, k, w);
+}
+
+// a facet's own residual slope (wind frame): a Gaussian of variance var, fixed per facet
+vec2 facet_residual(vec2 f, vec2 var) {
+    ivec2 c = ivec2(floor(f));
+    float u1 = max(cell_uniform(c, 100), 1.0e-7);
+    float u2 = cell_uniform(c, 101);
+    return sqrt(-2.0 * log(u1)) * vec2(cos(2.0 * PI * u2), sin(2.0 * PI * u2)) * sqrt(var);
+}

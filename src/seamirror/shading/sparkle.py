@@ -1,0 +1,110 @@
+"""Sparkles: the residual's facets counted, not averaged (NumPy twin of
+``gl/shaders/sparkle.glsl``).
+
+Below the bump tile's shortest wave the sea is a lattice of flat facets of edge ``l`` anchored
+to the surface (they drift downwind at the capillary waves' phase speed c_m); each facet's slope
+is the resolved slope plus a Gaussian draw of the residual's variance (along / across the
+wind), fixed per facet by a hash of its cell. The reference traces those facets: a ray that hits
+one reflects the sun's disc, or not. Modern counts them (Deliot & Belcour 2023): a footprint of N
+facets holds k ~ Poisson(N P) lit ones, P the chance one facet mirrors the disc into the eye
+(the lobe's density times the disc's area in slope space), so the pixel is the Cox-Munk lobe
+times k / (N P): its mean is the lobe exactly, its spread the facets'. The uniform that picks k
+is a hash of the footprint's cell on the drifting lattice (a power-of-two multiple of l, two
+levels blended), so a sparkle holds while its cell's P stays above the count's threshold and
+moves with the lattice: no per-frame noise. Past ``far_facets`` facets a pixel the count hands
+over (log-linearly from ``near_facets``) to the lobe itself, so the far glitter is today's
+expectation, in both pipelines.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class SparkleParams:
+    # Facet edge: a quarter of the wavelength 2 pi / k_m = 1.7 cm at which the residual's slope
+    # spectrum peaks (where a narrow-band wave's slope changes sign), rounded to the power-of-two
+    # fraction of the bump tile nearest it, so the lattice and its coarser cells are periodic on
+    # the tile (the 8 m default tile: 2048 facets of 3.9 mm).
+    facet_fraction_of_km_wave: float = 0.25
+    # Hand-over to the lobe, facets a pixel: counted at <= near, the lobe at >= far (4^5, 4^7:
+    # ~13 cm and ~50 cm footprints with 3.9 mm facets), log-linear between.
+    near_facets: float = 1024.0
+    far_facets: float = 16384.0
+    # Poisson counts are summed term by term up to this k (P(k > 64) < 1e-9 for N P < 25;
+    # where N P is larger the lobe has taken over or the count's spread is below 20 %).
+    max_count: int = 64
+
+
+SPARKLE = SparkleParams()
+
+
+def facet_edge(bump_tile_m: float, k_m: float, params: SparkleParams = SPARKLE) -> float:
+    """Facet edge l (m): bump_tile / 2^n nearest (in log) to a quarter of 2 pi / k_m."""
+    want = params.facet_fraction_of_km_wave * 2 * math.pi / k_m
+    n = max(0, round(math.log2(bump_tile_m / want)))
+    return bump_tile_m / 2**n
+
+
+def handover(facets: np.ndarray, params: SparkleParams = SPARKLE) -> np.ndarray:
+    """Weight of the counted facets (1 near, 0 far) for a footprint of ``facets`` facets."""
+    lo, hi = math.log2(params.near_facets), math.log2(params.far_facets)
+    n = np.log2(np.maximum(np.asarray(facets, np.float64), 1e-30))
+    return np.clip((hi - n) / (hi - lo), 0.0, 1.0)
+
+
+def poisson_count(u: np.ndarray, lam: np.ndarray, params: SparkleParams = SPARKLE) -> np.ndarray:
+    """The k with CDF(k - 1) <= u < CDF(k) of Poisson(lam): the inverse CDF, term by term."""
+    u = np.asarray(u, np.float64)
+    lam = np.asarray(lam, np.float64)
+    term = np.exp(-lam)
+    cdf = term.copy()
+    k = np.zeros(np.broadcast(u, lam).shape)
+    for i in range(1, params.max_count + 1):
+        more = u >= cdf
+        k = k + more
+        term = term * lam / i
+        cdf = cdf + term
+    return k
+
+
+def pcg(v: np.ndarray) -> np.ndarray:
+    """The shaders' PCG hash of uint32 values (reference.frag's ``pcg``)."""
+    v = np.asarray(v, np.uint64) & 0xFFFFFFFF
+    state = (v * 747796405 + 2891336453) & 0xFFFFFFFF
+    word = (((state >> ((state >> 28) + 4)) ^ state) * 277803737) & 0xFFFFFFFF
+    return ((word >> 22) ^ word) & 0xFFFFFFFF
+
+
+def cell_uniform(cx: np.ndarray, cy: np.ndarray, level: np.ndarray, salt: int) -> np.ndarray:
+    """Uniform in [0, 1) of lattice cell (cx, cy) at ``level`` (uint32 arithmetic as GLSL)."""
+    inner = pcg(np.asarray(level, np.uint64) + salt)
+    h = pcg(np.asarray(cx, np.uint64) + pcg(np.asarray(cy, np.uint64) + inner))
+    return (h >> 8).astype(np.float64) / 16777216.0
+
+
+def disc_slope_area(sun: np.ndarray, eye_dir: np.ndarray, solid_angle: float) -> np.ndarray:
+    """Area in slope space of the facets that mirror the disc into ``eye_dir``:
+    d zeta = d omega_h / h_z^3 and d omega_h = d omega_sun / (4 h.l)."""
+    h = np.asarray(sun, np.float64) + np.asarray(eye_dir, np.float64)
+    h = h / np.linalg.norm(h, axis=-1, keepdims=True)
+    return solid_angle / (4.0 * np.sum(h * sun, axis=-1) * h[..., 2] ** 3)
+
+
+def sparkle_uniforms(waves, eye_xy, t: float, seed: int, params: SparkleParams = SPARKLE) -> dict:
+    """The shaders' lattice uniforms for a wind sea at time t seen from ``eye_xy``: u_facet
+    (edge, period, log2 near, log2 far), u_facet_origin (the eye's place on the drifting
+    lattice, modulo its period, in float64 here), u_facet_salt."""
+    period = float(waves.bump.tile_m)
+    edge = facet_edge(period, waves.spectrum.params.k_m, params)
+    drift = waves.spectrum.params.c_m * float(t) * np.asarray(waves.spectrum.downwind, float)
+    origin = np.mod(np.asarray(eye_xy, np.float64)[:2] - drift, period)
+    return {
+        "u_facet": (edge, period, math.log2(params.near_facets), math.log2(params.far_facets)),
+        "u_facet_origin": (float(origin[0]), float(origin[1])),
+        "u_facet_salt": int(seed) & 0xFFFF,
+    }

@@ -22,6 +22,7 @@ from ..reference.surface import ocean_surface
 from ..scene import Camera
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle
+from ..shading.sparkle import sparkle_uniforms
 from ..shading.water import sky_cosine_mean, water_radiance
 from ..tonemap import to_uint8, tone_map
 from ..waves.ocean import OceanWaves
@@ -110,6 +111,13 @@ class ReferencePipeline(GroundTruth, name="reference"):
                 None if self.foam is None else self.foam.fields(t), self._foam_uniforms
             )
             self._surface_t = t
+        waves = self.inputs.waves
+        if isinstance(waves, OceanWaves) and not waves.flat and waves.spectrum is not None:
+            # the residual's facets, the same lattice as modern's (shading.sparkle)
+            facets = sparkle_uniforms(waves, camera.eye, t, waves.seed)
+            facets["u_res"] = tuple(float(v) for v in waves.residual_split)
+            facets["u_wind"] = tuple(float(v) for v in waves.spectrum.downwind)
+            self.tracer.set_facets(facets)
         if progress is not None:
             rad, sun, _ = self.tracer.render(camera, self.spp, self.seed, progress=progress)
         else:

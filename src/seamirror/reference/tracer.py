@@ -102,6 +102,9 @@ class Tracer:
         self._set("u_bisect", params.bisect)
         self._set("u_secondary", int(params.secondary))
         self._set("u_size", (float(width), float(height)))
+        # no facet lattice until set_facets: the lobe everywhere (the far hand-over)
+        self._set("u_facet", (1.0, 1.0, -2.0, -1.0))
+        self._set("u_wind", (0.0, 1.0))
         self.surface: Surface | None = None
 
     def _set(self, name: str, value) -> None:
@@ -132,6 +135,12 @@ class Tracer:
         for name, value in (uniforms or {}).items():
             self._set(name, value)
         self._set("u_foam_on", 1)
+
+    def set_facets(self, uniforms: dict) -> None:
+        """The residual's facet lattice (``shading.sparkle.sparkle_uniforms``) and its slope
+        variance along / across the wind (``u_res``, ``u_wind``)."""
+        for name, value in uniforms.items():
+            self._set(name, value)
 
     def set_surface(self, surface: Surface) -> None:
         """Upload the sea of one time (every band's exact samples) and its step bounds."""
@@ -180,6 +189,7 @@ class Tracer:
         self._set_array("u_lip", lip[order])
         self._set("u_hmax", surface.max_height)
         self._set("u_sigma2", surface.mss_residual / 2)
+        self._set("u_res", (surface.mss_residual / 2, surface.mss_residual / 2))
         self.surface = surface
 
     def render(
@@ -201,6 +211,7 @@ class Tracer:
         for name, v in (("u_eye", camera.eye), ("u_fwd", f), ("u_right", r), ("u_up", u)):
             self._set(name, tuple(float(c) for c in v))
         self._set("u_tan", (ty * camera.width / camera.height, ty))
+        self._set("u_pixel_angle", math.radians(camera.fov_deg) / camera.height)  # as modern's
         self._set("u_strata", strata(spp))
         self._set("u_seed", int(seed) & 0xFFFFFFFF)
         self._set("u_jitter", int(jitter))

@@ -2,8 +2,9 @@
 // of the sea (NumPy twin of the surface: reference/surface.py; of the shading:
 // reference/shading.py). Draws accumulate with additive blending into float targets.
 #include "polar.glsl"
-#include "fresnel.glsl"
 #include "foam.glsl"
+#include "glint.glsl"
+#include "sparkle.glsl"
 
 #ifndef MAX_BANDS
 #define MAX_BANDS 8
@@ -44,6 +45,9 @@ uniform vec3 u_sun_rad;  // mean radiance of the analytic disc (0: none, or in t
 uniform float u_sun_cos; // cos of the disc's angular radius
 uniform float u_sun_omega;  // the disc's solid angle
 uniform float u_sigma2;  // residual slope variance per axis (0: a perfect mirror facet)
+uniform vec2 u_res;      // the residual's slope variance along / across the wind
+uniform vec2 u_wind;     // downwind unit vector
+uniform float u_pixel_angle;  // radians per pixel (vertical), as modern's
 uniform float u_disc_sigma2;  // the disc's own spread in slope space, per axis
 uniform vec3 u_water;    // W: light from the water body
 uniform int u_secondary; // 1: reflected rays are traced against the sea too
@@ -189,24 +193,17 @@ vec3 sun_disc(vec3 d) {
     return dot(d, u_sun) >= u_sun_cos ? u_sun_rad : vec3(0.0);
 }
 
-// erfc(x), x >= 0 (Abramowitz & Stegun 7.1.26, |error| < 1.5e-7)
-float erfc_pos(float x) {
-    float t = 1.0 / (1.0 + 0.3275911 * x);
-    float poly = t * (0.254829592 + t * (-0.284496736 + t * (1.421413741
-                 + t * (-1.453152027 + t * 1.061405429))));
-    return poly * exp(-x * x);
-}
-
 // Smith's Lambda for Gaussian slopes of variance s2 per axis, at cosine mu from the normal
-float smith_lambda(float mu, float s2) {
+float smith_lambda_mu(float mu, float s2) {
     float v = mu / sqrt(2.0 * s2 * max(1.0 - mu * mu, 1e-12));
     if (v > 10.0) return 0.0;
     return (exp(-v * v) - v * SQRT_PI * erfc_pos(v)) / (2.0 * v * SQRT_PI);
 }
 
-void frame_of(vec3 n, out vec3 t1, out vec3 t2) {
-    vec3 a = abs(n.z) < 0.999 ? vec3(0.0, 0.0, 1.0) : vec3(1.0, 0.0, 0.0);
-    t1 = normalize(cross(a, n));
+// the resolved facet's tangent frame: t1 downwind (u_wind tilted onto it), t2 across
+void wind_frame(vec3 n, out vec3 t1, out vec3 t2) {
+    vec3 w = vec3(u_wind, 0.0);
+    t1 = normalize(w - n * dot(w, n));
     t2 = cross(n, t1);
 }
 
@@ -234,13 +231,13 @@ void main() {
     float c = dot(-d, n);
     float f = fresnel(c, u_ior);
 
-    // the residual's facet: a slope drawn from its Gaussian, about the resolved normal
+    // the residual's facet the ray hits (sparkle.glsl): its own slope, fixed per facet of the
+    // drifting lattice, about the resolved normal in a frame whose t1 is downwind
     vec3 t1, t2;
-    frame_of(n, t1, t2);
+    wind_frame(n, t1, t2);
     vec3 m = n;
     if (u_sigma2 > 0.0) {
-        float u1 = max(rnd(), 1e-7), u2 = rnd();
-        vec2 z = sqrt(-2.0 * u_sigma2 * log(u1)) * vec2(cos(TWO_PI * u2), sin(TWO_PI * u2));
+        vec2 z = facet_residual(facet_coords(p.xy - u_eye.xy), u_res);
         vec3 mm = normalize(n - z.x * t1 - z.y * t2);
         if (dot(-d, mm) > 0.0) m = mm;
     }
@@ -248,28 +245,37 @@ void main() {
     float fm = fresnel(dot(-d, m), u_ior);
     vec3 sky;
     vec3 sun = vec3(0.0);
+    bool again = false;  // the reflected ray meets the sea again
     if (r.z < 0.0) {
         sky = env(r);  // the map below the horizon is the band for rays back into the sea
     } else {
         vec2 x1;
         float off = max(u_eps.x + u_eps.y * t, 1e-3) * 4.0;
-        bool again = u_secondary == 1 && march(p + off * n, r, 1.0e5, u_max_steps2, 4.0, x1) >= 0.0;
+        again = u_secondary == 1 && march(p + off * n, r, 1.0e5, u_max_steps2, 4.0, x1) >= 0.0;
         sky = again ? env(vec3(r.xy, -r.z)) : env(r);
         if (!again && u_sigma2 == 0.0) sun = fm * sun_disc(r);  // a mirror: the disc itself
     }
     if (u_sigma2 > 0.0 && u_sun.z > 0.0) {
         // Cox-Munk: E F(h.s) p(zeta) / (4 cos theta_v cos^4 beta) in the resolved facet's
-        // frame, shadowed and masked by Smith's (1 + Lambda_V + Lambda_L) (Bruneton et al.)
+        // frame, shadowed and masked by Smith's (1 + Lambda_V + Lambda_L) (Bruneton et al.);
+        // where the pixel holds few enough facets, the facet the ray hit instead: the disc if
+        // it mirrors it, weighted by its projected area over the resolved surface's
         vec3 e = -d;
         vec3 h = normalize(u_sun + e);
         float cb = dot(h, n), cv = dot(e, n);
         if (cb > 0.0 && cv > 0.0 && dot(u_sun, n) > 0.0) {
-            vec2 z = vec2(dot(h, t1), dot(h, t2)) / cb;
             float s2 = u_sigma2 + u_disc_sigma2;
-            float p_z = exp(-dot(z, z) / (2.0 * s2)) / (TWO_PI * s2);
-            sun = u_sun_rad * u_sun_omega * fresnel(dot(h, u_sun), u_ior) * p_z
-                  / (4.0 * cv * cb * cb * cb * cb
-                     * (1.0 + smith_lambda(cv, s2) + smith_lambda(dot(u_sun, n), s2)));
+            float masking = 1.0 + smith_lambda_mu(cv, s2) + smith_lambda_mu(dot(u_sun, n), s2);
+            vec2 z = vec2(dot(h, t1), dot(h, t2)) / cb;
+            vec2 v2 = u_res + u_disc_sigma2;
+            float p_z = exp(-0.5 * dot(z * z, 1.0 / v2)) / (TWO_PI * sqrt(v2.x * v2.y));
+            vec3 lobe = u_sun_rad * u_sun_omega * fresnel(dot(h, u_sun), u_ior) * p_z
+                        / (4.0 * cv * cb * cb * cb * cb * masking);
+            float w = facet_handover(footprint_facets(t, d.z, u_pixel_angle));
+            vec3 facet = vec3(0.0);
+            if (w > 0.0 && !again && dot(r, u_sun) >= u_sun_cos)
+                facet = fm * u_sun_rad * dot(e, m) / (dot(m, n) * cv * masking);
+            sun = mix(lobe, facet, w);
         }
     }
     vec3 total = fm * sky + sun + (1.0 - f) * u_water;

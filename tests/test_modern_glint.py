@@ -18,9 +18,10 @@ W, H = 240, 135
 TIMES = np.arange(6) * 1.7
 
 
-def cox_munk(rays, sun, downwind, radiance, solid, wind):
-    """Expected reflected sun radiance (3,) per pixel of a mean-flat sea (independent code)."""
-    su2, sc2 = 3.16e-3 * wind, 0.003 + 1.92e-3 * wind
+def cox_munk(rays, sun, downwind, radiance, solid, wind, variances=None):
+    """Expected reflected sun radiance (3,) per pixel of a mean-flat sea (independent code):
+    Cox & Munk's slope variances at ``wind``, or the given (along, across) ``variances``."""
+    su2, sc2 = variances or (3.16e-3 * wind, 0.003 + 1.92e-3 * wind)
     e = -rays
     h = sun + e
     h /= np.linalg.norm(h, axis=-1, keepdims=True)
@@ -47,22 +48,19 @@ def cox_munk(rays, sun, downwind, radiance, solid, wind):
     return np.where(e[..., 2] > 1e-3, lum, 0.0)[..., None] * radiance
 
 
-# the issue's three sun elevations at 7 m/s, then the ends of its ranges (sun 2..85 degrees,
-# wind 2..25 m/s); measured: energy 0.79..1.09, width 1.02..1.22 of the expectation
-CASES = [
-    (7.0, 10.0),
-    (7.0, 30.0),
-    (7.0, 60.0),
-    (7.0, 2.0),
-    (7.0, 85.0),
-    (2.0, 10.0),
-    (25.0, 10.0),
-    (25.0, 60.0),
+# every sun elevation of issue 17 (2..85 degrees) at 5, 7 and 15 m/s, where the spectrum's mss is
+# Cox & Munk's within 3 %: energy within 10 % of theirs (measured 0.91..1.04). At 2 and 25 m/s the
+# spectrum's own mss is +26 % / +14 % of Cox-Munk's (its long waves alone carry 0.009, 2/3 of
+# their 2 m/s total; the short-wave level is fitted over 3..15 m/s): there the energy is within
+# 10 % of the lobe of the sea's own slope variances, and within 30 % of Cox-Munk's (0.77..1.11).
+SUNS = (2.0, 10.0, 30.0, 60.0, 85.0)
+CASES = [(w, e, 0.1) for w in (5.0, 7.0, 15.0) for e in SUNS] + [
+    (w, e, 0.3) for w in (2.0, 25.0) for e in SUNS
 ]
 
 
-@pytest.mark.parametrize("wind, elevation", CASES)
-def test_time_averaged_glitter_is_the_cox_munk_column(_gl_context, wind, elevation):
+@pytest.mark.parametrize("wind, elevation, tolerance", CASES)
+def test_time_averaged_glitter_is_the_cox_munk_column(_gl_context, wind, elevation, tolerance):
     sun = direction(0.0, elevation)
     # look toward the sun's azimuth, at the mirror point, so the column fills the frame
     eye = np.array([0.0, 0.0, 10.0])
@@ -79,6 +77,8 @@ def test_time_averaged_glitter_is_the_cox_munk_column(_gl_context, wind, elevati
         got = np.mean([s.frame_linear(t, debug_view="sun") for t in TIMES], axis=0)[..., 1]
         downwind = s.waves.spectrum.downwind
         radiance = s.inputs.sun_radiance
+        along, across = s.waves.spectrum.band_slope_split(0.0)
+        own = (along, across) / np.float64(along + across) * s.waves.mss_total
     rays = pixel_rays(cam)
     radius = math.radians(0.533) / 2
     want = cox_munk(rays, sun, downwind, radiance, 2 * math.pi * (1 - math.cos(radius)), wind)[
@@ -86,7 +86,10 @@ def test_time_averaged_glitter_is_the_cox_munk_column(_gl_context, wind, elevati
     ]
     assert want.sum() > 0 and got.sum() > 0
     # total glint energy in the frame
-    assert got.sum() == pytest.approx(want.sum(), rel=0.3)
+    assert got.sum() == pytest.approx(want.sum(), rel=tolerance)
+    sea_own = cox_munk(rays, sun, downwind, radiance, 2 * math.pi * (1 - math.cos(radius)), wind,
+                       tuple(own))[..., 1]
+    assert got.sum() == pytest.approx(sea_own.sum(), rel=0.1)
     # width of the column: the energy-weighted spread across the image, row by row
     col = np.arange(W) - (W - 1) / 2
 

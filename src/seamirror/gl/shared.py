@@ -16,6 +16,7 @@ from .. import tonemap
 from ..constants import MAX_BANDS
 from ..shading.filtering import FILTERING
 from ..shading.moments import CODE_MAX, MOMENT_SLOPE, MOMENT_ZERO
+from ..shading.sparkle import SPARKLE
 from ..vertex.emboss import MIN_GAIN
 
 SHARED: dict[str, int | float] = {
@@ -35,6 +36,8 @@ SHARED: dict[str, int | float] = {
     "ACES_C": tonemap.ACES_C,
     "ACES_D": tonemap.ACES_D,
     "ACES_E": tonemap.ACES_E,
+    "SPARKLE_MAX_COUNT": SPARKLE.max_count,  # sparkle.glsl: the Poisson count's terms
+    "SPARKLE_NORMAL_FROM": SPARKLE.normal_from,  # ... and where its normal limit takes over
     "PI": math.pi,  # glint.glsl, reference.frag
     "TWO_PI": math.tau,
     "SQRT_PI": math.sqrt(math.pi),

@@ -38,6 +38,8 @@ class SparkleParams:
     # Poisson counts are summed term by term up to this k (P(k > 64) < 1e-9 for N P < 25;
     # where N P is larger the lobe has taken over or the count's spread is below 20 %).
     max_count: int = 64
+    # Past this expected count the normal limit lam + sqrt(lam) z(u) replaces the terms.
+    normal_from: float = 24.0
 
 
 SPARKLE = SparkleParams()
@@ -58,18 +60,22 @@ def handover(facets: np.ndarray, params: SparkleParams = SPARKLE) -> np.ndarray:
 
 
 def poisson_count(u: np.ndarray, lam: np.ndarray, params: SparkleParams = SPARKLE) -> np.ndarray:
-    """The k with CDF(k - 1) <= u < CDF(k) of Poisson(lam): the inverse CDF, term by term."""
+    """The k with CDF(k - 1) <= u < CDF(k) of Poisson(lam): the inverse CDF, term by term; past
+    ``normal_from`` its normal limit (the logistic quantile of unit variance for z)."""
     u = np.asarray(u, np.float64)
     lam = np.asarray(lam, np.float64)
-    term = np.exp(-lam)
+    z = math.sqrt(3) / math.pi * np.log(np.maximum(u, 1e-7) / np.maximum(1 - u, 1e-7))
+    normal = np.maximum(lam + np.sqrt(lam) * z, 0.0)
+    lam_terms = np.minimum(lam, params.normal_from)
+    term = np.exp(-lam_terms)
     cdf = term.copy()
     k = np.zeros(np.broadcast(u, lam).shape)
     for i in range(1, params.max_count + 1):
         more = u >= cdf
         k = k + more
-        term = term * lam / i
+        term = term * lam_terms / i
         cdf = cdf + term
-    return k
+    return np.where(lam > params.normal_from, normal, k)
 
 
 def pcg(v: np.ndarray) -> np.ndarray:

@@ -4,9 +4,9 @@
 // VIEW: 0 the radiance, else one debug quantity (gl.modern.VIEWS). MIRROR: 1 for a
 // calm sea (the sun's mirror image is its disc), 0 for a wind sea (the facet lobe).
 #include "polar.glsl"
-#include "glint.glsl"
-#include "filtering.glsl"
+// sparkle.glsl includes glint.glsl, the lobe whose facets it counts
 #include "sparkle.glsl"
+#include "filtering.glsl"
 #if FOAM
 #include "foam.glsl"
 #endif

@@ -3,7 +3,7 @@
 // reference/shading.py). Draws accumulate with additive blending into float targets.
 #include "polar.glsl"
 #include "foam.glsl"
-#include "glint.glsl"
+// the facets (sparkle.glsl includes glint.glsl and fresnel.glsl)
 #include "sparkle.glsl"
 
 #ifndef MAX_BANDS

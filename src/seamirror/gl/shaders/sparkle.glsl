@@ -1,7 +1,16 @@
 // Sparkles: the residual's facets counted, not averaged (twin of shading/sparkle.py; the model
-// is described there). Needs glint.glsl (facet_slope, disc_covariance).
+// is described there). It includes glint.glsl (facet_slope, disc_covariance): include this
+// file instead of that one.
+#include "glint.glsl"
+
+#ifndef PI
+#define PI 3.141592653589793
+#endif
 #ifndef SPARKLE_MAX_COUNT
 #define SPARKLE_MAX_COUNT 64  // SPARKLE.max_count
+#endif
+#ifndef SPARKLE_NORMAL_FROM
+#define SPARKLE_NORMAL_FROM 24.0  // SPARKLE.normal_from
 #endif
 
 uniform vec4 u_facet;         // facet edge l (m), lattice period (m), log2 near / far facets
@@ -37,8 +46,14 @@ float footprint_facets(float r, float vz, float pixel_angle) {
     return across * across / max(abs(vz), 1.0e-6) / (u_facet.x * u_facet.x);
 }
 
-// the inverse CDF of Poisson(lam) at u, term by term
+// the inverse CDF of Poisson(lam) at u, term by term; past SPARKLE_NORMAL_FROM expected
+// facets its normal limit lam + sqrt(lam) z(u) (z: the logistic quantile scaled to unit
+// variance, continuous in u), where the terms would run past SPARKLE_MAX_COUNT
 float poisson_count(float u, float lam) {
+    if (lam > SPARKLE_NORMAL_FROM) {
+        float z = 0.5513289 * log(max(u, 1.0e-7) / max(1.0 - u, 1.0e-7));  // sqrt(3) / pi
+        return max(lam + sqrt(lam) * z, 0.0);
+    }
     float term = exp(-lam);
     float cdf = term;
     float k = 0.0;

@@ -58,6 +58,8 @@ nav:
       - Clips: guide/animate.md
       - The viewer: guide/view.md
       - Ground truth and baselines: guide/compare.md
+      - Glitter and sparkles: guide/glitter.md
+      - Sparkle statistics: guide/sparkle-stats.md
       - Python API: guide/python-api.md
       - Pipeline plug-ins: guide/plugins.md
   - Reference:

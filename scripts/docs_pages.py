@@ -652,6 +652,52 @@ def layout_page() -> str:
     return "\n".join(out) + "\n"
 
 
+def sparkle_page() -> str:
+    """The sparkle statistics of docs/data/sparkle.json (scripts/measure_sparkle.py)."""
+    d = load("sparkle.json")
+    sc = d["scene"]
+    rows = [
+        "| | median | 90th percentile | 99th percentile | saturated fraction | pixels |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, st in d["pipelines"].items():
+        rows.append(
+            f"| {name} | {st['median']:.1f} | {st['p90']:.1f} | {st['p99']:.1f} | "
+            f"{st['saturated']:.4f} | {st['pixels']} |"
+        )
+    r = d["ratio"]
+    rows.append(
+        "| modern / reference | "
+        + " | ".join("-" if r[k] is None else f"{r[k]:.2f}" for k in ("median", "p90", "p99"))
+        + " | "
+        + ("-" if r["saturated"] is None else f"{r['saturated']:.2f}")
+        + " | |"
+    )
+    return "\n".join(
+        [
+            "# Sparkle statistics",
+            "",
+            "Generated from `docs/data/sparkle.json`, written by "
+            "`python scripts/measure_sparkle.py` (refresh: run it and commit the JSON and "
+            "`docs/images/sparkle_crop.png`).",
+            "",
+            f"The scene: the eye {sc['eye_m']:g} m above the sea, the sun {sc['sun_elevation_deg']:g}"
+            f" deg up straight ahead, a {sc['fov_deg']:g} deg view onto its mirror point, "
+            f"{sc['size'][0]}x{sc['size'][1]} pixels, {sc['wind']:g} m/s, no foam, times "
+            f"{', '.join(f'{t:g}' for t in sc['times'])} s; the reference at "
+            f"{sc['reference_spp']} rays a pixel. Facets of {1000 * d['facet_edge_m']:.1f} mm. "
+            "The glitter core: the pixels whose facet slope has a Cox-Munk density above "
+            "e^-1/2 of its peak. Values: 8-bit luma of the final image.",
+            "",
+            *rows,
+            "",
+            "![The glitter core, 4x: modern above, the reference below]"
+            "(../images/sparkle_crop.png)",
+            "",
+        ]
+    )
+
+
 def changelog_page() -> str:
     return (ROOT / "CHANGELOG.md").read_text()
 
@@ -668,6 +714,7 @@ def generated_pages() -> dict[str, str]:
     for page, name, make in (
         ("validation.md", "quality.json", validation_page),
         ("performance.md", "bench.json", performance_page),
+        ("guide/sparkle-stats.md", "sparkle.json", sparkle_page),
     ):
         pages[page] = (
             make()

@@ -77,13 +77,14 @@ def main() -> None:
     out = {"scene": {"eye_m": EYE_M, "sun_elevation_deg": SUN_EL, "fov_deg": FOV,
                      "size": list(SIZE), "wind": WIND, "times": list(TIMES),
                      "reference_spp": a.spp}, "pipelines": {}}
-    frames = {}
+    frames, suns = {}, {}
     for name in ("modern", "reference"):
         sc = scene(name, a.spp)
         with Session(sc) as s:
             if name == "reference":
                 s.pipeline.quiet = True
             frames[name] = [np.asarray(s.frame(t)) for t in TIMES]
+            suns[name] = [np.asarray(s.frame_linear(t, debug_view="sun"))[..., 1] for t in TIMES]
             facets = None
             if name == "modern":
                 from seamirror.shading.sparkle import sparkle_uniforms
@@ -92,6 +93,15 @@ def main() -> None:
                 out["facet_edge_m"] = facets
         mask = core_mask(sc.camera, WIND)
         out["pipelines"][name] = stats(frames[name], mask)
+        # the glitter alone (the sun's term, linear, green), relative to its own mean
+        g = np.concatenate([img[mask] for img in suns[name]])
+        out["pipelines"][name]["sun"] = {
+            "mean": float(g.mean()),
+            "p90_over_mean": float(np.percentile(g, 90) / g.mean()),
+            "p99_over_mean": float(np.percentile(g, 99) / g.mean()),
+            "p999_over_mean": float(np.percentile(g, 99.9) / g.mean()),
+            "dark_fraction": float(np.mean(g < 0.01 * g.mean())),
+        }
     m, r = out["pipelines"]["modern"], out["pipelines"]["reference"]
     keys = ("median", "p90", "p99", "saturated")
     out["ratio"] = {k: (m[k] / r[k] if r[k] else None) for k in keys}

@@ -922,6 +922,42 @@ MUTANTS = [
         "dataset: truncated normal not truncated",
         ("test_dataset.py",),
     ),
+    # -- issue 17: the spreading, the glitter estimator, sparkles -----------------------------
+    M(
+        "waves/spectrum.py",
+        "return np.maximum(self.mitsuyasu_s(k), s_elf)",
+        "return self.mitsuyasu_s(k)",
+        "spreading: Elfouhaily's short-wave spreading dropped (Mitsuyasu alone)",
+        ("test_waves_spectrum.py",),
+    ),
+    M(
+        "compare/glitter.py",
+        "            cov = cov + (cov_obs - m_cov)\n",
+        "            cov = cov + 0.0 * (cov_obs - m_cov)\n",
+        "glitter estimator: the clipped-Gaussian fit never moves",
+        ("test_compare.py",),
+    ),
+    M(
+        "shading/sparkle.py",
+        "        cdf = cdf + term\n",
+        "        cdf = cdf + 0.9 * term\n",
+        "sparkle: the Poisson inverse CDF's terms",
+        ("test_sparkle.py",),
+    ),
+    M(
+        "gl/shaders/sparkle.glsl",
+        "    return poisson_count(cell_uniform(c, level), lam) / lam;",
+        "    return poisson_count(cell_uniform(c, level), lam) / (1.5 * lam);",
+        "sparkle: modern's count no longer averages to the lobe",
+        ("test_sparkle.py",),
+    ),
+    M(
+        "gl/shaders/sparkle.glsl",
+        "    float u1 = max(cell_uniform(c, 100), 1.0e-7);",
+        "    float u1 = max(cell_uniform(c, 100), 0.6);",
+        "sparkle: the reference's facet slopes too narrow",
+        ("test_sparkle.py",),
+    ),
 ]
 
 

@@ -80,3 +80,21 @@ def test_total_mss_follows_cox_munk_1954(u):
     assert model.mss_total == pytest.approx(
         model.mss_geometry + model.mss_bump + model.mss_residual
     )
+
+
+@pytest.mark.parametrize("u", [5.0, 10.0, 15.0, 25.0])
+def test_short_wave_spreading_gives_cox_munks_cross_to_up_wind_ratio(u):
+    # the spectrum's own slope split (E[cos 2 theta] of the spreading at each k, weighted by
+    # the slope spectrum) against Cox & Munk 1954 at U12.5: within 12 % (-10 % at 25 m/s; the
+    # images, which the fit is made on and the issue judges, are within 10 %: see
+    # test_modern_glint.py); Mitsuyasu's spreading alone gives 1.08..1.51 of theirs
+    sea = WindSea(u)
+    along, across = sea.band_slope_split(0.0)
+    want = (0.003 + 1.92e-3 * sea.u12_5) / (3.16e-3 * sea.u12_5)
+    assert across / along == pytest.approx(want, rel=0.12)
+    # the short waves take Elfouhaily's E[cos 2 theta] = Delta / 2 wherever it is narrower
+    k = np.geomspace(3 * sea.k_p, 3000.0, 50)
+    s = sea.spreading_s(k)
+    assert np.all(s >= sea.mitsuyasu_s(k))
+    c2 = s * (s - 1) / ((s + 1) * (s + 2))
+    assert np.all(c2 >= sea.elfouhaily_delta(k) / 2 - 1e-9)

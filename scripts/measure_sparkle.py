@@ -21,6 +21,7 @@ from seamirror.camera import pixel_rays
 from seamirror.constants import LUMA
 from seamirror.output import atomic_path
 from seamirror.polar.mapping import direction
+from seamirror.shading.sparkle import sparkle_uniforms
 
 # near the camera, where a pixel holds tens of the residual's facets (counted, not averaged):
 # 2 m up, the sun 20 degrees ahead, a 20 degree view onto its mirror point
@@ -85,10 +86,7 @@ def main() -> None:
                 s.pipeline.quiet = True
             frames[name] = [np.asarray(s.frame(t)) for t in TIMES]
             suns[name] = [np.asarray(s.frame_linear(t, debug_view="sun"))[..., 1] for t in TIMES]
-            facets = None
             if name == "modern":
-                from seamirror.shading.sparkle import sparkle_uniforms
-
                 facets = sparkle_uniforms(s.waves, sc.camera.eye, 0.0, 0)["u_facet"][0]
                 out["facet_edge_m"] = facets
         mask = core_mask(sc.camera, WIND)

@@ -946,8 +946,8 @@ MUTANTS = [
     ),
     M(
         "gl/shaders/sparkle.glsl",
-        "    return poisson_count(cell_uniform(c, level), lam) / lam;",
-        "    return poisson_count(cell_uniform(c, level), lam) / (1.5 * lam);",
+        "    float k = poisson_count(cell_uniform(c, int(log2(size) + 0.5)), lam) / lam;",
+        "    float k = poisson_count(cell_uniform(c, int(log2(size) + 0.5)), lam) / (1.5 * lam);",
         "sparkle: modern's count no longer averages to the lobe",
         ("test_sparkle.py",),
     ),

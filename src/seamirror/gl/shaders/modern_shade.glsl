@@ -170,6 +170,7 @@ vec3 shade_sea(vec3 ray) {
                                         u_lambda_sun, u_sun.w, u_sun_solid, u_ior);
         if (sun.g > 0.0)  // the facets the footprint holds, counted (sparkle.glsl)
             sun *= sparkle(ray.xy, footprint_facets(r, V.z, u_pixel_angle),
+                           r * u_pixel_angle / u_facet.x,
                            facet_probability(L, E, u_wind, s.mean, s.var, u_sun.w, u_sun_solid));
 #endif
     }

@@ -66,16 +66,6 @@ float poisson_count(float u, float lam) {
     return k;
 }
 
-// lit facets over their expected number in the cell of `level` (2^level facets an edge)
-// holding lattice point f, each facet lit with probability p
-float level_count(vec2 f, int level, float p) {
-    float size = exp2(float(level));
-    float cells = u_facet.y / u_facet.x / size;
-    ivec2 c = ivec2(mod(floor(f / size), cells));
-    float lam = size * size * p;
-    return poisson_count(cell_uniform(c, level), lam) / lam;
-}
-
 // chance that one facet of slope mean + N(0, var) (wind frame) mirrors the disc of radius r
 // (solid angle `solid`) from L into E: the lobe's density times the disc's slope-space area
 float facet_probability(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, float r, float solid) {
@@ -88,15 +78,19 @@ float facet_probability(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, float r,
     return density * solid / (4.0 * dot(h, L) * h.z * h.z * h.z);
 }
 
-// the factor (mean 1) by which the counted facets of a footprint of n facets at the sea point
-// `offset` from the eye scale the smooth lobe; 1 where the lobe has taken over
-float sparkle(vec2 offset, float n, float p) {
+// the factor (mean 1) by which the counted facets of a footprint of n facets, `across` facets
+// wide, at the sea point `offset` from the eye scale the smooth lobe, each facet lit with
+// probability p; 1 where the lobe has taken over. The count is Poisson(max(n, 1) p): the
+// pixel's own facets (a footprint inside one facet sees that facet, lit or not); its uniform
+// the hash of the lattice cell (2^l facets, no wider than the pixel) holding the point, so
+// neighbouring pixels across the view never share one and a cell's count holds in time
+float sparkle(vec2 offset, float n, float across, float p) {
     float w = facet_handover(n);
     if (w <= 0.0 || p <= 0.0) return 1.0;
-    vec2 f = facet_coords(offset);
-    float lv = 0.5 * log2(max(n, 1.0));  // cells of 2^lv facets an edge match the footprint
-    int l0 = int(floor(lv));
-    float k = mix(level_count(f, l0, p), level_count(f, l0 + 1, p), lv - float(l0));
+    float size = exp2(max(floor(log2(max(across, 1.0))), 0.0));
+    ivec2 c = ivec2(mod(floor(facet_coords(offset) / size), u_facet.y / u_facet.x / size));
+    float lam = max(n, 1.0) * p;
+    float k = poisson_count(cell_uniform(c, int(log2(size) + 0.5)), lam) / lam;
     return mix(1.0, k, w);
 }
 

@@ -84,8 +84,10 @@ def main() -> None:
         with Session(sc) as s:
             if name == "reference":
                 s.pipeline.quiet = True
-            frames[name] = [np.asarray(s.frame(t)) for t in TIMES]
-            suns[name] = [np.asarray(s.frame_linear(t, debug_view="sun"))[..., 1] for t in TIMES]
+            frames[name], suns[name] = [], []
+            for t in TIMES:  # the image, then its sun term (the reference traces once a time)
+                frames[name].append(np.asarray(s.frame(t)))
+                suns[name].append(np.asarray(s.frame_linear(t, debug_view="sun"))[..., 1])
             if name == "modern":
                 facets = sparkle_uniforms(s.waves, sc.camera.eye, 0.0, 0)["u_facet"][0]
                 out["facet_edge_m"] = facets

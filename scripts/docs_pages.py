@@ -673,6 +673,17 @@ def sparkle_page() -> str:
         + ("-" if r["saturated"] is None else f"{r['saturated']:.2f}")
         + " | |"
     )
+    sun_rows = [
+        "| | mean radiance | 99th pct / mean | 99.9th pct / mean | pixels with no glitter |",
+        "|---|---|---|---|---|",
+    ]
+    for name, st in d["pipelines"].items():
+        g = st.get("sun")
+        if g:
+            sun_rows.append(
+                f"| {name} | {g['mean']:.3g} | {g['p99_over_mean']:.1f} | "
+                f"{g['p999_over_mean']:.1f} | {g['dark_fraction']:.3f} |"
+            )
     return "\n".join(
         [
             "# Sparkle statistics",
@@ -681,8 +692,8 @@ def sparkle_page() -> str:
             "`python scripts/measure_sparkle.py` (refresh: run it and commit the JSON and "
             "`docs/images/sparkle_crop.png`).",
             "",
-            f"The scene: the eye {sc['eye_m']:g} m above the sea, the sun {sc['sun_elevation_deg']:g}"
-            f" deg up straight ahead, a {sc['fov_deg']:g} deg view onto its mirror point, "
+            f"The scene: the eye {sc['eye_m']:g} m above the sea, the sun "
+            f"{sc['sun_elevation_deg']:g} deg up straight ahead, a {sc['fov_deg']:g} deg view onto its mirror point, "
             f"{sc['size'][0]}x{sc['size'][1]} pixels, {sc['wind']:g} m/s, no foam, times "
             f"{', '.join(f'{t:g}' for t in sc['times'])} s; the reference at "
             f"{sc['reference_spp']} rays a pixel. Facets of {1000 * d['facet_edge_m']:.1f} mm. "
@@ -690,6 +701,11 @@ def sparkle_page() -> str:
             "e^-1/2 of its peak. Values: 8-bit luma of the final image.",
             "",
             *rows,
+            "",
+            "The glitter alone (the sun's term, linear, the same pixels): its mean, and its "
+            "upper percentiles over that mean.",
+            "",
+            *sun_rows,
             "",
             "![The glitter core, 4x: modern above, the reference below]"
             "(../images/sparkle_crop.png)",

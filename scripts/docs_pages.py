@@ -693,7 +693,8 @@ def sparkle_page() -> str:
             "`docs/images/sparkle_crop.png`).",
             "",
             f"The scene: the eye {sc['eye_m']:g} m above the sea, the sun "
-            f"{sc['sun_elevation_deg']:g} deg up straight ahead, a {sc['fov_deg']:g} deg view onto its mirror point, "
+            f"{sc['sun_elevation_deg']:g} deg up straight ahead, a {sc['fov_deg']:g} deg view "
+            "onto its mirror point, "
             f"{sc['size'][0]}x{sc['size'][1]} pixels, {sc['wind']:g} m/s, no foam, times "
             f"{', '.join(f'{t:g}' for t in sc['times'])} s; the reference at "
             f"{sc['reference_spp']} rays a pixel. Facets of {1000 * d['facet_edge_m']:.1f} mm. "

@@ -14,6 +14,7 @@ from collections.abc import Mapping
 
 from .. import tonemap
 from ..constants import MAX_BANDS
+from ..shading.facets import FACETS
 from ..shading.filtering import FILTERING
 from ..shading.moments import CODE_MAX, MOMENT_SLOPE, MOMENT_ZERO
 from ..shading.sparkle import SPARKLE
@@ -38,6 +39,9 @@ SHARED: dict[str, int | float] = {
     "ACES_E": tonemap.ACES_E,
     "SPARKLE_MAX_COUNT": SPARKLE.max_count,  # sparkle.glsl: the Poisson count's terms
     "SPARKLE_NORMAL_FROM": SPARKLE.normal_from,  # ... and where its normal limit takes over
+    "FACET_MU_NODES": FACETS.mu_nodes,  # facets.glsl: the averaged-Fresnel table
+    "FACET_SIGMA_NODES": FACETS.sigma_nodes,
+    "FACET_SIGMA_MAX": FACETS.sigma_max,
     "PI": math.pi,  # glint.glsl, reference.frag
     "TWO_PI": math.tau,
     "SQRT_PI": math.sqrt(math.pi),

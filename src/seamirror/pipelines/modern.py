@@ -18,15 +18,26 @@ import numpy as np
 from ..constants import OPTICS
 from ..errors import SeamirrorError
 from ..gl.views import MODERN_VIEWS
+from ..polar.points import without_points
 from ..scene import Camera
+from ..sea.earth import sea_ray
 from ..sea.gpu_grid import GridFrame, grid_frame
-from ..shading.disc import display_radiance, lit_radiance
+from ..shading.disc import (
+    DISC_STRIPS,
+    disc_strips,
+    display_radiance,
+    lit_radiance,
+    sky_behind,
+    visible_solid_angle,
+)
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
 from ..shading.sparkle import sparkle_uniforms
-from ..shading.water import sky_cosine_mean, water_radiance
+from ..shading.water import sky_cosine_mean
+from ..water.model import water_light
 from ..waves.ocean import OceanWaves
+from .air import AirModel, air_uniforms
 from .base import Pipeline, SceneInputs
 
 if TYPE_CHECKING:  # (moderngl: declaring a pipeline, and listing it for --help, loads no GL)
@@ -36,6 +47,38 @@ if TYPE_CHECKING:  # (moderngl: declaring a pipeline, and listing it for --help,
     from ..waves.model import WaveModel
 
 GEOMETRY_FIELDS = ("h", "hx", "hy")
+# cascades whose shortest wave is at least this long (a long swell's) are resolved by the grid
+# wherever it is finer than a quarter of them: the sea pass reads their slopes from the grid
+# points (grid_stats.frag) in one texel, not one texture a cascade
+GRID_WAVE_M = 100.0
+
+
+def grid_cascades(waves: OceanWaves | None) -> int:
+    """How many of the coarsest cascades the grid carries (their shortest wave >= GRID_WAVE_M);
+    none for a calm sea. At the defaults (7 m/s, no swell) none: a swell adds them."""
+    if waves is None or waves.spectrum is None or waves.flat:
+        return 0
+    n = 0
+    for band in waves.cascades:
+        if 2 * math.pi / band.k_hi < GRID_WAVE_M:
+            break
+        n += 1
+    return n
+
+
+def grid_band_stats(waves: OceanWaves, count: int) -> tuple[tuple[float, float], float]:
+    """The slope variance (along, across the wind) of the ``count`` coarsest cascades, as the
+    spectrum gives it, and half their slope-weighted mean square wavenumber: the variance a
+    footprint f removes from them is about var (1 - exp(-k2 f^2))."""
+    if count == 0 or waves.spectrum is None:
+        return (0.0, 0.0), 0.0
+    along, across = waves.spectrum.band_slope_split(0.0, waves.cascades[count - 1].k_hi)
+    k2w = w = 0.0
+    for synth in waves._synths[:count]:
+        power = synth.k**2 * (np.abs(synth._h0) ** 2 + np.abs(synth._h0m) ** 2)
+        k2w += float(np.sum(power * synth.k**2))
+        w += float(np.sum(power))
+    return (float(along), float(across)), 0.5 * k2w / max(w, 1e-30)
 
 
 class BandData:
@@ -153,6 +196,8 @@ class ModernPipeline(Pipeline, name="modern"):
             if scene.sea.foam and waves is not None and not calm and waves.choppiness != 0.0
             else None
         )
+        self.grid_bands = grid_cascades(waves)
+        self.air = AirModel(scene)  # the round Earth and the air between eye and sea
         self.renderer = ModernRenderer(
             ctx,
             cam.width,
@@ -162,14 +207,24 @@ class ModernPipeline(Pipeline, name="modern"):
             scene.render.grid,
             mirror=calm,
             foam=self.foam is not None,
+            grid_bands=self.grid_bands,
+            curved=self.air.curv > 0.0,
+            aerial=self.air.aerial,
+            # the sky's stars as points from a map without them (the sea reflects the map's)
+            sky_env=without_points(env.radiance, env.k, env.stars),
+            stars=env.stars,
+            facets=scene.sea.facet_fresnel,
         )
+        self._air_height: float | None = None
         # the disc's own size: at night the moon's, for its image in the sky and its glitter
         radius = inputs.disc_radius or OPTICS.sun_radius_rad
         sun, sun_radiance = inputs.sun_direction, inputs.sun_radiance
         if not inputs.sun_disc:
             sun = sun_radiance = None  # no analytic disc: the sun, if any, is in the map
         wind, residual, total = wind_variances(waves)
-        self.water = water_radiance(env.radiance, scene.sea.water_albedo, env.k)
+        self.water = water_light(
+            scene.sea, env.radiance, env.k, sun, sun_radiance, disc_solid_angle(radius)
+        )
         self.shading = {
             "u_sun": (0.0, 0.0, 1.0, 0.0),
             "u_sun_radiance": (0.0, 0.0, 0.0),
@@ -180,26 +235,36 @@ class ModernPipeline(Pipeline, name="modern"):
             "u_var_total": total,
             "u_lambda_sun": 0.0,
             "u_lit_from": (0.0, 0.0, 1.0, 0.0),
-            "u_disc_radiance": (0.0, 0.0, 0.0),
-            "u_disc_display": (0.0, 0.0, 0.0),
+            "u_disc_strips": np.zeros((DISC_STRIPS, 3)),
+            "u_disc_display": np.zeros((DISC_STRIPS, 3)),
+            "u_disc_behind": 1.0,
             "u_ior": OPTICS.water_ior,
             # no facets (a calm sea): the far hand-over everywhere
             "u_facet": (1.0, 1.0, -2.0, -1.0),
             "u_facet_origin": (0.0, 0.0),
             "u_facet_salt": 0,
+            "u_foam_far": (0.0, 0.0),
         }
+        if self.grid_bands and waves is not None:
+            grid_var, grid_k2 = grid_band_stats(waves, self.grid_bands)
+            self.shading["u_grid_var"], self.shading["u_grid_k2"] = grid_var, grid_k2
         if sun is not None and sun_radiance is not None:  # the disc is drawn
             self.shading["u_sun"] = (*(float(c) for c in sun), radius)
             # the glitter takes the whole disc's mean radiance (its energy); the sky draws the
             # lit part, a crescent as bright as that energy over its area, and the display
             # image the same held at the shoulder so its hue survives the tone curve
             self.shading["u_sun_radiance"] = tuple(float(c) for c in sun_radiance)
+            # ... over the part of the disc above the sea horizon (its mean radiance's)
+            self.shading["u_sun_solid"] = visible_solid_angle(sun, radius)
             lit_from = inputs.disc_lit_from
             lit = lit_radiance(sun_radiance, np.asarray(sun), lit_from)
-            self.shading["u_disc_radiance"] = tuple(float(c) for c in lit)
-            self.shading["u_disc_display"] = tuple(
-                float(c) for c in display_radiance(lit, inputs.exposure)
+            # by strips: a low sun's lower limb redder and dimmer (the moon: one radiance)
+            strips = disc_strips(env.disc_rows if lit_from is None else None, lit)
+            self.shading["u_disc_strips"] = strips
+            self.shading["u_disc_display"] = np.stack(
+                [display_radiance(x, inputs.exposure) for x in strips]
             )
+            self.shading["u_disc_behind"] = sky_behind(sun_radiance, env.radiance, sun, env.k)
             if lit_from is not None:
                 self.shading["u_lit_from"] = (*(float(c) for c in lit_from), 1.0)
             if not calm:
@@ -211,7 +276,7 @@ class ModernPipeline(Pipeline, name="modern"):
             light = foam_light(
                 self.foam.params.albedo,
                 sun_radiance if on else None,
-                disc_solid_angle(radius),
+                visible_solid_angle(sun, radius) if on else disc_solid_angle(radius),
                 sun if on else None,
                 sky_cosine_mean(env.radiance[..., :3], env.k),
             )
@@ -234,12 +299,19 @@ class ModernPipeline(Pipeline, name="modern"):
         self._t = t
 
     def grid(self, camera: Camera) -> GridFrame:
-        return grid_frame(camera, self.reach)
+        return grid_frame(camera, self.reach, curv=self.air.curv)
+
+    def _upload_air(self, camera: Camera) -> None:
+        table = self.air.table(camera.eye[2])
+        if table is not None and self._air_height != camera.eye[2]:
+            self.renderer.set_air(table.transmittance, table.inscatter, air_uniforms(table))
+            self._air_height = camera.eye[2]
 
     def _draw(self, camera: Camera, t: float, view: str | None, linear: bool) -> np.ndarray:
         if self._waves is not None and not self._waves.flat:
             self._upload(t)
             self.shading.update(sparkle_uniforms(self._waves, camera.eye, t, self._waves.seed))
+        self._upload_air(camera)
         return self.renderer.draw(
             camera,
             self.grid(camera),
@@ -261,14 +333,18 @@ class ModernPipeline(Pipeline, name="modern"):
     def sea_distance(self, camera: Camera) -> np.ndarray:
         """(H, W) float32 metres from the eye to the sea along each pixel's centre ray, as the
         last draw's sea pass took it (modern_sea.frag): the mesh's point where it drew, below
-        the horizon elsewhere the mean plane's; 0 where the pixel is sky."""
+        the horizon elsewhere the mean surface's (the plane, or the round Earth's); 0 where the
+        pixel is sky."""
         from ..camera import pixel_rays
 
         t = self.renderer.read_distance()
         d = pixel_rays(camera)
-        below = d[..., 2] < 0.0
-        with np.errstate(divide="ignore", invalid="ignore"):
-            plane = np.where(below, camera.eye[2] / -d[..., 2], 0.0)
+        if self.air.curv > 0.0:
+            plane = sea_ray(d, camera.eye[2], self.air.curv)
+        else:
+            below = d[..., 2] < 0.0
+            with np.errstate(divide="ignore", invalid="ignore"):
+                plane = np.where(below, camera.eye[2] / -d[..., 2], 0.0)
         return np.where(t > 0.0, t, plane).astype(np.float32)
 
     def release(self) -> None:

@@ -81,7 +81,7 @@ def _smooth(monkeypatch, module):
 
     def far(*a, **k):
         out = real(*a, **k)
-        out["u_facet"] = (*out["u_facet"][:2], -2.0, -1.0)
+        out["u_facet"] = (*out["u_facet"][:2], -1001.0, -1000.0)
         return out
 
     monkeypatch.setattr(module, "sparkle_uniforms", far)

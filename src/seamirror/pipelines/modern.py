@@ -240,7 +240,7 @@ class ModernPipeline(Pipeline, name="modern"):
             "u_disc_behind": 1.0,
             "u_ior": OPTICS.water_ior,
             # no facets (a calm sea): the far hand-over everywhere
-            "u_facet": (1.0, 1.0, -2.0, -1.0),
+            "u_facet": (1.0, 1.0, -1001.0, -1000.0),
             "u_facet_origin": (0.0, 0.0),
             "u_facet_salt": 0,
             "u_foam_far": (0.0, 0.0),

@@ -135,7 +135,7 @@ class Tracer:
         self._set("u_secondary", int(params.secondary))
         self._set("u_size", (float(width), float(height)))
         # no facet lattice until set_facets: the lobe everywhere (the far hand-over)
-        self._set("u_facet", (1.0, 1.0, -2.0, -1.0))
+        self._set("u_facet", (1.0, 1.0, -1001.0, -1000.0))
         self._set("u_wind", (0.0, 1.0))
         self._set("u_curv", float(curv))
         self.surface: Surface | None = None

@@ -82,12 +82,12 @@ float facet_probability(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, float r,
 // wide, at the sea point `offset` from the eye scale the smooth lobe, each facet lit with
 // probability p; 1 where the lobe has taken over. The count is Poisson(max(n, 1) p): the
 // pixel's own facets (a footprint inside one facet sees that facet, lit or not); its uniform
-// the hash of the lattice cell (2^l facets, no wider than the pixel) holding the point, so
-// neighbouring pixels across the view never share one and a cell's count holds in time
+// the hash of the lattice cell (2^l facets, the first as wide as the pixel) holding the point:
+// the lattice drifts a fraction of a cell a frame, so a pixel keeps its cell and its count
 float sparkle(vec2 offset, float n, float across, float p) {
     float w = facet_handover(n);
     if (w <= 0.0 || p <= 0.0) return 1.0;
-    float size = exp2(max(floor(log2(max(across, 1.0))), 0.0));
+    float size = exp2(max(ceil(log2(max(across, 1.0))), 0.0));
     ivec2 c = ivec2(mod(floor(facet_coords(offset) / size), u_facet.y / u_facet.x / size));
     float lam = max(n, 1.0) * p;
     float k = poisson_count(cell_uniform(c, int(log2(size) + 0.5)), lam) / lam;

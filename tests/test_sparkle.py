@@ -125,5 +125,14 @@ def test_reference_facets_average_to_its_lobe(_gl_context, monkeypatch):
     core = lobe.mean(0) > 0.3 * lobe.mean(0).max()
     assert traced[:, core].sum() == pytest.approx(lobe[:, core].sum(), rel=0.1)
     assert traced[:, core].max() > 10 * lobe[:, core].mean()  # points of light
+    # ... spread like the lobe: the facets' slopes have the residual's variance
+
+    def spread(img):
+        w = img.sum(0)
+        y, x = np.mgrid[: w.shape[0], : w.shape[1]]
+        my, mx = (w * y).sum() / w.sum(), (w * x).sum() / w.sum()
+        return (w * ((y - my) ** 2 + (x - mx) ** 2)).sum() / w.sum()
+
+    assert spread(traced) == pytest.approx(spread(lobe), rel=0.25)
 
 

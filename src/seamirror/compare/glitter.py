@@ -215,6 +215,10 @@ def measure(
                 ref = cast(GroundTruth, lit)
                 ref.quiet = True
                 glitters = (ref.trace(cam, t)[1] for t in setup.times)
+            elif "sun" in getattr(cls, "debug_views", ()) and getattr(cls, "hdr", False):
+                # its sun term alone, linear: the lit-minus-unlit difference would also hold
+                # whatever else the sun lights (the water body's light)
+                glitters = (lit.draw_linear(cam, t, debug_view="sun")[..., :3] for t in setup.times)
             else:
                 glitters = (
                     linearise(lit.draw(cam, t), inputs.exposure)

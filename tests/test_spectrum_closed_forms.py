@@ -47,4 +47,4 @@ def test_mitsuyasu_spreading_exponents_below_and_above_the_peak(u):
     for factor, exponent in ((0.5, 5.0), (0.8, 5.0), (1.5, -2.5), (3.0, -2.5)):
         k = np.array([(factor * sea.omega_p) ** 2 / EARTH.g])
         r = float(sea.omega(k)[0]) / sea.omega_p  # the exact frequency of that k
-        assert float(sea.spreading_s(k)[0]) == pytest.approx(s_p * r**exponent, rel=1e-9)
+        assert float(sea.mitsuyasu_s(k)[0]) == pytest.approx(s_p * r**exponent, rel=1e-9)

@@ -34,8 +34,8 @@ class SparkleParams:
     facet_fraction_of_km_wave: float = 0.25
     # Hand-over to the lobe, facets a pixel: counted at <= near, the lobe at >= far (4^5, 4^7:
     # ~13 cm and ~50 cm footprints with 3.9 mm facets), log-linear between.
-    near_facets: float = 1024.0
-    far_facets: float = 16384.0
+    near_facets: float = 4.0**5
+    far_facets: float = 4.0**7
     # Poisson counts are summed term by term up to this k (P(k > 64) < 1e-9 for N P < 25;
     # where N P is larger the lobe has taken over or the count's spread is below 20 %).
     max_count: int = 64

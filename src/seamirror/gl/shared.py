@@ -17,6 +17,7 @@ from ..constants import MAX_BANDS
 from ..shading.facets import FACETS
 from ..shading.filtering import FILTERING
 from ..shading.moments import CODE_MAX, MOMENT_SLOPE, MOMENT_ZERO
+from ..shading.sparkle import SPARKLE
 from ..vertex.emboss import MIN_GAIN
 
 SHARED: dict[str, int | float] = {
@@ -36,6 +37,8 @@ SHARED: dict[str, int | float] = {
     "ACES_C": tonemap.ACES_C,
     "ACES_D": tonemap.ACES_D,
     "ACES_E": tonemap.ACES_E,
+    "SPARKLE_MAX_COUNT": SPARKLE.max_count,  # sparkle.glsl: the Poisson count's terms
+    "SPARKLE_NORMAL_FROM": SPARKLE.normal_from,  # ... and where its normal limit takes over
     "FACET_MU_NODES": FACETS.mu_nodes,  # facets.glsl: the averaged-Fresnel table
     "FACET_SIGMA_NODES": FACETS.sigma_nodes,
     "FACET_SIGMA_MAX": FACETS.sigma_max,

@@ -33,6 +33,7 @@ from ..shading.disc import (
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
+from ..shading.sparkle import sparkle_uniforms
 from ..shading.water import sky_cosine_mean
 from ..water.model import water_light
 from ..waves.ocean import OceanWaves
@@ -238,6 +239,10 @@ class ModernPipeline(Pipeline, name="modern"):
             "u_disc_display": np.zeros((DISC_STRIPS, 3)),
             "u_disc_behind": 1.0,
             "u_ior": OPTICS.water_ior,
+            # no facets (a calm sea): the far hand-over everywhere
+            "u_facet": (1.0, 1.0, -1001.0, -1000.0),
+            "u_facet_origin": (0.0, 0.0),
+            "u_facet_salt": 0,
             "u_foam_far": (0.0, 0.0),
         }
         if self.grid_bands and waves is not None:
@@ -305,6 +310,7 @@ class ModernPipeline(Pipeline, name="modern"):
     def _draw(self, camera: Camera, t: float, view: str | None, linear: bool) -> np.ndarray:
         if self._waves is not None and not self._waves.flat:
             self._upload(t)
+            self.shading.update(sparkle_uniforms(self._waves, camera.eye, t, self._waves.seed))
         self._upload_air(camera)
         return self.renderer.draw(
             camera,

@@ -24,6 +24,7 @@ from ..scene import Camera
 from ..shading.disc import visible_solid_angle
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle
+from ..shading.sparkle import sparkle_uniforms
 from ..shading.water import sky_cosine_mean
 from ..tonemap import to_uint8, tone_map
 from ..water.model import water_light
@@ -136,6 +137,13 @@ class ReferencePipeline(GroundTruth, name="reference"):
                 None if self.foam is None else self.foam.fields(t), self._foam_uniforms
             )
             self._surface_t = t
+        waves = self.inputs.waves
+        if isinstance(waves, OceanWaves) and not waves.flat and waves.spectrum is not None:
+            # the residual's facets, the same lattice as modern's (shading.sparkle)
+            facets = sparkle_uniforms(waves, camera.eye, t, waves.seed)
+            facets["u_res"] = tuple(float(v) for v in waves.residual_split)
+            facets["u_wind"] = tuple(float(v) for v in waves.spectrum.downwind)
+            self.tracer.set_facets(facets)
         table = self.air.table(camera.eye[2])
         if table is not None and self._air_height != camera.eye[2]:
             self.tracer.set_air(table.transmittance, table.inscatter, air_uniforms(table))

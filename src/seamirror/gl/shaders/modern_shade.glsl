@@ -4,7 +4,8 @@
 // VIEW: 0 the radiance, else one debug quantity (gl.modern.VIEWS). MIRROR: 1 for a
 // calm sea (the sun's mirror image is its disc), 0 for a wind sea (the facet lobe).
 #include "polar.glsl"
-#include "glint.glsl"
+// sparkle.glsl includes glint.glsl, the lobe whose facets it counts
+#include "sparkle.glsl"
 #include "filtering.glsl"
 #ifndef FACETS
 #define FACETS 0  // 1: Fresnel averaged over the unresolved facets (gl/modern.py sets it)
@@ -208,6 +209,10 @@ vec3 shade_sea(vec3 ray) {
 #else
         sun = u_sun_radiance * sun_lobe(L, E, u_wind, s.mean, s.var, u_var_total,
                                         u_lambda_sun, u_sun.w, u_sun_solid, u_ior);
+        if (sun.g > 0.0)  // the facets the footprint holds, counted (sparkle.glsl)
+            sun *= sparkle(ray.xy, footprint_facets(r, V.z, u_pixel_angle),
+                           r * u_pixel_angle / u_facet.x,
+                           facet_probability(L, E, u_wind, s.mean, s.var, u_sun.w, u_sun_solid));
 #endif
     }
 #if VIEW == VIEW_FINAL

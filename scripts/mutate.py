@@ -369,8 +369,8 @@ MUTANTS = [
     ),
     M(
         "sky/atmosphere.py",
-        "(1.0 + g * g - 2.0 * g * cos_gamma) ** 1.5",
-        "(1.0 + g * g + 2.0 * g * cos_gamma) ** 1.5",
+        "cos_gamma) / (1.0 + g * g - 2.0 * g * cos_gamma) ** 1.5",
+        "cos_gamma) / (1.0 + g * g + 2.0 * g * cos_gamma) ** 1.5",
         "Cornette-Shanks phase scatters backward",
         ("test_atmosphere.py",),
     ),

@@ -245,16 +245,27 @@ def test_sun_pixel_is_where_the_disc_is_drawn_and_its_glint(ctx):
     assert rec["hs_m"] == 0.0 and rec["mss"] == 0.0  # calm
 
 
-def test_distance_buffer_of_a_calm_sea_is_the_plane_distance(ctx):
+@pytest.mark.parametrize("earth", ["flat", "round"])
+def test_distance_buffer_of_a_calm_sea_is_the_plane_distance(ctx, earth):
     cam = Camera(eye=(0.0, 0.0, 7.0), look_at=(0.0, 500.0, -30.0), width=96, height=54)
-    with Session(Scene(camera=cam, sea=Sea(calm=True))) as s:
+    with Session(Scene(camera=cam, sea=Sea(calm=True, earth=earth))) as s:
         dist = s.sea_distance()
     from seamirror.camera import pixel_rays
+    from seamirror.sea.earth import curvature
 
     d = pixel_rays(cam)
+    c = curvature(earth)
     sea = d[..., 2] < -1e-3
-    exact = 7.0 / -d[..., 2][sea]
-    assert np.allclose(dist[sea], exact, rtol=1e-4)
+    t = dist[sea].astype(np.float64)
+    p = d[sea] * t[:, None]
+    # on the mean surface (z = 0, or the round Earth's -c q^2), its near side
+    residual = 7.0 + p[:, 2] + c * (p[:, 0] ** 2 + p[:, 1] ** 2)
+    assert np.all(np.abs(residual) <= 1e-4 * t)
+    if c > 0:
+        q2 = d[sea][:, 0] ** 2 + d[sea][:, 1] ** 2
+        assert np.all(t <= -d[sea][:, 2] / (2 * c * q2))
+    else:
+        assert np.allclose(t, 7.0 / -d[..., 2][sea], rtol=1e-4)
     assert (dist[d[..., 2] > 1e-3] == 0).all()
 
 

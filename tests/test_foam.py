@@ -172,8 +172,11 @@ def small(u: float = 25.0, **sea) -> Scene:
 
 def test_rendered_foam_mixes_by_the_coverage():
     """Per pixel: foam on = (1 - W) x foam off + rho A E / pi, with W the foam view and rho
-    from the same statistics; checked where the foam is nearly all fresh (rho ~ W x d_0)."""
+    from the same statistics; checked where the foam is nearly all fresh (rho ~ W x d_0).
+    Without the air between (its T and L_in apply to the mix as a whole: tests/test_air.py)."""
     on, off = small(), small(foam=False)
+    for sc in (on, off):
+        sc.sky.aerial_perspective = False
     with Session(on) as s:
         lin_on = s.pipeline.draw_linear(s.camera, 2.0)
         cov = s.pipeline.draw_linear(s.camera, 2.0, "foam")[..., 0]

@@ -13,6 +13,7 @@ from seamirror import Camera, RenderSettings, Scene, Sea, Session
 from seamirror.camera import pixel_rays
 from seamirror.errors import SeamirrorError
 from seamirror.polar.mapping import direction, polar_uv, texel_directions, texel_solid_angle
+from seamirror.sea.earth import curvature, horizon_dip
 from seamirror.tonemap import to_uint8, tone_map
 from seamirror.vertex.fresnel import fresnel
 
@@ -50,7 +51,10 @@ def water(radiance: np.ndarray, albedo, k=0.29) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def calm(_gl_context):
-    s = Session(scene(calm=True), _gl_context)
+    # today's calm-sea checks, on the seed's flat sea without the air between (asked for)
+    sc = scene(calm=True, earth="flat")
+    sc.sky.aerial_perspective = False
+    s = Session(sc, _gl_context)
     yield s
     s.close()
 
@@ -233,9 +237,11 @@ def test_a_calm_sea_far_from_the_origin_looks_the_same(_gl_context):
 @pytest.mark.parametrize("height", [1.5, 30.0, 1000.0, 10000.0])
 def test_the_horizon_has_no_gap_and_no_dark_line(_gl_context, height):
     pixel = math.radians(30.0) / 180
-    # pitched so that the horizon runs through the centres of row 42: half sea, half sky
-    dip = (1.0 - 85.0 / H) * math.tan(math.radians(15.0))
     sc = scene()
+    # the round Earth's horizon lies `sink` below the horizontal; pitched so that it runs
+    # through the centre of row 42 (the central column): half sea, half sky
+    sink = horizon_dip(height, curvature(sc.sea.earth))
+    dip = math.tan(math.atan((1.0 - 85.0 / H) * math.tan(math.radians(15.0))) + sink)
     sc.sun.azimuth_deg = 180.0  # behind the camera: no glitter rows, only the sea and sky
     fres, lum = [], []
     with Session(sc, _gl_context) as s:
@@ -247,7 +253,7 @@ def test_the_horizon_has_no_gap_and_no_dark_line(_gl_context, height):
             fres.append(s.frame_linear(2.3 * i, debug_view="fresnel")[..., 0])
             lum.append(s.frame_linear(2.3 * i) @ np.array([0.2126, 0.7152, 0.0722]))
         rays = pixel_rays(dataclasses.replace(s.camera, width=W, height=H))
-    elevation = np.arcsin(rays[..., 2])
+    elevation = np.arcsin(rays[..., 2]) + sink  # from the horizon
     # every pixel a pixel below the horizon is sea, every pixel a pixel above it sky
     for f in fres:
         assert np.all(f[elevation < -pixel] > 0)
@@ -258,8 +264,10 @@ def test_the_horizon_has_no_gap_and_no_dark_line(_gl_context, height):
     # (the waves themselves leave a few per cent of row-to-row variation at a 1.5 m eye)
     dips = (mean[1:-1] < 0.9 * mean[:-2]) & (mean[1:-1] < 0.9 * mean[2:])
     assert not dips.any(), mean
-    # the row the horizon halves is half the sea below it and half the sky above it
-    above, at, below = np.mean(lum, axis=0)[41:44].mean(axis=1)
+    # the row the horizon halves is half the sea below it and half the sky above it (the
+    # central columns: from high up the horizon's image bends toward the edges)
+    centre = slice(W // 2 - W // 8, W // 2 + W // 8)
+    above, at, below = np.mean(lum, axis=0)[41:44, centre].mean(axis=1)
     assert abs(np.degrees(elevation[42, W // 2])) < 1e-3
     assert abs(at - 0.5 * (above + below)) < 0.15 * abs(above - below)
 

@@ -20,6 +20,7 @@ from ..errors import SeamirrorError
 from ..progress import Progress
 from ..reference.surface import ocean_surface
 from ..scene import Camera
+from ..shading.disc import visible_solid_angle
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle
 from ..shading.water import sky_cosine_mean, water_radiance
@@ -96,7 +97,11 @@ class ReferencePipeline(GroundTruth, name="reference"):
             light = foam_light(
                 self.foam.params.albedo,
                 inputs.sun_radiance if on else None,
-                disc_solid_angle(radius),
+                (
+                    visible_solid_angle(inputs.sun_direction, radius)
+                    if on
+                    else disc_solid_angle(radius)
+                ),
                 inputs.sun_direction if on else None,
                 sky_cosine_mean(env.radiance[..., :3], env.k),
             )
@@ -126,10 +131,11 @@ class ReferencePipeline(GroundTruth, name="reference"):
             self.tracer.set_air(table.transmittance, table.inscatter, air_uniforms(table))
             self._air_height = camera.eye[2]
         if progress is not None:
-            rad, sun, _ = self.tracer.render(camera, self.spp, self.seed, progress=progress)
+            rad, sun, dist = self.tracer.render(camera, self.spp, self.seed, progress=progress)
         else:
             with Progress(self.spp, "samples", "reference", quiet=self.quiet) as bar:
-                rad, sun, _ = self.tracer.render(camera, self.spp, self.seed, progress=bar)
+                rad, sun, dist = self.tracer.render(camera, self.spp, self.seed, progress=bar)
+        self.tracer.stars_into(camera, rad, dist)  # the sky's stars: points, one pixel each
         self._last = (key, rad, sun)
         return rad, sun
 

@@ -31,7 +31,7 @@ import numpy as np
 
 from ..polar.envmap import CD_PER_UNIT
 from . import atmosphere_tables as tables
-from .atmosphere import Atmosphere, cornette_shanks, rayleigh_phase
+from .atmosphere import AUREOLE_CONE, Atmosphere, aerosol_phase, rayleigh_phase
 
 # Below this sun elevation its scattered light is negligible (as the sky map's): no in-scatter.
 SUN_NEGLIGIBLE_DEG = -20.0
@@ -214,7 +214,8 @@ def _inscatter(atm, q, d, alt, ds, tau_in, tau_path, length, sun_el, curv, na) -
     ray_w, mie_w = ray_sca * weight, mie_sca * weight
     spectrum = (
         rayleigh_phase(cos_gamma)[..., None] * np.einsum("qsl,qasl->qal", ray_w, t_sun)
-        + cornette_shanks(cos_gamma, p.mie_g)[..., None] * np.einsum("qsl,qasl->qal", mie_w, t_sun)
+        + aerosol_phase(cos_gamma, p, cone=AUREOLE_CONE)[..., None]
+        * np.einsum("qsl,qasl->qal", mie_w, t_sun)
         + np.einsum("qsl,qasl->qal", ray_w + mie_w, psi)
     ) * atm.solar  # (Q, A, L)
     return tables.spectrum_to_srgb(spectrum)

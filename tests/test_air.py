@@ -362,3 +362,29 @@ def test_reference_and_modern_see_the_same_far_sea(ctx, h, aerial):
     np.testing.assert_allclose(frames["reference"][band], frames["modern"][band], rtol=0.03)
     gap = slice(cam.height // 2 + 1, row - 3)
     np.testing.assert_allclose(frames["reference"][gap], frames["modern"][gap], rtol=0.01)
+
+
+@pytest.mark.parametrize(
+    ("args", "toml", "message"),
+    [
+        (["--earth", "oval"], None, "invalid choice: 'oval'"),
+        ([], '[sea]\nearth = "oval"\n', "sea earth must be one of round, flat, not 'oval'"),
+        ([], '[sky]\naerial_perspective = "yes"\n', "aerial_perspective"),
+    ],
+)
+def test_bad_switches_exit_2_with_one_line_and_no_output(tmp_path, args, toml, message):
+    import subprocess
+    import sys
+
+    if toml is not None:
+        (tmp_path / "s.toml").write_text(toml)
+        args = [*args, "--scene", str(tmp_path / "s.toml")]
+    out = tmp_path / "x.png"
+    r = subprocess.run(
+        [sys.executable, "-m", "seamirror", "render", *args, "-o", str(out)],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 2 and message in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 or "usage" in r.stderr
+    assert not out.exists()

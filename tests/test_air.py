@@ -12,6 +12,7 @@ from gltwin import evaluate
 from seamirror.camera import pixel_rays
 from seamirror.dataset.labels import geometry_labels, horizon_row
 from seamirror.errors import SeamirrorError
+from seamirror.gl.textures import air_texture
 from seamirror.pipelines.air import AirModel
 from seamirror.polar.envmap import CD_PER_UNIT
 from seamirror.polar.mapping import direction
@@ -184,13 +185,8 @@ def test_no_sun_no_inscatter_and_the_air_still_dims(atm):
 def test_aerial_glsl_twin(ctx, atm):
     table = build_aerial(atm, 25.0, direction(40.0, 12.0), ROUND)
     rows, cols = table.transmittance.shape[:2]
-    textures = []
-    for unit, data in enumerate((table.transmittance, table.inscatter)):
-        tex = ctx.texture((cols, rows), 3, np.ascontiguousarray(data).tobytes(), dtype="f4")
-        tex.filter = (ctx.LINEAR, ctx.LINEAR)
-        tex.repeat_x = tex.repeat_y = False
-        tex.use(unit)
-        textures.append(tex)
+    textures = [air_texture(ctx, table.transmittance, table.inscatter)]
+    textures[0].use(0)
     n = 200
     q = table.q_max * RNG.uniform(0, 1.1, n) ** 2
     az = RNG.uniform(0, 2 * np.pi, n)
@@ -203,8 +199,7 @@ def test_aerial_glsl_twin(ctx, atm):
         np.c_[rgb, np.zeros(n)],
         np.c_[xy, np.zeros((n, 2))],
         uniforms={
-            "u_air_t": 0,
-            "u_air_in": 1,
+            "u_air_tables": 0,
             "u_air": (1.0 / table.q_max, float(rows), float(cols)),
             "u_air_sun": table.sun_xy,
         },

@@ -25,21 +25,21 @@ from ..constants import MAX_BANDS
 from ..scene import Camera
 from ..sea.gpu_grid import GridFrame, static_grid
 from ..sea.mesh import grid_indices
+from ..shading.facets import facet_table
 from ..shading.points import pixel_centre_rays, point_pixels
 from .context import release_framebuffer
 from .shaders import program, source
+from .textures import air_texture
 from .uniforms import set_depth, uniform
 from .views import MODERN_VIEWS
 
-MOMENT_UNIT = 6  # texture units: 1 bump moments, 2 map, 3 heights, 4 distances
+MOMENT_UNIT = 6  # texture units: 1 bump moments, 2 map, 3 heights, 4 distances, 5 facets
+FACET_UNIT = 5  # the averaged-Fresnel table (shading.facets)
 # the foam (shaders/foam.glsl): the cascades' Jacobian channels and their squares (read by the
-# mesh), and the mesh's per-pixel mean and variance of J (read by the sea pass)
+# grid pass), and the grid points' statistics (grid_stats.frag, read by the sea pass)
 FOAM_A_UNIT = MOMENT_UNIT + MAX_BANDS  # cascade i's a on FOAM_A_UNIT + i, a^2 on + MAX_BANDS
-FOAM_STATS_UNITS = {
-    "u_foam_mu": FOAM_A_UNIT + 2 * MAX_BANDS,
-    "u_foam_var": FOAM_A_UNIT + 2 * MAX_BANDS + 1,
-}
-AIR_UNITS = {"u_air_t": 0, "u_air_in": 5}  # aerial.glsl's tables (units the rest leaves free)
+GRID_UNIT = FOAM_A_UNIT + 2 * MAX_BANDS
+AIR_UNITS = {"u_air_tables": 0}  # aerial.glsl's tables (the one unit the rest leaves free)
 SEA_DEPTH = -1.0  # NDC depth the sea pass writes: in front of the sky
 SKY_DEPTH = 1.0 - 1.2e-7  # just in front of the clear value 1.0 (24-bit depth)
 STAR_DEPTH = 0.999  # the stars' points: behind the sea, clear of the cleared 1.0 in 24 bits
@@ -58,8 +58,8 @@ def view_index(view: str | None) -> int:
 
 def _pairs(values, count: int) -> bytes:
     a = np.zeros((count, 2), np.float32)
-    if values:
-        a[: len(values)] = values
+    if values:  # the linker keeps an array up to its last element used: ``count`` of them
+        a[: min(len(values), count)] = values[:count]
     return a.tobytes()
 
 
@@ -76,22 +76,34 @@ class ModernRenderer:
         grid: tuple[int, int],
         mirror: bool = False,
         foam: bool = False,
+        grid_bands: int = 0,
         curved: bool = False,
         aerial: bool = False,
         sky_env: np.ndarray | None = None,
         stars: np.ndarray | None = None,
+        facets: bool = False,
     ) -> None:
         """``mirror``: a calm sea (no slopes at all), whose sun image is the disc itself;
-        ``foam``: whitecaps from the Jacobian channels ``set_bands`` is given; ``curved``: the
+        ``foam``: whitecaps from the Jacobian channels ``set_bands`` is given;
+        ``grid_bands``: the coarsest cascades whose slopes the sea pass reads from the grid
+        points (grid_stats.frag) instead of one texture each per pixel; ``curved``: the
         sea on a round Earth (the frame's ``GridFrame.curv``); ``aerial``: the air between the
         eye and the sea, from the table ``set_air`` is given; ``sky_env``: the map the sky pass
         reads where it differs from ``env`` (without the ``stars``, (M, 6) directions and
-        energies, which it draws as points, one pixel each)."""
+        energies, which it draws as points, one pixel each); ``facets``: Fresnel and the
+        reflected sky averaged over the unresolved facets (a wind sea)."""
         self.ctx, self.size, self.k, self.mirror = ctx, (width, height), k, mirror
         self.curved, self.aerial = curved, aerial
-        self.air: list[moderngl.Texture] = []  # T and L_in (aerial.glsl), once set_air ran
+        self.air: list[moderngl.TextureArray] = []  # T and L_in (aerial.glsl), once set_air ran
         self.air_uniforms: dict = {}
+        self.facets: moderngl.Texture | None = None
+        if facets and not mirror:
+            table = facet_table()
+            self.facets = ctx.texture(table.shape[1::-1], 2, table.tobytes(), dtype="f4")
+            self.facets.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            self.facets.repeat_x = self.facets.repeat_y = False
         self.foam = foam and not mirror
+        self.grid_bands = 0 if mirror else int(grid_bands)
         self.foam_layers: list[moderngl.Texture] = []  # a per cascade, then a^2 per cascade
         self.foam_texels = 1.0
         self.depth = ctx.depth_renderbuffer((width, height))
@@ -128,15 +140,19 @@ class ModernRenderer:
         self.grid_ibo = ctx.buffer(grid_indices(cols, rows).tobytes())
         self.grid_step = (1.0 / (cols - 1), 1.0 / (rows - 1))
         self.grid_size = (cols, rows)
-        # per grid point: mean and variance of J (foam_grid.frag), read bilinearly per pixel
-        self.foam_stats: list[moderngl.Texture] = []
-        self.fbo_foam: moderngl.Framebuffer | None = None
+        # per grid point (grid_stats.frag), read bilinearly per pixel: the foam's z per channel
+        # and the coarse cascades' mean slope
+        self.grid_stats: dict[str, moderngl.Texture] = {}
         if self.foam:
-            self.foam_stats = [ctx.texture((cols, rows), 4, dtype="f4") for _ in range(2)]
-            for tex in self.foam_stats:
-                tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
-                tex.repeat_x = tex.repeat_y = False
-            self.fbo_foam = ctx.framebuffer(self.foam_stats)
+            self.grid_stats["u_grid_foam"] = ctx.texture((cols, rows), 4, dtype="f4")
+        if self.grid_bands:
+            self.grid_stats["u_grid_slope"] = ctx.texture((cols, rows), 2, dtype="f4")
+        for tex in self.grid_stats.values():
+            tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            tex.repeat_x = tex.repeat_y = False
+        self.fbo_grid = (
+            ctx.framebuffer(list(self.grid_stats.values())) if self.grid_stats else None
+        )
         self._programs: dict[tuple[str, int, int], moderngl.Program] = {}
         self._vaos: dict[tuple[str, int, int], moderngl.VertexArray] = {}
         self.geometry: moderngl.TextureArray | None = None  # heights, one layer a cascade
@@ -159,9 +175,17 @@ class ModernRenderer:
             curved = {"CURVED": int(self.curved)}
             if kind == "mesh":
                 vert, frag = source("modern_sea.vert", curved), source("modern_position.frag")
-            elif kind == "foam":
+            elif kind == "grid":
                 vert = source("fullscreen.vert")
-                frag = source("foam_grid.frag", {"BANDS": len(self.bands), **curved})
+                frag = source(
+                    "grid_stats.frag",
+                    {
+                        "BANDS": len(self.bands),
+                        "FOAM": int(self.foam),
+                        "GRID_BANDS": self.grid_bands,
+                        **curved,
+                    },
+                )
             elif kind in ("sea", "horizon"):
                 vert, frag = (
                     screen,
@@ -172,10 +196,12 @@ class ModernRenderer:
                             "BANDS": len(self.bands),
                             "MIRROR": int(self.mirror),
                             "FOAM": int(self.foam),
+                            "GRID_BANDS": self.grid_bands,
                             "TONE": tone,
                             "HORIZON": int(kind == "horizon"),
                             "AERIAL": int(self.aerial),
                             **curved,
+                            "FACETS": int(self.facets is not None),
                         },
                     ),
                 )
@@ -220,7 +246,8 @@ class ModernRenderer:
             raise ValueError(f"at most {MAX_BANDS} cascades, not {c}")
         shape = (n, n, c)
         geometry = self.geometry
-        if geometry is None or geometry.size != shape[:2] or geometry.layers != shape[2]:
+        # (a texture array's size is (width, height, layers))
+        if geometry is None or geometry.size != shape:
             self._release_bands()
             geometry = self.geometry = ctx.texture_array(shape, 1, dtype="f4")
             self.moments = []
@@ -264,16 +291,9 @@ class ModernRenderer:
     def set_air(self, transmittance: np.ndarray, inscatter: np.ndarray, uniforms: dict) -> None:
         """Upload one aerial-perspective table (``sky.aerial.AerialTable``): T and L_in, each
         (rows, cols, 3) float32 with row 0 at the eye, and aerial.glsl's uniforms."""
-        rows, cols = transmittance.shape[:2]
-        if not self.air or self.air[0].size != (cols, rows):
-            for tex in self.air:
-                tex.release()
-            self.air = [self.ctx.texture((cols, rows), 3, dtype="f4") for _ in range(2)]
-            for tex in self.air:
-                tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
-                tex.repeat_x = tex.repeat_y = False
-        for tex, data in zip(self.air, (transmittance, inscatter), strict=True):
-            tex.write(np.ascontiguousarray(data, np.float32).tobytes())
+        for tex in self.air:
+            tex.release()
+        self.air = [air_texture(self.ctx, transmittance, inscatter)]
         self.air_uniforms = dict(uniforms)
 
     def _write_foam(self, foam: tuple) -> None:
@@ -359,7 +379,9 @@ class ModernRenderer:
             **self.air_uniforms,
             "u_curv": grid.curv,
             "u_dip": grid.dip,
-            **FOAM_STATS_UNITS,
+            "u_facets": FACET_UNIT,
+            "u_grid_foam": GRID_UNIT,
+            "u_grid_slope": GRID_UNIT + 1,
             "u_foam_a": None,
             "u_foam_a2": None,
             "u_foam_texels": self.foam_texels,
@@ -389,13 +411,15 @@ class ModernRenderer:
         c = len(self.foam_layers) // 2
         for i, tex in enumerate(self.foam_layers):
             tex.use(FOAM_A_UNIT + i + (MAX_BANDS - c if i >= c else 0))
-        for tex, unit in zip(self.foam_stats, FOAM_STATS_UNITS.values(), strict=False):
-            tex.use(unit)
+        for name, tex in self.grid_stats.items():
+            tex.use(GRID_UNIT + (name == "u_grid_slope"))
         bump, geometry = self.bump, self.geometry
         if bump is None or geometry is None:
             raise RuntimeError("ModernRenderer.set_bands must run before draw")
         bump.use(1)
         self.env.use(2)
+        if self.facets is not None:
+            self.facets.use(FACET_UNIT)
         geometry.use(3)
         if self.aerial and not self.air:
             raise RuntimeError("ModernRenderer.set_air must run before draw with aerial")
@@ -409,12 +433,17 @@ class ModernRenderer:
             "u_extent": grid.extent,
             "u_tan_dip": grid.tan_dip,
             "u_step": self.grid_step,
+            # pixels per grid cell (the grid's footprint over a pixel's)
+            "u_grid_cell": max(
+                w * (grid.extent[1] - grid.extent[0]) / 2.0 / (self.grid_size[0] - 1),
+                h * (grid.extent[3] - grid.extent[2]) / 2.0 / (self.grid_size[1] - 1),
+            ),
         }
-        if self.fbo_foam is not None and not grid.empty:
-            self.fbo_foam.use()  # the grid points' foam statistics
+        if self.fbo_grid is not None and not grid.empty:
+            self.fbo_grid.use()  # the grid points' statistics
             ctx.viewport = (0, 0, *self.grid_size)
             ctx.disable(moderngl.DEPTH_TEST)
-            prog, vao = self._program("foam")
+            prog, vao = self._program("grid")
             self._set(prog, {**common, **frame})
             vao.render(moderngl.TRIANGLES, vertices=3)
             ctx.viewport = (0, 0, w, h)
@@ -502,7 +531,7 @@ class ModernRenderer:
             self.fbo_distance,
             self.fbo,
             self.ldr,
-            *([self.fbo_foam] if self.fbo_foam else []),
+            *([self.fbo_grid] if self.fbo_grid else []),
         ):
             release_framebuffer(fbo)
         for obj in (
@@ -515,9 +544,10 @@ class ModernRenderer:
             self.distance,
             self.depth,
             self.ldr_colour,
-            *self.foam_stats,
+            *self.grid_stats.values(),
             self.grid_vbo,
             self.grid_ibo,
+            self.facets,
         ):
             if obj is not None:
                 obj.release()

@@ -13,6 +13,7 @@ from ..camera import basis
 from ..constants import MAX_BANDS, OPTICS
 from ..gl.context import release_framebuffer
 from ..gl.shaders import program, source
+from ..gl.textures import air_texture
 from ..gl.uniforms import uniform
 from ..polar.envmap import PolarEnvMap
 from ..polar.points import without_points
@@ -72,9 +73,13 @@ class Tracer:
         params: TraceParams = TRACE,
         curv: float = 0.0,
         aerial: bool = False,
+        facets: bool = False,
     ) -> None:
         """``curv``: the sea on a round Earth (1 / 2R; 0 flat); ``aerial``: the air between
-        the eye and the sea, from the table ``set_air`` is given."""
+        the eye and the sea, from the table ``set_air`` is given; ``facets``: the residual's
+        facets weighted by what the eye sees of them (projected area, Smith masking), Fresnel
+        and the water's light per facet; False: every facet facing the eye alike, the water's
+        light at the resolved normal's Fresnel."""
         self.ctx, self.size, self.params = ctx, (width, height), params
         self.aerial = aerial
         defines = {"CURVED": int(curv > 0.0), "AERIAL": int(aerial)}
@@ -83,7 +88,7 @@ class Tracer:
             vertex_shader=source("fullscreen.vert"),
             fragment_shader=source("reference.frag", defines),
         )
-        self.air: list[moderngl.Texture] = []
+        self.air: list[moderngl.TextureArray] = []
         self.vao = ctx.vertex_array(self.prog, [])
         self.targets = [ctx.texture((width, height), 4, dtype="f4") for _ in range(2)]
         self.fbo = ctx.framebuffer(color_attachments=self.targets)
@@ -121,6 +126,7 @@ class Tracer:
         self._set("u_k", env.k)
         self._set("u_ior", ior)
         self._set("u_water", tuple(float(c) for c in water))
+        self._set("u_facets", int(facets))
         self._set("u_max_steps", params.max_steps)
         self._set("u_max_steps2", params.max_steps_reflected)
         self._set("u_eps", (params.eps0, params.eps1))
@@ -165,16 +171,7 @@ class Tracer:
         from the eye) and aerial.glsl's uniforms: the same lookup as the modern pipeline's."""
         for tex in self.air:
             tex.release()
-        rows, cols = transmittance.shape[:2]
-        self.air = [
-            self.ctx.texture(
-                (cols, rows), 3, np.ascontiguousarray(a, np.float32).tobytes(), dtype="f4"
-            )
-            for a in (transmittance, inscatter)
-        ]
-        for tex in self.air:
-            tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
-            tex.repeat_x = tex.repeat_y = False
+        self.air = [air_texture(self.ctx, transmittance, inscatter)]
         for name, value in uniforms.items():
             self._set(name, value)
 
@@ -262,9 +259,9 @@ class Tracer:
             self._set("u_foam_tex", 3)
         if self.aerial and not self.air:
             raise RuntimeError("Tracer.set_air must run before render with aerial")
-        for unit, (name, tex) in enumerate(zip(("u_air_t", "u_air_in"), self.air, strict=False)):
-            tex.use(5 + unit)  # 4 is the sky without its stars
-            self._set(name, 5 + unit)
+        for tex in self.air:
+            tex.use(5)  # 4 is the sky without its stars
+            self._set("u_air_tables", 5)
         ctx = self.ctx
         self.fbo.use()
         self.fbo.viewport = (0, 0, *self.size)

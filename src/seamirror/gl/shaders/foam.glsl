@@ -1,9 +1,11 @@
 // Whitecaps (Dupuy & Bruneton 2012). Per cascade a mipmapped half-float texture array of the
 // first-order Jacobian term a = lam (Dxx + Dyy) in FOAM_CHANNELS persistence channels and one of
-// their squares (shading/foam.py says what each channel holds). The mesh pass reads both at
-// each vertex's footprint: summed over cascades, the mean mu_m of J = 1 + a and its variance
-// E[a^2] - E[a]^2 within the footprint, written per pixel for the sea pass. Where the mesh drew
-// nothing (below the horizon past its last row) the footprint is the whole sea.
+// their squares (shading/foam.py says what each channel holds). The grid pass reads both at
+// each grid point's footprint (grid_stats.frag): summed over cascades, the mean mu_m of
+// J = 1 + a and its variance E[a^2] - E[a]^2 within the footprint, stored as each channel's
+// z = (mu - eps) / sqrt(2 var); the sea pass takes the probabilities of the z interpolated to
+// each pixel. Where the mesh drew nothing (below the horizon past its last row) the footprint
+// is the whole sea.
 // NumPy twin: shading/foam.py (below, cover, mix).
 #define FOAM_CHANNELS 4
 
@@ -42,30 +44,44 @@ float foam_erfc(float x) {
     return poly * exp(-x * x);
 }
 
-// P(J < eps) for J ~ N(mu, var): 1/2 erfc((mu - eps) / sqrt(2 var))
-float foam_below(float eps, float mu, float var) {
-    float z = (mu - eps) * inversesqrt(2.0 * var);
+// past FOAM_CLEAR (in sqrt(2) sigma) above the threshold a probability is below 1e-8: none
+#define FOAM_CLEAR 3.9
+
+// 1/2 erfc(z), any z
+float foam_half_erfc(float z) {
     float h = 0.5 * foam_erfc(abs(z));
     return z >= 0.0 ? h : 1.0 - h;
+}
+
+// P(J < eps) for J ~ N(mu, var): 1/2 erfc((mu - eps) / sqrt(2 var))
+float foam_below(float eps, float mu, float var) {
+    return foam_half_erfc((mu - eps) * inversesqrt(2.0 * var));
 }
 
 // (coverage W, reflectance weight rho): the union of the channels' probabilities; nothing
 // where every channel lies more than FOAM_CLEAR (in sqrt(2) sigma) above its threshold (its
 // probability below 1e-8): most of the sea, which then skips the rest
-#define FOAM_CLEAR 3.9
-vec2 foam_cover(Foam f) {
-    if (all(greaterThan((f.mu - u_foam_eps) * inversesqrt(2.0 * f.var), vec4(FOAM_CLEAR))))
+// every channel's z = (mu - eps) / sqrt(2 var): what the grid points store (grid_stats.frag)
+vec4 foam_z(Foam f) {
+    return (f.mu - u_foam_eps) * inversesqrt(2.0 * f.var);
+}
+
+// from the channels' z (a pixel's: interpolated between grid points)
+vec2 foam_cover_z(vec4 z) {
+    if (all(greaterThan(z, vec4(FOAM_CLEAR))))
         return vec2(0.0);
-    vec4 w = vec4(foam_below(u_foam_eps.x, f.mu.x, f.var.x),
-                  foam_below(u_foam_eps.y, f.mu.y, f.var.y),
-                  foam_below(u_foam_eps.z, f.mu.z, f.var.z),
-                  foam_below(u_foam_eps.w, f.mu.w, f.var.w));
+    vec4 w = vec4(foam_half_erfc(z.x), foam_half_erfc(z.y), foam_half_erfc(z.z),
+                  foam_half_erfc(z.w));
     w = clamp(w, 0.0, 1.0);
     vec4 o = 1.0 - w;
     vec4 d = 1.0 - u_foam_decay * w;
     float cov = 1.0 - pow(o.x * o.y * o.z * o.w, u_foam_union.x);
     float rho = 1.0 - pow(d.x * d.y * d.z * d.w, u_foam_union.y);
     return vec2(cov, rho);
+}
+
+vec2 foam_cover(Foam f) {
+    return foam_cover_z(foam_z(f));
 }
 
 // L = (1 - W) L_sea + rho A E / pi: the foam hides the glitter and the sky it covers

@@ -69,6 +69,7 @@ nav:
       - Command line: reference/cli.md
       - Scene files: reference/scene.md
       - Package layout: reference/layout.md
+      - Layers and contracts: architecture.md
       - API: reference/api/index.md
   - Theory:
       - Conventions: theory/conventions.md

@@ -38,11 +38,11 @@ def test_residual_and_whole_sea_split_follow_the_directional_spectrum(waves):
     spectrum = waves.spectrum
     wind, residual, total = wind_variances(waves)
     assert wind == pytest.approx((1.0, 0.0), abs=1e-9)
-    # the residual (beyond the bump band): the short waves spread almost evenly (Mitsuyasu's
-    # s << 1 there, slightly more across than along), so along and across differ by only
-    # ~0.1 %: a swap of the two shows only at this tolerance
+    # the residual (beyond the bump band): Elfouhaily's spreading keeps the short waves
+    # aligned with the wind (Cox-Munk's across / along < 1), so along exceeds across and a
+    # swap of the two shows
     sx, sy = xy_slope_variance(spectrum, waves.bump.k_hi, spectrum.params.k_max)
-    assert sx < sy
+    assert 0.6 < sy / sx < 0.95
     assert residual[0] == pytest.approx(sx, rel=2e-4)
     assert residual[1] == pytest.approx(sy, rel=2e-4)
     assert residual[0] + residual[1] == pytest.approx(waves.mss_residual, rel=2e-4)

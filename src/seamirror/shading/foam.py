@@ -246,11 +246,14 @@ class Calibration:
     decay: np.ndarray  # (CHANNELS,) d_m of that time
 
 
+def _union(w: np.ndarray) -> float:
+    """E[1 - prod_m (1 - w_m)] over the samples (rows) of per-channel probabilities w."""
+    return float(np.mean(1.0 - np.prod(1.0 - w, axis=1)))
+
+
 def _expect(eps: np.ndarray, a: np.ndarray, floor: float, decay: np.ndarray) -> tuple[float, float]:
     w = below(eps, 1.0 + a, floor)
-    cov = float(np.mean(1.0 - np.prod(1.0 - w, axis=1)))
-    rho = float(np.mean(1.0 - np.prod(1.0 - decay * w, axis=1)))
-    return cov, rho
+    return _union(w), _union(decay * w)
 
 
 def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Calibration:
@@ -264,12 +267,11 @@ def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Cal
     chol = np.linalg.cholesky(cov4 + 1e-9 * np.diag(sigma_m**2))
     rng = np.random.default_rng(12345)
     a = rng.standard_normal((params.samples, CHANNELS)) @ chol.T
-    decay = decay_weights(params)
     floor = params.sigma_floor
     lo, hi = 0.0, 8.0  # z: coverage falls as z grows
     for _ in range(22):
         mid = 0.5 * (lo + hi)
-        if _expect(1.0 - mid * sigma_m, a, floor, decay)[0] > target:
+        if _union(below(1.0 - mid * sigma_m, 1.0 + a, floor)) > target:
             lo = mid
         else:
             hi = mid
@@ -279,10 +281,11 @@ def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Cal
     # E[rho] A / E[W] (rho grows with tau, from the fresh channel alone to the whole union)
     want = params.koepke / params.albedo
     lo_t, hi_t = math.log(0.02), math.log(200.0)
+    w = below(eps, 1.0 + a, floor)  # the coverage is the fading's at every time: once
+    c = _union(w)
     for _ in range(24):
         mid = 0.5 * (lo_t + hi_t)
-        c, r = _expect(eps, a, floor, decay_weights(params, math.exp(mid)))
-        if r > want * c:
+        if _union(decay_weights(params, math.exp(mid)) * w) > want * c:
             hi_t = mid
         else:
             lo_t = mid

@@ -10,6 +10,7 @@ breakdown, animate).
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 from ..pipelines import registry
 from ..scene import Scene
@@ -58,7 +59,11 @@ def run_all(
         )
         for p in realtime_pipelines()
     ]
-    report = {"results": results, "weather": time_weather(scene, frames), "machine": machine()}
+    report: dict[str, Any] = {
+        "results": results,
+        "weather": time_weather(scene, frames),
+        "machine": machine(),
+    }
     w = report["weather"]
     # the whitecaps' cost, from the same alternating blocks (the modern row above draws the
     # scene as given: with foam unless it is switched off)
@@ -67,25 +72,9 @@ def run_all(
         "off_ms_median": w["ms_median_without_swell"],
         "ratio": w["foam_ratio"],
     }
-    on = next((r for r in results if r["pipeline"] == "modern"), None)
-    if on is not None and (scene.sky.aerial_perspective or scene.sea.earth != "flat"):
-        # the air's and the round Earth's cost: the same modern frames on the seed's flat sea
-        # without aerial perspective
-        off = time_pipeline(
-            dataclasses.replace(
-                scene,
-                sky=dataclasses.replace(scene.sky, aerial_perspective=False),
-                sea=dataclasses.replace(scene.sea, earth="flat"),
-                render=dataclasses.replace(scene.render, pipeline="modern"),
-            ),
-            frames,
-        )
-        report["air"] = {
-            "on_ms_median": on["ms_median"],
-            "off_ms_median": off["ms_median"],
-            "ratio": round(on["ms_median"] / off["ms_median"], 4),
-            "table_ms_median": round(time_air_table(scene), 3),
-        }
+    air = w.pop("air")
+    if air is not None:  # the air's and the round Earth's cost, from the same blocks
+        report["air"] = {**air, "table_ms_median": round(time_air_table(scene), 3)}
     if with_extras:
         report["extras"] = extras(scene)
     if with_breakdown:

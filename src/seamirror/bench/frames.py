@@ -46,8 +46,9 @@ def time_weather(scene: Scene, frames: int = 40, block: int = 5, fps: float = 30
     """What the weather costs the modern frame, in alternating blocks of ``block`` frames of
     one run so the machine's drift hits every variant alike: today's frame (no foam, no swell)
     against it with the whitecaps, with a swell (the scene's swells, or ``BENCH_SWELL`` if it
-    has none), with both (the issue's budget: at most 1.15), and the frame without the
-    clearance query (the pipeline drawn from the scene's camera directly). Medians in ms and
+    has none), with both (the issue's budget: at most 1.15), the frame without the
+    clearance query (the pipeline drawn from the scene's camera directly), and (under "air")
+    today's frame against the seed's flat sea without aerial perspective. Medians in ms and
     their ratios to today's frame."""
     import numpy as np
 
@@ -63,6 +64,14 @@ def time_weather(scene: Scene, frames: int = 40, block: int = 5, fps: float = 30
         "swell": sea(False, swell),
         "both": sea(True, swell),
     }
+    today = scenes["plain"]
+    if today.sky.aerial_perspective or today.sea.earth != "flat":
+        # the air's and the round Earth's cost: the plain frame on the seed's flat sea, no air
+        scenes["seed_air"] = dataclasses.replace(
+            today,
+            sky=dataclasses.replace(today.sky, aerial_perspective=False),
+            sea=dataclasses.replace(today.sea, earth="flat"),
+        )
     t0 = scene.render.time
     times: dict[str, list[float]] = {k: [] for k in (*scenes, "no_clearance")}
     cpu: dict[str, list[float]] = {k: [] for k in times}
@@ -84,15 +93,26 @@ def time_weather(scene: Scene, frames: int = 40, block: int = 5, fps: float = 30
             n = min(block, frames - done)
             for name, fn in runs.items():
                 for i in range(done, done + n):
-                    wall, used = time.perf_counter(), time.process_time()
+                    wall, spent = time.perf_counter(), time.process_time()
                     fn(i)
                     times[name].append((time.perf_counter() - wall) * 1e3)
-                    cpu[name].append((time.process_time() - used) * 1e3)
+                    cpu[name].append((time.process_time() - spent) * 1e3)
             done += n
     med = {k: float(np.median(v)) for k, v in times.items()}
     used = {k: float(np.median(v)) for k, v in cpu.items()}
     plain = med["plain"]
+    air = (
+        {
+            "on_ms_median": round(plain, 3),
+            "off_ms_median": round(med["seed_air"], 3),
+            "ratio": round(plain / med["seed_air"], 4),
+            "cpu_ratio": round(used["plain"] / used["seed_air"], 4),
+        }
+        if "seed_air" in med
+        else None
+    )
     return {
+        "air": air,
         "pipeline": "modern",
         "width": scene.camera.width,
         "height": scene.camera.height,

@@ -144,8 +144,7 @@ def run(ns: argparse.Namespace) -> int:
     if w:
         plain = w["ms_median_without_swell"]
         print(
-            f"{'modern weather':>18} {w['width']}x{w['height']}  no foam, no swell "
-            f"{plain:8.2f} ms"
+            f"{'modern weather':>18} {w['width']}x{w['height']}  no foam, no swell {plain:8.2f} ms"
         )
         for label, ms, ratio in (
             ("+ foam", w["ms_median_with_foam"], w["foam_ratio"]),
@@ -163,7 +162,7 @@ def run(ns: argparse.Namespace) -> int:
             f"{'CPU-time ratios':>33} foam {c['foam']:.3f}, swell {c['swell']:.3f}, "
             f"foam + swell {c['foam_swell']:.3f}, clearance {c['clearance']:.3f}"
         )
-    if "air" in report:  # the modern frames above draw the air and the round Earth
+    if "air" in report:  # the weather blocks timed the seed's flat sea without air beside them
         f = report["air"]
         print(
             f"{'modern':>10} air + round Earth: flat, no air median {f['off_ms_median']:8.2f} ms,"

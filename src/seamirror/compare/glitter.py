@@ -202,7 +202,9 @@ def measure(
             f"not {type(inputs.waves).__name__}"
         )
     total = float(inputs.waves.mss_total)
-    downwind = np.asarray(inputs.waves.spectrum.downwind, float)
+    spectrum = inputs.waves.spectrum
+    assert spectrum is not None  # a wind sea (glitter_scene)
+    downwind = np.asarray(spectrum.downwind, float)
     rows = list(reference_row or [])
     truth = registry.ground_truth().name
     for name in pipelines if reference_row else [truth, *pipelines]:

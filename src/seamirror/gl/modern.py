@@ -150,9 +150,7 @@ class ModernRenderer:
         for tex in self.grid_stats.values():
             tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
             tex.repeat_x = tex.repeat_y = False
-        self.fbo_grid = (
-            ctx.framebuffer(list(self.grid_stats.values())) if self.grid_stats else None
-        )
+        self.fbo_grid = ctx.framebuffer(list(self.grid_stats.values())) if self.grid_stats else None
         self._programs: dict[tuple[str, int, int], moderngl.Program] = {}
         self._vaos: dict[tuple[str, int, int], moderngl.VertexArray] = {}
         self.geometry: moderngl.TextureArray | None = None  # heights, one layer a cascade
@@ -423,8 +421,8 @@ class ModernRenderer:
         geometry.use(3)
         if self.aerial and not self.air:
             raise RuntimeError("ModernRenderer.set_air must run before draw with aerial")
-        for tex, unit in zip(self.air, AIR_UNITS.values(), strict=False):
-            tex.use(unit)
+        for table, unit in zip(self.air, AIR_UNITS.values(), strict=False):
+            table.use(unit)
         frame = {
             "u_forward": grid.forward,
             "u_right": grid.right,

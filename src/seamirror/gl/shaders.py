@@ -18,6 +18,7 @@ file is recoverable from either). :func:`program` compiles and rewrites the driv
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
 from functools import cache
 from importlib import resources
 
@@ -70,7 +71,7 @@ def _expand(name: str, seen: tuple[str, ...]) -> str:
     return _with_lines(_read(name), name, seen)
 
 
-def source(name: str, defines: dict[str, int | float | str] | None = None) -> str:
+def source(name: str, defines: Mapping[str, int | float | str] | None = None) -> str:
     """The full text of shader ``name``: the shared constants and ``defines`` as ``#define``
     lines, then the file with its includes expanded."""
     return _finish(_expand(name, ()), defines, name)
@@ -89,7 +90,7 @@ def compose(
     return _finish(_with_lines(text, name, ()), defines, name)
 
 
-def _finish(text: str, defines: dict[str, int | float | str] | None, name: str) -> str:
+def _finish(text: str, defines: Mapping[str, int | float | str] | None, name: str) -> str:
     defines = dict(defines or {})
     shared = sorted(set(defines) & set(SHARED))
     if shared:

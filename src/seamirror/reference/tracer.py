@@ -118,7 +118,11 @@ class Tracer:
         # the glint's light: the mean radiance of the part above the sea horizon over its solid
         # angle; the disc itself by strips (a low sun's lower limb redder and dimmer)
         self._set("u_sun_omega", visible_solid_angle(s / np.linalg.norm(s), radius))
-        strips = disc_strips(env.disc_rows, sun_radiance) if sun_on else np.zeros((DISC_STRIPS, 3))
+        strips = (
+            disc_strips(env.disc_rows, sun_radiance)
+            if sun_on and sun_radiance is not None
+            else np.zeros((DISC_STRIPS, 3))
+        )
         if "u_sun_strips" in self.prog:
             uniform(self.prog, "u_sun_strips").write(strips.astype(np.float32).tobytes())
         # a uniform disc of slope radius R/2 has variance (R/2)^2 / 4 per axis

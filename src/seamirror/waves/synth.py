@@ -12,6 +12,7 @@ P the cell's integral of psi, so the expected height variance is the annulus's i
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -67,6 +68,7 @@ def cell_power(
         return power
     cx, cy = kx[near], ky[near]
     offsets = ((np.arange(CELL_SUBSAMPLES) + 0.5) / CELL_SUBSAMPLES - 0.5) * dk
+    psi: Callable[[np.ndarray, np.ndarray, int, int], np.ndarray]
     if radial_table:
         psi = _RadialTable(sea, cx, cy, offsets).psi
     else:

@@ -75,9 +75,18 @@ def main() -> None:
     ap.add_argument("--spp", type=int, default=64, help="reference rays a pixel")
     ap.add_argument("--out", type=Path, default=Path("docs"))
     a = ap.parse_args()
-    out = {"scene": {"eye_m": EYE_M, "sun_elevation_deg": SUN_EL, "fov_deg": FOV,
-                     "size": list(SIZE), "wind": WIND, "times": list(TIMES),
-                     "reference_spp": a.spp}, "pipelines": {}}
+    out = {
+        "scene": {
+            "eye_m": EYE_M,
+            "sun_elevation_deg": SUN_EL,
+            "fov_deg": FOV,
+            "size": list(SIZE),
+            "wind": WIND,
+            "times": list(TIMES),
+            "reference_spp": a.spp,
+        },
+        "pipelines": {},
+    }
     frames, suns = {}, {}
     for name in ("modern", "reference"):
         sc = scene(name, a.spp)

@@ -189,21 +189,21 @@ def cost_section() -> str:
     return f"""
 ## Cost
 
-`seamirror bench` times the modern frame at {w0['width']}×{w0['height']} (grid
-{'×'.join(str(g) for g in w0['grid'])}) as it was before any weather (no foam, no swell)
-against the same frame with the whitecaps, with a {w0['swell'][0][0]:g} m {w0['swell'][0][1]:g} s
+`seamirror bench` times the modern frame at {w0["width"]}×{w0["height"]} (grid
+{"×".join(str(g) for g in w0["grid"])}) as it was before any weather (no foam, no swell)
+against the same frame with the whitecaps, with a {w0["swell"][0][0]:g} m {w0["swell"][0][1]:g} s
 swell, and with both, in alternating blocks of one run, each variant at times of its own;
-the budget for foam and swell together is {w0['budget_ratio']:g}×. The frame without the
+the budget for foam and swell together is {w0["budget_ratio"]:g}×. The frame without the
 clearance query (the camera kept out of the water) is timed the same way: the query reads the
 tiles the frame synthesises anyway. Ratios of wall-clock medians, in brackets of the process's
 CPU time (every driver thread: steadier on a shared machine); {len(runs)} runs of
-`scripts/measure_whitecaps.py --cost` ({w0['frames']} frames per variant), llvmpipe, 2 cores.
+`scripts/measure_whitecaps.py --cost` ({w0["frames"]} frames per variant), llvmpipe, 2 cores.
 
 | run | UTC | load | no foam, no swell | + foam | + swell | + foam + swell | clearance |
 |---|---|---:|---:|---:|---:|---:|---:|
 {rows}
 
-A long swell adds coarse cascades (the bench's {w0['swell'][0][1]:g} s swell adds two, of 1.1 and
+A long swell adds coarse cascades (the bench's {w0["swell"][0][1]:g} s swell adds two, of 1.1 and
 3 km). Their waves (100 m and longer) are resolved by the grid, so the
 sea pass reads their slope from one grid texture (bilinearly, like the foam's), instead of
 one texture per cascade per pixel; their unresolved variance is the spectrum's, times

@@ -92,8 +92,9 @@ def test_time_averaged_glitter_is_the_cox_munk_column(_gl_context, wind, elevati
     assert want.sum() > 0 and got.sum() > 0
     # total glint energy in the frame
     assert got.sum() == pytest.approx(want.sum(), rel=tolerance)
-    sea_own = cox_munk(rays, sun, downwind, radiance, 2 * math.pi * (1 - math.cos(radius)), wind,
-                       tuple(own))[..., 1]
+    sea_own = cox_munk(
+        rays, sun, downwind, radiance, 2 * math.pi * (1 - math.cos(radius)), wind, tuple(own)
+    )[..., 1]
     assert got.sum() == pytest.approx(sea_own.sum(), rel=0.1)
     # width of the column: the energy-weighted spread across the image, row by row
     col = np.arange(W) - (W - 1) / 2

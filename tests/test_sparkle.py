@@ -134,5 +134,3 @@ def test_reference_facets_average_to_its_lobe(_gl_context, monkeypatch):
         return (w * ((y - my) ** 2 + (x - mx) ** 2)).sum() / w.sum()
 
     assert spread(traced) == pytest.approx(spread(lobe), rel=0.07)  # measured 1.2 %
-
-

@@ -61,6 +61,16 @@ vec3 disc_covariance(vec3 L, vec3 E, vec2 wind, float r) {
                     j1.y * j1.y + j2.y * j2.y);
 }
 
+// The slope density at the facet that mirrors L into E: the Gaussian of mean slope `mean` and
+// covariance diag(var) + the disc's of radius r (wind frame)
+float lobe_density(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, float r) {
+    vec2 d = facet_slope(L, E, wind) - mean;
+    vec3 c = disc_covariance(L, E, wind, r) + vec3(var.x, 0.0, var.y);
+    float det = max(c.x * c.z - c.y * c.y, 1.0e-30);
+    float q = (c.z * d.x * d.x - 2.0 * c.y * d.x * d.y + c.x * d.y * d.y) / det;
+    return exp(-0.5 * q) / (2.0 * PI * sqrt(det));
+}
+
 // Reflected sun radiance per unit sun radiance: E_sun F p / (4 E_z h_z^4 (1 + Lambda_L + Lambda_E))
 // with p the Gaussian of mean slope `mean` and covariance diag(var) + the disc's; Smith's
 // Lambda from the whole sea's slope variance `var_total` (lambda_l: the sun's, the same for
@@ -69,11 +79,7 @@ float sun_lobe(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 var_total, f
                float r, float solid, float ior) {
     if (L.z <= 0.0 || E.z <= 0.0) return 0.0;
     vec3 h = normalize(L + E);
-    vec2 d = facet_slope(L, E, wind) - mean;
-    vec3 c = disc_covariance(L, E, wind, r) + vec3(var.x, 0.0, var.y);
-    float det = max(c.x * c.z - c.y * c.y, 1.0e-30);
-    float q = (c.z * d.x * d.x - 2.0 * c.y * d.x * d.y + c.x * d.y * d.y) / det;
-    float p = exp(-0.5 * q) / (2.0 * PI * sqrt(det));
+    float p = lobe_density(L, E, wind, mean, var, r);
     float f = fresnel(dot(h, L), ior);
     float masking = 1.0 + lambda_l + lambda_of(E, wind, var_total);
     float hz2 = h.z * h.z;

@@ -70,12 +70,7 @@ float poisson_count(float u, float lam) {
 // (solid angle `solid`) from L into E: the lobe's density times the disc's slope-space area
 float facet_probability(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, float r, float solid) {
     vec3 h = normalize(L + E);
-    vec2 d = facet_slope(L, E, wind) - mean;
-    vec3 c = disc_covariance(L, E, wind, r) + vec3(var.x, 0.0, var.y);
-    float det = max(c.x * c.z - c.y * c.y, 1.0e-30);
-    float q = (c.z * d.x * d.x - 2.0 * c.y * d.x * d.y + c.x * d.y * d.y) / det;
-    float density = exp(-0.5 * q) / (2.0 * PI * sqrt(det));
-    return density * solid / (4.0 * dot(h, L) * h.z * h.z * h.z);
+    return lobe_density(L, E, wind, mean, var, r) * solid / (4.0 * dot(h, L) * h.z * h.z * h.z);
 }
 
 // the factor (mean 1) by which the counted facets of a footprint of n facets, `across` facets

@@ -251,11 +251,6 @@ def _union(w: np.ndarray) -> float:
     return float(np.mean(1.0 - np.prod(1.0 - w, axis=1)))
 
 
-def _expect(eps: np.ndarray, a: np.ndarray, floor: float, decay: np.ndarray) -> tuple[float, float]:
-    w = below(eps, 1.0 + a, floor)
-    return _union(w), _union(decay * w)
-
-
 def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Calibration:
     """Thresholds eps_m = 1 - z sigma_m (every channel as likely to be white, so older foam is
     as frequent as fresh foam) with z such that the expected coverage of a sea with channel
@@ -282,16 +277,16 @@ def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Cal
     want = params.koepke / params.albedo
     lo_t, hi_t = math.log(0.02), math.log(200.0)
     w = below(eps, 1.0 + a, floor)  # the coverage is the fading's at every time: once
-    c = _union(w)
+    cov = _union(w)
     for _ in range(24):
         mid = 0.5 * (lo_t + hi_t)
-        if _union(decay_weights(params, math.exp(mid)) * w) > want * c:
+        if _union(decay_weights(params, math.exp(mid)) * w) > want * cov:
             hi_t = mid
         else:
             lo_t = mid
     tau = math.exp(0.5 * (lo_t + hi_t))
     decay = decay_weights(params, tau)
-    cov, rho = _expect(eps, a, floor, decay)
+    rho = _union(decay * w)
     # far pixels: every channel a probability p_m; the exponent makes their union the true one
     p_far = below(eps, 1.0, np.sqrt(sigma_m**2 + floor * floor))
     e_w = _exponent(cov, p_far)

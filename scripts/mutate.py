@@ -1262,6 +1262,35 @@ MUTANTS = [
         "water: reference facet weights without Smith's normalisation",
         ("test_facets.py",),
     ),
+    # -- the sun's disc stands out of a hue-held aureole (sky helper) ------------------------
+    M(
+        "gl/shaders/sky_radiance.glsl",
+        "    rgb = hue_hold(rgb, u_sky_hold);\n",
+        "",
+        "sun display: the sky's hue-held roll-off never applied (the aureole clips white)",
+        ("test_sun_display.py",),
+    ),
+    M(
+        "shading/disc.py",
+        "sky_ceiling: float = 0.5 * shoulder",
+        "sky_ceiling: float = 1.0 * shoulder",
+        "sun display: the sky's ceiling at the disc's shoulder (the disc no brighter)",
+        ("test_sun_display.py",),
+    ),
+    M(
+        "tonemap.py",
+        "v = np.log(np.maximum(m, knee) / knee) * (knee / span)",
+        "v = np.log(np.maximum(m, knee) / knee) * (span / knee)",
+        "sun display: the roll-off's slope at the knee wrong (a kink in the sky)",
+        ("test_sun_display.py",),
+    ),
+    M(
+        "gl/shaders/tonemap.glsl",
+        "return x * ((hold.x + span * v / (1.0 + v)) / m);",
+        "return x * ((hold.x + span * v / (1.0 + v)) / max(x.r, x.g));",
+        "sun display: the GLSL roll-off scales by a channel that is not the brightest",
+        ("test_sun_display.py",),
+    ),
 ]
 
 

@@ -187,7 +187,7 @@ def test_the_aureole_falls_off_as_measured_clear_skies_do(ctx):
 
 
 @pytest.mark.slow
-def test_the_default_image_shows_the_disc_in_a_small_aureole(ctx):
+def test_the_default_image_shows_the_disc_in_an_unclipped_aureole(ctx):
     with Session(Scene(), ctx) as s:
         img = s.frame()[..., :3].astype(int)
         cam, env, exposure = s.camera, s.inputs.env, s.inputs.exposure
@@ -195,15 +195,10 @@ def test_the_default_image_shows_the_disc_in_a_small_aureole(ctx):
 
     rays = pixel_rays(cam)
     sky = rays[..., 2] > 0.0
-    clipped = sky & (img.min(axis=-1) >= 254)
-    f, _, _ = basis(cam)
-    px_deg = cam.height / cam.fov_deg
-    # the clipped blob: about the disc (0.53 deg) and its aureole's core, not 8.6 deg
-    diameter = 2 * math.sqrt(clipped.sum() / math.pi) / px_deg
-    assert 0.6 < diameter < 3.5, diameter
+    # no clipped blob: the aureole's core rolls off with its hue held (test_sun_display.py)
+    assert not np.any(sky & (img.min(axis=-1) >= 254))
     angle = np.degrees(np.arccos(np.clip(rays @ env.sun_direction, -1, 1)))
-    assert angle[clipped].max() < 2.5
-    # inside it the disc keeps its hue, held in the shoulder
+    # the disc keeps its hue, held in the shoulder
     colour = np.round(np.array(disc_colour(env.sun_radiance, exposure)) * 255)
     centre = img[angle < 0.15]
     assert len(centre) > 4 and np.all(np.abs(centre - colour).max(axis=-1) <= 2)

@@ -56,6 +56,28 @@ def filmic(x: np.ndarray) -> np.ndarray:
     return np.clip(x * (ACES_A * x + ACES_B) / (x * (ACES_C * x + ACES_D) + ACES_E), 0.0, 1.0)
 
 
+def hue_hold(exposed: np.ndarray, knee: float, ceiling: float) -> np.ndarray:
+    """Exposed radiance ``exposed`` (..., 3) whose brightest channel m passes ``knee``, scaled
+    as a whole (its hue held) so that m rolls off toward ``ceiling`` instead of clipping:
+
+        h(m) = knee + (ceiling - knee) v / (1 + v),  v = ln(m / knee) knee / (ceiling - knee)
+
+    h(knee) = knee with slope 1 (no kink in a sky's gradient), h rises in log m without bound
+    in m yet never reaches ``ceiling``: the aureole keeps a gradient over decades of radiance
+    and stays below a disc held at a higher shoulder. ``knee <= 0``: unchanged. Homogeneous:
+    hue_hold(e x, e k, e c) = e hue_hold(x, k, c), so it may be applied before exposure with
+    the knee and ceiling divided by it. tonemap.glsl's hue_hold is the twin.
+    """
+    x = np.asarray(exposed, dtype=np.float64)
+    if knee <= 0.0:
+        return x
+    m = np.max(x, axis=-1, keepdims=True)
+    span = ceiling - knee
+    v = np.log(np.maximum(m, knee) / knee) * (knee / span)
+    h = knee + span * v / (1.0 + v)
+    return np.where(m > knee, x * (h / np.maximum(m, np.finfo(np.float64).tiny)), x)
+
+
 def tone_map(linear: np.ndarray, exposure: float = 1.0) -> np.ndarray:
     """Display values 0..1: srgb_encode(filmic(exposure * linear)), applied per channel."""
     return srgb_encode(filmic(exposure * np.asarray(linear, dtype=np.float64)))

@@ -28,6 +28,7 @@ from ..shading.disc import (
     display_radiance,
     lit_radiance,
     sky_behind,
+    sky_hold,
     visible_solid_angle,
 )
 from ..shading.foam import FoamField, foam_light
@@ -238,6 +239,7 @@ class ModernPipeline(Pipeline, name="modern"):
             "u_disc_strips": np.zeros((DISC_STRIPS, 3)),
             "u_disc_display": np.zeros((DISC_STRIPS, 3)),
             "u_disc_behind": 1.0,
+            "u_sky_hold": sky_hold(inputs.exposure),
             "u_ior": OPTICS.water_ior,
             # no facets (a calm sea): the far hand-over everywhere
             "u_facet": (1.0, 1.0, -1001.0, -1000.0),

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..polar.below import sample_bilinear
 from ..polar.mapping import polar_uv
-from ..tonemap import tone_map
+from ..tonemap import hue_hold, tone_map
 
 
 @dataclass(frozen=True)
@@ -19,6 +19,12 @@ class DiscDisplay:
     # exposed radiance at which a disc's brightest channel is held (filmic(2) ~ 0.91): beyond
     # it only the disc's hue is shown, so a low sun stays orange-red instead of clipping white
     shoulder: float = 2.0
+    # the sky's own hue-held roll-off (tonemap.hue_hold), exposed: from its knee (filmic 0.62,
+    # 207/255) toward its ceiling (filmic 0.80, 231/255 at most) under the disc's shoulder
+    # (245/255), so the aureole's core, 10^2-10^4 x the knee, keeps its hue and a gradient and
+    # the disc stands out of it instead of sitting as a dimmer dot in a clipped white core
+    sky_knee: float = 0.25 * shoulder
+    sky_ceiling: float = 0.5 * shoulder
     # smallest lit fraction a crescent's radiance is divided by (a new moon: nothing to show)
     min_lit_fraction: float = 1e-3
 
@@ -59,6 +65,21 @@ def display_radiance(radiance: np.ndarray, exposure: float) -> np.ndarray:
     draws for a disc of ``radiance`` (the linear image keeps the true radiance)."""
     x = np.asarray(radiance, np.float64)
     return held(x * exposure) / exposure if exposure > 0.0 else x
+
+
+def sky_hold(exposure: float) -> tuple[float, float]:
+    """The sky's (knee, ceiling) of ``hue_hold`` in linear radiance for this exposure (the
+    shaders' u_sky_hold); (0, 0), no hold, without a positive exposure."""
+    if not exposure > 0.0:
+        return (0.0, 0.0)
+    return (DISC.sky_knee / exposure, DISC.sky_ceiling / exposure)
+
+
+def sky_display(radiance: np.ndarray, exposure: float) -> np.ndarray:
+    """Linear sky radiance (..., 3) as the tone-mapped image draws it: the bright sky held
+    (``hue_hold`` at ``sky_hold``), the rest unchanged; NumPy twin of sky_radiance.glsl."""
+    knee, ceiling = sky_hold(exposure)
+    return hue_hold(radiance, knee, ceiling)
 
 
 def disc_colour(radiance: np.ndarray | None, exposure: float) -> tuple[float, float, float]:

@@ -48,6 +48,17 @@ vec3 filmic(vec3 x) {
     return clamp(x * (ACES_A * x + ACES_B) / (x * (ACES_C * x + ACES_D) + ACES_E), 0.0, 1.0);
 }
 
+// tonemap.py's hue_hold, with hold = (knee, ceiling) in the units of x (knee <= 0: unchanged):
+// x scaled as a whole so that its brightest channel m rolls off toward the ceiling,
+// h(m) = knee + (ceiling - knee) v / (1 + v), v = ln(m / knee) knee / (ceiling - knee)
+vec3 hue_hold(vec3 x, vec2 hold) {
+    float m = max(x.r, max(x.g, x.b));
+    if (hold.x <= 0.0 || m <= hold.x) return x;
+    float span = hold.y - hold.x;
+    float v = log(m / hold.x) * (hold.x / span);
+    return x * ((hold.x + span * v / (1.0 + v)) / m);
+}
+
 vec3 tone_map(vec3 linear, float exposure) {
     return srgb_encode(filmic(exposure * linear));
 }

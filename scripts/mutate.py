@@ -1279,8 +1279,8 @@ MUTANTS = [
     ),
     M(
         "tonemap.py",
-        "v = np.log(np.maximum(m, knee) / knee) * (knee / span)",
-        "v = np.log(np.maximum(m, knee) / knee) * (span / knee)",
+        "h = knee + span * v / (1.0 + v)",
+        "h = knee + span * v / (2.0 + v)",
         "sun display: the roll-off's slope at the knee wrong (a kink in the sky)",
         ("test_sun_display.py",),
     ),
@@ -1290,6 +1290,35 @@ MUTANTS = [
         "return x * ((hold.x + span * v / (1.0 + v)) / max(x.r, x.g));",
         "sun display: the GLSL roll-off scales by a channel that is not the brightest",
         ("test_sun_display.py",),
+    ),
+    # -- the aerial tables of an eye that changes height (sky helper) ------------------------
+    M(
+        "pipelines/air.py",
+        "t = t + w * (high.transmittance - t)",
+        "t = t + 0.5 * (high.transmittance - t)",
+        "air cache: the blend's weight not the eye's height's",
+        ("test_air_cache.py",),
+    ),
+    M(
+        "pipelines/air.py",
+        "if self._table is not None and self._table[0] == h:",
+        "if self._table is not None and abs(self._table[0] - h) < 0.5:",
+        "air cache: a near height reuses the last table (a frame depends on its history)",
+        ("test_air_cache.py",),
+    ),
+    M(
+        "pipelines/air.py",
+        "            table_reach(h, self.curv),\n",
+        "            low.q_max,\n",
+        "air cache: the blend keeps the grid table's reach, not the eye's",
+        ("test_air_cache.py",),
+    ),
+    M(
+        "pipelines/air.py",
+        "    i = math.floor(x)\n",
+        "    i = round(x)\n",
+        "air cache: the bracket's lower height above the eye",
+        ("test_air_cache.py",),
     ),
 ]
 

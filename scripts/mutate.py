@@ -1097,7 +1097,7 @@ MUTANTS = [
         "mie_sca = np.exp(-hh / p.mie_scale_height_m)[..., None] * atm.mie_sca",
         "mie_sca = np.exp(-hh / p.rayleigh_scale_height_m)[..., None] * atm.mie_sca",
         "aerial perspective: aerosol in-scatter with the air's scale height",
-        ("test_air.py",),
+        ("test_air.py", "test_air_aerosol.py"),
     ),
     M(
         "sky/aerial.py",

@@ -1320,6 +1320,35 @@ MUTANTS = [
         "air cache: the bracket's lower height above the eye",
         ("test_air_cache.py",),
     ),
+    # -- the sky seen from the eye's height (sky helper) ---------------------------------------
+    M(
+        "sky/atmosphere.py",
+        "    other.r_obs = other.p.earth_radius_m + h\n",
+        "    other.r_obs = atm.r_obs\n",
+        "sky from altitude: the observer never leaves 10 m",
+        ("test_sky_altitude.py",),
+    ),
+    M(
+        "sky/environment.py",
+        "    return (low + np.float32(w) * (high - low)).astype(np.float32)",
+        "    return low",
+        "sky from altitude: the grid map below the eye, not the blend",
+        ("test_sky_altitude.py",),
+    ),
+    M(
+        "pipelines/modern.py",
+        "            self.renderer.set_sky(eye_sky(scene.sun, scene.sky, camera.eye[2]))",
+        "            self.renderer.set_sky(None)",
+        "sky from altitude: modern's sky pass keeps the sea-level map",
+        ("test_sky_altitude.py",),
+    ),
+    M(
+        "pipelines/reference.py",
+        "            self.tracer.set_sky(eye_sky(scene.sun, scene.sky, camera.eye[2]))",
+        "            self.tracer.set_sky(None)",
+        "sky from altitude: the reference's sky rays keep the sea-level map",
+        ("test_sky_altitude.py",),
+    ),
 ]
 
 

@@ -123,6 +123,7 @@ class ModernRenderer:
         self.env.repeat_x = self.env.repeat_y = False
         self.env_size = n
         self.env_sky: moderngl.Texture | None = None
+        self.eye_sky: moderngl.Texture | None = None  # set_sky's: the sky from the eye's height
         self.star_vbo: moderngl.Buffer | None = None
         self.star_count = 0
         self.stars = np.zeros((0, 6))
@@ -285,6 +286,20 @@ class ModernRenderer:
         self.bump_tile = tile
         self.bump_scale = (su, sc)
         self.band_uploads += 1
+
+    def set_sky(self, radiance: np.ndarray | None) -> None:
+        """The map (n, n, 3) float32 the sky pass reads instead of the one it was built with:
+        the sky seen from the eye's height (the sea still reflects ``env``); None: back to
+        the one it was built with. Stars stay points drawn over it."""
+        if self.eye_sky is not None:
+            self.eye_sky.release()
+            self.eye_sky = None
+        if radiance is None:
+            return
+        data = np.ascontiguousarray(np.flipud(radiance), np.float32)
+        self.eye_sky = self.ctx.texture(data.shape[1::-1], 3, data.tobytes(), dtype="f4")
+        self.eye_sky.filter = (moderngl.LINEAR, moderngl.LINEAR)  # read at level 0
+        self.eye_sky.repeat_x = self.eye_sky.repeat_y = False
 
     def set_air(self, transmittance: np.ndarray, inscatter: np.ndarray, uniforms: dict) -> None:
         """Upload one aerial-perspective table (``sky.aerial.AerialTable``): T and L_in, each
@@ -467,8 +482,9 @@ class ModernRenderer:
         low, high = grid.horizon_rows  # one row on a flat sea; a curve on a round Earth's
         sky_rows = (max(-1.0, low - SKY_MARGIN_ROWS * 2.0 / h), 1.0)
         if sky_rows[0] < 1.0:
-            if self.env_sky is not None:
-                self.env_sky.use(2)  # the sky without the stars it draws as points
+            sky_tex = self.eye_sky if self.eye_sky is not None else self.env_sky
+            if sky_tex is not None:
+                sky_tex.use(2)  # the sky without the stars it draws as points
             prog, vao = self._program("sky", v, tone)
             set_depth(ctx, False, "<")
             self._set(prog, {**common, **extra, "u_depth": SKY_DEPTH, "u_rows": sky_rows})
@@ -537,6 +553,7 @@ class ModernRenderer:
             self.bump,
             self.env,
             self.env_sky,
+            self.eye_sky,
             self.star_vbo,
             self.hdr,
             self.distance,

@@ -36,6 +36,7 @@ from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
 from ..shading.sparkle import sparkle_uniforms
 from ..shading.water import sky_cosine_mean
+from ..sky.environment import eye_sky, eye_sky_applies, eye_sky_bracket
 from ..water.model import water_light
 from ..waves.ocean import OceanWaves
 from .air import AirModel, air_uniforms
@@ -217,6 +218,7 @@ class ModernPipeline(Pipeline, name="modern"):
             facets=scene.sea.facet_fresnel,
         )
         self._air_height: float | None = None
+        self._sky_bracket: tuple[int, float] | None = None  # the eye's sky (environment)
         # the disc's own size: at night the moon's, for its image in the sky and its glitter
         radius = inputs.disc_radius or OPTICS.sun_radius_rad
         sun, sun_radiance = inputs.sun_direction, inputs.sun_radiance
@@ -308,6 +310,12 @@ class ModernPipeline(Pipeline, name="modern"):
         if table is not None and self._air_height != camera.eye[2]:
             self.renderer.set_air(table.transmittance, table.inscatter, air_uniforms(table))
             self._air_height = camera.eye[2]
+        # the sky the eye sees directly: from its own height (None: the sea-level map)
+        scene = self.inputs.scene
+        bracket = eye_sky_bracket(camera.eye[2]) if eye_sky_applies(scene.sky) else None
+        if bracket != self._sky_bracket:
+            self.renderer.set_sky(eye_sky(scene.sun, scene.sky, camera.eye[2]))
+            self._sky_bracket = bracket
 
     def _draw(self, camera: Camera, t: float, view: str | None, linear: bool) -> np.ndarray:
         if self._waves is not None and not self._waves.flat:

@@ -26,6 +26,7 @@ from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle
 from ..shading.sparkle import sparkle_uniforms
 from ..shading.water import sky_cosine_mean
+from ..sky.environment import eye_sky, eye_sky_applies, eye_sky_bracket
 from ..tonemap import to_uint8, tone_map
 from ..water.model import water_light
 from ..waves.ocean import OceanWaves
@@ -91,6 +92,7 @@ class ReferencePipeline(GroundTruth, name="reference"):
             facets=scene.sea.facet_fresnel,
         )
         self._air_height: float | None = None
+        self._sky_bracket: tuple[int, float] | None = None  # the eye's sky (environment)
         # the modern pipeline's foam field (same sea, same calibration), traced at each hit
         self.foam = (
             FoamField(waves)
@@ -148,6 +150,12 @@ class ReferencePipeline(GroundTruth, name="reference"):
         if table is not None and self._air_height != camera.eye[2]:
             self.tracer.set_air(table.transmittance, table.inscatter, air_uniforms(table))
             self._air_height = camera.eye[2]
+        # rays that miss the sea: the sky from the eye's height (None: the sea-level map)
+        scene = self.inputs.scene
+        bracket = eye_sky_bracket(camera.eye[2]) if eye_sky_applies(scene.sky) else None
+        if bracket != self._sky_bracket:
+            self.tracer.set_sky(eye_sky(scene.sun, scene.sky, camera.eye[2]))
+            self._sky_bracket = bracket
         if progress is not None:
             rad, sun, dist = self.tracer.render(camera, self.spp, self.seed, progress=progress)
         else:

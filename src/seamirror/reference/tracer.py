@@ -105,6 +105,7 @@ class Tracer:
             self.env_sky = ctx.texture((env.size, env.size), 3, data, dtype="f4")
             self.env_sky.filter = (moderngl.LINEAR, moderngl.LINEAR)
             self.env_sky.repeat_x = self.env_sky.repeat_y = False
+        self.eye_sky: moderngl.Texture | None = None  # set_sky's: the sky from the eye's height
         self._geo: moderngl.TextureArray | None = None
         self._bump: moderngl.Texture | None = None
         self._foam: moderngl.TextureArray | None = None
@@ -178,6 +179,20 @@ class Tracer:
         variance along / across the wind (``u_res``, ``u_wind``)."""
         for name, value in uniforms.items():
             self._set(name, value)
+
+    def set_sky(self, radiance: np.ndarray | None) -> None:
+        """The map (n, n, 3) float32 the rays that miss the sea read instead of the scene's:
+        the sky seen from the eye's height (reflected rays keep the scene's, the sky from the
+        sea); None: back to the scene's. Stars stay points (``stars_into``)."""
+        if self.eye_sky is not None:
+            self.eye_sky.release()
+            self.eye_sky = None
+        if radiance is None:
+            return
+        data = np.ascontiguousarray(np.flipud(radiance), np.float32)
+        self.eye_sky = self.ctx.texture(data.shape[1::-1], 3, data.tobytes(), dtype="f4")
+        self.eye_sky.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        self.eye_sky.repeat_x = self.eye_sky.repeat_y = False
 
     def set_air(self, transmittance: np.ndarray, inscatter: np.ndarray, uniforms: dict) -> None:
         """Upload one aerial-perspective table (``sky.aerial.AerialTable``'s T and L_in, rows
@@ -264,7 +279,7 @@ class Tracer:
         self._geo.use(0)
         self._bump.use(1)
         self.env.use(2)
-        self.env_sky.use(4)
+        (self.eye_sky if self.eye_sky is not None else self.env_sky).use(4)
         self._set("u_geo", 0)
         self._set("u_bump", 1)
         self._set("u_env", 2)
@@ -331,6 +346,7 @@ class Tracer:
             self._foam,
             self.env,
             self.env_sky if self.env_sky is not self.env else None,
+            self.eye_sky,
             self.vao,
             self.prog,
             *self.targets,

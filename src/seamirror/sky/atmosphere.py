@@ -24,6 +24,8 @@ Geometric (unrefracted) directions throughout, like ``sunpos``.
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import functools
 import hashlib
 import math
@@ -559,3 +561,25 @@ def cache_dir() -> Path | None:
 def atmosphere(turbidity: float) -> Atmosphere:
     """The atmosphere of this turbidity with its tables built or read from the cache."""
     return Atmosphere(turbidity).precompute()
+
+
+def observed_from(atm: Atmosphere, height_m: float) -> Atmosphere:
+    """``atm`` seen from an observer ``height_m`` above the sea: its transmittance and
+    multiple-scattering tables (which hold every altitude) shared, not rebuilt; what is seen
+    from the observer (sky view, direct transmittance, the disc, the night glow) from there."""
+    h = float(height_m)
+    if not (0.0 <= h < atm.p.top_radius_m - atm.p.earth_radius_m):
+        raise ValueError(f"observer height must lie inside the atmosphere, not {h!r} m")
+    atm.precompute()
+    other = copy.copy(atm)
+    other.p = dataclasses.replace(atm.p, observer_height_m=h)
+    other.r_obs = other.p.earth_radius_m + h
+    other._aureole_source = {}  # per observer: sky_view fills it
+    return other
+
+
+@functools.lru_cache(maxsize=8)
+def atmosphere_at(turbidity: float, height_m: float) -> Atmosphere:
+    """The atmosphere of this turbidity seen from ``height_m`` above the sea (see
+    :func:`observed_from`; ``atmosphere(t)`` is the one seen from the default 10 m)."""
+    return observed_from(atmosphere(turbidity), height_m)

@@ -30,7 +30,7 @@ from ..polar.disc import add_sun_disc
 from ..polar.envmap import CD_PER_UNIT, PolarEnvMap, check_size
 from ..polar.mapping import direction, texel_directions
 from . import atmosphere_tables as tables
-from .atmosphere import SIZES, SUN_RADIUS, atmosphere
+from .atmosphere import SIZES, SUN_RADIUS, atmosphere, atmosphere_at
 from .aureole import add_aureole
 from .starlight import add_stars
 
@@ -80,11 +80,18 @@ def _lookup(table: np.ndarray, coords, light_az_deg: float) -> np.ndarray:
     return top * (1 - wr) + bottom * wr
 
 
+def _observer(turbidity: float, observer_m: float | None):
+    """The atmosphere seen from ``observer_m`` (None: its default observer, 10 m up)."""
+    return atmosphere(turbidity) if observer_m is None else atmosphere_at(turbidity, observer_m)
+
+
 @functools.lru_cache(maxsize=16)
-def _sky_view(turbidity: float, elevation_deg: float | None) -> np.ndarray:
+def _sky_view(
+    turbidity: float, elevation_deg: float | None, observer_m: float | None = None
+) -> np.ndarray:
     """The sky-view table (float32 cd/m^2) of a light of the sun's spectrum at this elevation,
-    with the night glow added (None: the glow alone)."""
-    atm = atmosphere(turbidity)
+    with the night glow added (None: the glow alone), seen from ``observer_m``."""
+    atm = _observer(turbidity, observer_m)
     glow = atm.night_glow()[:, None, :]
     if elevation_deg is None:
         table = np.broadcast_to(glow, (glow.shape[0], atm.sizes.view_az, 3))
@@ -117,6 +124,7 @@ def atmosphere_map(
     lat_deg: float = 0.0,
     lon_deg: float = 0.0,
     disc: bool = False,
+    observer_height_m: float | None = None,
 ) -> PolarEnvMap:
     """The clear-sky atmosphere for this sun (and moon), polar layout, below band filled in.
 
@@ -124,23 +132,25 @@ def atmosphere_map(
     neither for no moon. ``stars``: add the catalogue's stars (needs ``when``).
     ``disc=True`` paints the analytic disc (sun or moon) into the texels too, for a map file
     that stands alone (``sun_radiance`` is then None, as for ``preetham_map.sky_map``).
+    ``observer_height_m``: the sky seen from this high above the sea (None: from 10 m).
     """
     n = check_size(size)
     check_sun(sun_azimuth_deg, sun_elevation_deg)
     t = check_turbidity(turbidity)
     if moon is None and when is not None:
         moon = moon_position(when, lat_deg, lon_deg)
-    atm = atmosphere(t)
+    atm = _observer(t, observer_height_m)
     coords = _texel_coords(n, k)
     dirs, computed = coords[0], coords[1]
     sun_el = round(sun_elevation_deg, 6) if sun_elevation_deg > SUN_NEGLIGIBLE_DEG else None
-    light = _lookup(_sky_view(t, sun_el), coords, sun_azimuth_deg)  # night glow included
+    light = _lookup(_sky_view(t, sun_el, observer_height_m), coords, sun_azimuth_deg)  # + glow
     if moon is not None and moon.elevation <= MOON_MIN_ELEVATION_DEG:
         moon = None  # set: it lights neither the sky nor the sea
     if moon is not None:
         scale = np.float32(moon.illuminance_lx / tables.spectrum_luminance(atm.solar))
-        moon_sky = _lookup(_sky_view(t, round(moon.elevation, 6)), coords, moon.azimuth)
-        light += scale * (moon_sky - _sky_view(t, None)[0, 0])  # the glow only once
+        moon_view = _sky_view(t, round(moon.elevation, 6), observer_height_m)
+        moon_sky = _lookup(moon_view, coords, moon.azimuth)
+        light += scale * (moon_sky - _sky_view(t, None, observer_height_m)[0, 0])  # glow once
     star_list: np.ndarray | None = None
     rad = np.zeros((n, n, 3), np.float32)
     rad[computed] = np.maximum(light, 0.0) * np.float32(1.0 / CD_PER_UNIT)

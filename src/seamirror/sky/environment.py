@@ -6,6 +6,9 @@ names. The one place that decides between them (``inputs`` for rendering and
 from __future__ import annotations
 
 import functools
+import math
+
+import numpy as np
 
 from ..astro.moon import moon_position
 from ..fieldcheck import parse_utc
@@ -15,6 +18,7 @@ from ..polar.mapfile import load_polar_map
 from ..polar.mapping import direction
 from ..progress import ProgressFn
 from ..scene import Sky, Sun
+from .atmosphere import DEFAULT
 from .atmosphere_map import atmosphere_map
 from .preetham_map import sky_map
 
@@ -97,3 +101,76 @@ def _build(key: tuple, on_progress: ProgressFn | None) -> PolarEnvMap:
     if on_progress is not None:
         on_progress(size, size)  # the atmosphere is one step
     return env
+
+
+# The sky the eye sees directly is the sky from its own height: maps built at grid heights
+# SKY_STEPS per octave above the default observer's (10 m, the map every view reflects) and
+# blended in log height, like the aerial tables (pipelines.air). Below the first grid step the
+# sea-level map serves unchanged; the grid stops short of the atmosphere's top.
+SKY_STEPS = 4
+SKY_MAX_M = 50_000.0
+
+
+def eye_sky_bracket(eye_height_m: float) -> tuple[int, float] | None:
+    """(i, w): the eye's sky is the blend (1 - w) map_i + w map_(i+1) of the maps seen from
+    10 m x 2^(i / SKY_STEPS); None: from 10 m or lower, the sea-level map itself."""
+    base = DEFAULT.observer_height_m
+    h = min(float(eye_height_m), SKY_MAX_M)
+    if not h > base:
+        return None
+    x = math.log2(h / base) * SKY_STEPS
+    i = math.floor(x)
+    return i, x - i
+
+
+def sky_grid_height(i: int) -> float:
+    """The sky grid's i-th observer height, metres."""
+    return DEFAULT.observer_height_m * 2.0 ** (i / SKY_STEPS)
+
+
+def eye_sky_applies(sky: Sky) -> bool:
+    """The sky is a model of the air that knows the observer's height (the atmosphere's)."""
+    return not sky.env_path and sky.model == "atmosphere"
+
+
+def eye_sky(sun: Sun, sky: Sky, eye_height_m: float) -> np.ndarray | None:
+    """The (n, n, 3) float32 radiance of the sky seen from an eye this high (the stars left
+    out: renderers draw them as points), for what the eye sees directly; the sea reflects the
+    sky seen from the sea (the scene's map). None where the scene's map serves: an eye at
+    10 m or lower, a map file, or the Preetham sky (no model of the air's height)."""
+    if not eye_sky_applies(sky):
+        return None
+    bracket = eye_sky_bracket(eye_height_m)
+    if bracket is None:
+        return None
+    i, w = bracket
+    key = _sky_key(sun, sky)
+    low = _observed(key, i)
+    if w == 0.0:
+        return low
+    high = _observed(key, i + 1)
+    return (low + np.float32(w) * (high - low)).astype(np.float32)
+
+
+@functools.lru_cache(maxsize=6)
+def _observed(key: tuple, i: int) -> np.ndarray:
+    """The scene's sky seen from grid height i (i = 0: the default 10 m), without stars."""
+    _, azimuth, elevation, turbidity, size, below, place = key
+    moon, when, lat, lon = None, None, 0.0, 0.0
+    if place is not None:
+        when, lat, lon, want_moon, _ = place
+        moon = moon_position(when, lat, lon) if want_moon else None
+    env = atmosphere_map(
+        azimuth,
+        elevation,
+        turbidity,
+        size=size,
+        below=BelowParams(*below),
+        moon=moon,
+        when=when,
+        lat_deg=lat,
+        lon_deg=lon,
+        observer_height_m=sky_grid_height(i),
+    )
+    env.radiance.flags.writeable = False
+    return env.radiance

@@ -7,7 +7,10 @@
 The horizon's dip read from rendered pixels (the modern pipeline's sea/sky boundary in the
 central column of a level camera, 0.02 degrees a row) from 6 m to 10 km, against the sphere's
 arccos(R / (R + h)); the transmittance to the horizon against its closed form; the in-scatter of
-a long path against the sky's horizon radiance; the aerial table's build time.
+a long path against the sky's horizon radiance; the aerial table's build time; the tables of
+an eye that changes height (grid heights blended) against the exact ones; the in-scatter from
+a high eye against the brute-force quadrature of tests/test_air_aerosol.py; the sky seen from
+the eye's height (zenith transmittance against its closed form, zenith colour).
 """
 
 from __future__ import annotations
@@ -122,8 +125,102 @@ def air_checks() -> dict:
     return out
 
 
+def height_checks() -> dict:
+    """The aerial tables of an eye that changes height, the in-scatter from a high eye, and the
+    sky seen from the eye's height."""
+    import numpy as np
+
+    sys.path.insert(0, str(ROOT / "tests"))  # the quadrature the test holds the table to
+    from seamirror import Scene
+    from seamirror.pipelines.air import HEIGHT_STEPS, AirModel, height_bracket
+    from seamirror.polar.below import sample_bilinear
+    from seamirror.polar.mapping import polar_uv
+    from seamirror.scene import Sky, Sun
+    from seamirror.sky import atmosphere_tables as tables
+    from seamirror.sky.aerial import build_aerial
+    from seamirror.sky.atmosphere import atmosphere, atmosphere_at
+    from seamirror.sky.atmosphere_map import atmosphere_map
+    from seamirror.sky.environment import SKY_STEPS, eye_sky
+    from test_air_aerosol import SUN_EL, brute_inscatter
+
+    out: dict = {"height_steps": HEIGHT_STEPS, "sky_steps": SKY_STEPS}
+    air = AirModel(Scene())
+    atm = atmosphere(air.turbidity)
+    worst_t = worst_l = 0.0
+    for h in (0.7, 2.3, 3.3, 30.0, 173.0, 1000.0, 4321.0, 10000.0):
+        got, want = air.table(h), build_aerial(atm, h, air.sun, air.curv)
+        worst_t = max(worst_t, float(np.abs(got.transmittance - want.transmittance).max()))
+        err = np.abs(got.inscatter - want.inscatter).max() / want.inscatter.max()
+        worst_l = max(worst_l, float(err))
+    out["blend_t_abs"], out["blend_l_rel"] = worst_t, worst_l
+    buoy = AirModel(Scene())
+    heights = 3.0 + 0.8 * np.sin(np.linspace(0.0, 20.0 * math.pi, 400))
+    for h in heights:
+        buoy.table(float(h))
+    out["buoy"] = {
+        "frames": len(heights),
+        "builds": buoy.builds,
+        "cells": len({height_bracket(float(h))[0] for h in heights}),
+    }
+    sun = np.array([0.0, math.cos(SUN_EL), math.sin(SUN_EL)])
+    high = []
+    for h in (3000.0, 8000.0):
+        table = build_aerial(atm, h, sun, 0.0)
+        rows = table.inscatter.shape[0]
+        for row in (1, 3):
+            q = table.q_max * (row / (rows - 1)) ** 2
+            want = brute_inscatter(atm, h, q, 0.0)
+            high.append(
+                {
+                    "eye_m": h,
+                    "q_km": q / 1000.0,
+                    "ratio": float((table.inscatter[row, 0] / want).max()),
+                    "ratio_min": float((table.inscatter[row, 0] / want).min()),
+                }
+            )
+    out["high_inscatter"] = high
+    sky, sun_s = Sky(), Sun()
+    sky.map_size = 256
+    y = np.array([0.2126, 0.7152, 0.0722])
+    base = atmosphere_map(sun_s.azimuth_deg, sun_s.elevation_deg, sky.turbidity, size=256)
+    zenith = polar_uv(np.array([0.0, 0.0, 1.0]), base.k)
+    views = []
+    for h in (10.0, 1000.0, 3000.0, 10000.0):
+        a = atmosphere_at(sky.turbidity, h)
+        p = a.p
+        top = p.top_radius_m - p.earth_radius_m
+        col = {
+            hh: hh * (math.exp(-h / hh) - math.exp(-top / hh))
+            for hh in (p.rayleigh_scale_height_m, p.mie_scale_height_m)
+        }
+        green = int(np.argmin(abs(tables.WAVELENGTHS_NM - 550.0)))
+        closed = (
+            a.rayleigh[green] * col[p.rayleigh_scale_height_m]
+            + a.mie_ext[green] * col[p.mie_scale_height_m]
+            + a.ozone[green] * p.ozone_half_width_m
+        )
+        img = eye_sky(sun_s, sky, h)
+        z = sample_bilinear(base.radiance if img is None else img, zenith) * 20_000.0
+        views.append(
+            {
+                "eye_m": h,
+                "tau_550": float(-np.log(a.direct_transmittance(90.0))[green]),
+                "tau_550_closed_form": closed,
+                "zenith_cd_m2": float(z @ y),
+                "zenith_b_over_r": float(z[2] / z[0]),
+            }
+        )
+    out["sky_views"] = views
+    t0 = time.perf_counter()
+    atmosphere_map(
+        sun_s.azimuth_deg, sun_s.elevation_deg, sky.turbidity, size=1024, observer_height_m=1234.0
+    )
+    out["sky_map_s"] = time.perf_counter() - t0
+    return out
+
+
 def run() -> dict:
-    return {"horizon": horizon_dips(), **air_checks()}
+    return {"horizon": horizon_dips(), **air_checks(), **height_checks()}
 
 
 def page(d: dict) -> str:
@@ -145,6 +242,15 @@ def page(d: dict) -> str:
     )
     q, a, s = d["table_size"]
     ship = d["horizon_paths"][0]
+    high = "\n".join(
+        f"| {r['eye_m']:g} m | {r['q_km']:.0f} km away | {r['ratio_min']:.4f}–{r['ratio']:.4f} |"
+        for r in d["high_inscatter"]
+    )
+    views = "\n".join(
+        f"| {r['eye_m']:g} m | {r['tau_550']:.4f} | {r['tau_550_closed_form']:.4f} | "
+        f"{r['zenith_cd_m2']:.0f} | {r['zenith_b_over_r']:.2f} |"
+        for r in d["sky_views"]
+    )
     return f"""# The air and the round Earth
 
 *Generated by `scripts/measure_air.py` from `docs/data/air.json`; do not edit.*
@@ -194,8 +300,8 @@ coefficients and tables, as Hillaire (2020) builds his aerial-perspective volume
 marched in {s} segments, each integrated exactly as uniform air (the sun's transmittance with
 the Earth's shadow, Rayleigh and Cornette–Shanks phase functions, and the multiple-scattering
 table), the transmittance on a finer march of its own. It takes about
-{d["table_ms_cpu_median"]:.0f} ms of CPU (rebuilt only when the eye's height changes); each
-pixel reads it with one bilinear lookup. Spectral on the atmosphere's 16 bins, converted once:
+{d["table_ms_cpu_median"]:.0f} ms of CPU; each pixel reads it with one bilinear lookup.
+Spectral on the atmosphere's 16 bins, converted once:
 L_in to linear sRGB, T as the transmittance of white light.
 
 The transmittance of the path to the horizon at 550 nm against its closed form (the tangent
@@ -217,9 +323,60 @@ radiance (the sky-view table, from the same 10 m), which checks the two against 
 |---|---|---|---|
 {long}
 
+## An eye that changes height
+
+An eye riding a buoy (`--ride buoy`) or flying a path changes height every frame, and a table
+per frame would cost its {d["table_ms_cpu_median"]:.0f} ms every frame. Tables are built only at
+grid heights, {d["height_steps"]} per octave (2^(i/{d["height_steps"]}) m), kept (64 of them, 12 kB
+each), and the eye's table is the blend, linear in log height, of the two that bracket it,
+entry by entry: every table's row x lies at the same fraction x² of its reach, and the blend
+takes the eye's own reach. Its error is linear interpolation's, w(1 − w)/2 · Δ² f'' with
+Δ = ln 2/{d["height_steps"]}: against the exact table from 0.7 m to 10 km at most
+{d["blend_t_abs"]:.1e} in T and {d["blend_l_rel"]:.1e} of the table's brightest L_in, far below a
+display step (1/255). A buoy heaving 3 ± 0.8 m for {d["buoy"]["frames"]} frames built
+{d["buoy"]["builds"]} tables ({d["buoy"]["cells"]} grid cells), once each. A table is a function of
+its grid height alone and the blend of the eye's height alone, so a frame's bytes do not depend
+on what was rendered before (tested cold against warm, and a buoy frame rendered first or after
+others). Tested: `tests/test_air_cache.py`.
+
+From a high eye most of the path lies above the thin maritime aerosol (scale height 1.2 km,
+the air's 8 km), so there each layer's own scale height decides how much light the path
+scatters in. The table's L_in from a high eye over a flat sea (sun 60° up) against a
+brute-force quadrature of the same integral (20 000 midpoints, each layer's density and the
+optical depths in closed form; `tests/test_air_aerosol.py`, within 1.5 %):
+
+| Eye | Sea point | L_in / quadrature (per channel) |
+|---|---|---|
+{high}
+
+## The sky from the eye's height
+
+The sky the eye sees directly is the sky from its own height; the sea reflects the sky seen
+from the sea (a reflected ray starts at the sea point), the scene's map. The atmosphere's
+transmittance and multiple-scattering tables hold every altitude, so an observer h up
+(`sky.atmosphere.atmosphere_at`) shares them and only its sky-view table is marched from
+there; `atmosphere_map(observer_height_m=h)` is that sky as a map. Maps are built at grid
+heights 10 m · 2^(i/{d["sky_steps"]}) and blended in log height like the aerial tables
+(`sky.environment.eye_sky`; a 1024² map takes {d["sky_map_s"]:.1f} s here); at 10 m or lower the
+scene's map serves unchanged, so every view from a ship or a buoy keeps its pixels. The modern
+pipeline's sky pass and the reference's rays that miss the sea read it.
+
+Toward the zenith the transmittance from h is exp(−τ(h)), τ(h) the column above h: each
+exponential layer's β·H·(e^(−h/H) − e^(−top/H)) and the ozone's whole tent. At 550 nm, and the
+zenith's colour (sun at 10°):
+
+| Eye | τ (the tables) | τ (closed form) | zenith, cd/m² | zenith blue / red |
+|---|---|---|---|---|
+{views}
+
+Tested (`tests/test_sky_altitude.py`): τ within 0.5 % from 10 m to 10 km, the zenith darker and
+bluer with height, the blend against the exact map at the eye's height, and the sky pixels of
+both pipelines from 5 km against the eye's map read back (from 6 m: the scene's map).
+
 Not modelled: light of the moon and the night glow scattered in the path (at night the air
-still dims the sea); the sky itself is computed from 10 m whatever the eye's height, so from a
-high eye the sea's haze and the sky just above the horizon are not one atmosphere's view.
+still dims the sea); from a high eye the sky between the horizontal and the dipped horizon is
+the horizon's sky from that height (the sky-view table starts at 0°), the sun's disc keeps
+its sea-level radiance and hue, and the exposure meter reads the sea-level sky.
 """
 
 

@@ -216,8 +216,9 @@ def test_aerial_glsl_twin(ctx, atm):
 def test_air_model_builds_once_per_eye_height_and_only_for_the_atmosphere_sky():
     air = AirModel(Scene())
     a = air.table(6.0)
-    assert air.table(6.0) is a and air.builds == 2  # the two grid heights bracketing 6 m
-    air.table(6.1)  # the same bracket: a blend, nothing built
+    assert air.table(6.0) is a and air.builds == 1  # the default eye's height: a grid height
+    air.table(6.1)  # a blend with the next grid height up
+    air.table(6.2)  # the same bracket: nothing built
     assert air.builds == 2
     assert AirModel(Scene(sky=Sky(aerial_perspective=False))).table(6.0) is None
     assert AirModel(Scene(sky=Sky(model="preetham"))).table(6.0) is None

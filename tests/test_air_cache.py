@@ -54,14 +54,15 @@ def test_the_blend_is_the_exact_table_within_the_interpolation_error(earth):
 
 def test_a_grid_height_is_its_own_table_and_a_fixed_eye_builds_at_most_two():
     air = AirModel(Scene())
-    h = grid_height(17)  # 4.36 m
+    h = grid_height(17)  # 26 m
     assert height_bracket(h) == (17, 0.0)
+    assert grid_height(0) == 6.0 == Camera().eye[2]  # the default eye's table is exact
     got, want = air.table(h), _exact(air, h)
     assert got.transmittance.tobytes() == want.transmittance.tobytes()
     assert got.inscatter.tobytes() == want.inscatter.tobytes()
     assert air.builds == 1
     for _ in range(3):
-        air.table(6.0)
+        air.table(5.0)
     assert air.builds == 3
 
 

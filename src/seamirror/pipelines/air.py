@@ -4,7 +4,8 @@ by the modern pipeline and the reference, so both model the same physics and ``c
 measures rendering error alone.
 
 A table costs ~7 ms to build, and an eye that rides a buoy changes height every frame, so
-tables are built only at grid heights, HEIGHT_STEPS per octave (2^(i / HEIGHT_STEPS) m), kept,
+tables are built only at grid heights, HEIGHT_STEPS per octave through the default eye's
+(HEIGHT_ANCHOR_M 2^(i / HEIGHT_STEPS): the default view's table is built exactly), kept,
 and the eye's table is the linear blend in log height of the two that bracket it, entry by
 entry (row x of every table is the same fraction x^2 of its reach: the blend keeps the rows'
 meaning; its reach is the eye's own). The blend's error is that of linear interpolation,
@@ -23,26 +24,27 @@ import numpy as np
 
 from ..errors import SeamirrorError
 from ..polar.mapping import direction
-from ..scene import Scene
+from ..scene import Camera, Scene
 from ..sea.earth import scene_curvature
 from ..sky.aerial import AerialTable, build_aerial, table_reach
 from ..sky.atmosphere import atmosphere
 
 HEIGHT_STEPS = 8  # grid heights per octave of eye height
+HEIGHT_ANCHOR_M = float(Camera().eye[2])  # the grid passes through the default eye's height
 TABLES_KEPT = 64  # grid tables an AirModel keeps (12 kB each): a buoy's whole heave range
 
 
 def height_bracket(eye_height_m: float) -> tuple[int, float]:
-    """The grid index i with 2^(i / HEIGHT_STEPS) <= h < 2^((i + 1) / HEIGHT_STEPS) and the
-    blend weight of the upper one, linear in log height."""
-    x = math.log2(eye_height_m) * HEIGHT_STEPS
+    """The grid index i with grid_height(i) <= h < grid_height(i + 1) and the blend weight of
+    the upper one, linear in log height."""
+    x = math.log2(eye_height_m / HEIGHT_ANCHOR_M) * HEIGHT_STEPS
     i = math.floor(x)
     return i, x - i
 
 
 def grid_height(i: int) -> float:
     """The grid's i-th height, metres."""
-    return 2.0 ** (i / HEIGHT_STEPS)
+    return HEIGHT_ANCHOR_M * 2.0 ** (i / HEIGHT_STEPS)
 
 
 def aerial_enabled(scene: Scene) -> bool:

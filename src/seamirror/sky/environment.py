@@ -152,7 +152,7 @@ def eye_sky(sun: Sun, sky: Sky, eye_height_m: float) -> np.ndarray | None:
     return (low + np.float32(w) * (high - low)).astype(np.float32)
 
 
-@functools.lru_cache(maxsize=6)
+@functools.lru_cache(maxsize=4)  # 12 MB each at 1024^2: a climbing eye needs two at a time
 def _observed(key: tuple, i: int) -> np.ndarray:
     """The scene's sky seen from grid height i (i = 0: the default 10 m), without stars."""
     _, azimuth, elevation, turbidity, size, below, place = key

@@ -327,7 +327,8 @@ radiance (the sky-view table, from the same 10 m), which checks the two against 
 
 An eye riding a buoy (`--ride buoy`) or flying a path changes height every frame, and a table
 per frame would cost its {d["table_ms_cpu_median"]:.0f} ms every frame. Tables are built only at
-grid heights, {d["height_steps"]} per octave (2^(i/{d["height_steps"]}) m), kept (64 of them, 12 kB
+grid heights, {d["height_steps"]} per octave through the default eye's 6 m
+(6 m · 2^(i/{d["height_steps"]}): the default view's table is exact), kept (64 of them, 12 kB
 each), and the eye's table is the blend, linear in log height, of the two that bracket it,
 entry by entry: every table's row x lies at the same fraction x² of its reach, and the blend
 takes the eye's own reach. Its error is linear interpolation's, w(1 − w)/2 · Δ² f'' with

@@ -11,9 +11,10 @@ import pytest
 
 from gltwin import evaluate
 from seamirror import Camera
+from seamirror.gl.modern import BAND_FILTER
 from seamirror.sea.gpu_grid import GridParams, grid_frame, ground, static_grid
 from seamirror.sea.mesh import HORIZON_PIXELS, projected_grid
-from seamirror.shading.filtering import pixel_footprint, sky_lod
+from seamirror.shading.filtering import FILTERING, pixel_footprint, sky_lod
 from seamirror.shading.glint import (
     disc_covariance,
     disc_solid_angle,
@@ -208,12 +209,51 @@ def test_footprint_and_sky_lod_twins(ctx):
 
 
 def test_sky_lod_box_has_the_reflected_spread_variance():
-    # a box of 2^lod texels has variance 4^lod / 12 texels^2; it must equal the spread of the
-    # reflected angle (2 sigma per slope sigma), in texels of angle 1 / (k n)
+    # a box of 2^lod texels (4^lod / 12) and the bilinear tent of that level (4^lod / 6): their
+    # variance 4^lod / 4 texels^2 equals the spread of the reflected angle (2 sigma per slope
+    # sigma), in texels of angle 1 / (k n)
     var = np.array([[0.004, 0.002]])
     lod = sky_lod(var, 0.29, 1024, 0.0)[0]
     spread = 4 * var.mean() * (0.29 * 1024) ** 2
-    assert 4**lod / 12 == pytest.approx(spread, rel=1e-9)
+    assert 4**lod / 12 + 4**lod / 6 == pytest.approx(spread, rel=1e-9)
+
+
+@pytest.mark.parametrize("level", [2, 3, 4])
+def test_sky_grad_spreads_the_sky_as_the_reflected_rays_do(ctx, level):
+    # the GPU's own filter, measured: bright texels of a mipmapped map, one at each offset
+    # within a block of the level, read the way modern_shade.glsl reads the sky (textureGrad
+    # with sky_grad, the map's filter) at sample points all around; the response's variance
+    # along s about the texel, over the offsets, in texels^2, is the reflected rays' angular
+    # variance 2 (var_u + var_c) (k n)^2 the slopes ask for
+    n, k, b = 512, 0.29, 2**level
+    img = np.zeros((n, n, 4), np.float32)
+    texels = [(64 * (o % 4) + 96 + o, 64 * (o // 4) + 96) for o in range(b)]
+    for tx, ty in texels:
+        img[ty, tx] = 1.0
+    tex = ctx.texture((n, n), 4, img.tobytes(), dtype="f4")
+    tex.build_mipmaps()
+    tex.filter = BAND_FILTER
+    tex.use(9)
+    # slope variances whose level is exactly `level` (the nearest-level filter's own choice)
+    ang2 = 4.0**level / FILTERING.sky_spread / (k * n) ** 2
+    var = ang2 / 4.0
+    off = np.arange(-2.0 * b, 2.0 * b, b / 32.0) + b / 64.0
+    x, y = (v.ravel() for v in np.meshgrid(off, off))
+    uv = np.concatenate([np.c_[tx + 0.5 + x, ty + 0.5 + y] for tx, ty in texels]) / n
+    got = evaluate(
+        ctx,
+        f"float g = sky_grad(vec2({var!r}), {k!r}, 0.0);"
+        "return textureGrad(u_map, a.xy, vec2(g, 0.0), vec2(0.0, g));",
+        np.c_[uv, np.zeros((len(uv), 2))],
+        uniforms={"u_map": 9},
+        prelude="uniform sampler2D u_map;",
+        includes=("filtering.glsl",),
+    )[:, 0].reshape(b, -1)
+    tex.release()
+    w = got / got.sum(axis=1, keepdims=True)
+    measured = (w * x * x).sum(axis=1).mean()
+    # a discrete box of B texels has (B^2 - 1) / 12, 1/12 texel^2 under the continuous one
+    assert measured == pytest.approx(ang2 * (k * n) ** 2 - 1.0 / 12.0, rel=0.03)
 
 
 def test_moment_codes_filtered_on_the_gpu_decode_to_the_box_means(ctx):

@@ -23,6 +23,7 @@ from ..vertex.emboss import MIN_GAIN
 SHARED: dict[str, int | float] = {
     "MAX_BANDS": MAX_BANDS,  # uniform arrays: geometry cascades and the bump band
     "FOOTPRINT_ANISO": FILTERING.aniso,  # filtering.glsl: along / across footprint limit
+    "SKY_SPREAD": FILTERING.sky_spread,  # filtering.glsl: a mip level's spread per 4^lod
     "MIN_GAIN": MIN_GAIN,  # stage.glsl: the emboss weight's floor
     "CODE_MAX": CODE_MAX,  # modern_shade.glsl: 8-bit slope moments
     "MOMENT_ZERO": MOMENT_ZERO,

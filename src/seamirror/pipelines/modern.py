@@ -35,6 +35,7 @@ from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
 from ..shading.sparkle import sparkle_uniforms
 from ..shading.water import sky_cosine_mean
+from ..water.crest import crest_uniforms
 from ..water.model import water_light
 from ..waves.ocean import OceanWaves
 from .air import AirModel, air_uniforms
@@ -271,6 +272,15 @@ class ModernPipeline(Pipeline, name="modern"):
                 self.shading["u_lambda_sun"] = float(
                     lambda_of(np.asarray(sun), np.asarray(wind), np.asarray(total))
                 )
+        # the sun through backlit crests (case-1 water, a wind sea, the analytic disc)
+        self.shading.update(
+            crest_uniforms(
+                scene.sea,
+                None if calm or waves.spectrum is None else waves.spectrum.k_p,
+                sun_radiance if sun is not None else None,
+                self.shading["u_sun_solid"],
+            )
+        )
         if self.foam is not None:
             on = sun is not None and sun_radiance is not None
             light = foam_light(

@@ -12,6 +12,7 @@ from the water body (``seamirror.water``). ``draw`` tone-maps with the one tone 
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -27,6 +28,7 @@ from ..shading.glint import disc_solid_angle
 from ..shading.sparkle import sparkle_uniforms
 from ..shading.water import sky_cosine_mean
 from ..tonemap import to_uint8, tone_map
+from ..water.crest import crest_uniforms
 from ..water.model import water_light
 from ..waves.ocean import OceanWaves
 from .air import AirModel, air_uniforms
@@ -91,6 +93,18 @@ class ReferencePipeline(GroundTruth, name="reference"):
             facets=scene.sea.facet_fresnel,
         )
         self._air_height: float | None = None
+        # the sun through backlit crests, as modern's (case-1 water, a wind sea, the disc)
+        spectrum = getattr(waves, "spectrum", None)
+        self.tracer.set_crest(
+            crest_uniforms(
+                scene.sea,
+                None if waves is None or waves.flat or spectrum is None else spectrum.k_p,
+                sun_radiance,
+                visible_solid_angle(inputs.sun_direction, math.radians(OPTICS.sun_diameter_deg) / 2)
+                if sun_radiance is not None
+                else 0.0,
+            )
+        )
         # the modern pipeline's foam field (same sea, same calibration), traced at each hit
         self.foam = (
             FoamField(waves)

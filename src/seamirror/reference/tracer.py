@@ -179,6 +179,11 @@ class Tracer:
         for name, value in uniforms.items():
             self._set(name, value)
 
+    def set_crest(self, uniforms: dict) -> None:
+        """crest.glsl's uniforms (``water.crest.crest_uniforms``): the sun through crests."""
+        for name, value in uniforms.items():
+            self._set(name, value)
+
     def set_air(self, transmittance: np.ndarray, inscatter: np.ndarray, uniforms: dict) -> None:
         """Upload one aerial-perspective table (``sky.aerial.AerialTable``'s T and L_in, rows
         from the eye) and aerial.glsl's uniforms: the same lookup as the modern pipeline's."""

@@ -16,6 +16,8 @@
 #if FOAM
 #include "foam.glsl"
 #endif
+#include "earth.glsl"
+#include "crest.glsl"
 
 #ifndef MAX_BANDS
 #define MAX_BANDS 8
@@ -215,11 +217,13 @@ vec3 shade_sea(vec3 ray) {
                            facet_probability(L, E, u_wind, s.mean, s.var, u_sun.w, u_sun_solid));
 #endif
     }
+    // the water body's light and the sun's through backlit crests (height above the mean)
+    vec3 water = u_water + crest_glow(u_eye.z + ray.z - sea_drop(ray.xy), N, E, u_sun.xyz, u_ior);
 #if VIEW == VIEW_FINAL
 #if FOAM
-    return foam_mix(F * sky + sun + (1.0 - F) * u_water, g_grid.xy);
+    return foam_mix(F * sky + sun + (1.0 - F) * water, g_grid.xy);
 #else
-    return F * sky + sun + (1.0 - F) * u_water;
+    return F * sky + sun + (1.0 - F) * water;
 #endif
 #elif VIEW == VIEW_FOAM
 #if FOAM

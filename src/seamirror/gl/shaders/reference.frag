@@ -8,6 +8,7 @@
 #include "earth.glsl"
 #include "aerial.glsl"
 #include "disc.glsl"
+#include "crest.glsl"
 
 #ifndef MAX_BANDS
 #define MAX_BANDS 8
@@ -343,8 +344,10 @@ void main() {
             sun = mix(lobe, facet, counted);
         }
     }
-    vec3 total = u_facets == 1 ? w * (fm * sky + (1.0 - fm) * u_water) + sun
-                               : fm * sky + sun + (1.0 - f) * u_water;
+    // the water body's light and the sun's through backlit crests (height above the mean)
+    vec3 water = u_water + crest_glow(p.z + sea_drop(p.xy - u_eye.xy), n, -d, u_sun, u_ior);
+    vec3 total = u_facets == 1 ? w * (fm * sky + (1.0 - fm) * water) + sun
+                               : fm * sky + sun + (1.0 - f) * water;
     if (u_foam_on == 1) {
         // the foam of the rest point the hit came from, as sharp as a point sample is
         Foam fo = foam_start();

@@ -1262,6 +1262,56 @@ MUTANTS = [
         "water: reference facet weights without Smith's normalisation",
         ("test_facets.py",),
     ),
+    # -- issue 16 (optics): the reflected sky's level, backlit crests ------------------------
+    M(
+        "shading/filtering.py",
+        "    sky_spread: float = 4.0",
+        "    sky_spread: float = 12.0",
+        "optics: sky level sized by the box alone (the bilinear tent forgotten)",
+        ("test_modern_twins.py",),
+    ),
+    M(
+        "gl/shaders/crest.glsl",
+        "float mu_in = dot(L, far);",
+        "float mu_in = dot(L, n);",
+        "optics: crest lit through the near face, not the far one",
+        ("test_crest.py",),
+    ),
+    M(
+        "gl/shaders/crest.glsl",
+        "return u_crest_b * w * exp(-u_crest_c * chord);",
+        "return u_crest_b * w * exp(-0.5 * u_crest_c * chord);",
+        "optics: crest attenuation halved in GLSL",
+        ("test_crest.py",),
+    ),
+    M(
+        "water/crest.py",
+        "    return np.where(eta > 0.0, 2.0 * np.arccos",
+        "    return np.where(eta > 0.0, 1.0 * np.arccos",
+        "optics: crest chord halved",
+        ("test_crest.py",),
+    ),
+    M(
+        "water/crest.py",
+        "    c_rgb = -np.log(rgb_l / rgb0) / CREST.fit_m",
+        "    c_rgb = -np.log(rgb_l / rgb0) / (2.0 * CREST.fit_m)",
+        "optics: crest channel attenuation from the wrong path",
+        ("test_crest.py",),
+    ),
+    M(
+        "gl/shaders/modern_shade.glsl",
+        "vec3 water = u_water + crest_glow(",
+        "vec3 water = u_water + 0.0 * crest_glow(",
+        "optics: modern drops the crest glow",
+        ("test_crest.py",),
+    ),
+    M(
+        "gl/shaders/reference.frag",
+        "vec3 water = u_water + crest_glow(",
+        "vec3 water = u_water - crest_glow(",
+        "optics: reference subtracts the crest glow",
+        ("test_crest.py",),
+    ),
 ]
 
 

@@ -1312,6 +1312,13 @@ MUTANTS = [
         "optics: reference subtracts the crest glow",
         ("test_crest.py",),
     ),
+    M(
+        "pipelines/classic.py",
+        "np.clip(tone_map(w, inputs.exposure), 0.0, 1.0)",
+        "np.clip(tone_map(w), 0.0, 1.0)",
+        "optics: classic's water colour without the exposure",
+        ("test_classic_water.py",),
+    ),
 ]
 
 

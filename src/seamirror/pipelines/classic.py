@@ -8,15 +8,40 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..camera import view_projection
+from ..constants import OPTICS
 from ..gl.views import CLASSIC_VIEWS
 from ..polar.classic import to_classic_rgba
 from ..scene import Camera
 from ..sea.frame import sea_frame, unresolved_mss
+from ..shading.glint import disc_solid_angle
 from ..shading.water import water_colour
+from ..tonemap import tone_map
+from ..water.model import water_light
 from .base import Option, Pipeline, SceneInputs, sky_disc
 
 if TYPE_CHECKING:  # declaring a pipeline (and listing it for --help) loads no GL
     import moderngl
+
+
+def classic_water(inputs: SceneInputs, env_rgba: np.ndarray) -> tuple[float, float, float]:
+    """Pass 6's colour, a display value: with ``[sea] water = "case1"`` the water body's light
+    of modern and the reference (``water.model.water_light``: the sky and the analytic disc
+    through the surface, scattered up by case-1 water) through the one tone map; "albedo" the
+    seed's albedo x the display sky's cosine-weighted mean. Nothing else of classic changes."""
+    sea, env = inputs.scene.sea, inputs.env
+    if sea.water == "albedo":
+        return water_colour(env_rgba, sea.water_albedo, env.k)
+    sun = inputs.sun_direction if inputs.sun_disc else None
+    w = water_light(
+        sea,
+        env.radiance,
+        env.k,
+        sun,
+        inputs.sun_radiance if sun is not None else None,
+        disc_solid_angle(inputs.disc_radius or OPTICS.sun_radius_rad),
+    )
+    r, g, b = (float(c) for c in np.clip(tone_map(w, inputs.exposure), 0.0, 1.0))
+    return r, g, b
 
 
 class ClassicPipeline(Pipeline, name="classic"):
@@ -53,7 +78,7 @@ class ClassicPipeline(Pipeline, name="classic"):
         its spread sun lobe (~0.3 s at 1024^2) and the water colour."""
         env = inputs.env
         env_rgba = to_classic_rgba(env, unresolved_mss(inputs.waves), inputs.exposure)
-        return env_rgba, water_colour(env_rgba, inputs.scene.sea.water_albedo, env.k)
+        return env_rgba, classic_water(inputs, env_rgba)
 
     def __init__(
         self,

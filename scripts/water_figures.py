@@ -12,6 +12,9 @@
 3. The band 0-4 degrees below the horizon: modern's mean luminance over the reference's, with
    the facet-averaged Fresnel on and off, in the compare suite's wind seas (whitecaps off),
    also with each pipeline's sun term taken out (the glint model's, not the water's).
+4. Backlit crests (seamirror.water.crest): the per-channel attenuation and scattering per
+   chlorophyll, and the glow per unit sun irradiance looking into the refracted sun.
+The page also reads docs/data/reference_noise.json (scripts/reference_noise.py) when present.
 """
 
 from __future__ import annotations
@@ -130,6 +133,97 @@ def far_band(size=(160, 90), spp=16) -> dict:
     return out
 
 
+def crest_figures() -> dict:
+    from seamirror.water import crest
+
+    out = {}
+    sun_rgb = (1.0, 0.75, 0.45)  # a low sun's light
+    for chl in (0.03, 0.3, 3.0):
+        c_rgb, b_rgb = crest.crest_coefficients(chl, sun_rgb)
+        rows = {}
+        for chord in (0.5, 2.0, 8.0):
+            # G / E_sun with psi = 0: b p(0) l exp(-c l), the far face at normal incidence
+            rows[str(chord)] = list(
+                b_rgb * crest.henyey_greenstein(1.0) * chord * np.exp(-c_rgb * chord)
+            )
+        out[str(chl)] = {"c_rgb": list(c_rgb), "b_rgb": list(b_rgb), "glow": rows}
+    return out
+
+
+def crest_section(d: dict) -> str:
+    rows = "\n".join(
+        f"| {chl} | " + ", ".join(f"{v:.3f}" for v in r["c_rgb"]) + " | "
+        + ", ".join(f"{v:.3f}" for v in r["b_rgb"]) + " | "
+        + " | ".join(
+            ", ".join(f"{v:.3f}" for v in np.asarray(g) / max(max(g), 1e-30))
+            for g in r["glow"].values()
+        )
+        + " |"
+        for chl, r in d.get("crest", {}).items()
+    )
+    return f"""## Backlit crests
+
+A low sun behind the waves shines through their crests: the light enters the far face, crosses
+the crest's water and leaves through the face the eye sees, green-blue because the water has
+taken the red. Both HDR pipelines add it to the water body's light, under the eye's (1 − F):
+
+G = E_sun (1 − F(μ_in)) b p(ψ) l exp(−c l)
+
+single scattering along the path: E_sun the disc's irradiance, μ_in its cosine on the far face
+(the near face mirrored across the sun's azimuth: a symmetric crest), b and c = a + b the
+water's scattering and beam attenuation (case-1: the particles' b = b_bp / 0.0183, Petzold's
+backscattering ratio; sea water's own), p Henyey-Greenstein with Petzold's mean cosine 0.924, ψ
+the angle between the sun's beam refracted into the far face and the eye's ray refracted out of
+the near one, and l the crest's chord: a sinusoid of the sea's peak wavenumber through the
+point's height above the mean and its slope along the sun, 0 at the top, no glow below the
+mean. Where the eye looks into the refracted sun (a sun a few degrees up, steep crest faces) it
+is brightest. Modern takes the height of its mesh's point (the far sea without a mesh is at the
+mean: no glow), the reference the exact height of its hit. It comes with case-1 water: the
+albedo model, a calm sea and a sky without the analytic disc (an HDRI) have none. The RGB
+channels take b and c for the sun's own spectrum (c from the sunlight's RGB after 2 m of
+water, within 5 % of the spectral result from 0.5 to 6 m in green and blue).
+
+**Per channel** (for a low sun's light), and the glow per unit sun irradiance in each channel
+(over its largest) looking into the refracted sun through chords of 0.5, 2 and 8 m:
+
+| Chl mg/m³ | c (R, G, B) /m | b (R, G, B) /m | 0.5 m | 2 m | 8 m |
+|---|---|---|---|---|---|
+{rows}
+"""
+
+
+def noise_section() -> str:
+    path = ROOT / "docs" / "data" / "reference_noise.json"
+    if not path.exists():
+        return ""
+    n = json.loads(path.read_text())
+    spp = n["spp"]
+    top = spp[-1]
+    rows = "\n".join(
+        f"| {name} | "
+        + " | ".join(f"{r['modern_vs_reference'][str(k)]:.3f}" for k in spp)
+        + " | "
+        + " | ".join(f"{r['reference_vs_most_rays'][str(k)]:.3f}" for k in spp[:-1])
+        + " |"
+        for name, r in n["scenes"].items()
+    )
+    heads = " | ".join(f"modern vs {k} rays" for k in spp)
+    heads2 = " | ".join(f"{k} rays vs {top}" for k in spp[:-1])
+    return f"""## How much of the table is the reference's noise
+
+`scripts/reference_noise.py` renders scenes of the compare suite ({n["size"]}) with the
+reference at several ray counts: modern's FLIP against each, and each reference's against the
+one with the most rays. The reflected sky near the sun (the aureole) and the glitter are
+heavy-tailed: at 16 rays a pixel most pixels miss the bright samples, so the reference's typical
+pixel is darker and grainier than its mean, and modern, which computes the mean, is charged for
+the difference.
+
+| scene | {heads} | {heads2} |
+|---|{"---|" * (2 * len(spp) - 1)}
+{rows}
+"""
+
+
 def page(d: dict) -> str:
     spectra_rows = "\n".join(
         f"| {chl} | "
@@ -182,7 +276,8 @@ spectrum itself); a channel the sRGB gamut cannot hold (clear water's red) is 0.
 | `--water albedo` | `[sea] water = "albedo"` | the fixed model: `water_albedo` × the sky's \
 mean (a scene file that sets `water_albedo` alone means this) |
 
-The classic and spheremap pipelines keep the fixed model (their 8-bit pass 6).
+The classic pipeline's pass 6 reads this light through the tone map as its display colour
+(`water = "albedo"`: the fixed model); spheremap keeps the fixed model.
 
 **R_rs (10⁻³ sr⁻¹)** of the model, and the chlorophyll the global empirical band-ratio relation
 OC4v4 (O'Reilly et al. 2000) retrieves from it (published clear-ocean values: R_rs(443) ≈ 10,
@@ -207,7 +302,9 @@ would: 1° above grazing F is 0.9 at the mean normal, 0.3-0.5 averaged over a 7 
 unresolved slopes. The modern pipeline takes Fresnel and the reflected sky as their expectation
 over the visible facets (Gaussian slopes of the variance the pixel's footprint and the residual
 leave, Smith masking): a table of E[F] over (view cosine, slope deviation), and the reflected
-sky read at the Fresnel-weighted mean facet (``seamirror.shading.facets``). The reference
+sky read at the Fresnel-weighted mean facet (``seamirror.shading.facets``), from the map's
+mip level whose spread (its box, 4^lod/12 texels², and the bilinear tent between its texels,
+4^lod/6) equals the reflected rays' (``seamirror.shading.filtering``). The reference
 weights its sub-bump facets the same way, by their visible area. `--no-facet-fresnel` or
 `[sea] facet_fresnel = false` takes both at the mean normal again; a calm sea is unchanged
 either way.
@@ -221,7 +318,9 @@ ratio at the horizon with the facets:
 sea/sky reference |
 |---|---|---|---|---|---|---|
 {far_rows}
-"""
+
+{crest_section(d)}
+{noise_section()}"""
 
 
 def main() -> None:
@@ -233,6 +332,7 @@ def main() -> None:
     if not ns.docs:
         data["spectra"] = spectra()
         data["nadir"] = nadir()
+        data["crest"] = crest_figures()
         if not ns.quick:
             data["far_band"] = far_band()
         DATA.parent.mkdir(parents=True, exist_ok=True)

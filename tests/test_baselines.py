@@ -86,9 +86,10 @@ def test_sphere_map_rebuilt_on_every_view_change_polar_map_never(ctx):
 
 
 def test_sphere_map_mirror_matches_the_polar_map_mirror_on_a_calm_sea(ctx):
-    # the same Fresnel mirror through two mappings: only resampling separates them
+    # the same Fresnel mirror through two mappings: only resampling separates them (the fixed
+    # water model in both: classic's pass 6 reads case-1 water's light, spheremap does not)
     scene = small("spheremap")
-    scene.sea = Sea(calm=True)
+    scene.sea = Sea(calm=True, water="albedo")
     scene = dataclasses.replace(scene, render=dataclasses.replace(scene.render, grid=(128, 96)))
     with Session(scene, ctx) as s:
         sph = s.frame()[..., :3].astype(int)

@@ -287,6 +287,10 @@ def test_render_accepts_what_envmap_writes(tmp_path, capsys, suffix):
         str(env),
         "--exposure",
         "14",
+        # the fixed water model: case-1 water is lit by the analytic sun, whose radiance an
+        # 8-bit PNG cannot carry (the EXR names it); the test compares the maps, not the water
+        "--water",
+        "albedo",
     )
     assert code == 0, err
     scene = tmp_path / "s.toml"
@@ -309,6 +313,8 @@ def test_render_accepts_what_envmap_writes(tmp_path, capsys, suffix):
             str(scene),
             "--exposure",
             "14",
+            "--water",
+            "albedo",
         )[0]
         == 0
     )

@@ -22,7 +22,7 @@ from ..errors import SeamirrorError
 from ..progress import Progress
 from ..reference.surface import ocean_surface
 from ..scene import Camera
-from ..shading.disc import visible_solid_angle
+from ..shading.disc import sky_display, visible_solid_angle
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle
 from ..shading.sparkle import sparkle_uniforms
@@ -137,7 +137,8 @@ class ReferencePipeline(GroundTruth, name="reference"):
         self.quiet = False  # True: no progress bar even on a terminal
         self.seed = SEED
         self._surface_t: float | None = None
-        self._last: tuple | None = None  # (key, radiance, sun): draw and draw_linear share it
+        # (key, radiance, sun, hit distance): draw and draw_linear share it
+        self._last: tuple | None = None
 
     def trace(
         self, camera: Camera, t: float, progress: Any = None
@@ -176,7 +177,7 @@ class ReferencePipeline(GroundTruth, name="reference"):
             with Progress(self.spp, "samples", "reference", quiet=self.quiet) as bar:
                 rad, sun, dist = self.tracer.render(camera, self.spp, self.seed, progress=bar)
         self.tracer.stars_into(camera, rad, dist)  # the sky's stars: points, one pixel each
-        self._last = (key, rad, sun)
+        self._last = (key, rad, sun, dist)
         return rad, sun
 
     def draw_linear(self, camera: Camera, t: float, debug_view: str | None = None) -> np.ndarray:
@@ -189,7 +190,15 @@ class ReferencePipeline(GroundTruth, name="reference"):
         self.refuse_options(options)
         lin = self.draw_linear(camera, t, debug_view)
         # a debug view is linear (value x 255, no tone map); the image goes through the tone map
-        rgb = to_uint8(lin) if debug_view else to_uint8(tone_map(lin, self.inputs.exposure))
+        if debug_view:
+            rgb = to_uint8(lin)
+        else:
+            # the sky seen directly as modern's image shows it: its bright part held in hue
+            # (shading.disc.sky_display) where every ray of the pixel missed the sea
+            assert self._last is not None  # draw_linear traced this frame
+            sky = (self._last[3] <= 0.0)[..., None]
+            exposure = self.inputs.exposure
+            rgb = to_uint8(tone_map(np.where(sky, sky_display(lin, exposure), lin), exposure))
         alpha = np.full(rgb.shape[:2] + (1,), 255, np.uint8)
         return np.concatenate([rgb, alpha], axis=2)
 

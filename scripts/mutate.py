@@ -1406,6 +1406,13 @@ MUTANTS = [
         "optics: classic's water colour without the exposure",
         ("test_classic_water.py",),
     ),
+    M(
+        "pipelines/reference.py",
+        "np.where(sky, sky_display(lin, exposure), lin)",
+        "lin",
+        "optics: the reference's image without the sky's hue hold",
+        ("test_reference.py",),
+    ),
 ]
 
 

@@ -22,6 +22,7 @@ from seamirror.reference.surface import (
 )
 from seamirror.reference.tracer import Tracer, strata
 from seamirror.scene import Camera, Scene, Sea, Sky, Sun
+from seamirror.shading.disc import sky_display
 from seamirror.shading.water import water_radiance
 from seamirror.testing.fresnel import fresnel_polarised
 
@@ -264,7 +265,13 @@ def test_render_writes_the_linear_image_as_exr(tmp_path, capsys):
     assert lin.shape == (9, 16, 3) and lin.max() > 1.0  # HDR: the sky's sun side exceeds 1
     from seamirror.exposure import multiplier
 
-    assert np.abs(to_uint8(tone_map(lin, multiplier(12.0))).astype(int) - shown).max() <= 1
+    # the image is the radiance through the tone map; the sky seen directly (the pixels whose
+    # rays all missed the sea, the top row among them) with its bright part held, as modern's
+    m = multiplier(12.0)
+    plain = np.abs(to_uint8(tone_map(lin, m)).astype(int) - shown).max(axis=-1)
+    held = np.abs(to_uint8(tone_map(sky_display(lin, m), m)).astype(int) - shown).max(axis=-1)
+    assert np.minimum(plain, held).max() <= 1 and held[0].max() <= 1
+    assert (plain > 1).any()  # the hold is there to see: the sun side's bright sky
     assert (
         main(["render", "--size", "16x9", "--pipeline", "classic", "-o", str(tmp_path / "c.exr")])
         == 2

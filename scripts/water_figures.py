@@ -213,10 +213,9 @@ def noise_section() -> str:
 
 `scripts/reference_noise.py` renders scenes of the compare suite ({n["size"]}) with the
 reference at several ray counts: modern's FLIP against each, and each reference's against the
-one with the most rays. The reflected sky near the sun (the aureole) and the glitter are
-heavy-tailed: at 16 rays a pixel most pixels miss the bright samples, so the reference's typical
-pixel is darker and grainier than its mean, and modern, which computes the mean, is charged for
-the difference.
+one with the most rays. Where modern's FLIP barely falls as the reference's rays rise while
+the references differ from each other by much less than modern does from them, what the table
+charges modern is its own model's difference from the reference's, not the reference's noise.
 
 | scene | {heads} | {heads2} |
 |---|{"---|" * (2 * len(spp) - 1)}

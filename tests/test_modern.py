@@ -14,7 +14,7 @@ from seamirror.camera import pixel_rays
 from seamirror.errors import SeamirrorError
 from seamirror.polar.mapping import direction, polar_uv, texel_directions, texel_solid_angle
 from seamirror.sea.earth import curvature, horizon_dip
-from seamirror.shading.disc import disc_strip
+from seamirror.shading.disc import disc_strip, sky_display
 from seamirror.tonemap import to_uint8, tone_map
 from seamirror.vertex.fresnel import fresnel
 
@@ -195,12 +195,19 @@ def test_variance_is_resolved_near_and_unresolved_far(wavy):
 def test_gpu_tone_map_is_the_numpy_tone_map(wavy):
     shown = wavy.frame(0.5)[..., :3].astype(int)
     linear = wavy.frame_linear(0.5)
-    want = to_uint8(tone_map(linear, wavy.inputs.exposure)).astype(int)
+    e = wavy.inputs.exposure
+    rays = pixel_rays(wavy.camera)
+    # the sky as the display draws it: its bright part held (tests/test_sun_display.py); the
+    # rows at the horizon, part sea and part sky, left out
+    pixel = math.radians(wavy.camera.fov_deg) / wavy.camera.height
+    sky, sea = rays[..., 2] > math.sin(pixel), rays[..., 2] < -math.sin(3 * pixel)
+    held = np.where(sky[..., None], sky_display(linear, e), linear)
+    want = to_uint8(tone_map(held, e)).astype(int)
     # off the sky's disc, whose display image is held at the shoulder (tests/test_modern_disc.py)
     sc = wavy.scene.sun
     sun = direction(sc.azimuth_deg, sc.elevation_deg)
-    off = np.arccos(np.clip(pixel_rays(wavy.camera) @ sun, -1, 1)) > math.radians(1.0)
-    assert np.abs(shown - want)[off].max() <= 1
+    off = np.arccos(np.clip(rays @ sun, -1, 1)) > math.radians(1.0)
+    assert np.abs(shown - want)[off & (sky | sea)].max() <= 1
 
 
 def test_the_map_is_uploaded_once_whatever_the_eye_does(_gl_context):

@@ -10,6 +10,7 @@ from seamirror import Camera, RenderSettings, Scene, Session
 from seamirror.camera import pixel_rays
 from seamirror.cli import main
 from seamirror.polar.mapfile import read_image
+from seamirror.shading.disc import sky_display
 from seamirror.tonemap import to_uint8, tone_map
 
 SMALL = ["--size", "96x54", "--grid", "48x32", "--pipeline", "modern"]
@@ -38,9 +39,14 @@ def test_exr_is_the_linear_frame_and_png_its_tone_map(tmp_path, capsys):
         sun = s.inputs.sun_direction
         rays = pixel_rays(s.camera)
     shown = np.asarray(Image.open(png)).astype(int)
-    # the PNG is the EXR's tone map, except the sky's disc: held at the shoulder, hue kept
+    # the PNG is the EXR's tone map, the sky's bright part held with its hue and the sky's
+    # disc held at the shoulder (tests/test_sun_display.py); the horizon's mixed rows left out
+    pixel = math.radians(sc.camera.fov_deg) / sc.camera.height
+    sky, sea = rays[..., 2] > math.sin(pixel), rays[..., 2] < -math.sin(3 * pixel)
+    held = np.where(sky[..., None], sky_display(linear, exposure), linear)
     disc = np.arccos(np.clip(rays @ sun, -1, 1)) < math.radians(1.0)
-    assert np.abs(shown - to_uint8(tone_map(linear, exposure)))[~disc].max() <= 1
+    off = ~disc & (sky | sea)
+    assert np.abs(shown - to_uint8(tone_map(held, exposure)))[off].max() <= 1
     # (a pixel here is wider than the disc: the held disc is never brighter than the true one)
     assert np.all(shown[disc] <= to_uint8(tone_map(linear, exposure))[disc].astype(int) + 1)
     assert linear.max() > 100  # the sun's disc at its true radiance, far above white

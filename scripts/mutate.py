@@ -1349,6 +1349,13 @@ MUTANTS = [
         "sky from altitude: the reference's sky rays keep the sea-level map",
         ("test_sky_altitude.py",),
     ),
+    M(
+        "pipelines/reference.py",
+        "            rgb = to_uint8(tone_map(self._display(lin, camera), self.inputs.exposure))",
+        "            rgb = to_uint8(tone_map(lin, self.inputs.exposure))",
+        "sun display: the reference's image neither holds its sky nor its disc",
+        ("test_sun_display.py",),
+    ),
 ]
 
 

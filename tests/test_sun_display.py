@@ -120,3 +120,24 @@ def test_the_disc_is_the_distinct_brightest_thing_in_the_default_sky(ctx):
     # and nothing else in the sky is as bright as the disc
     sky = (rays[..., 2] > 0.0) & (angle > r + pixel)
     assert _display_luminance(img[sky]).max() < _display_luminance(disc).min()
+
+
+def test_the_reference_display_holds_the_sky_and_the_disc_as_modern_does(ctx):
+    sc = _near_sun(width=64)
+    sc.render.pipeline, sc.render.spp = "reference", 4
+    with Session(sc, ctx) as s:
+        shown = s.frame()[..., :3].astype(int)
+        lin = s.frame_linear().astype(np.float64)
+        cam, env, e = s.camera, s.inputs.env, s.inputs.exposure
+    angle = np.arccos(np.clip(pixel_rays(cam) @ env.sun_direction, -1, 1))
+    r = math.radians(0.2666)
+    sky = angle > r + math.radians(cam.fov_deg) / cam.height  # off the disc and its edge
+    want = to_uint8(tone_map(sky_display(lin, e), e)).astype(int)
+    assert np.abs(shown[sky] - want[sky]).max() <= 1
+    assert shown[sky].min(-1).max() < 254  # no clipped white core
+    # the disc's centre held at the shoulder, with its hue: brighter than all the sky around
+    disc = shown[angle < 0.5 * r]
+    x = lin[angle < 0.5 * r].mean(axis=0) * e
+    held = to_uint8(tone_map(x * (DISC.shoulder / x.max()))).astype(int)
+    assert len(disc) and np.abs(disc - held).max() <= 2
+    assert _display_luminance(disc).min() > 1.15 * _display_luminance(shown[sky]).max()

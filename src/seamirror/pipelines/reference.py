@@ -16,12 +16,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..camera import pixel_rays
 from ..constants import OPTICS
 from ..errors import SeamirrorError
 from ..progress import Progress
 from ..reference.surface import ocean_surface
 from ..scene import Camera
-from ..shading.disc import visible_solid_angle
+from ..shading.disc import DISC, sky_display, visible_solid_angle
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle
 from ..shading.sparkle import sparkle_uniforms
@@ -123,7 +124,8 @@ class ReferencePipeline(GroundTruth, name="reference"):
         self.quiet = False  # True: no progress bar even on a terminal
         self.seed = SEED
         self._surface_t: float | None = None
-        self._last: tuple | None = None  # (key, radiance, sun): draw and draw_linear share it
+        # (key, radiance, sun, mean hit distance): draw and draw_linear share it
+        self._last: tuple | None = None
 
     def trace(
         self, camera: Camera, t: float, progress: Any = None
@@ -162,7 +164,7 @@ class ReferencePipeline(GroundTruth, name="reference"):
             with Progress(self.spp, "samples", "reference", quiet=self.quiet) as bar:
                 rad, sun, dist = self.tracer.render(camera, self.spp, self.seed, progress=bar)
         self.tracer.stars_into(camera, rad, dist)  # the sky's stars: points, one pixel each
-        self._last = (key, rad, sun)
+        self._last = (key, rad, sun, dist)
         return rad, sun
 
     def draw_linear(self, camera: Camera, t: float, debug_view: str | None = None) -> np.ndarray:
@@ -175,9 +177,30 @@ class ReferencePipeline(GroundTruth, name="reference"):
         self.refuse_options(options)
         lin = self.draw_linear(camera, t, debug_view)
         # a debug view is linear (value x 255, no tone map); the image goes through the tone map
-        rgb = to_uint8(lin) if debug_view else to_uint8(tone_map(lin, self.inputs.exposure))
+        if debug_view:
+            rgb = to_uint8(lin)
+        else:
+            rgb = to_uint8(tone_map(self._display(lin, camera), self.inputs.exposure))
         alpha = np.full(rgb.shape[:2] + (1,), 255, np.uint8)
         return np.concatenate([rgb, alpha], axis=2)
+
+    def _display(self, lin: np.ndarray, camera: Camera) -> np.ndarray:
+        """The linear frame as the display draws it, as modern's does: the sky seen directly
+        (the pixels wholly sky) held with its hue (``shading.disc.sky_display``), the pixels
+        whose centre lies on the analytic disc held at the shoulder (``held``)."""
+        assert self._last is not None  # draw_linear traced this frame
+        e = self.inputs.exposure
+        sky = self._last[3] == 0.0
+        out = np.array(lin, np.float64)
+        out[sky] = sky_display(out[sky], e)
+        sun = self.inputs.sun_direction
+        if self.inputs.sun_disc and sun is not None and e > 0.0:
+            radius = self.inputs.disc_radius or OPTICS.sun_radius_rad
+            on = sky & (pixel_rays(camera) @ np.asarray(sun, np.float64) > np.cos(radius))
+            x = np.asarray(lin, np.float64)[on] * e
+            peak = np.maximum(x.max(axis=-1, keepdims=True), 1e-30)
+            out[on] = np.where(peak > DISC.shoulder, x * (DISC.shoulder / peak), x) / e
+        return out
 
     def release(self) -> None:
         self.tracer.release()

@@ -262,9 +262,25 @@ def test_render_writes_the_linear_image_as_exr(tmp_path, capsys):
 
     shown = np.asarray(Image.open(png))[..., :3]
     assert lin.shape == (9, 16, 3) and lin.max() > 1.0  # HDR: the sky's sun side exceeds 1
+    # the PNG is the EXR's tone map, the sky's bright part held with its hue
+    # (tests/test_sun_display.py); the horizon's mixed rows and the disc left out
+    from seamirror import Camera
+    from seamirror.camera import pixel_rays
     from seamirror.exposure import multiplier
+    from seamirror.polar.mapping import direction
+    from seamirror.scene import Sun
+    from seamirror.shading.disc import sky_display
 
-    assert np.abs(to_uint8(tone_map(lin, multiplier(12.0))).astype(int) - shown).max() <= 1
+    e = multiplier(12.0)
+    cam = Camera(width=16, height=9)
+    rays = pixel_rays(cam)
+    pixel = math.radians(cam.fov_deg) / cam.height
+    sky, sea = rays[..., 2] > math.sin(pixel), rays[..., 2] < -math.sin(3 * pixel)
+    sun = direction(Sun().azimuth_deg, Sun().elevation_deg)
+    off = np.arccos(np.clip(rays @ sun, -1, 1)) > 2 * pixel
+    held = np.where(sky[..., None], sky_display(lin, e), lin)
+    diff = np.abs(to_uint8(tone_map(held, e)).astype(int) - shown)
+    assert diff[off & (sky | sea)].max() <= 1
     assert (
         main(["render", "--size", "16x9", "--pipeline", "classic", "-o", str(tmp_path / "c.exr")])
         == 2

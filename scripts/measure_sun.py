@@ -308,7 +308,9 @@ The disc's display luminance is {b["contrast"]:.2f}× the brightest pixel of tha
 (`tests/test_sun_display.py`): the roll-off's closed form and its GLSL twin, the sky's pixels
 read back against the NumPy twin (within 1/255), and in the default image the disc's
 luminance over 1.15× the ring's, each channel above it, the ring's hue warm (red − blue > 25),
-and no other sky pixel as bright. The sea's glitter is not held (its sparkles clip white).
+and no other sky pixel as bright. The reference pipeline's image is drawn the same way (its
+pixels wholly sky held, those on the disc at the shoulder), so `compare` measures rendering
+error, not a display policy. The sea's glitter is not held (its sparkles clip white).
 
 ## The stars
 

@@ -54,14 +54,10 @@ def cox_munk(rays, sun, downwind, radiance, solid, wind, variances=None):
 # their 2 m/s total; the short-wave level is fitted over 3..15 m/s): there the energy is within
 # 10 % of the lobe of the sea's own slope variances, and within 30 % of Cox-Munk's (0.77..1.11).
 SUNS = (2.0, 10.0, 30.0, 60.0, 85.0)
-# After merging main (issue 17's last day) 15 m/s at sun 60 / 85 deg read 0.86 / 0.89 (0.91 / 0.97
-# before the merge, foam or not): marked until the change that moved them is found.
-_MOVED = pytest.mark.xfail(reason="0.86-0.89 of Cox-Munk since the merge of main", strict=False)
-CASES = [
-    pytest.param(w, e, 0.1, marks=_MOVED) if (w, e) in ((15.0, 60.0), (15.0, 85.0)) else (w, e, 0.1)
-    for w in (5.0, 7.0, 15.0)
-    for e in SUNS
-] + [(w, e, 0.3) for w in (2.0, 25.0) for e in SUNS]
+# 15 m/s at sun 60 / 85 deg read 0.86 / 0.89 while the count's cells repeated with the facet
+# lattice's 8 m period (the frame saw one period's few thousand counts many times over; 0.91..1.05
+# over seeds since they are numbered across periods, the lobe alone 0.94 / 0.95)
+CASES = [(w, e, 0.1) for w in (5.0, 7.0, 15.0) for e in SUNS] + [(w, e, 0.3) for w in (2.0, 25.0) for e in SUNS]
 
 
 @pytest.mark.parametrize("wind, elevation, tolerance", CASES)

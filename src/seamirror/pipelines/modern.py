@@ -242,6 +242,7 @@ class ModernPipeline(Pipeline, name="modern"):
             # no facets (a calm sea): the far hand-over everywhere
             "u_facet": (1.0, 1.0, -1001.0, -1000.0),
             "u_facet_origin": (0.0, 0.0),
+            "u_facet_tile": (0, 0),
             "u_facet_salt": 0,
             "u_foam_far": (0.0, 0.0),
         }

@@ -7,10 +7,12 @@ is the resolved slope plus a Gaussian draw of the residual's variance (along / a
 wind), fixed per facet by a hash of its cell. The reference traces those facets: a ray that hits
 one reflects the sun's disc, or not. Modern counts them (Deliot & Belcour 2023): a footprint of N
 facets holds k ~ Poisson(N P) lit ones, P the chance one facet mirrors the disc into the eye
-(the lobe's density times the disc's area in slope space), so the pixel is the Cox-Munk lobe
-times k / (N P): its mean is the lobe exactly, its spread the facets'. The uniform that picks k
-is a hash of the cell of the drifting lattice holding the pixel's point (2^n facets an
-edge, the first as wide as the pixel across: the lattice drifts a fraction of it a frame), so a
+(the lobe's density times the disc's area in slope space), N counting the facets its edges
+cut too (a lit facet the pixel's edge cuts lights it with the part inside), so the pixel is
+the Cox-Munk lobe times k / (N P): its mean is the lobe exactly, its spread the facets'. The
+uniform that picks k is a hash of the cell of the drifting lattice holding the pixel's point (2^n facets an
+edge, the first as wide as the pixel across: the lattice drifts a fraction of it a frame;
+cells numbered across the lattice's periods, so the counts do not repeat with it), so a
 sparkle holds while its cell's P stays above the count's threshold and moves with the lattice:
 no per-frame noise. Past ``far_facets`` facets
 a pixel the count hands over (log-linearly from ``near_facets``) to the lobe itself, so the
@@ -60,6 +62,18 @@ def handover(facets: np.ndarray, params: SparkleParams = SPARKLE) -> np.ndarray:
     return np.clip((hi - n) / (hi - lo), 0.0, 1.0)
 
 
+def facets_overlapped(facets, across, direction) -> np.ndarray:
+    """Facets a footprint of ``facets`` facets, ``across`` facets wide and facets / across
+    long along the view's azimuth ``direction`` (..., 2, world xy), overlaps: for a rectangle
+    at angle theta to the lattice, placed at random, the area of its Minkowski sum with one
+    facet, n + (across + along)(|cos theta| + |sin theta|) + 1."""
+    n = np.asarray(facets, np.float64)
+    a = np.maximum(np.asarray(across, np.float64), 1e-6)
+    d = np.asarray(direction, np.float64)
+    d = d / np.maximum(np.linalg.norm(d, axis=-1, keepdims=True), 1e-300)
+    return n + (a + n / a) * (np.abs(d[..., 0]) + np.abs(d[..., 1])) + 1.0
+
+
 def poisson_count(u: np.ndarray, lam: np.ndarray, params: SparkleParams = SPARKLE) -> np.ndarray:
     """The k with CDF(k - 1) <= u < CDF(k) of Poisson(lam): the inverse CDF, term by term; past
     ``normal_from`` its normal limit (the logistic quantile of unit variance for z)."""
@@ -90,7 +104,9 @@ def pcg(v: np.ndarray) -> np.ndarray:
 def cell_uniform(cx: np.ndarray, cy: np.ndarray, level: np.ndarray, salt: int) -> np.ndarray:
     """Uniform in [0, 1) of lattice cell (cx, cy) at ``level`` (uint32 arithmetic as GLSL)."""
     inner = pcg(np.asarray(level, np.uint64) + salt)
-    h = pcg(np.asarray(cx, np.uint64) + pcg(np.asarray(cy, np.uint64) + inner))
+    cx = np.asarray(cx, np.int64).astype(np.uint64) & 0xFFFFFFFF  # GLSL's uint(int): its bits
+    cy = np.asarray(cy, np.int64).astype(np.uint64) & 0xFFFFFFFF
+    h = pcg(cx + pcg(cy + inner))
     return (h >> 8).astype(np.float64) / 16777216.0
 
 
@@ -109,9 +125,25 @@ def sparkle_uniforms(waves, eye_xy, t: float, seed: int, params: SparkleParams =
     period = float(waves.bump.tile_m)
     edge = facet_edge(period, waves.spectrum.params.k_m, params)
     drift = waves.spectrum.params.c_m * float(t) * np.asarray(waves.spectrum.downwind, float)
-    origin = np.mod(np.asarray(eye_xy, np.float64)[:2] - drift, period)
+    q = np.asarray(eye_xy, np.float64)[:2] - drift
+    tile = np.floor(q / period)
+    origin = q - tile * period
     return {
         "u_facet": (edge, period, math.log2(params.near_facets), math.log2(params.far_facets)),
         "u_facet_origin": (float(origin[0]), float(origin[1])),
+        "u_facet_tile": tuple(int(v) % 65536 for v in tile),
         "u_facet_salt": int(seed) & 0xFFFF,
     }
+
+
+def count_cell(offset: np.ndarray, size: float, uniforms: dict) -> np.ndarray:
+    """(..., 2) int64 index of the count's cell (``size`` facets an edge) holding the sea points
+    ``offset`` (..., 2) from the eye, numbered across the lattice's periods (modulo 2^16 of
+    them), as sparkle.glsl's ``count_cell``: the counts do not repeat with the lattice."""
+    edge, period = uniforms["u_facet"][:2]
+    f = np.asarray(offset, np.float64) + np.asarray(uniforms["u_facet_origin"])
+    tile = np.floor(f / period)
+    per = period / edge / size
+    inner = np.minimum(np.floor((f - tile * period) / edge / size), per - 1)
+    wrapped = (np.asarray(uniforms["u_facet_tile"], np.int64) + tile.astype(np.int64)) & 0xFFFF
+    return inner.astype(np.int64) + wrapped * int(round(per))

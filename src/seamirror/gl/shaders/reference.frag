@@ -299,12 +299,21 @@ void main() {
     vec3 t1, t2;
     wind_frame(n, t1, t2);
     vec3 m = n;
+    vec3 nf = n;  // the facet's resolved normal
     float w = 1.0;  // the facet's weight (u_facets: what the eye sees of it, mean 1)
     if (u_sigma2 > 0.0) {
-        vec2 z = facet_residual(facet_coords(p.xy - u_eye.xy), u_res);
-        vec3 mm = n - z.x * t1 - z.y * t2;
-        w = facet_weight(-d, n, mm, u_sigma2);
+        // a flat facet: the resolved normal at its centre, not at the hit (within 3.9 mm the
+        // resolved slope turns the mirror direction by degrees, the disc's ten times: curved
+        // facets would light thin strips of many facets, not the few whole ones modern counts)
+        vec2 fc = facet_coords(p.xy - u_eye.xy);
+        vec2 to_centre = (floor(fc) + 0.5 - fc) * u_facet.x;
+        nf = normal_at(p.xy + to_centre, x0 + to_centre);
+        wind_frame(nf, t1, t2);
+        vec2 z = facet_residual(fc, u_res);
+        vec3 mm = nf - z.x * t1 - z.y * t2;
+        w = facet_weight(-d, nf, mm, u_sigma2);
         if (dot(-d, mm) > 0.0) m = normalize(mm);
+        wind_frame(n, t1, t2);  // the lobe below: the frame at the hit
     }
     vec3 r = reflect(d, m);
     float fm = fresnel(dot(-d, m), u_ior);
@@ -339,7 +348,7 @@ void main() {
             float counted = facet_handover(footprint_facets(t, d.z, u_pixel_angle));
             vec3 facet = vec3(0.0);
             if (counted > 0.0 && !again && dot(r, u_sun) >= u_sun_cos)
-                facet = fm * u_sun_rad * dot(e, m) / (dot(m, n) * cv * masking);
+                facet = fm * u_sun_rad * dot(e, m) / (dot(m, nf) * dot(e, nf) * masking);
             sun = mix(lobe, facet, counted);
         }
     }

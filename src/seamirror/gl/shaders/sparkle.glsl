@@ -15,6 +15,7 @@
 
 uniform vec4 u_facet;         // facet edge l (m), lattice period (m), log2 near / far facets
 uniform vec2 u_facet_origin;  // the eye's xy on the drifting lattice, modulo its period
+uniform ivec2 u_facet_tile;   // which period of the lattice holds the eye, modulo 2^16
 uniform int u_facet_salt;     // the sea's seed: another sea, other facets
 
 uint sparkle_pcg(uint v) {
@@ -33,6 +34,18 @@ float cell_uniform(ivec2 c, int level) {
 // lattice coordinates (in facets, [0, period / l)) of the sea point `offset` from the eye
 vec2 facet_coords(vec2 offset) {
     return mod(offset + u_facet_origin, u_facet.y) / u_facet.x;
+}
+
+// the count's lattice cell (`size` facets an edge) holding the sea point `offset` from the eye,
+// numbered across the lattice's periods (modulo 2^16 of them): cells taken modulo the period
+// would give the whole sea (2048 / size)^2 counts, and a frame that sees the period repeated
+// would repeat their sampling error instead of averaging it away
+ivec2 count_cell(vec2 offset, float size) {
+    vec2 f = offset + u_facet_origin;
+    vec2 tile = floor(f / u_facet.y);
+    float per = u_facet.y / u_facet.x / size;  // cells a period (a power of two)
+    vec2 inner = min(floor((f - tile * u_facet.y) / u_facet.x / size), per - 1.0);
+    return ivec2(inner) + ((u_facet_tile + ivec2(tile)) & 0xFFFF) * int(per + 0.5);
 }
 
 // weight of the counted facets for a footprint of n facets (1 near, 0 far)
@@ -73,18 +86,32 @@ float facet_probability(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, float r,
     return lobe_density(L, E, wind, mean, var, r) * solid / (4.0 * dot(h, L) * h.z * h.z * h.z);
 }
 
+// facets a footprint of n facets, `across` facets wide and n / across long along the view's
+// azimuth `dir` (unit, world xy), overlaps: those inside it and those its edges cut. For a
+// rectangle at angle theta to the lattice, placed at random, the mean is its Minkowski sum
+// with one facet: n + (across + along)(|cos theta| + |sin theta|) + 1 (1: a footprint inside
+// one facet sees that facet)
+float facets_overlapped(float n, float across, vec2 dir) {
+    float a = max(across, 1.0e-6);
+    return n + (a + n / a) * (abs(dir.x) + abs(dir.y)) + 1.0;
+}
+
 // the factor (mean 1) by which the counted facets of a footprint of n facets, `across` facets
 // wide, at the sea point `offset` from the eye scale the smooth lobe, each facet lit with
-// probability p; 1 where the lobe has taken over. The count is Poisson(max(n, 1) p): the
-// pixel's own facets (a footprint inside one facet sees that facet, lit or not); its uniform
-// the hash of the lattice cell (2^l facets, the first as wide as the pixel) holding the point:
-// the lattice drifts a fraction of a cell a frame, so a pixel keeps its cell and its count
+// probability p; 1 where the lobe has taken over. The count is Poisson(m p), m the facets the
+// footprint overlaps (facets_overlapped): a lit facet its edge cuts lights the pixel too, with
+// the part of it inside, so the pixel is the lobe times k / (m p) (each lit facet's mean part
+// n / m of a whole one); its uniform the hash of the lattice cell (2^l facets, the first as wide
+// as the pixel) holding the point: the lattice drifts a fraction of a cell a frame, so a pixel
+// keeps its cell and its count
 float sparkle(vec2 offset, float n, float across, float p) {
     float w = facet_handover(n);
     if (w <= 0.0 || p <= 0.0) return 1.0;
     float size = exp2(max(ceil(log2(max(across, 1.0))), 0.0));
-    ivec2 c = ivec2(mod(floor(facet_coords(offset) / size), u_facet.y / u_facet.x / size));
-    float lam = max(n, 1.0) * p;
+    ivec2 c = count_cell(offset, size);
+    float len = length(offset);
+    vec2 dir = len > 0.0 ? offset / len : vec2(1.0, 0.0);
+    float lam = facets_overlapped(n, across, dir) * p;
     float k = poisson_count(cell_uniform(c, int(log2(size) + 0.5)), lam) / lam;
     return mix(1.0, k, w);
 }

@@ -57,7 +57,9 @@ SUNS = (2.0, 10.0, 30.0, 60.0, 85.0)
 # 15 m/s at sun 60 / 85 deg read 0.86 / 0.89 while the count's cells repeated with the facet
 # lattice's 8 m period (the frame saw one period's few thousand counts many times over; 0.91..1.05
 # over seeds since they are numbered across periods, the lobe alone 0.94 / 0.95)
-CASES = [(w, e, 0.1) for w in (5.0, 7.0, 15.0) for e in SUNS] + [(w, e, 0.3) for w in (2.0, 25.0) for e in SUNS]
+CASES = [(w, e, 0.1) for w in (5.0, 7.0, 15.0) for e in SUNS] + [
+    (w, e, 0.3) for w in (2.0, 25.0) for e in SUNS
+]
 
 
 @pytest.mark.parametrize("wind, elevation, tolerance", CASES)

@@ -134,3 +134,101 @@ def test_reference_facets_average_to_its_lobe(_gl_context, monkeypatch):
         return (w * ((y - my) ** 2 + (x - mx) ** 2)).sum() / w.sum()
 
     assert spread(traced) == pytest.approx(spread(lobe), rel=0.07)  # measured 1.2 %
+
+
+class _Waves:
+    """The two things sparkle_uniforms reads of a wind sea: the bump tile and the spectrum."""
+
+    class bump:
+        tile_m = 8.0
+
+    class spectrum:
+        class params:
+            k_m, c_m = 370.0, 0.23
+
+        downwind = (0.6, 0.8)
+
+
+def test_count_cells_are_fixed_on_the_sea_and_do_not_repeat_with_the_lattice():
+    size = 16.0
+    at = sparkle.sparkle_uniforms(_Waves, (3.0, -2.0), 1.0, 5)
+    # the eye moves across the lattice's period boundary: the same sea points, the same cells
+    moved = sparkle.sparkle_uniforms(_Waves, (3.0 + 7.9, -2.0 - 8.3), 1.0, 5)
+    rng = np.random.default_rng(3)
+    world = rng.uniform(-40, 40, (5000, 2))
+    a = sparkle.count_cell(world - (3.0, -2.0), size, at)
+    b = sparkle.count_cell(world - (3.0 + 7.9, -2.0 - 8.3), size, moved)
+    assert np.array_equal(a, b)
+    # one period apart (8 m): other cells, other counts
+    c = sparkle.count_cell(world + (8.0, 0.0) - (3.0, -2.0), size, at)
+    assert np.all(np.any(a != c, axis=-1))
+    # the cell is size facets an edge: points 0.2 facet apart along x mostly share it
+    d = sparkle.count_cell(world + (0.2 * size * 8.0 / 2048, 0.0) - (3.0, -2.0), size, at)
+    assert 0.7 < np.mean(np.all(a == d, axis=-1)) < 0.9
+
+
+def test_counts_over_many_periods_average_to_lambda():
+    """A view over a 200 m square of sea: its counts average to the lobe (mean k = lambda) to
+    within their Poisson noise; cells taken modulo the 8 m period repeat 4096 counts (level 5)
+    and miss it by their own sampling error."""
+    at = sparkle.sparkle_uniforms(_Waves, (0.0, 0.0), 0.0, 1)
+    edge = at["u_facet"][0]
+    size = 32.0
+    n = int(200 / (size * edge))
+    g = (np.stack(np.meshgrid(np.arange(n), np.arange(n)), -1) + 0.5) * size * edge - 100.0
+    c = sparkle.count_cell(g, size, at)
+    lam = 0.05
+    k = sparkle.poisson_count(sparkle.cell_uniform(c[..., 0], c[..., 1], 5, 1), lam)
+    assert len(np.unique(c.reshape(-1, 2), axis=0)) == n * n
+    assert k.mean() / lam == pytest.approx(1.0, abs=4 / math.sqrt(n * n * lam))
+
+
+def _cells_hit(a: float, b: float, theta: float, rng, trials: int = 4000) -> float:
+    """Monte Carlo: unit lattice cells an a x b rectangle at angle theta, placed at random,
+    overlaps (points on a fine grid over it, their cells counted)."""
+    u, v = np.meshgrid(np.linspace(0, a, 80), np.linspace(0, b, 80))
+    pts = np.stack([u.ravel(), v.ravel()], -1)
+    rot = np.array([[math.cos(theta), -math.sin(theta)], [math.sin(theta), math.cos(theta)]])
+    pts = pts @ rot.T
+    total = 0
+    for _ in range(trials):
+        cells = np.floor(pts + rng.uniform(0, 1, 2)).astype(int)
+        total += len(np.unique(cells[:, 0] * 100003 + cells[:, 1]))
+    return total / trials
+
+
+@pytest.mark.parametrize(
+    "a, b, theta", [(3.8, 11.3, 0.0), (3.8, 11.3, 0.6), (0.3, 0.5, 1.1), (2.0, 2.0, 0.78)]
+)
+def test_facets_overlapped_is_the_mean_count_of_cells_a_footprint_cuts(a, b, theta):
+    # the footprint's long side lies along the view's azimuth, theta from the lattice's x axis
+    want = _cells_hit(b, a, theta, np.random.default_rng(7), trials=1500)
+    got = sparkle.facets_overlapped(a * b, a, (math.cos(theta), math.sin(theta)))
+    assert got == pytest.approx(want, rel=0.03)
+
+
+def test_count_cell_and_facets_overlapped_glsl_twins(ctx):
+    from gltwin import evaluate
+
+    at = sparkle.sparkle_uniforms(_Waves, (1234.5, -987.25), 3.3, 9)
+    rng = np.random.default_rng(11)
+    offset = rng.uniform(-30, 30, (512, 2))
+    size = np.exp2(rng.integers(0, 8, 512)).astype(float)
+    across = rng.uniform(0.1, 60, 512)
+    n = across * across / rng.uniform(0.05, 1.0, 512)
+    a = np.stack([offset[:, 0], offset[:, 1], size, across], -1)
+    b = np.stack([n, np.zeros(512), np.zeros(512), np.zeros(512)], -1)
+    # the cell's index in two 12-bit halves (a float holds integers exactly to 2^24 only)
+    body = (
+        "ivec2 c = count_cell(a.xy, a.z);"
+        " return vec4(float(c.x & 4095), float(c.x >> 12), float(c.y & 4095), float(c.y >> 12));"
+    )
+    got = evaluate(ctx, body, a, b, uniforms=at, includes=("sparkle.glsl",))
+    cell = np.stack([got[:, 0] + 4096 * got[:, 1], got[:, 2] + 4096 * got[:, 3]], -1)
+    want = np.array([sparkle.count_cell(o, s, at) for o, s in zip(offset, size, strict=True)])
+    # float32 on the GPU: a point within a hair of a cell's edge may fall on either side
+    assert np.mean(np.all(cell == want, axis=-1)) > 0.99
+    body = "return vec4(facets_overlapped(b.x, a.w, normalize(a.xy)));"
+    got = evaluate(ctx, body, a, b, uniforms=at, includes=("sparkle.glsl",))
+    ovl = sparkle.facets_overlapped(n, across, offset)
+    assert got[:, 0] == pytest.approx(ovl, rel=1e-4)

@@ -10,12 +10,12 @@ facets holds k ~ Poisson(N P) lit ones, P the chance one facet mirrors the disc 
 (the lobe's density times the disc's area in slope space), N counting the facets its edges
 cut too (a lit facet the pixel's edge cuts lights it with the part inside), so the pixel is
 the Cox-Munk lobe times k / (N P): its mean is the lobe exactly, its spread the facets'. The
-uniform that picks k is a hash of the cell of the drifting lattice holding the pixel's point (2^n facets an
-edge, the first as wide as the pixel across: the lattice drifts a fraction of it a frame;
-cells numbered across the lattice's periods, so the counts do not repeat with it), so a
-sparkle holds while its cell's P stays above the count's threshold and moves with the lattice:
-no per-frame noise. Past ``far_facets`` facets
-a pixel the count hands over (log-linearly from ``near_facets``) to the lobe itself, so the
+uniform that picks k is a hash of the cell of the drifting lattice holding the pixel's point
+(2^n facets an edge, the first as wide as the pixel across: the lattice drifts a fraction of
+it a frame; cells numbered across the lattice's periods, so the counts do not repeat with
+it), so a sparkle holds while its cell's P stays above the count's threshold and moves with
+the lattice: no per-frame noise. Past ``far_facets`` facets a pixel the count hands over
+(log-linearly from ``near_facets``) to the lobe itself, so the
 far glitter is the expectation it was before sparkles, in both pipelines.
 """
 

@@ -3,7 +3,11 @@ pixel values (luma: median, 90th and 99th percentile, the fraction with a clippe
 over a few times, and an enlarged crop of both. Writes docs/data/sparkle.json and
 docs/images/sparkle_crop.png (the glitter guide page shows both).
 
-    python scripts/measure_sparkle.py [--spp 64] [--out docs]
+The reference needs several rays a facet: a pixel overlaps about 60 facets here, and at 16 / 64
+rays a pixel it found 0.7 / 1.6 % of the core's pixels lit, at 256 2.6 % (modern's count 2.9 %);
+hence 256 rays over the view's central 96 x 54 pixels (the pixels of a 240 x 135 frame).
+
+    python scripts/measure_sparkle.py [--spp 256] [--out docs]
 """
 
 from __future__ import annotations
@@ -25,7 +29,10 @@ from seamirror.shading.sparkle import sparkle_uniforms
 
 # near the camera, where a pixel holds tens of the residual's facets (counted, not averaged):
 # 2 m up, the sun 20 degrees ahead, a 20 degree view onto its mirror point
-EYE_M, SUN_EL, FOV, SIZE, WIND = 2.0, 20.0, 20.0, (240, 135), 7.0
+EYE_M, SUN_EL, WIND = 2.0, 20.0, 7.0
+FRAME_FOV, FRAME_HEIGHT = 20.0, 135  # the pixel of a 240 x 135 frame of 20 degrees ...
+SIZE = (96, 54)  # ... its central 96 x 54 pixels
+FOV = 2 * math.degrees(math.atan(math.tan(math.radians(FRAME_FOV / 2)) * SIZE[1] / FRAME_HEIGHT))
 TIMES = (0.0, 2.9)
 
 
@@ -72,7 +79,7 @@ def stats(images: list[np.ndarray], mask: np.ndarray) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--spp", type=int, default=64, help="reference rays a pixel")
+    ap.add_argument("--spp", type=int, default=256, help="reference rays a pixel")
     ap.add_argument("--out", type=Path, default=Path("docs"))
     a = ap.parse_args()
     out = {

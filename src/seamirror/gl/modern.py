@@ -126,11 +126,14 @@ class ModernRenderer:
         self.star_vbo: moderngl.Buffer | None = None
         self.star_count = 0
         self.stars = np.zeros((0, 6))
-        if stars is not None and len(stars):
+        # the sky pass reads sky_env where it is another map: without the stars it draws as
+        # points, or with the circumsolar sky the sea's map leaves to the glint
+        if (stars is not None and len(stars)) or (sky_env is not None and sky_env is not env):
             sky = np.ascontiguousarray(np.flipud(env if sky_env is None else sky_env), np.float32)
             self.env_sky = ctx.texture((n, n), 3, sky.tobytes(), dtype="f4")
             self.env_sky.filter = (moderngl.LINEAR, moderngl.LINEAR)  # read at level 0
             self.env_sky.repeat_x = self.env_sky.repeat_y = False
+        if stars is not None and len(stars):
             self.stars = np.asarray(stars[:, :6], np.float64)
             self.star_vbo = ctx.buffer(reserve=len(stars) * 24)  # per frame: the lit pixels
             self.star_count = len(stars)

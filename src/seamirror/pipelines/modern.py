@@ -22,6 +22,7 @@ from ..polar.points import without_points
 from ..scene import Camera
 from ..sea.earth import sea_ray
 from ..sea.gpu_grid import GridFrame, grid_frame
+from ..shading.circumsolar import circumsolar_rings, no_rings
 from ..shading.disc import (
     DISC_STRIPS,
     disc_strips,
@@ -198,11 +199,19 @@ class ModernPipeline(Pipeline, name="modern"):
         )
         self.grid_bands = grid_cascades(waves)
         self.air = AirModel(scene)  # the round Earth and the air between eye and sea
+        # a wind sea reflects the sky around an analytic sun through its facet lobe, not the
+        # map's mips (shading/circumsolar.py): the map it reflects goes without it
+        drawn = inputs.sun_disc and inputs.sun_direction is not None
+        self.circumsolar = (
+            circumsolar_rings(env.radiance, env.k, np.asarray(inputs.sun_direction))
+            if drawn and inputs.sun_radiance is not None and not calm
+            else no_rings(env.radiance)
+        )
         self.renderer = ModernRenderer(
             ctx,
             cam.width,
             cam.height,
-            env.radiance,
+            self.circumsolar.radiance,
             env.k,
             scene.render.grid,
             mirror=calm,
@@ -245,6 +254,7 @@ class ModernPipeline(Pipeline, name="modern"):
             "u_facet_tile": (0, 0),
             "u_facet_salt": 0,
             "u_foam_far": (0.0, 0.0),
+            **self.circumsolar.uniforms(),
         }
         if self.grid_bands and waves is not None:
             grid_var, grid_k2 = grid_band_stats(waves, self.grid_bands)

@@ -85,3 +85,32 @@ float sun_lobe(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 var_total, f
     float hz2 = h.z * h.z;
     return solid * f * p / (4.0 * E.z * hz2 * hz2 * masking);
 }
+
+// The circumsolar sky (shading/circumsolar.py) reflected through the same facet lobe: rings
+// about the sun of irradiance u_ring_irradiance and per-axis angular variance
+// u_ring_variance, each a Gaussian in direction, whose slope covariance J s2 J^T (J the
+// disc's Jacobian: disc_covariance of a disc of radius 2 is J J^T) adds to the facets'
+#ifndef CIRCUMSOLAR_RINGS
+#define CIRCUMSOLAR_RINGS 4  // shading/circumsolar.py RINGS
+#endif
+uniform vec3 u_ring_irradiance[CIRCUMSOLAR_RINGS];
+uniform float u_ring_variance[CIRCUMSOLAR_RINGS];
+
+vec3 circumsolar_glint(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 var_total,
+                       float lambda_l, float ior) {
+    if (L.z <= 0.0 || E.z <= 0.0) return vec3(0.0);
+    vec3 h = normalize(L + E);
+    float hz2 = h.z * h.z;
+    float g = fresnel(dot(h, L), ior)
+              / (4.0 * E.z * hz2 * hz2 * (1.0 + lambda_l + lambda_of(E, wind, var_total)));
+    vec2 d = facet_slope(L, E, wind) - mean;
+    vec3 jj = disc_covariance(L, E, wind, 2.0);
+    vec3 sum = vec3(0.0);
+    for (int i = 0; i < CIRCUMSOLAR_RINGS; ++i) {
+        vec3 c = jj * u_ring_variance[i] + vec3(var.x, 0.0, var.y);
+        float det = max(c.x * c.z - c.y * c.y, 1.0e-30);
+        float q = (c.z * d.x * d.x - 2.0 * c.y * d.x * d.y + c.x * d.y * d.y) / det;
+        sum += u_ring_irradiance[i] * (exp(-0.5 * q) / (2.0 * PI * sqrt(det)));
+    }
+    return g * sum;
+}

@@ -199,6 +199,7 @@ vec3 shade_sea(vec3 ray) {
     float grad = sky_grad(s.var, u_k, u_pixel_angle);
     vec3 sky = textureGrad(u_env, etex, vec2(grad, 0.0), vec2(0.0, grad)).rgb;
     vec3 sun = vec3(0.0);
+    vec3 glow = vec3(0.0);  // the circumsolar sky through the facet lobe (glint.glsl)
     if (u_sun.w > 0.0) {
         vec3 L = u_sun.xyz;
 #if MIRROR
@@ -213,13 +214,14 @@ vec3 shade_sea(vec3 ray) {
             sun *= sparkle(ray.xy, footprint_facets(r, V.z, u_pixel_angle),
                            r * u_pixel_angle / u_facet.x,
                            facet_probability(L, E, u_wind, s.mean, s.var, u_sun.w, u_sun_solid));
+        glow = circumsolar_glint(L, E, u_wind, s.mean, s.var, u_var_total, u_lambda_sun, u_ior);
 #endif
     }
 #if VIEW == VIEW_FINAL
 #if FOAM
-    return foam_mix(F * sky + sun + (1.0 - F) * u_water, g_grid.xy);
+    return foam_mix(F * sky + glow + sun + (1.0 - F) * u_water, g_grid.xy);
 #else
-    return F * sky + sun + (1.0 - F) * u_water;
+    return F * sky + glow + sun + (1.0 - F) * u_water;
 #endif
 #elif VIEW == VIEW_FOAM
 #if FOAM

@@ -1012,7 +1012,10 @@ MUTANTS = [
         "    return inner.astype(np.int64) + wrapped * int(round(per))",
         "    return inner.astype(np.int64)",
         "sparkle: the twin's count cells repeat with the lattice's period",
-        ("test_sparkle.py::test_count_cells_are_fixed_on_the_sea_and_do_not_repeat_with_the_lattice",),
+        (
+            "test_sparkle.py::"
+            "test_count_cells_are_fixed_on_the_sea_and_do_not_repeat_with_the_lattice",
+        ),
     ),
     M(
         "gl/shaders/sparkle.glsl",
@@ -1027,6 +1030,36 @@ MUTANTS = [
         "    return n + (a + n / a) * 2.0 + 1.0",
         "sparkle: facets overlapped without the footprint's angle to the lattice",
         ("test_sparkle.py::test_facets_overlapped_is_the_mean_count_of_cells_a_footprint_cuts",),
+    ),
+    M(
+        "shading/circumsolar.py",
+        "    out[r0:r1, c0:c1] = (box - excess).astype(np.float32)",
+        "    out[r0:r1, c0:c1] = box.astype(np.float32)",
+        "circumsolar: the map keeps the aureole the rings reflect (counted twice)",
+        ("test_circumsolar.py::test_rings_hold_the_light_they_take_from_the_map",),
+    ),
+    M(
+        "shading/circumsolar.py",
+        "        a, b, c = jj[..., 0] * s2 + var[..., 0], jj[..., 1] * s2, "
+        "jj[..., 2] * s2 + var[..., 1]",
+        "        a, b, c = var[..., 0], 0.0 * s2, var[..., 1]",
+        "circumsolar: the twin's rings without their own spread",
+        ("test_circumsolar.py::test_ring_glint_is_the_sky_convolved_with_the_facet_lobe",),
+    ),
+    M(
+        "gl/shaders/glint.glsl",
+        "        vec3 c = jj * u_ring_variance[i] + vec3(var.x, 0.0, var.y);",
+        "        vec3 c = jj * 0.0 + vec3(var.x, 0.0, var.y);",
+        "circumsolar: the shader's rings without their own spread",
+        ("test_circumsolar.py::test_circumsolar_glint_glsl_twin",),
+    ),
+    M(
+        "gl/modern.py",
+        "        if (stars is not None and len(stars)) or "
+        "(sky_env is not None and sky_env is not env):",
+        "        if stars is not None and len(stars):",
+        "circumsolar: the sky seen directly loses the aureole the sea's map gave the rings",
+        ("test_circumsolar.py::test_the_sky_seen_directly_keeps_the_aureole",),
     ),
     M(
         "dataset/draw.py",

@@ -684,6 +684,14 @@ def sparkle_page() -> str:
                 f"| {name} | {g['mean']:.3g} | {g['p99_over_mean']:.1f} | "
                 f"{g['p999_over_mean']:.1f} | {g['dark_fraction']:.3f} |"
             )
+    rest_rows = [
+        "| | median | 90th percentile | mean |",
+        "|---|---|---|---|",
+    ]
+    for name, st in d["pipelines"].items():
+        g = st.get("rest")
+        if g:
+            rest_rows.append(f"| {name} | {g['median']:.3g} | {g['p90']:.3g} | {g['mean']:.3g} |")
     return "\n".join(
         [
             "# Sparkle statistics",
@@ -707,6 +715,12 @@ def sparkle_page() -> str:
             "upper percentiles over that mean.",
             "",
             *sun_rows,
+            "",
+            "The rest of the light (the reflected sky and its aureole, the water; linear, the "
+            "same pixels): what sets the core's median and 90th percentile, where most pixels "
+            "hold no lit facet.",
+            "",
+            *rest_rows,
             "",
             "![The glitter core, 4x: modern above, the reference below]"
             "(../images/sparkle_crop.png)",

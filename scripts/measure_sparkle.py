@@ -101,9 +101,11 @@ def main() -> None:
             if name == "reference":
                 s.pipeline.quiet = True
             frames[name], suns[name] = [], []
+            rests = []
             for t in TIMES:  # the image, then its sun term (the reference traces once a time)
                 frames[name].append(np.asarray(s.frame(t)))
                 suns[name].append(np.asarray(s.frame_linear(t, debug_view="sun"))[..., 1])
+                rests.append(np.asarray(s.frame_linear(t))[..., 1] - suns[name][-1])
             if name == "modern":
                 facets = sparkle_uniforms(s.waves, sc.camera.eye, 0.0, 0)["u_facet"][0]
                 out["facet_edge_m"] = facets
@@ -117,6 +119,13 @@ def main() -> None:
             "p99_over_mean": float(np.percentile(g, 99) / g.mean()),
             "p999_over_mean": float(np.percentile(g, 99.9) / g.mean()),
             "dark_fraction": float(np.mean(g < 0.01 * g.mean())),
+        }
+        # the rest of the light (the reflected sky, its aureole, the water), linear, green
+        rest = np.concatenate([img[mask] for img in rests])
+        out["pipelines"][name]["rest"] = {
+            "median": float(np.median(rest)),
+            "p90": float(np.percentile(rest, 90)),
+            "mean": float(rest.mean()),
         }
     m, r = out["pipelines"]["modern"], out["pipelines"]["reference"]
     keys = ("median", "p90", "p99", "saturated")

@@ -1032,6 +1032,13 @@ MUTANTS = [
         ("test_sparkle.py::test_facets_overlapped_is_the_mean_count_of_cells_a_footprint_cuts",),
     ),
     M(
+        "gl/shaders/reference.frag",
+        "        nf = normal_at(p.xy + to_centre, x0 + to_centre);",
+        "        nf = n;",
+        "sparkle: the reference's facets curved (the resolved normal of each hit point)",
+        ("test_sparkle.py::test_reference_facets_are_flat",),
+    ),
+    M(
         "shading/circumsolar.py",
         "    out[r0:r1, c0:c1] = (box - excess).astype(np.float32)",
         "    out[r0:r1, c0:c1] = box.astype(np.float32)",

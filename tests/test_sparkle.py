@@ -232,3 +232,33 @@ def test_count_cell_and_facets_overlapped_glsl_twins(ctx):
     got = evaluate(ctx, body, a, b, uniforms=at, includes=("sparkle.glsl",))
     ovl = sparkle.facets_overlapped(n, across, offset)
     assert got[:, 0] == pytest.approx(ovl, rel=1e-4)
+
+
+@pytest.mark.slow
+def test_reference_facets_are_flat(_gl_context):
+    """Pixels of 0.2 mm on the reference's 3.9 mm facets: what a facet reflects (sky, Fresnel,
+    its weight) is one value over the facet, so between neighbouring pixels the radiance
+    mostly stays put and jumps at the facets' edges; with the resolved normal of each hit
+    point instead (curved facets) it changes between every pair of pixels."""
+    mirror = EYE / math.sin(math.radians(SUN_EL))  # metres to the sun's mirror point
+    fov = math.degrees(54 * 0.2e-3 / mirror)
+    eye = np.array([0.0, 0.0, EYE])
+    cam = Camera(
+        eye=tuple(eye),
+        look_at=tuple(eye + 10 * direction(0.0, -SUN_EL)),
+        fov_deg=fov,
+        width=96,
+        height=54,
+    )
+    scene = Scene(
+        camera=cam,
+        sun=Sun(azimuth_deg=0.0, elevation_deg=SUN_EL),
+        sea=Sea(wind_speed=7.0, foam=False),
+        render=RenderSettings(pipeline="reference", spp=1),
+    )
+    with Session(scene, _gl_context) as s:
+        s.pipeline.quiet = True
+        img = np.asarray(s.frame_linear(0.3))[..., 1].astype(np.float64)
+    step = np.abs(np.diff(img, axis=1)).ravel()
+    # measured 0.01 flat; 0.4 with curved facets
+    assert np.median(step) < 0.1 * step.mean()

@@ -238,8 +238,8 @@ def test_count_cell_and_facets_overlapped_glsl_twins(ctx):
 def test_reference_facets_are_flat(_gl_context):
     """Pixels of 0.2 mm on the reference's 3.9 mm facets: what a facet reflects (sky, Fresnel,
     its weight) is one value over the facet, so between neighbouring pixels the radiance
-    mostly stays put and jumps at the facets' edges; with the resolved normal of each hit
-    point instead (curved facets) it changes between every pair of pixels."""
+    barely moves (the ray's own turn) and jumps at the facets' edges; with the resolved normal
+    of each hit point instead (curved facets) it changes between every pair of pixels."""
     mirror = EYE / math.sin(math.radians(SUN_EL))  # metres to the sun's mirror point
     fov = math.degrees(54 * 0.2e-3 / mirror)
     eye = np.array([0.0, 0.0, EYE])
@@ -260,5 +260,5 @@ def test_reference_facets_are_flat(_gl_context):
         s.pipeline.quiet = True
         img = np.asarray(s.frame_linear(0.3))[..., 1].astype(np.float64)
     step = np.abs(np.diff(img, axis=1)).ravel()
-    # measured 0.01 flat; 0.4 with curved facets
-    assert np.median(step) < 0.1 * step.mean()
+    # the median step over the median radiance: measured 1.1e-4 flat, 3.8e-3 curved
+    assert np.median(step) < 1e-3 * np.median(img)

@@ -26,6 +26,7 @@ from ..scene import Camera
 from ..sea.gpu_grid import GridFrame, static_grid
 from ..sea.mesh import grid_indices
 from ..shading.facets import facet_table
+from ..shading.foam_detail import detail_texture
 from ..shading.points import pixel_centre_rays, point_pixels
 from .context import release_framebuffer
 from .shaders import program, source
@@ -39,6 +40,9 @@ FACET_UNIT = 5  # the averaged-Fresnel table (shading.facets)
 # grid pass), and the grid points' statistics (grid_stats.frag, read by the sea pass)
 FOAM_A_UNIT = MOMENT_UNIT + MAX_BANDS  # cascade i's a on FOAM_A_UNIT + i, a^2 on + MAX_BANDS
 GRID_UNIT = FOAM_A_UNIT + 2 * MAX_BANDS
+# the sea pass reads no foam channel: the foam's streak texture (foam_detail.glsl) takes the
+# first channel's unit once the grid pass is done
+DETAIL_UNIT = FOAM_A_UNIT
 AIR_UNITS = {"u_air_tables": 0}  # aerial.glsl's tables (the one unit the rest leaves free)
 SEA_DEPTH = -1.0  # NDC depth the sea pass writes: in front of the sky
 SKY_DEPTH = 1.0 - 1.2e-7  # just in front of the clear value 1.0 (24-bit depth)
@@ -106,6 +110,12 @@ class ModernRenderer:
         self.grid_bands = 0 if mirror else int(grid_bands)
         self.foam_layers: list[moderngl.Texture] = []  # a per cascade, then a^2 per cascade
         self.foam_texels = 1.0
+        self.foam_detail: moderngl.Texture | None = None  # the streaks, made once
+        if self.foam:
+            streaks = detail_texture()
+            self.foam_detail = ctx.texture(streaks.shape[::-1], 1, streaks.tobytes())
+            self.foam_detail.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            self.foam_detail.repeat_x = self.foam_detail.repeat_y = True
         self.depth = ctx.depth_renderbuffer((width, height))
         self.distance = ctx.texture((width, height), 1, dtype="f4")  # distance to the sea
         self.hdr = ctx.texture((width, height), 4, dtype="f4")
@@ -379,6 +389,7 @@ class ModernRenderer:
             "u_dip": grid.dip,
             "u_facets": FACET_UNIT,
             "u_grid_foam": GRID_UNIT,
+            "u_foam_detail": DETAIL_UNIT,
             "u_grid_slope": GRID_UNIT + 1,
             "u_foam_a": None,
             "u_foam_a2": None,
@@ -447,6 +458,8 @@ class ModernRenderer:
             ctx.viewport = (0, 0, w, h)
             ctx.enable(moderngl.DEPTH_TEST)
             self.fbo_distance.use()
+        if self.foam_detail is not None:
+            self.foam_detail.use(DETAIL_UNIT)  # (the grid pass read a foam channel there)
         if not grid.empty:
             prog, vao = self._program("mesh")
             self._set(prog, {**common, **frame})
@@ -546,6 +559,7 @@ class ModernRenderer:
             self.grid_vbo,
             self.grid_ibo,
             self.facets,
+            self.foam_detail,
         ):
             if obj is not None:
                 obj.release()

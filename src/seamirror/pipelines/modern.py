@@ -30,6 +30,7 @@ from ..shading.disc import (
     sky_behind,
     visible_solid_angle,
 )
+from ..shading import foam_detail
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
@@ -311,6 +312,10 @@ class ModernPipeline(Pipeline, name="modern"):
         if self._waves is not None and not self._waves.flat:
             self._upload(t)
             self.shading.update(sparkle_uniforms(self._waves, camera.eye, t, self._waves.seed))
+            if self.foam is not None:  # the foam's streaks where the eye is, drifted to t
+                shift = foam_detail.drift_offset(self.foam.drift, t, self._waves.period)
+                wind = self.shading["u_wind"]
+                self.shading.update(foam_detail.uniforms(camera.eye[:2], wind, shift))
         self._upload_air(camera)
         return self.renderer.draw(
             camera,

@@ -15,6 +15,7 @@
 #endif
 #if FOAM
 #include "foam.glsl"
+#include "foam_detail.glsl"
 #endif
 
 #ifndef MAX_BANDS
@@ -183,7 +184,11 @@ vec3 shade_sea(vec3 ray) {
 #if GRID_STATS
     g_grid = grid_here(vec3(ray.xy, -u_eye.z));
 #endif
-    Slopes s = sea_slopes(ray.xy, pixel_footprint(r, V.z, u_pixel_angle));
+    float foot = pixel_footprint(r, V.z, u_pixel_angle);
+#if FOAM
+    g_grid.xy = foam_detail(g_grid.xy, ray.xy, foot);  // crisp where the footprint resolves it
+#endif
+    Slopes s = sea_slopes(ray.xy, foot);
     vec3 N = world_normal(s.mean);
     float cos_i = clamp(dot(E, N), 0.0, 1.0);
     float F = fresnel(cos_i, u_ior);

@@ -22,6 +22,7 @@ from ..progress import Progress
 from ..reference.surface import ocean_surface
 from ..scene import Camera
 from ..shading.disc import visible_solid_angle
+from ..shading import foam_detail
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle
 from ..shading.sparkle import sparkle_uniforms
@@ -123,6 +124,14 @@ class ReferencePipeline(GroundTruth, name="reference"):
         self._surface_t: float | None = None
         self._last: tuple | None = None  # (key, radiance, sun): draw and draw_linear share it
 
+    def _streaks(self, t: float) -> dict:
+        """foam_detail.glsl's uniforms at time t: world coordinates (the hits' rest points)."""
+        assert self.foam is not None and isinstance(self.inputs.waves, OceanWaves)
+        waves = self.inputs.waves
+        shift = foam_detail.drift_offset(self.foam.drift, t, waves.period)
+        assert waves.spectrum is not None
+        return foam_detail.uniforms((0.0, 0.0), waves.spectrum.downwind, shift)
+
     def trace(
         self, camera: Camera, t: float, progress: Any = None
     ) -> tuple[np.ndarray, np.ndarray]:
@@ -134,7 +143,8 @@ class ReferencePipeline(GroundTruth, name="reference"):
         if self._surface_t != t:
             self.tracer.set_surface(ocean_surface(self.inputs.waves, t))
             self.tracer.set_foam(
-                None if self.foam is None else self.foam.fields(t), self._foam_uniforms
+                None if self.foam is None else self.foam.fields(t),
+                self._foam_uniforms if self.foam is None else {**self._foam_uniforms, **self._streaks(t)},
             )
             self._surface_t = t
         waves = self.inputs.waves

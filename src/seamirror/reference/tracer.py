@@ -20,8 +20,11 @@ from ..polar.points import without_points
 from ..progress import Progress
 from ..scene import Camera
 from ..shading.disc import DISC_STRIPS, disc_strips, visible_solid_angle
+from ..shading.foam_detail import detail_texture
 from ..shading.points import pixel_centre_rays, pixel_solid_angles, point_pixels
 from .surface import Surface
+
+DETAIL_UNIT = 6  # the foam's streak texture (0 geometry, 1 bump, 2 map, 3 foam, 4 sky, 5 air)
 
 
 @dataclass(frozen=True)
@@ -108,6 +111,7 @@ class Tracer:
         self._geo: moderngl.TextureArray | None = None
         self._bump: moderngl.Texture | None = None
         self._foam: moderngl.TextureArray | None = None
+        self._detail: moderngl.Texture | None = None  # the foam's streaks, made with the foam
         self._set("u_foam_on", 0)
         radius = math.radians(OPTICS.sun_diameter_deg) / 2
         sun_on = sun_direction is not None and sun_radiance is not None
@@ -169,6 +173,11 @@ class Tracer:
         self._foam = self.ctx.texture_array((n, n, len(fields)), 4, data.tobytes(), dtype="f4")
         self._foam.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self._set_array("u_foam_half", [0.5 / f.shape[0] for f in fields])
+        if self._detail is None:
+            streaks = detail_texture()
+            self._detail = self.ctx.texture(streaks.shape[::-1], 1, streaks.tobytes())
+            self._detail.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            self._detail.repeat_x = self._detail.repeat_y = True
         for name, value in (uniforms or {}).items():
             self._set(name, value)
         self._set("u_foam_on", 1)
@@ -272,6 +281,10 @@ class Tracer:
         if self._foam is not None:
             self._foam.use(3)
             self._set("u_foam_tex", 3)
+        if self._detail is not None:
+            self._detail.use(DETAIL_UNIT)
+        # always: a sampler left on unit 0 would share it with u_geo's other type (no draw)
+        self._set("u_foam_detail", DETAIL_UNIT)
         if self.aerial and not self.air:
             raise RuntimeError("Tracer.set_air must run before render with aerial")
         for tex in self.air:
@@ -329,6 +342,7 @@ class Tracer:
             self._geo,
             self._bump,
             self._foam,
+            self._detail,
             self.env,
             self.env_sky if self.env_sky is not self.env else None,
             self.vao,

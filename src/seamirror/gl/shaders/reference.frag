@@ -3,6 +3,7 @@
 // reference/shading.py). Draws accumulate with additive blending into float targets.
 #include "polar.glsl"
 #include "foam.glsl"
+#include "foam_detail.glsl"
 // the facets (sparkle.glsl includes glint.glsl and fresnel.glsl)
 #include "sparkle.glsl"
 #include "earth.glsl"
@@ -350,7 +351,8 @@ void main() {
         Foam fo = foam_start();
         for (int c = 0; c < u_ncas; ++c)
             fo.mu += texture(u_foam_tex, vec3(x0 / u_tile[c] + u_foam_half[c], float(c)));
-        vec2 wr = foam_cover(fo);
+        // with the streaks the modern sea resolves near the eye: a point sample, d -> 0
+        vec2 wr = foam_detail(foam_cover(fo), x0, 0.0);
         total = foam_mix(total, wr);
         sun *= 1.0 - wr.x;  // the glitter the foam leaves uncovered
     }

@@ -1262,6 +1262,56 @@ MUTANTS = [
         "water: reference facet weights without Smith's normalisation",
         ("test_facets.py",),
     ),
+    # -- the foam's streaks (issue 15: crisp near-field foam) ------------------------------
+    M(
+        "shading/foam_detail.py",
+        "    low = np.sqrt(2.0 * d * w) - 0.5 * d\n",
+        "    low = np.sqrt(2.0 * d * w) - 0.25 * d\n",
+        "foam streaks: the level's low branch off (E[h] != W near W = 0)",
+        ("test_foam_detail.py",),
+    ),
+    M(
+        "gl/shaders/foam_detail.glsl",
+        "        s = 1.0 + 0.5 * d - sqrt(2.0 * d * max(1.0 - w.x, 0.0));\n",
+        "        s = 1.0 - sqrt(2.0 * d * max(1.0 - w.x, 0.0));\n",
+        "foam streaks: GLSL level's high branch off",
+        ("test_foam_detail.py",),
+    ),
+    M(
+        "gl/shaders/foam_detail.glsl",
+        "    float cov = mix(h, w.x, clamp(2.0 * q - 1.0, 0.0, 1.0));\n",
+        "    float cov = h;\n",
+        "foam streaks: no hand-over to W as the footprint grows",
+        ("test_foam_detail.py",),
+    ),
+    M(
+        "gl/shaders/foam_detail.glsl",
+        "    return k * (255.0 / 256.0) + 0.5 / 256.0;\n",
+        "    return k;\n",
+        "foam streaks: the texel's value read as n without the half-level offset",
+        ("test_foam_detail.py",),
+    ),
+    M(
+        "shading/foam_detail.py",
+        "    return (rank * 256 // (n * n)).astype(np.uint8).reshape(n, n)\n",
+        "    return np.clip(field * 60.0 + 128.0, 0, 255).astype(np.uint8).reshape(n, n)\n",
+        "foam streaks: the texture's levels not rank-transformed (not uniform)",
+        ("test_foam_detail.py",),
+    ),
+    M(
+        "shading/foam_detail.py",
+        "        speed = tiles * params.tile_m / period\n",
+        "        speed = speed\n",
+        "foam streaks: the drift not rounded to whole tiles a period (the loop breaks)",
+        ("test_foam_detail.py",),
+    ),
+    M(
+        "gl/shaders/reference.frag",
+        "        vec2 wr = foam_detail(foam_cover(fo), x0, 0.0);\n",
+        "        vec2 wr = foam_cover(fo);\n",
+        "foam streaks: the reference traces the filtered W, not the streaks",
+        ("test_foam_detail.py",),
+    ),
 ]
 
 

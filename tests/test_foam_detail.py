@@ -76,8 +76,8 @@ def test_foam_sharp_glsl_matches_the_numpy_twin(ctx):
     n = rng.uniform(0.0, 1.0, m)
     q = rng.uniform(0.0, 1.2, m)
     a = np.stack([w, rho, n, q], axis=-1)
-    got = evaluate(ctx, "return vec4(foam_sharp(a.xy, a.z, a.w), 0.0, 0.0);", a,
-                   includes=("foam_detail.glsl",))
+    body = "return vec4(foam_sharp(a.xy, a.z, a.w), 0.0, 0.0);"
+    got = evaluate(ctx, body, a, includes=("foam_detail.glsl",))
     want = D.sharpen(w, rho, n, np.minimum(q, 0.999))
     keep = q < 0.999  # the shader's caller leaves q >= 1 alone (foam_detail)
     np.testing.assert_allclose(got[keep, 0], want[0][keep], atol=2e-5)
@@ -116,16 +116,16 @@ def footprints(cam: Camera, distance: np.ndarray) -> np.ndarray:
 def foam_views(monkeypatch, scene: Scene, times) -> tuple[list, list, np.ndarray]:
     """The foam view (W per pixel) with the streaks and with them switched off (every
     footprint past the hand-over: W as filtered)."""
+    plain = D.uniforms
+
+    def off(*args, **kw):
+        u = plain(*args, **kw)
+        u["u_foam_detail_frame"] = (*u["u_foam_detail_frame"][:3], 1e12)
+        return u
+
     out = {}
     for on in (True, False):
         if not on:
-            plain = D.uniforms
-
-            def off(*args, **kw):
-                u = plain(*args, **kw)
-                u["u_foam_detail_frame"] = (*u["u_foam_detail_frame"][:3], 1e12)
-                return u
-
             monkeypatch.setattr(modern.foam_detail, "uniforms", off)
         with Session(scene) as s:
             out[on] = [s.pipeline.draw_linear(s.camera, t, "foam")[..., 0] for t in times]
@@ -165,3 +165,24 @@ def test_near_field_is_crisp_and_keeps_the_coverage(monkeypatch):
     far = foot > 1.01 * D.DETAIL.edge_m
     assert far.mean() > 0.05
     np.testing.assert_array_equal(sharp[-1][far], soft[-1][far])
+
+
+def test_the_reference_traces_the_streaks(monkeypatch):
+    """The reference samples the same streak texture at each hit: moving the streaks half a
+    tile downwind moves its foam's edges (pixels change where there is foam, nowhere else)."""
+    import seamirror.pipelines.reference as reference
+
+    scene = dataclasses.replace(
+        NEAR,
+        camera=dataclasses.replace(NEAR.camera, width=48, height=27),
+        render=dataclasses.replace(NEAR.render, pipeline="reference", spp=2),
+    )
+    out = []
+    for shift in (0.0, 0.5 * D.DETAIL.tile_m):
+        monkeypatch.setattr(reference.foam_detail, "drift_offset", lambda *a, s=shift: s)
+        with Session(scene) as s:
+            s.pipeline.quiet = True
+            out.append(s.pipeline.draw_linear(s.camera, 2.0))
+    diff = np.abs(out[0] - out[1]).sum(axis=2)
+    assert (diff > 0.01).mean() > 0.02
+    assert not diff[:5].any()  # the sky

@@ -22,6 +22,7 @@ from ..polar.points import without_points
 from ..scene import Camera
 from ..sea.earth import sea_ray
 from ..sea.gpu_grid import GridFrame, grid_frame
+from ..shading import foam_detail
 from ..shading.disc import (
     DISC_STRIPS,
     disc_strips,
@@ -30,7 +31,6 @@ from ..shading.disc import (
     sky_behind,
     visible_solid_angle,
 )
-from ..shading import foam_detail
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments

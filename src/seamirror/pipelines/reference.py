@@ -21,8 +21,8 @@ from ..errors import SeamirrorError
 from ..progress import Progress
 from ..reference.surface import ocean_surface
 from ..scene import Camera
-from ..shading.disc import visible_solid_angle
 from ..shading import foam_detail
+from ..shading.disc import visible_solid_angle
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle
 from ..shading.sparkle import sparkle_uniforms
@@ -144,7 +144,7 @@ class ReferencePipeline(GroundTruth, name="reference"):
             self.tracer.set_surface(ocean_surface(self.inputs.waves, t))
             self.tracer.set_foam(
                 None if self.foam is None else self.foam.fields(t),
-                self._foam_uniforms if self.foam is None else {**self._foam_uniforms, **self._streaks(t)},
+                {**self._foam_uniforms, **self._streaks(t)} if self.foam is not None else None,
             )
             self._surface_t = t
         waves = self.inputs.waves

@@ -51,7 +51,9 @@ def detail_texture(params: DetailParams = DETAIL) -> np.ndarray:
     k = 2.0 * math.pi * np.fft.fftfreq(n, params.tile_m / n)
     kr = 2.0 * math.pi * np.fft.rfftfreq(n, params.tile_m / n)
     # amplitude filter of a Gaussian autocorrelation exp(-r^2 / (2 l^2)) per axis
-    filt = np.exp(-0.25 * ((k[:, None] * params.across_m) ** 2 + (kr[None, :] * params.along_m) ** 2))
+    filt = np.exp(
+        -0.25 * ((k[:, None] * params.across_m) ** 2 + (kr[None, :] * params.along_m) ** 2)
+    )
     field = np.fft.irfft2(np.fft.rfft2(white) * filt, s=(n, n))
     rank = np.empty(n * n, np.int64)
     rank[np.argsort(field, axis=None, kind="stable")] = np.arange(n * n)
@@ -116,8 +118,8 @@ def sample(xy, wind, shift: float, params: DetailParams = DETAIL) -> np.ndarray:
     u = xy[:, 0] * wx + xy[:, 1] * wy - shift
     c = -xy[:, 0] * wy + xy[:, 1] * wx
     table = detail_texture(params).astype(np.float64).reshape(-1, 1) / 255.0
-    v = bilinear_periodic(table, np.zeros(1, np.int64), params.size, params.tile_m,
-                          np.stack([u, c], axis=-1))
+    uc = np.stack([u, c], axis=-1)
+    v = bilinear_periodic(table, np.zeros(1, np.int64), params.size, params.tile_m, uc)
     return noise_value(v[:, 0])
 
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import moderngl
 import numpy as np
 import pytest
 
@@ -186,3 +187,33 @@ def test_the_reference_traces_the_streaks(monkeypatch):
     diff = np.abs(out[0] - out[1]).sum(axis=2)
     assert (diff > 0.01).mean() > 0.02
     assert not diff[:5].any()  # the sky
+
+
+def test_the_shaders_read_the_streaks_where_the_twin_does(ctx):
+    """foam_detail_n at offsets from the eye's point (the texture on unit 0, the uniforms
+    from foam_detail.uniforms) against the twin's bilinear read of the same world points."""
+    tex = D.detail_texture()
+    texture = ctx.texture(tex.shape[::-1], 1, tex.tobytes())
+    texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
+    texture.repeat_x = texture.repeat_y = True
+    texture.use(0)
+    eye, wind, shift = np.array([1234.5, -678.25]), (math.cos(2.0), math.sin(2.0)), 7.25
+    offsets = np.random.default_rng(6).uniform(-60.0, 60.0, (4000, 2))
+    a = np.zeros((len(offsets), 4))
+    a[:, :2] = offsets
+    try:
+        got = evaluate(
+            ctx,
+            "return vec4(foam_detail_n(a.xy));",
+            a,
+            uniforms={**D.uniforms(eye, wind, shift), "u_foam_detail": 0},
+            includes=("foam_detail.glsl",),
+        )[:, 0]
+    finally:
+        texture.release()
+    want = D.sample(eye + offsets, wind, shift)
+    # llvmpipe filters 8-bit texels with coarse weights: ~1e-3 apart per read, unbiased; a
+    # value read as k / 255 instead of (k + 1/2) / 256 would tilt the line by 1/255
+    assert np.abs(got - want).mean() < 2e-3 and np.corrcoef(got, want)[0, 1] > 0.9999
+    slope, icept = np.polyfit(want, got, 1)
+    assert abs(slope - 1.0) < 1.5e-3 and abs(icept) < 1e-3, (slope, icept)

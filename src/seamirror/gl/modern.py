@@ -243,8 +243,9 @@ class ModernRenderer:
         foam: tuple | None = None,
     ) -> None:
         """Upload one time's band tiles: ``heights`` (C, n, n) float of the cascades (coarsest
-        first; GL builds their mips), ``moments`` every mip level (C, n_m, n_m, 4) of their
-        8-bit moment codes, ``bump`` the levels (m_l, m_l, 4) of the bump band's; ``bands`` and
+        first; GL builds their mips), ``moments`` every mip level (C - grid_bands, n_m, n_m, 4)
+        of the 8-bit moment codes of the cascades the sea pass reads per pixel (the grid pass
+        takes the coarse ones' slopes from their heights), ``bump`` the levels (m_l, m_l, 4) of the bump band's; ``bands`` and
         ``bump_band`` are (tile metres, S_u, S_c) (tile 0: no bump band). Rows from the south.
         ``foam`` (with foam on): (levels of a, levels of a^2), every mip level (C, n_l, n_l,
         4) float of the cascades' Jacobian channels (``shading.foam.FoamField.layers``)."""
@@ -254,12 +255,13 @@ class ModernRenderer:
             raise ValueError(f"at most {MAX_BANDS} cascades, not {c}")
         shape = (n, n, c)
         geometry = self.geometry
+        per_pixel = moments[0].shape[0]  # the cascades past the grid's
         # (a texture array's size is (width, height, layers))
-        if geometry is None or geometry.size != shape:
+        if geometry is None or geometry.size != shape or len(self.moments) != per_pixel:
             self._release_bands()
             geometry = self.geometry = ctx.texture_array(shape, 1, dtype="f4")
             self.moments = []
-            for _ in range(c):
+            for _ in range(per_pixel):
                 tex = ctx.texture((n, n), 4)
                 tex.build_mipmaps()  # allocates the levels written below
                 self.moments.append(tex)
@@ -415,8 +417,8 @@ class ModernRenderer:
         set_depth(ctx, True, "<")
         self.fbo_distance.use()
         self.fbo_distance.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
-        for i, tex in enumerate(self.moments):
-            tex.use(MOMENT_UNIT + i)
+        for i, tex in enumerate(self.moments):  # cascade grid_bands + i on its own unit
+            tex.use(MOMENT_UNIT + self.grid_bands + i)
         c = len(self.foam_layers) // 2
         for i, tex in enumerate(self.foam_layers):
             tex.use(FOAM_A_UNIT + i + (MAX_BANDS - c if i >= c else 0))

@@ -86,9 +86,13 @@ class BandData:
     """What the band textures hold at one time: cascade heights, and every band's slope moments
     as 8-bit codes, all mip levels (see ``shading.moments``)."""
 
-    def __init__(self, waves: OceanWaves | None, foam: FoamField | None = None) -> None:
+    def __init__(
+        self, waves: OceanWaves | None, foam: FoamField | None = None, grid_bands: int = 0
+    ) -> None:
         self.waves = waves
         self.foam = foam
+        # the coarsest cascades, whose slopes the grid pass takes from their heights: no codes
+        self.grid_bands = grid_bands
         self.bands: list[tuple[float, float, float]] = []
         self.bump: tuple[float, float, float] = (0.0, 1.0, 1.0)
         if waves is None or waves.spectrum is None:  # a calm sea
@@ -121,9 +125,10 @@ class BandData:
         tiles = waves.band_tiles(t, GEOMETRY_FIELDS)
         wind = waves.spectrum.downwind
         heights = np.stack([b.fields["h"] for b in tiles[:-1]])
+        g = self.grid_bands
         per_band = [
             _encoded_levels(slope_moments(b.fields["hx"], b.fields["hy"], wind), scale[1:])
-            for b, scale in zip(tiles, [*self.bands, self.bump], strict=True)
+            for b, scale in zip(tiles[g:], [*self.bands[g:], self.bump], strict=True)
         ]
         cascades = [np.stack(levels) for levels in zip(*per_band[:-1], strict=True)]
         foam = None if self.foam is None else self.foam.layers(t)
@@ -285,7 +290,7 @@ class ModernPipeline(Pipeline, name="modern"):
         self._waves = waves
         self.reach = 0.0 if waves is None else waves.max_displacement
         self._t: float | None = None
-        self.band_data = BandData(waves, self.foam)
+        self.band_data = BandData(waves, self.foam, self.grid_bands)
         if calm:
             self._upload(0.0)
 

@@ -7,7 +7,8 @@
 //   instead would smear a small patch over every cell it touches: more foam than the sea has);
 // - the mean slope of the GRID_BANDS coarsest cascades at the vertex's footprint: waves of
 //   100 m and more (a long swell's) that the grid resolves, so the sea pass reads them in the
-//   grid's texture instead of one texture a cascade.
+//   grid's texture instead of one texture a cascade; differenced from their heights (the
+//   mesh's mipmapped tiles), so the CPU makes no slope codes for them.
 #ifndef MAX_BANDS
 #define MAX_BANDS 8
 #endif
@@ -36,8 +37,8 @@ uniform vec2 u_step;     // one grid step in grid units
 uniform vec2 u_grid;     // cols, rows
 uniform vec2 u_band[MAX_BANDS];    // (1 / tile metres, texels per metre)
 uniform vec2 u_origin[MAX_BANDS];  // the eye's xy modulo each tile
-uniform vec2 u_scale[MAX_BANDS];   // slope range (S_u, S_c) of the moment codes
-uniform sampler2D u_moments[MAX_BANDS];  // per cascade: the slope moments' 8-bit codes
+uniform vec2 u_wind;     // downwind unit vector
+uniform sampler2DArray u_geometry;  // per cascade: height, mipmapped (the mesh's)
 #if FOAM
 uniform sampler2D u_foam_a[MAX_BANDS];   // per cascade: a in each channel, mipmapped
 uniform sampler2D u_foam_a2[MAX_BANDS];  // per cascade: a^2
@@ -55,11 +56,28 @@ void foam_band(sampler2D a_tex, sampler2D a2_tex, int i, vec2 rest, float foot,
 }
 #endif
 
-// one cascade's mean slope (wind frame) over the footprint: the mip level the sea pass would
-// take for a footprint ``foot`` (band_at), decoded as its add_band does
-vec2 slope_band(sampler2D tex, int i, vec2 rest, float foot) {
-    vec4 m = textureLod(tex, (rest + u_origin[i]) * u_band[i].x, log2(foot * u_band[i].y));
-    return (m.xy * CODE_MAX - MOMENT_ZERO) / MOMENT_SLOPE * u_scale[i];
+// cascade i's height at tile coordinates uv, mip level lod
+float height_at(int i, vec2 uv, float lod) {
+    return textureLod(u_geometry, vec3(uv, float(i)), lod).r;
+}
+
+// one cascade's mean slope (wind frame) over the footprint ``foot``: at the mip level the sea
+// pass would take (band_at: the nearest), the 4th-order central difference of that level's
+// heights one texel apart (a wave of kd = 0.5 keeps 99.8 % of its slope; the box filter of a
+// level commutes with the derivative)
+vec2 slope_band(int i, vec2 rest, float foot) {
+    float n = u_band[i].y / u_band[i].x;  // texels a tile edge
+    float lod = clamp(floor(log2(foot * u_band[i].y) + 0.5), 0.0, log2(n));
+    vec2 uv = (rest + u_origin[i]) * u_band[i].x;
+    float d = exp2(lod) / n;
+    vec2 ex = vec2(d, 0.0), ey = vec2(0.0, d);
+    vec2 grad = vec2(
+        8.0 * (height_at(i, uv + ex, lod) - height_at(i, uv - ex, lod))
+            - (height_at(i, uv + 2.0 * ex, lod) - height_at(i, uv - 2.0 * ex, lod)),
+        8.0 * (height_at(i, uv + ey, lod) - height_at(i, uv - ey, lod))
+            - (height_at(i, uv + 2.0 * ey, lod) - height_at(i, uv - 2.0 * ey, lod)))
+        / (12.0 * d) * u_band[i].x;  // (dh/dx, dh/dy) per metre
+    return vec2(dot(grad, u_wind), dot(grad, vec2(-u_wind.y, u_wind.x)));
 }
 
 #if FOAM
@@ -79,7 +97,7 @@ void main() {
 #if GRID_BANDS > 0
     vec2 slope = vec2(0.0);
     // samplers indexed by constants (GLSL 3.30): one line a cascade, unrolled
-#define GRID_SLOPE(i) slope += slope_band(u_moments[i], i, rest, foot);
+#define GRID_SLOPE(i) slope += slope_band(i, rest, foot);
 #if GRID_BANDS > 0
     GRID_SLOPE(0)
 #endif

@@ -26,7 +26,7 @@ def test_the_level_keeps_the_expectation_for_uniform_n():
     n = (np.arange(20000) + 0.5) / 20000
     for q in (0.0, 0.01, 0.2, 0.45, 0.7, 0.95, 1.5):
         for w in (1e-4, 0.003, 0.05, 0.3, 0.5, 0.8, 0.97, 0.9999, 1.0):
-            got, rho = D.sharpen(np.full_like(n, w), np.full_like(n, 0.6 * w), n, q)
+            got, rho = D.sharpen(np.full_like(n, w), np.full_like(n, 0.6 * w), n, q, floor=0.0)
             assert got.mean() == pytest.approx(w, abs=2e-6), (q, w)
             assert rho.mean() == pytest.approx(0.6 * w, abs=2e-6)
             assert np.all((got >= 0.0) & (got <= 1.0))
@@ -35,6 +35,8 @@ def test_the_level_keeps_the_expectation_for_uniform_n():
 def test_sharp_where_resolved_and_w_where_not():
     n = (np.arange(100) + 0.5) / 100
     got, _ = D.sharpen(np.full_like(n, 0.4), 0.2, n, 0.0)  # a point: white where n < W
+    faint, _ = D.sharpen(np.full_like(n, 0.5 * D.W_FLOOR), 0.0, n, 0.0)  # below a level
+    np.testing.assert_array_equal(faint, 0.5 * D.W_FLOOR)
     np.testing.assert_array_equal(got, np.where(n < 0.4, 1.0, 0.0))
     far, _ = D.sharpen(np.full_like(n, 0.4), 0.2, n, 1.0)
     np.testing.assert_array_equal(far, 0.4)
@@ -79,7 +81,7 @@ def test_foam_sharp_glsl_matches_the_numpy_twin(ctx):
     a = np.stack([w, rho, n, q], axis=-1)
     body = "return vec4(foam_sharp(a.xy, a.z, a.w), 0.0, 0.0);"
     got = evaluate(ctx, body, a, includes=("foam_detail.glsl",))
-    want = D.sharpen(w, rho, n, np.minimum(q, 0.999))
+    want = D.sharpen(w, rho, n, np.minimum(q, 0.999), floor=0.0)
     keep = q < 0.999  # the shader's caller leaves q >= 1 alone (foam_detail)
     np.testing.assert_allclose(got[keep, 0], want[0][keep], atol=2e-5)
     np.testing.assert_allclose(got[keep, 1], want[1][keep], atol=2e-5)

@@ -121,7 +121,15 @@ class ModernRenderer:
         self.hdr = ctx.texture((width, height), 4, dtype="f4")
         for tex in (self.distance, self.hdr):
             tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        self.fbo_distance = ctx.framebuffer([self.distance], self.depth)
+        # the coarse cascades' mean slope per pixel (and 1 where the mesh drew), written by the
+        # mesh pass with the distance (grid_slope.glsl)
+        self.slope_px: moderngl.Texture | None = None
+        if self.grid_bands:
+            self.slope_px = ctx.texture((width, height), 4, dtype="f4")
+            self.slope_px.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self.fbo_distance = ctx.framebuffer(
+            [self.distance, *([self.slope_px] if self.slope_px else [])], self.depth
+        )
         self.fbo = ctx.framebuffer([self.hdr], self.depth)
         self.ldr_colour = ctx.renderbuffer((width, height), 4)
         self.ldr = ctx.framebuffer([self.ldr_colour], self.depth)
@@ -151,12 +159,11 @@ class ModernRenderer:
         self.grid_step = (1.0 / (cols - 1), 1.0 / (rows - 1))
         self.grid_size = (cols, rows)
         # per grid point (grid_stats.frag), read bilinearly per pixel: the foam's z per channel
-        # and the coarse cascades' mean slope
         self.grid_stats: dict[str, moderngl.Texture] = {}
         if self.foam:
             self.grid_stats["u_grid_foam"] = ctx.texture((cols, rows), 4, dtype="f4")
-        if self.grid_bands:
-            self.grid_stats["u_grid_slope"] = ctx.texture((cols, rows), 2, dtype="f4")
+        if self.grid_bands:  # the coarse cascades' slope, which the mesh's vertices take
+            self.grid_stats["u_grid_points"] = ctx.texture((cols, rows), 4, dtype="f4")
         for tex in self.grid_stats.values():
             tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
             tex.repeat_x = tex.repeat_y = False
@@ -182,7 +189,9 @@ class ModernRenderer:
             screen = source("modern_screen.vert")
             curved = {"CURVED": int(self.curved)}
             if kind == "mesh":
-                vert, frag = source("modern_sea.vert", curved), source("modern_position.frag")
+                coarse = {"GRID_BANDS": self.grid_bands}
+                vert = source("modern_sea.vert", {**curved, **coarse})
+                frag = source("modern_position.frag", coarse)
             elif kind == "grid":
                 vert = source("fullscreen.vert")
                 frag = source(
@@ -393,6 +402,7 @@ class ModernRenderer:
             "u_grid_foam": GRID_UNIT,
             "u_foam_detail": DETAIL_UNIT,
             "u_grid_slope": GRID_UNIT + 1,
+            "u_grid_points": GRID_UNIT + 1,
             "u_foam_a": None,
             "u_foam_a2": None,
             "u_foam_texels": self.foam_texels,
@@ -423,7 +433,8 @@ class ModernRenderer:
         for i, tex in enumerate(self.foam_layers):
             tex.use(FOAM_A_UNIT + i + (MAX_BANDS - c if i >= c else 0))
         for name, tex in self.grid_stats.items():
-            tex.use(GRID_UNIT + (name == "u_grid_slope"))
+            # (the mesh pass reads the slopes; the sea pass the per-pixel ones on this unit)
+            tex.use(GRID_UNIT + (name == "u_grid_points"))
         bump, geometry = self.bump, self.geometry
         if bump is None or geometry is None:
             raise RuntimeError("ModernRenderer.set_bands must run before draw")
@@ -444,11 +455,6 @@ class ModernRenderer:
             "u_extent": grid.extent,
             "u_tan_dip": grid.tan_dip,
             "u_step": self.grid_step,
-            # pixels per grid cell (the grid's footprint over a pixel's)
-            "u_grid_cell": max(
-                w * (grid.extent[1] - grid.extent[0]) / 2.0 / (self.grid_size[0] - 1),
-                h * (grid.extent[3] - grid.extent[2]) / 2.0 / (self.grid_size[1] - 1),
-            ),
         }
         if self.fbo_grid is not None and not grid.empty:
             self.fbo_grid.use()  # the grid points' statistics
@@ -469,6 +475,8 @@ class ModernRenderer:
         target = self.fbo if linear else self.ldr
         target.use()
         self.distance.use(4)
+        if self.slope_px is not None:
+            self.slope_px.use(GRID_UNIT + 1)
         v, tone = view_index(view), int(not linear and view in TONE_VIEWS)
         extra = {"u_exposure": float(exposure)}
         prog, vao = self._program("sea", v, tone)
@@ -558,6 +566,7 @@ class ModernRenderer:
             self.depth,
             self.ldr_colour,
             *self.grid_stats.values(),
+            self.slope_px,
             self.grid_vbo,
             self.grid_ibo,
             self.facets,

@@ -38,6 +38,9 @@ class DetailParams:
 
 DETAIL = DetailParams()
 D_MIN = 1.0e-3  # the narrowest ramp (a point sample: a step)
+# W within this of 0 or 1 is shown as it is: the streaks would change it by less than a display
+# level, and h and W have the same mean, so leaving it keeps the coverage (and skips the work)
+W_FLOOR = 0.004
 
 
 @functools.cache
@@ -74,16 +77,18 @@ def level(w, d):
     return np.where(w < 0.5 * d, low, np.where(w > 1.0 - 0.5 * d, high, w))
 
 
-def sharpen(w, rho, n, q) -> tuple[np.ndarray, np.ndarray]:
+def sharpen(w, rho, n, q, floor: float = W_FLOOR) -> tuple[np.ndarray, np.ndarray]:
     """(W, rho) of a pixel of filtered coverage ``w`` and weight ``rho`` whose streak texture
     reads ``n`` and whose footprint is ``q`` edge lengths: the crisp foam, handed over to w as
-    q goes from 1/2 to 1."""
+    q goes from 1/2 to 1 (and w itself within ``floor`` of 0 or 1: foam_detail.glsl's
+    foam_detail; 0: foam_sharp's every w)."""
     w = np.asarray(w, np.float64)
     q = np.asarray(q, np.float64)
     d = np.clip(q, D_MIN, 1.0)
     h = np.clip((level(w, d) - np.asarray(n, np.float64)) / d + 0.5, 0.0, 1.0)
     out = h + np.clip(2.0 * q - 1.0, 0.0, 1.0) * (w - h)
-    out = np.where((w > 0.0) & (q < 1.0), out, w)
+    keep = (w >= floor) & (w <= 1.0 - floor) & (w > 0.0) & (q < 1.0)
+    out = np.where(keep, out, w)
     with np.errstate(divide="ignore", invalid="ignore"):
         r = np.where(w > 0.0, np.asarray(rho, np.float64) * out / w, 0.0)
     return out, r

@@ -5,6 +5,9 @@
 #ifndef FOAM_DETAIL_MIN
 #define FOAM_DETAIL_MIN 1.0e-3  // the narrowest ramp (foam_detail.D_MIN)
 #endif
+#ifndef FOAM_DETAIL_FLOOR
+#define FOAM_DETAIL_FLOOR 0.004  // W within this of 0 or 1 is left as it is (W_FLOOR)
+#endif
 
 uniform sampler2D u_foam_detail;   // the streak texture, R8, repeat, bilinear
 uniform vec4 u_foam_detail_frame;  // downwind unit (x, y), 1 / tile m, 1 / edge m
@@ -32,11 +35,13 @@ float foam_detail_n(vec2 offset) {
     return k * (255.0 / 256.0) + 0.5 / 256.0;
 }
 
-// a pixel's (W, rho) at ``offset`` from the eye, footprint ``foot`` m: nothing to do where it
-// holds no foam or the streaks are unresolved (a coherent branch: skips the texture)
+// a pixel's (W, rho) at ``offset`` from the eye, footprint ``foot`` m: left as it is where it
+// holds next to no foam or is nearly all white (below a display level either way; h and W
+// have the same mean, so the choice keeps it) or the streaks are unresolved: coherent
+// branches, which skip the texture over most of the sea
 vec2 foam_detail(vec2 w, vec2 offset, float foot) {
     float q = foot * u_foam_detail_frame.w;
-    if (w.x <= 0.0 || q >= 1.0)
+    if (w.x < FOAM_DETAIL_FLOOR || w.x > 1.0 - FOAM_DETAIL_FLOOR || q >= 1.0)
         return w;
     return foam_sharp(w, foam_detail_n(offset), q);
 }

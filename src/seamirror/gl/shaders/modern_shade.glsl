@@ -32,9 +32,9 @@
 #define MOMENT_SLOPE 127.0
 #endif
 #ifndef GRID_BANDS
-#define GRID_BANDS 0  // the coarsest cascades read from the grid (grid_stats.frag), not per pixel
+#define GRID_BANDS 0  // the coarsest cascades: their slope from the mesh pass, not per pixel
 #endif
-#define GRID_STATS (FOAM || GRID_BANDS > 0)
+#define GRID_STATS FOAM
 #define VIEW_FINAL 0
 #define VIEW_FRESNEL 1
 #define VIEW_ENV 2
@@ -90,21 +90,16 @@ vec4 band_at(sampler2D tex, vec2 uv, float g) {
     return textureGrad(tex, uv, vec2(g, 0.0), vec2(0.0, g));
 }
 
+vec4 g_grid = vec4(0.0);         // this pixel's (W, rho) of the foam (shade_sea sets them)
 #if GRID_STATS
 #include "grid.glsl"
 uniform sampler2D u_grid_foam;   // the grid points' foam z per channel (grid_stats.frag)
-uniform sampler2D u_grid_slope;  // the grid points' mean slope of the coarse cascades
 uniform vec2 u_grid;             // cols, rows
 uniform vec2 u_foam_far;         // (W, rho) of the whole sea's statistics (foam_far)
-uniform vec2 u_grid_var;         // the coarse cascades' slope variance, along / across
-uniform float u_grid_k2;         // half their mean square wavenumber, rad^2/m^2
-uniform float u_grid_cell;       // pixels per grid cell
-vec4 g_grid = vec4(0.0);         // this pixel's grid statistics (shade_sea sets them)
 bool g_on_grid = false;
 
-// the grid's statistics at the sea point whose rest point is p (relative to the eye, z = 0),
-// bilinearly between its points: (W, rho, coarse slope); off the grid the whole sea's: its
-// foam, no coarse slope
+// the grid's foam at the sea point whose rest point is p (relative to the eye, z = 0),
+// bilinearly between its points: (W, rho); off the grid the whole sea's
 vec4 grid_here(vec3 p) {
     vec2 g = grid_of(p);
     vec2 uv = (g * (u_grid - 1.0) + 0.5) / u_grid;
@@ -115,19 +110,21 @@ vec4 grid_here(vec3 p) {
     if (g_on_grid)
         stats.xy = foam_cover_z(texture(u_grid_foam, uv));
 #endif
-#if GRID_BANDS > 0
-    if (g_on_grid)
-        stats.zw = texture(u_grid_slope, uv).xy;
-#endif
     return stats;
 }
+#endif
 
-// the coarse cascades: the grid's mean slope, and the variance the grid's footprint (about
-// u_grid_cell pixels) removed from them, 1 - exp(-k^2 f^2 / 2) of theirs (all of it off grid)
-void grid_slopes(inout Slopes s, float footprint) {
-    float f = footprint * u_grid_cell;
-    s.mean += g_grid.zw;
-    s.var += u_grid_var * (g_on_grid ? 1.0 - exp(-u_grid_k2 * f * f) : 1.0);
+#if GRID_BANDS > 0
+uniform sampler2D u_grid_slope;  // per pixel: the coarse cascades' slope (the mesh pass)
+uniform vec2 u_grid_var;         // the coarse cascades' slope variance, along / across
+
+// the coarse cascades: the mesh's mean slope (its grid points', interpolated), and the variance
+// the grid's footprint f removed from them: all but the share exp(-k^2 f^2 / 2) it resolves
+// (grid_stats.frag; 0 where the mesh drew nothing: all of it)
+void grid_slopes(inout Slopes s) {
+    vec3 m = texelFetch(u_grid_slope, ivec2(gl_FragCoord.xy), 0).xyz;
+    s.mean += m.xy;
+    s.var += u_grid_var * (1.0 - m.z);
 }
 #endif
 
@@ -165,7 +162,7 @@ Slopes sea_slopes(vec2 offset, float footprint) {
     add_band(s, band_at(u_bump_moments, (offset + u_bump_origin) * u_bump.x,
                         footprint * u_bump.x), u_bump_scale);
 #if GRID_BANDS > 0
-    grid_slopes(s, footprint);
+    grid_slopes(s);
 #endif
     return s;
 }

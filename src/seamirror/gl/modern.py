@@ -117,19 +117,13 @@ class ModernRenderer:
             self.foam_detail.filter = (moderngl.LINEAR, moderngl.LINEAR)
             self.foam_detail.repeat_x = self.foam_detail.repeat_y = True
         self.depth = ctx.depth_renderbuffer((width, height))
-        self.distance = ctx.texture((width, height), 1, dtype="f4")  # distance to the sea
+        # the distance to the sea; with coarse cascades also their mean slope and the share of
+        # their variance resolved (modern_position.frag), read in the sea pass's one texel
+        self.distance = ctx.texture((width, height), 4 if self.grid_bands else 1, dtype="f4")
         self.hdr = ctx.texture((width, height), 4, dtype="f4")
         for tex in (self.distance, self.hdr):
             tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        # the coarse cascades' mean slope per pixel (and 1 where the mesh drew), written by the
-        # mesh pass with the distance (grid_slope.glsl)
-        self.slope_px: moderngl.Texture | None = None
-        if self.grid_bands:
-            self.slope_px = ctx.texture((width, height), 4, dtype="f4")
-            self.slope_px.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        self.fbo_distance = ctx.framebuffer(
-            [self.distance, *([self.slope_px] if self.slope_px else [])], self.depth
-        )
+        self.fbo_distance = ctx.framebuffer([self.distance], self.depth)
         self.fbo = ctx.framebuffer([self.hdr], self.depth)
         self.ldr_colour = ctx.renderbuffer((width, height), 4)
         self.ldr = ctx.framebuffer([self.ldr_colour], self.depth)
@@ -401,7 +395,6 @@ class ModernRenderer:
             "u_facets": FACET_UNIT,
             "u_grid_foam": GRID_UNIT,
             "u_foam_detail": DETAIL_UNIT,
-            "u_grid_slope": GRID_UNIT + 1,
             "u_grid_points": GRID_UNIT + 1,
             "u_foam_a": None,
             "u_foam_a2": None,
@@ -475,8 +468,6 @@ class ModernRenderer:
         target = self.fbo if linear else self.ldr
         target.use()
         self.distance.use(4)
-        if self.slope_px is not None:
-            self.slope_px.use(GRID_UNIT + 1)
         v, tone = view_index(view), int(not linear and view in TONE_VIEWS)
         extra = {"u_exposure": float(exposure)}
         prog, vao = self._program("sea", v, tone)
@@ -539,7 +530,7 @@ class ModernRenderer:
         """(H, W) float32: the last draw's mesh distance from the eye per pixel (0 where the
         mesh drew nothing), row 0 at the top."""
         w, h = self.size
-        data = np.frombuffer(self.distance.read(), np.float32).reshape(h, w)
+        data = np.frombuffer(self.distance.read(), np.float32).reshape(h, w, -1)[..., 0]
         return np.ascontiguousarray(np.flipud(data))
 
     def release(self) -> None:
@@ -566,7 +557,6 @@ class ModernRenderer:
             self.depth,
             self.ldr_colour,
             *self.grid_stats.values(),
-            self.slope_px,
             self.grid_vbo,
             self.grid_ibo,
             self.facets,

@@ -53,7 +53,13 @@ vec3 sea_seen(vec3 ray) {
 }
 
 void main() {
+#if GRID_BANDS > 0
+    vec4 mesh = texelFetch(u_distance, ivec2(gl_FragCoord.xy), 0);
+    g_mesh_slope = mesh.yzw;  // the coarse cascades' slope in the same texel (grid_slopes)
+    float t = mesh.x;
+#else
     float t = texelFetch(u_distance, ivec2(gl_FragCoord.xy), 0).r;
+#endif
     vec3 d = normalize(v_ray);
 #if HORIZON
     // the rows at the horizon, drawn last: each pixel is the sea below the horizon and the sky

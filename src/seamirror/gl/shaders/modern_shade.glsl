@@ -115,16 +115,15 @@ vec4 grid_here(vec3 p) {
 #endif
 
 #if GRID_BANDS > 0
-uniform sampler2D u_grid_slope;  // per pixel: the coarse cascades' slope (the mesh pass)
 uniform vec2 u_grid_var;         // the coarse cascades' slope variance, along / across
+vec3 g_mesh_slope = vec3(0.0);   // this pixel's from the mesh pass (modern_sea.frag sets it)
 
 // the coarse cascades: the mesh's mean slope (its grid points', interpolated), and the variance
 // the grid's footprint f removed from them: all but the share exp(-k^2 f^2 / 2) it resolves
 // (grid_stats.frag; 0 where the mesh drew nothing: all of it)
 void grid_slopes(inout Slopes s) {
-    vec3 m = texelFetch(u_grid_slope, ivec2(gl_FragCoord.xy), 0).xyz;
-    s.mean += m.xy;
-    s.var += u_grid_var * (1.0 - m.z);
+    s.mean += g_mesh_slope.xy;
+    s.var += u_grid_var * (1.0 - g_mesh_slope.z);
 }
 #endif
 

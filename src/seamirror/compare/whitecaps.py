@@ -30,7 +30,7 @@ def surface_coverage(waves, times=(0.0, 11.3, 27.9), n: int = 200_000) -> dict:
     """Area mean of W and of rho x albedo over the sea surface (random points over 4 of the
     longest tiles, at several times), from the float fields, as the reference samples them."""
     foam = FoamField(waves)
-    tiles = [s.tile_m for s in waves._synths]
+    tiles = foam.tiles
     xy = surface_points(n, 4.0 * max(tiles))
     cov, refl = [], []
     for t in times:
@@ -113,7 +113,7 @@ def tile_correlation(waves, n: int = 60_000) -> dict:
     and y: 1 would be a foam pattern repeating with that tile; the cascades' incommensurate
     tiles keep it near the share of that one cascade."""
     foam = FoamField(waves)
-    tiles = [s.tile_m for s in waves._synths]
+    tiles = foam.tiles
     fields = foam.fields(3.0)
     xy = surface_points(n, 4.0 * max(tiles), seed=3)
     w0, _ = foam.point(fields, xy, tiles)

@@ -193,6 +193,7 @@ class ModernRenderer:
                     {
                         "BANDS": len(self.bands),
                         "FOAM": int(self.foam),
+                        "FOAM_FIRST": len(self.bands) - len(self.foam_layers) // 2,
                         "GRID_BANDS": self.grid_bands,
                         **curved,
                     },

@@ -130,7 +130,8 @@ class ReferencePipeline(GroundTruth, name="reference"):
         waves = self.inputs.waves
         shift = foam_detail.drift_offset(self.foam.drift, t, waves.period)
         assert waves.spectrum is not None
-        return foam_detail.uniforms((0.0, 0.0), waves.spectrum.downwind, shift)
+        streaks = foam_detail.uniforms((0.0, 0.0), waves.spectrum.downwind, shift)
+        return {**streaks, "u_foam_first": self.foam.first}  # (the fields skip these cascades)
 
     def trace(
         self, camera: Camera, t: float, progress: Any = None

@@ -36,6 +36,13 @@ CHANNELS = 4
 # steps (layout.py's top_units), well inside the Nyquist limit of 32 of a 64 grid, and the
 # inverse FFTs cost a quarter.
 SIZE_DIVISOR = 2
+# The coarsest cascades of waves all FOLD_WAVE_M or longer whose Jacobian variance is below
+# FOLD_SHARE of the sea's carry no foam field: a long swell's alone (lam |k| h is a thousandth
+# of the threshold's distance there; the bench's 1.5 m, 12 s swell: its 3 km cascade, 0.02 %).
+# The calibration is then that of the rest, so the coverage still meets the law. (A cascade
+# of 1 % is not negligible: dropping 10 m/s's coarsest raises the rendered coverage 3 %.)
+FOLD_SHARE = 0.005
+FOLD_WAVE_M = 100.0
 
 
 @dataclass(frozen=True)
@@ -314,7 +321,18 @@ class FoamField:
         self.params = params
         self.wind_speed = float(spectrum.wind_speed)
         self.drift = np.asarray(spectrum.downwind, np.float64) * params.drift * self.wind_speed
-        self.bands = [BandJacobian(s, waves.choppiness, self.drift, params) for s in waves._synths]
+        every = [BandJacobian(s, waves.choppiness, self.drift, params) for s in waves._synths]
+        total = sum(b.cov[0, 0] for b in every)
+        first = 0  # the coarsest cascades that fold nowhere (FOLD_SHARE): no foam field
+        while (
+            first < len(every) - 1
+            and every[first].cov[0, 0] < FOLD_SHARE * total
+            and 2.0 * math.pi / waves.cascades[first].k_hi >= FOLD_WAVE_M
+        ):
+            first += 1
+        self.first = first
+        self.bands = every[first:]
+        self.tiles = [s.tile_m for s in waves._synths[first:]]  # the fields' tiles
         self.cov = joint_cov(self.bands)
         self.calibration = _calibrated(self.cov.tobytes(), target_coverage(self.wind_speed), params)
         self.decay = self.calibration.decay

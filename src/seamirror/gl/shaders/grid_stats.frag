@@ -18,6 +18,9 @@
 #ifndef GRID_BANDS
 #define GRID_BANDS 0
 #endif
+#ifndef FOAM_FIRST
+#define FOAM_FIRST 0  // the coarsest cascades with no foam field (shading/foam.py FOLD_SHARE)
+#endif
 uniform vec3 u_eye;
 #include "grid.glsl"
 
@@ -65,29 +68,30 @@ void main() {
 #if FOAM
     vec4 mu = vec4(1.0);
     vec4 var = u_foam_floor2;
-#define FOAM_GRID_BAND(i) foam_band(u_foam_a[i], u_foam_a2[i], i, rest, foot, mu, var);
-#if BANDS > 0
+    // foam field j is cascade FOAM_FIRST + j's
+#define FOAM_GRID_BAND(j) foam_band(u_foam_a[j], u_foam_a2[j], FOAM_FIRST + j, rest, foot, mu, var);
+#if BANDS - FOAM_FIRST > 0
     FOAM_GRID_BAND(0)
 #endif
-#if BANDS > 1
+#if BANDS - FOAM_FIRST > 1
     FOAM_GRID_BAND(1)
 #endif
-#if BANDS > 2
+#if BANDS - FOAM_FIRST > 2
     FOAM_GRID_BAND(2)
 #endif
-#if BANDS > 3
+#if BANDS - FOAM_FIRST > 3
     FOAM_GRID_BAND(3)
 #endif
-#if BANDS > 4
+#if BANDS - FOAM_FIRST > 4
     FOAM_GRID_BAND(4)
 #endif
-#if BANDS > 5
+#if BANDS - FOAM_FIRST > 5
     FOAM_GRID_BAND(5)
 #endif
-#if BANDS > 6
+#if BANDS - FOAM_FIRST > 6
     FOAM_GRID_BAND(6)
 #endif
-#if BANDS > 7
+#if BANDS - FOAM_FIRST > 7
     FOAM_GRID_BAND(7)
 #endif
     Foam f;

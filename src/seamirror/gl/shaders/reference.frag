@@ -59,8 +59,9 @@ uniform vec3 u_water;    // W: light from the water body
 uniform int u_secondary; // 1: reflected rays are traced against the sea too
 uniform int u_facets;    // 1: residual facets weighted by their visible area (Smith masking)
 uniform int u_foam_on;   // 1: whitecaps (the modern pipeline's foam field, in float)
-uniform sampler2DArray u_foam_tex;     // layer c: cascade c's a in the 4 channels
+uniform sampler2DArray u_foam_tex;     // layer j: cascade u_foam_first + j's a, 4 channels
 uniform float u_foam_half[MAX_BANDS];  // half a texel of the foam tiles
+uniform int u_foam_first;  // the coarsest cascades with no foam field (foam.py FOLD_SHARE)
 
 uniform vec3 u_eye;
 uniform vec3 u_fwd;
@@ -349,8 +350,10 @@ void main() {
     if (u_foam_on == 1) {
         // the foam of the rest point the hit came from, as sharp as a point sample is
         Foam fo = foam_start();
-        for (int c = 0; c < u_ncas; ++c)
-            fo.mu += texture(u_foam_tex, vec3(x0 / u_tile[c] + u_foam_half[c], float(c)));
+        for (int c = u_foam_first; c < u_ncas; ++c) {
+            int j = c - u_foam_first;
+            fo.mu += texture(u_foam_tex, vec3(x0 / u_tile[c] + u_foam_half[j], float(j)));
+        }
         // with the streaks the modern sea resolves near the eye: a point sample, d -> 0
         vec2 wr = foam_detail(foam_cover(fo), x0, 0.0);
         total = foam_mix(total, wr);

@@ -249,10 +249,11 @@ class ModernRenderer:
         """Upload one time's band tiles: ``heights`` (C, n, n) float of the cascades (coarsest
         first; GL builds their mips), ``moments`` every mip level (C - grid_bands, n_m, n_m, 4)
         of the 8-bit moment codes of the cascades the sea pass reads per pixel (the grid pass
-        takes the coarse ones' slopes from their heights), ``bump`` the levels (m_l, m_l, 4) of the bump band's; ``bands`` and
-        ``bump_band`` are (tile metres, S_u, S_c) (tile 0: no bump band). Rows from the south.
-        ``foam`` (with foam on): (levels of a, levels of a^2), every mip level (C, n_l, n_l,
-        4) float of the cascades' Jacobian channels (``shading.foam.FoamField.layers``)."""
+        takes the coarse ones' slopes from their heights), ``bump`` the levels (m_l, m_l, 4)
+        of the bump band's; ``bands`` and ``bump_band`` are (tile metres, S_u, S_c) (tile 0: no
+        bump band). Rows from the south. ``foam`` (with foam on): (levels of a, levels of
+        a^2), every mip level (C_f, n_l, n_l, 4) float of the Jacobian channels of the
+        cascades with a foam field, the last C_f (``shading.foam.FoamField.layers``)."""
         ctx = self.ctx
         c, n = heights.shape[0], heights.shape[1]
         if c > MAX_BANDS:

@@ -26,6 +26,7 @@ from ..scene import Camera
 from ..sea.gpu_grid import GridFrame, static_grid
 from ..sea.mesh import grid_indices
 from ..shading.facets import facet_table
+from ..shading.foam_detail import detail_texture
 from ..shading.points import pixel_centre_rays, point_pixels
 from .context import release_framebuffer
 from .shaders import program, source
@@ -39,6 +40,9 @@ FACET_UNIT = 5  # the averaged-Fresnel table (shading.facets)
 # grid pass), and the grid points' statistics (grid_stats.frag, read by the sea pass)
 FOAM_A_UNIT = MOMENT_UNIT + MAX_BANDS  # cascade i's a on FOAM_A_UNIT + i, a^2 on + MAX_BANDS
 GRID_UNIT = FOAM_A_UNIT + 2 * MAX_BANDS
+# the sea pass reads no foam channel: the foam's streak texture (foam_detail.glsl) takes the
+# first channel's unit once the grid pass is done
+DETAIL_UNIT = FOAM_A_UNIT
 AIR_UNITS = {"u_air_tables": 0}  # aerial.glsl's tables (the one unit the rest leaves free)
 SEA_DEPTH = -1.0  # NDC depth the sea pass writes: in front of the sky
 SKY_DEPTH = 1.0 - 1.2e-7  # just in front of the clear value 1.0 (24-bit depth)
@@ -106,8 +110,16 @@ class ModernRenderer:
         self.grid_bands = 0 if mirror else int(grid_bands)
         self.foam_layers: list[moderngl.Texture] = []  # a per cascade, then a^2 per cascade
         self.foam_texels = 1.0
+        self.foam_detail: moderngl.Texture | None = None  # the streaks, made once
+        if self.foam:
+            streaks = detail_texture()
+            self.foam_detail = ctx.texture(streaks.shape[::-1], 1, streaks.tobytes())
+            self.foam_detail.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            self.foam_detail.repeat_x = self.foam_detail.repeat_y = True
         self.depth = ctx.depth_renderbuffer((width, height))
-        self.distance = ctx.texture((width, height), 1, dtype="f4")  # distance to the sea
+        # the distance to the sea; with coarse cascades also their mean slope and the share of
+        # their variance resolved (modern_position.frag), read in the sea pass's one texel
+        self.distance = ctx.texture((width, height), 4 if self.grid_bands else 1, dtype="f4")
         self.hdr = ctx.texture((width, height), 4, dtype="f4")
         for tex in (self.distance, self.hdr):
             tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
@@ -145,12 +157,11 @@ class ModernRenderer:
         self.grid_step = (1.0 / (cols - 1), 1.0 / (rows - 1))
         self.grid_size = (cols, rows)
         # per grid point (grid_stats.frag), read bilinearly per pixel: the foam's z per channel
-        # and the coarse cascades' mean slope
         self.grid_stats: dict[str, moderngl.Texture] = {}
         if self.foam:
             self.grid_stats["u_grid_foam"] = ctx.texture((cols, rows), 4, dtype="f4")
-        if self.grid_bands:
-            self.grid_stats["u_grid_slope"] = ctx.texture((cols, rows), 2, dtype="f4")
+        if self.grid_bands:  # the coarse cascades' slope, which the mesh's vertices take
+            self.grid_stats["u_grid_points"] = ctx.texture((cols, rows), 4, dtype="f4")
         for tex in self.grid_stats.values():
             tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
             tex.repeat_x = tex.repeat_y = False
@@ -176,7 +187,9 @@ class ModernRenderer:
             screen = source("modern_screen.vert")
             curved = {"CURVED": int(self.curved)}
             if kind == "mesh":
-                vert, frag = source("modern_sea.vert", curved), source("modern_position.frag")
+                coarse = {"GRID_BANDS": self.grid_bands}
+                vert = source("modern_sea.vert", {**curved, **coarse})
+                frag = source("modern_position.frag", coarse)
             elif kind == "grid":
                 vert = source("fullscreen.vert")
                 frag = source(
@@ -184,6 +197,7 @@ class ModernRenderer:
                     {
                         "BANDS": len(self.bands),
                         "FOAM": int(self.foam),
+                        "FOAM_FIRST": len(self.bands) - len(self.foam_layers) // 2,
                         "GRID_BANDS": self.grid_bands,
                         **curved,
                     },
@@ -237,23 +251,26 @@ class ModernRenderer:
         foam: tuple | None = None,
     ) -> None:
         """Upload one time's band tiles: ``heights`` (C, n, n) float of the cascades (coarsest
-        first; GL builds their mips), ``moments`` every mip level (C, n_m, n_m, 4) of their
-        8-bit moment codes, ``bump`` the levels (m_l, m_l, 4) of the bump band's; ``bands`` and
-        ``bump_band`` are (tile metres, S_u, S_c) (tile 0: no bump band). Rows from the south.
-        ``foam`` (with foam on): (levels of a, levels of a^2), every mip level (C, n_l, n_l,
-        4) float of the cascades' Jacobian channels (``shading.foam.FoamField.layers``)."""
+        first; GL builds their mips), ``moments`` every mip level (C - grid_bands, n_m, n_m, 4)
+        of the 8-bit moment codes of the cascades the sea pass reads per pixel (the grid pass
+        takes the coarse ones' slopes from their heights), ``bump`` the levels (m_l, m_l, 4)
+        of the bump band's; ``bands`` and ``bump_band`` are (tile metres, S_u, S_c) (tile 0: no
+        bump band). Rows from the south. ``foam`` (with foam on): (levels of a, levels of
+        a^2), every mip level (C_f, n_l, n_l, 4) float of the Jacobian channels of the
+        cascades with a foam field, the last C_f (``shading.foam.FoamField.layers``)."""
         ctx = self.ctx
         c, n = heights.shape[0], heights.shape[1]
         if c > MAX_BANDS:
             raise ValueError(f"at most {MAX_BANDS} cascades, not {c}")
         shape = (n, n, c)
         geometry = self.geometry
+        per_pixel = moments[0].shape[0]  # the cascades past the grid's
         # (a texture array's size is (width, height, layers))
-        if geometry is None or geometry.size != shape:
+        if geometry is None or geometry.size != shape or len(self.moments) != per_pixel:
             self._release_bands()
             geometry = self.geometry = ctx.texture_array(shape, 1, dtype="f4")
             self.moments = []
-            for _ in range(c):
+            for _ in range(per_pixel):
                 tex = ctx.texture((n, n), 4)
                 tex.build_mipmaps()  # allocates the levels written below
                 self.moments.append(tex)
@@ -397,7 +414,8 @@ class ModernRenderer:
             "u_dip": grid.dip,
             "u_facets": FACET_UNIT,
             "u_grid_foam": GRID_UNIT,
-            "u_grid_slope": GRID_UNIT + 1,
+            "u_foam_detail": DETAIL_UNIT,
+            "u_grid_points": GRID_UNIT + 1,
             "u_foam_a": None,
             "u_foam_a2": None,
             "u_foam_texels": self.foam_texels,
@@ -422,13 +440,14 @@ class ModernRenderer:
         set_depth(ctx, True, "<")
         self.fbo_distance.use()
         self.fbo_distance.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
-        for i, tex in enumerate(self.moments):
-            tex.use(MOMENT_UNIT + i)
+        for i, tex in enumerate(self.moments):  # cascade grid_bands + i on its own unit
+            tex.use(MOMENT_UNIT + self.grid_bands + i)
         c = len(self.foam_layers) // 2
         for i, tex in enumerate(self.foam_layers):
             tex.use(FOAM_A_UNIT + i + (MAX_BANDS - c if i >= c else 0))
         for name, tex in self.grid_stats.items():
-            tex.use(GRID_UNIT + (name == "u_grid_slope"))
+            # (the mesh pass reads the slopes; the sea pass the per-pixel ones on this unit)
+            tex.use(GRID_UNIT + (name == "u_grid_points"))
         bump, geometry = self.bump, self.geometry
         if bump is None or geometry is None:
             raise RuntimeError("ModernRenderer.set_bands must run before draw")
@@ -449,11 +468,6 @@ class ModernRenderer:
             "u_extent": grid.extent,
             "u_tan_dip": grid.tan_dip,
             "u_step": self.grid_step,
-            # pixels per grid cell (the grid's footprint over a pixel's)
-            "u_grid_cell": max(
-                w * (grid.extent[1] - grid.extent[0]) / 2.0 / (self.grid_size[0] - 1),
-                h * (grid.extent[3] - grid.extent[2]) / 2.0 / (self.grid_size[1] - 1),
-            ),
         }
         if self.fbo_grid is not None and not grid.empty:
             self.fbo_grid.use()  # the grid points' statistics
@@ -465,6 +479,8 @@ class ModernRenderer:
             ctx.viewport = (0, 0, w, h)
             ctx.enable(moderngl.DEPTH_TEST)
             self.fbo_distance.use()
+        if self.foam_detail is not None:
+            self.foam_detail.use(DETAIL_UNIT)  # (the grid pass read a foam channel there)
         if not grid.empty:
             prog, vao = self._program("mesh")
             self._set(prog, {**common, **frame})
@@ -535,7 +551,7 @@ class ModernRenderer:
         """(H, W) float32: the last draw's mesh distance from the eye per pixel (0 where the
         mesh drew nothing), row 0 at the top."""
         w, h = self.size
-        data = np.frombuffer(self.distance.read(), np.float32).reshape(h, w)
+        data = np.frombuffer(self.distance.read(), np.float32).reshape(h, w, -1)[..., 0]
         return np.ascontiguousarray(np.flipud(data))
 
     def release(self) -> None:
@@ -566,6 +582,7 @@ class ModernRenderer:
             self.grid_vbo,
             self.grid_ibo,
             self.facets,
+            self.foam_detail,
         ):
             if obj is not None:
                 obj.release()

@@ -24,12 +24,14 @@ so a far pixel carries the same expected coverage as the near pixels it stands f
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..waves.sampling import bilinear_periodic
+from .bisection import Comparisons
 
 CHANNELS = 4
 # The foam tiles have half the cascades' samples per edge: a cascade's modes reach 10 lattice
@@ -256,17 +258,29 @@ def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Cal
     as frequent as fresh foam) with z such that the expected coverage of a sea with channel
     covariance ``cov4`` is ``target``. a is Gaussian (a linear functional of a Gaussian sea), so
     the channels' joint Gaussian, sampled with a fixed seed, gives the expectation; bisection
-    on z."""
+    on z. (The bisections ask ``bisection.Comparisons``, which evaluates the expectation only
+    where its neighbours do not already decide a comparison: the same bits, a third of the
+    evaluations.)"""
     cov4 = np.asarray(cov4, np.float64)
     sigma_m = np.sqrt(np.maximum(np.diag(cov4), 1e-30))
     chol = np.linalg.cholesky(cov4 + 1e-9 * np.diag(sigma_m**2))
-    rng = np.random.default_rng(12345)
-    a = rng.standard_normal((params.samples, CHANNELS)) @ chol.T
+    a = _normals(params.samples) @ chol.T
+    mu = 1.0 + a
     floor = params.sigma_floor
+
+    def coverage(z: float) -> float:
+        return _union(below(1.0 - z * sigma_m, mu, floor))
+
     lo, hi = 0.0, 8.0  # z: coverage falls as z grows
-    for _ in range(22):
+    steps = 22
+    ask = Comparisons(coverage, target, increasing=False)
+    # where the root lies, from a tenth of the samples (any guess gives the same answer)
+    few = params.samples // 10
+    guess = _guess(lambda z: _union(below(1.0 - z * sigma_m, mu[:few], floor)), target, lo, hi)
+    ask.narrow(guess, (lo, hi), width=(hi - lo) / 2**steps, log=True)
+    for _ in range(steps):
         mid = 0.5 * (lo + hi)
-        if _union(below(1.0 - mid * sigma_m, 1.0 + a, floor)) > target:
+        if ask.above(mid):
             lo = mid
         else:
             hi = mid
@@ -276,11 +290,21 @@ def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Cal
     # E[rho] A / E[W] (rho grows with tau, from the fresh channel alone to the whole union)
     want = params.koepke / params.albedo
     lo_t, hi_t = math.log(0.02), math.log(200.0)
-    w = below(eps, 1.0 + a, floor)  # the coverage is the fading's at every time: once
+    w = below(eps, mu, floor)  # the coverage is the fading's at every time: once
     cov = _union(w)
-    for _ in range(24):
+
+    def reflecting(log_tau: float) -> float:
+        return _union(decay_weights(params, math.exp(log_tau)) * w)
+
+    steps = 24
+    ask = Comparisons(reflecting, want * cov, increasing=True)
+    guess = _guess(
+        lambda t: -_union(decay_weights(params, math.exp(t)) * w[:few]), -want * cov, lo_t, hi_t
+    )
+    ask.narrow(guess, (lo_t, hi_t), width=(hi_t - lo_t) / 2**steps)
+    for _ in range(steps):
         mid = 0.5 * (lo_t + hi_t)
-        if _union(decay_weights(params, math.exp(mid)) * w) > want * cov:
+        if ask.above(mid):
             hi_t = mid
         else:
             lo_t = mid
@@ -294,6 +318,27 @@ def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Cal
     return Calibration(
         eps, (e_w, e_r), cov, rho * params.albedo, target, z, float(sigma_m[0]), tau, decay
     )
+
+
+def _guess(f, target: float, lo: float, hi: float) -> tuple[float, float]:
+    """A bracket of the root of a decreasing f - target (f the calibration's expectation on a
+    few of the samples: a coarse bisection, then a margin for the samples left out)."""
+    width = hi - lo
+    for _ in range(12):
+        mid = 0.5 * (lo + hi)
+        if f(mid) > target:
+            lo = mid
+        else:
+            hi = mid
+    return lo - 0.005 * width, hi + 0.005 * width
+
+
+@functools.lru_cache(maxsize=2)
+def _normals(samples: int) -> np.ndarray:
+    """The calibration's standard normals (samples, CHANNELS): a fixed seed, drawn once."""
+    out = np.random.default_rng(12345).standard_normal((samples, CHANNELS))
+    out.flags.writeable = False
+    return out
 
 
 def _exponent(union: float, p: np.ndarray) -> float:

@@ -193,11 +193,17 @@ class WindSea:
         s_elf = (b + np.sqrt(b * b + 8.0 * m * (1.0 - m))) / (2.0 * (1.0 - m))
         return np.maximum(self.mitsuyasu_s(k), s_elf)
 
-    def spreading(self, theta: np.ndarray, k: np.ndarray) -> np.ndarray:
-        """D(theta; k), theta from downwind in (-pi, pi]: Mitsuyasu cos-2s, integral 1 (1/rad)."""
+    def spreading_factors(self, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(norm, 2 s) of the cos-2s spreading at k: D = norm |cos(theta / 2)|^(2 s). They
+        depend on |k| alone (a lattice computes them once per distinct |k|)."""
         s = np.maximum(self.spreading_s(k), 1e-9)
         log_norm = (2 * s - 1) * math.log(2.0) + 2 * _lgamma(s + 1) - _lgamma(2 * s + 1)
-        return np.exp(log_norm) / math.pi * np.abs(np.cos(0.5 * np.asarray(theta))) ** (2 * s)
+        return np.exp(log_norm) / math.pi, 2 * s
+
+    def spreading(self, theta: np.ndarray, k: np.ndarray) -> np.ndarray:
+        """D(theta; k), theta from downwind in (-pi, pi]: Mitsuyasu cos-2s, integral 1 (1/rad)."""
+        norm, power = self.spreading_factors(k)
+        return norm * np.abs(np.cos(0.5 * np.asarray(theta))) ** power
 
     def psi(self, kx: np.ndarray, ky: np.ndarray) -> np.ndarray:
         """Directional spectrum in Cartesian wavenumbers (x east, y north), m^4."""

@@ -88,15 +88,18 @@ def cell_power(
 
 
 class _RadialTable:
-    """``sea.psi`` at the cells' subsamples with the wind sea's omnidirectional F(|k|) computed
+    """``sea.psi`` at the cells' subsamples with everything that depends on |k| alone computed
     once per distinct |k|, the same bits as ``WindSea.psi``.
 
     Every subsample coordinate is a lattice value plus an offset, q dk + o, and the lattice and
     the offsets are symmetric about 0, so |k| = hypot(|x|, |y|) takes each value at up to 8
-    points (hypot ignores signs and order, exactly): F, a third of psi's cost, is evaluated on
-    the distinct (|x|, |y|) pairs only. The rest of ``WindSea.psi`` (direction, spreading,
-    swells) runs per point as there; ``tests/test_waves_synth_lattice.py`` holds the two to the
-    same bits, so a change to one must reach the other.
+    points (hypot ignores signs and order, exactly): the wind sea's F(|k|), its spreading's
+    normalisation and exponent (``WindSea.spreading_factors``: Mitsuyasu's and Elfouhaily's s,
+    two lgammas) and each swell's F(|k|), four fifths of psi's cost, are evaluated on the
+    distinct (|x|, |y|) pairs only. What depends on the direction (the angle from the wind and
+    from each swell, the cos-2s power) runs per point as in ``WindSea.psi``;
+    ``tests/test_waves_synth_lattice.py`` holds the two to the same bits, so a change to one
+    must reach the other.
     """
 
     def __init__(self, sea: WindSea, cx: np.ndarray, cy: np.ndarray, offsets: np.ndarray) -> None:
@@ -110,28 +113,40 @@ class _RadialTable:
         m = len(values)
         ix = inverse[: fx.size].reshape(fx.shape)[inv_x].T  # (S, N): |X| index at offset a
         iy = inverse[fx.size :].reshape(fy.shape)[inv_y].T
-        # the distinct unordered pairs met by any subsample: F once for each
+        # the distinct unordered pairs met by any subsample: the radial factors once for each
         ix, iy = ix[:, None, :], iy[None, :, :]
         pair = np.minimum(ix, iy) * m + np.maximum(ix, iy)  # (S, S, N): offsets (a, b)
         needed = np.zeros(m * m, bool)
         needed[pair] = True
         ids = np.flatnonzero(needed)
+        # each point's place among the distinct pairs (a running count: no sort)
+        where = (np.cumsum(needed) - 1)[pair]
         k = np.hypot(values[ids // m], values[ids % m])
-        table = np.zeros(m * m)
-        table[ids] = sea.f_wind(k)
-        self.f = table[pair]  # (S, S, N): F at the points of offsets (a, b), contiguous
+        with np.errstate(divide="ignore", invalid="ignore"):
+            norm, exponent = sea.spreading_factors(k)
+        radial = [sea.f_wind(k), norm, exponent] + [sw.f(k) for sw in sea.swells]
+        # (S, S, N) each, contiguous: F, the spreading's norm and 2 s, the swells' F, at the
+        # points of offsets (a, b)
+        self.f, self.norm, self.exponent, *self.swell_f = (r[where] for r in radial)
 
     def psi(self, kx: np.ndarray, ky: np.ndarray, a: int, b: int) -> np.ndarray:
-        """``sea.psi(kx, ky)`` for the subsamples of offsets (a, b), F from the table."""
+        """``sea.psi(kx, ky)`` for the subsamples of offsets (a, b), radial factors from the
+        table (the same operations in the same order as ``WindSea.psi``)."""
         sea = self.sea
         k = np.hypot(kx, ky)
         d = sea.downwind
         theta = np.arctan2(d[0] * ky - d[1] * kx, d[0] * kx + d[1] * ky)
+        spreading = self.norm[a, b] * np.abs(np.cos(0.5 * theta)) ** self.exponent[a, b]
         with np.errstate(divide="ignore", invalid="ignore"):
-            out = self.f[a, b] * sea.spreading(theta, k) / k
+            out = self.f[a, b] * spreading / k
         out = np.where(k > 0, out, 0.0)
-        for sw in sea.swells:
-            out = out + sw.psi(kx, ky)
+        for sw, f in zip(sea.swells, self.swell_f, strict=True):
+            # SwellSpectrum.psi with its F(|k|) from the table
+            ds = sw.travel
+            theta_s = np.arctan2(ds[0] * ky - ds[1] * kx, ds[0] * kx + ds[1] * ky)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                part = f[a, b] * sw.spreading(theta_s) / k
+            out = out + np.where(k > 0, part, 0.0)
         return out
 
 

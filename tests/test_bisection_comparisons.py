@@ -1,0 +1,133 @@
+"""``shading.bisection.Comparisons``: a bisection asking it walks the plain bisection's path
+(the same bits) with fewer evaluations; the whitecaps' calibration built on it gives the bits
+of the plain 22 + 24-step bisections it replaced, written out here as the reference."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from seamirror.scene import Sea
+from seamirror.shading import foam
+from seamirror.shading.bisection import Comparisons
+from seamirror.waves.ocean import OceanWaves
+
+
+def plain(f, target, lo, hi, steps, increasing):
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        if (f(mid) > target) == increasing:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
+
+
+def asked(f, target, lo, hi, steps, increasing, guess, log=False):
+    ask = Comparisons(f, target, increasing)
+    ask.narrow(guess, (lo, hi), (hi - lo) / 2**steps, log=log)
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        if ask.above(mid) == increasing:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi), ask.evaluations
+
+
+FUNCTIONS = [
+    (lambda x: math.erfc(x), False, 0.0, 8.0),  # a Gaussian tail: falls by decades
+    (lambda x: math.tanh(x - 1.3), True, -5.0, 5.0),
+    (lambda x: x**3, True, -2.0, 3.0),
+    (lambda x: 1.0 / (1.0 + math.exp(-40.0 * (x - 0.1234567))), True, -3.0, 3.0),  # a step
+]
+
+
+@pytest.mark.parametrize("case", range(len(FUNCTIONS)))
+@pytest.mark.parametrize("where", [0.021, 0.3, 0.5, 0.77, 0.999])
+def test_same_answer_as_the_plain_bisection(case, where):
+    f, increasing, lo, hi = FUNCTIONS[case]
+    root = lo + where * (hi - lo)
+    target = f(root)
+    want = plain(f, target, lo, hi, 30, increasing)
+    for guess in [(lo, hi), (root - 0.3, root + 0.3), (root + 0.01, root + 0.02), (lo, lo + 0.1)]:
+        for log in (False, True) if target > 0 else (False,):
+            got, n = asked(f, target, lo, hi, 30, increasing, guess, log=log)
+            assert got == want, (guess, log)
+            assert n <= 30 + 16, (guess, log, n)  # never much worse (widening, 8 tries)
+
+
+def test_fewer_evaluations_from_a_good_guess():
+    # a smooth f and a bracket a few percent wide: ~8 evaluations for 30 steps
+    f = math.erfc
+    for root in (0.3, 1.7, 2.9, 4.1):
+        target = f(root)
+        got, n = asked(f, target, 0.0, 8.0, 30, False, (root - 0.05, root + 0.03), log=True)
+        assert got == plain(f, target, 0.0, 8.0, 30, False)
+        assert n <= 10, (root, n)
+
+
+@pytest.mark.parametrize("increasing", [True, False])
+def test_no_root_inside_the_range(increasing):
+    # the target out of f's range: every comparison falls one way, decided by the end
+    f = (lambda x: x) if increasing else (lambda x: -x)
+    for target in (-10.0, 10.0):
+        want = plain(f, target, 0.0, 1.0, 22, increasing)
+        got, n = asked(f, target, 0.0, 1.0, 22, increasing, (0.4, 0.6))
+        assert got == want
+        assert n <= 4
+
+
+def test_a_flat_stretch_at_the_target_is_evaluated():
+    # f equal to the target over an interval: no known point there decides, f is evaluated
+    def f(x):
+        return min(max(x, 0.4), 0.6)
+
+    want = plain(f, 0.5, 0.0, 1.0, 22, True)
+    assert asked(f, 0.5, 0.0, 1.0, 22, True, (0.1, 0.9))[0] == want
+
+
+def reference_calibrate(cov4, target, params=foam.FOAM):
+    """foam.calibrate as it was: plain bisections evaluating the expectation every step."""
+    cov4 = np.asarray(cov4, np.float64)
+    sigma_m = np.sqrt(np.maximum(np.diag(cov4), 1e-30))
+    chol = np.linalg.cholesky(cov4 + 1e-9 * np.diag(sigma_m**2))
+    rng = np.random.default_rng(12345)
+    a = rng.standard_normal((params.samples, foam.CHANNELS)) @ chol.T
+    floor = params.sigma_floor
+    lo, hi = 0.0, 8.0
+    for _ in range(22):
+        mid = 0.5 * (lo + hi)
+        if foam._union(foam.below(1.0 - mid * sigma_m, 1.0 + a, floor)) > target:
+            lo = mid
+        else:
+            hi = mid
+    z = 0.5 * (lo + hi)
+    eps = 1.0 - z * sigma_m
+    want = params.koepke / params.albedo
+    lo_t, hi_t = math.log(0.02), math.log(200.0)
+    w = foam.below(eps, 1.0 + a, floor)
+    cov = foam._union(w)
+    for _ in range(24):
+        mid = 0.5 * (lo_t + hi_t)
+        if foam._union(foam.decay_weights(params, math.exp(mid)) * w) > want * cov:
+            hi_t = mid
+        else:
+            lo_t = mid
+    return z, eps, math.exp(0.5 * (lo_t + hi_t)), cov
+
+
+@pytest.mark.parametrize("wind", [2.0, 4.5, 7.0, 12.0, 21.0])
+def test_calibration_bits_are_the_plain_bisections(wind):
+    waves = OceanWaves.from_sea(Sea(wind_speed=wind, wind_direction_deg=33.0, seed=5))
+    drift = np.asarray(waves.spectrum.downwind) * foam.FOAM.drift * wind
+    bands = [foam.BandJacobian(s, waves.choppiness, drift) for s in waves._synths]
+    cov4, target = foam.joint_cov(bands), foam.target_coverage(wind)
+    z, eps, tau, cov = reference_calibrate(cov4, target)
+    got = foam.calibrate(cov4, target)
+    assert got.z == z and got.eps.tobytes() == eps.tobytes()
+    assert got.decay_s == tau and got.coverage == cov
+    if target > 0:  # and what was solved for is met
+        assert got.coverage == pytest.approx(target, rel=1e-4)

@@ -1,7 +1,8 @@
 """The physically based sky (``atmosphere``) as a finished polar map: sun, moon, night glow.
 
 Per map: one sky-view table for the sun (skipped below SUN_NEGLIGIBLE_DEG) and one for the moon
-when it is up, looked up per texel at (elevation, azimuth from the light); plus the natural
+when it is up, looked up per texel at (elevation, azimuth from the light), its rows and columns
+suited to the map (``view_rows``: the atmosphere's 64 at 1024 texels and above); plus the natural
 night-sky glow and, optionally, the stars; then the below-horizon band. Units: map 1.0 =
 KCD_PER_UNIT kcd/m^2, as every map.
 
@@ -16,6 +17,8 @@ daytime moon in the texels is whole.
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import functools
 import math
 from datetime import datetime
@@ -30,7 +33,7 @@ from ..polar.disc import add_sun_disc
 from ..polar.envmap import CD_PER_UNIT, PolarEnvMap, check_size
 from ..polar.mapping import direction, texel_directions
 from . import atmosphere_tables as tables
-from .atmosphere import SIZES, SUN_RADIUS, atmosphere
+from .atmosphere import SIZES, SUN_RADIUS, Atmosphere, atmosphere
 from .aureole import add_aureole
 from .starlight import add_stars
 
@@ -42,8 +45,34 @@ MOON_MIN_ELEVATION_DEG = -2.0
 RING_TEXELS = 3.0
 
 
+def view_rows(n: int) -> int:
+    """Rows (and columns) of the sky-view table for an n x n map: the atmosphere's 64 for the
+    default 1024 map and larger ones, in proportion below it, at least 32. The table's error
+    is its steps along each ray's (1.2 % of luminance at the 99th percentile against one with
+    twice the rows, columns and steps), not its rows: a 512 map's 32 x 32 table has the same
+    (``tests/test_atmosphere_view_size.py``) for a quarter of the work."""
+    full = SIZES.view_el
+    return int(min(full, max(VIEW_ROWS_MIN, round(full * n / 1024))))
+
+
+VIEW_ROWS_MIN = 32
+
+
+@functools.lru_cache(maxsize=8)
+def view_atmosphere(turbidity: float, rows: int) -> Atmosphere:
+    """``atmosphere(turbidity)`` with a sky-view table of ``rows`` x ``rows`` (its own aureole
+    sources; the precomputed tables shared). The atmosphere itself at its own size."""
+    atm = atmosphere(turbidity)
+    if rows == atm.sizes.view_el and rows == atm.sizes.view_az:
+        return atm
+    view = copy.copy(atm)
+    view.sizes = dataclasses.replace(atm.sizes, view_el=rows, view_az=rows)
+    view._aureole_source = {}
+    return view
+
+
 @functools.lru_cache(maxsize=4)
-def _texel_coords(n: int, k: float):
+def _texel_coords(n: int, k: float, rows: int = SIZES.view_el):
     """Texel directions (n, n, 3); the texels the sky is computed for (the upper hemisphere and
     a ring of RING_TEXELS below the horizon, which get the horizon's value: the below band's
     bilinear samples at the horizon then never mix in black; the band overwrites the rest);
@@ -53,8 +82,8 @@ def _texel_coords(n: int, k: float):
     up = d[..., 2] >= math.cos(theta_ring)
     du = d[up]
     el = np.arcsin(np.clip(du[:, 2], 0.0, 1.0))
-    row = np.sqrt(el / (0.5 * np.pi)) * (SIZES.view_el - 1)  # the table's rows: el ~ v^2
-    r0 = np.minimum(row.astype(np.intp), SIZES.view_el - 2)
+    row = np.sqrt(el / (0.5 * np.pi)) * (rows - 1)  # the table's rows: el ~ v^2
+    r0 = np.minimum(row.astype(np.intp), rows - 2)
     wr = (row - r0).astype(np.float32)[:, None]
     az = np.arctan2(du[:, 0], du[:, 1]).astype(np.float32)
     for a in (d, up, r0, wr, az):
@@ -81,10 +110,10 @@ def _lookup(table: np.ndarray, coords, light_az_deg: float) -> np.ndarray:
 
 
 @functools.lru_cache(maxsize=16)
-def _sky_view(turbidity: float, elevation_deg: float | None) -> np.ndarray:
-    """The sky-view table (float32 cd/m^2) of a light of the sun's spectrum at this elevation,
-    with the night glow added (None: the glow alone)."""
-    atm = atmosphere(turbidity)
+def _sky_view(turbidity: float, elevation_deg: float | None, rows: int = SIZES.view_el):
+    """The sky-view table (float32 cd/m^2, ``rows`` x ``rows``) of a light of the sun's
+    spectrum at this elevation, with the night glow added (None: the glow alone)."""
+    atm = view_atmosphere(turbidity, rows)
     glow = atm.night_glow()[:, None, :]
     if elevation_deg is None:
         table = np.broadcast_to(glow, (glow.shape[0], atm.sizes.view_az, 3))
@@ -130,17 +159,18 @@ def atmosphere_map(
     t = check_turbidity(turbidity)
     if moon is None and when is not None:
         moon = moon_position(when, lat_deg, lon_deg)
-    atm = atmosphere(t)
-    coords = _texel_coords(n, k)
+    rows = view_rows(n)
+    atm = view_atmosphere(t, rows)
+    coords = _texel_coords(n, k, rows)
     dirs, computed = coords[0], coords[1]
     sun_el = round(sun_elevation_deg, 6) if sun_elevation_deg > SUN_NEGLIGIBLE_DEG else None
-    light = _lookup(_sky_view(t, sun_el), coords, sun_azimuth_deg)  # night glow included
+    light = _lookup(_sky_view(t, sun_el, rows), coords, sun_azimuth_deg)  # glow included
     if moon is not None and moon.elevation <= MOON_MIN_ELEVATION_DEG:
         moon = None  # set: it lights neither the sky nor the sea
     if moon is not None:
         scale = np.float32(moon.illuminance_lx / tables.spectrum_luminance(atm.solar))
-        moon_sky = _lookup(_sky_view(t, round(moon.elevation, 6)), coords, moon.azimuth)
-        light += scale * (moon_sky - _sky_view(t, None)[0, 0])  # the glow only once
+        moon_sky = _lookup(_sky_view(t, round(moon.elevation, 6), rows), coords, moon.azimuth)
+        light += scale * (moon_sky - _sky_view(t, None, rows)[0, 0])  # the glow only once
     star_list: np.ndarray | None = None
     rad = np.zeros((n, n, 3), np.float32)
     rad[computed] = np.maximum(light, 0.0) * np.float32(1.0 / CD_PER_UNIT)

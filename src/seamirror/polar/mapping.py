@@ -8,6 +8,8 @@ The GLSL twin lives in ``seamirror/gl/shaders/polar.glsl``; tests compare the tw
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ..constants import POLAR
@@ -68,12 +70,17 @@ def texel_directions(n: int, k: float = POLAR.k) -> np.ndarray:
     return polar_dir(texel_uv(n), k)
 
 
+@functools.lru_cache(maxsize=4)
 def texel_solid_angle(n: int, k: float = POLAR.k) -> np.ndarray:
-    """Solid angle (n, n) of each texel: dOmega = sin(theta) / (k^2 theta) ds dt."""
+    """Solid angle (n, n) of each texel: dOmega = sin(theta) / (k^2 theta) ds dt. Read-only:
+    one array per map size for every caller (a dataset's every sample paints its moon and
+    planets through it)."""
     uv = texel_uv(n)
     theta = np.hypot(uv[..., 0] - 0.5, uv[..., 1] - 0.5) / k
     # sin(theta)/theta -> 1 at the zenith; np.sinc(x) = sin(pi x)/(pi x)
-    return np.sinc(theta / np.pi) / (k * k) / (n * n)
+    out = np.sinc(theta / np.pi) / (k * k) / (n * n)
+    out.flags.writeable = False
+    return out
 
 
 def uv_to_pixel(uv: np.ndarray, n: int) -> np.ndarray:

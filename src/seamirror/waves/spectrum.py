@@ -168,9 +168,14 @@ class WindSea:
     # -- directions ------------------------------------------------------------------------
     def mitsuyasu_s(self, k: np.ndarray) -> np.ndarray:
         """Mitsuyasu's s(w(k)): s_p (w/wp)^5 below the peak, s_p (w/wp)^-2.5 above."""
-        ratio = np.maximum(self.omega(k), 1e-300) / self.omega_p
+        ratio = np.asarray(np.maximum(self.omega(k), 1e-300) / self.omega_p)
         p = self.params
-        return self.s_p * np.where(ratio < 1.0, ratio**p.s_low_exp, ratio**p.s_high_exp)
+        # each power only where it is taken (the values np.where of both would pick)
+        low = ratio < 1.0
+        out = np.empty_like(ratio)
+        out[low] = ratio[low] ** p.s_low_exp
+        out[~low] = ratio[~low] ** p.s_high_exp
+        return self.s_p * out
 
     def elfouhaily_delta(self, k: np.ndarray) -> np.ndarray:
         """Elfouhaily et al. 1997's Delta(k) = tanh(a0 + ap (c/c_p)^2.5 + am (c_m/c)^2.5),

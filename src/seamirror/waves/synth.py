@@ -68,12 +68,12 @@ def cell_power(
         return power
     cx, cy = kx[near], ky[near]
     offsets = ((np.arange(CELL_SUBSAMPLES) + 0.5) / CELL_SUBSAMPLES - 0.5) * dk
-    psi: Callable[[np.ndarray, np.ndarray, int, int], np.ndarray]
+    psi: Callable[[np.ndarray, np.ndarray, np.ndarray, int, int], np.ndarray]
     if radial_table:
         psi = _RadialTable(sea, cx, cy, offsets).psi
     else:
 
-        def psi(sx: np.ndarray, sy: np.ndarray, a: int, b: int) -> np.ndarray:
+        def psi(sx: np.ndarray, sy: np.ndarray, ks: np.ndarray, a: int, b: int) -> np.ndarray:
             return sea.psi(sx, sy)
 
     total = np.zeros(cx.shape)
@@ -82,7 +82,7 @@ def cell_power(
             sx, sy = cx + ox, cy + oy
             ks = np.hypot(sx, sy)
             inside = (ks >= k_lo) & (ks < k_hi) & (ks > 0)
-            total += np.where(inside, psi(sx, sy, a, b), 0.0)
+            total += np.where(inside, psi(sx, sy, ks, a, b), 0.0)
     power[near] = total * (dk / CELL_SUBSAMPLES) ** 2
     return power
 
@@ -129,11 +129,11 @@ class _RadialTable:
         # points of offsets (a, b)
         self.f, self.norm, self.exponent, *self.swell_f = (r[where] for r in radial)
 
-    def psi(self, kx: np.ndarray, ky: np.ndarray, a: int, b: int) -> np.ndarray:
-        """``sea.psi(kx, ky)`` for the subsamples of offsets (a, b), radial factors from the
-        table (the same operations in the same order as ``WindSea.psi``)."""
+    def psi(self, kx: np.ndarray, ky: np.ndarray, k: np.ndarray, a: int, b: int) -> np.ndarray:
+        """``sea.psi(kx, ky)`` for the subsamples of offsets (a, b), k = hypot(kx, ky), the
+        radial factors from the table (the same operations in the same order as
+        ``WindSea.psi``)."""
         sea = self.sea
-        k = np.hypot(kx, ky)
         d = sea.downwind
         theta = np.arctan2(d[0] * ky - d[1] * kx, d[0] * kx + d[1] * ky)
         spreading = self.norm[a, b] * np.abs(np.cos(0.5 * theta)) ** self.exponent[a, b]

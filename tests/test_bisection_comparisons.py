@@ -131,3 +131,15 @@ def test_calibration_bits_are_the_plain_bisections(wind):
     assert got.decay_s == tau and got.coverage == cov
     if target > 0:  # and what was solved for is met
         assert got.coverage == pytest.approx(target, rel=1e-4)
+
+
+def test_the_plain_switch_evaluates_every_step(monkeypatch):
+    # what ``bench --dataset`` times the calibration against: every comparison evaluated
+    from seamirror.shading import bisection
+
+    f, target = math.erfc, math.erfc(1.234)
+    fast = asked(f, target, 0.0, 8.0, 22, False, (1.2, 1.3), log=True)
+    monkeypatch.setattr(bisection, "DECIDE_FROM_KNOWN", False)
+    slow = asked(f, target, 0.0, 8.0, 22, False, (1.2, 1.3), log=True)
+    assert slow == (fast[0], 22)
+    assert fast[1] < 10

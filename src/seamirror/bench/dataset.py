@@ -3,13 +3,18 @@
 Three kinds of figure, all from one run:
 - the rebuild of a sample's inputs (sky map, waves, pipeline) before and after this project's
   speed-ups, as a ratio measured in alternating blocks of the same scenes in one process (a
-  loaded machine slows both arms alike): "before" is a 1024^2 map and the per-value
-  ``math.lgamma`` loop in the spreading function with uncached map weights and psi in full at
-  every lattice subsample, "after" is the map size suited to the image, the vectorised lgamma,
-  the cached weights and F(|k|) once per distinct |k|;
-- where one sample's time goes, in one process (``time_stages``): the sky map, the waves, the
-  exposure, the pipeline's build (and the foam calibration in it), the frame, the label views,
-  the PNG encoding and the record, each summed over samples of the default config;
+  loaded machine slows both arms alike): "before" is a 1024^2 map (and its 64-row sky-view
+  table) and the per-value ``math.lgamma`` loop in the spreading function with uncached map
+  weights, psi in full at every lattice subsample and the whitecaps' calibration evaluating
+  its Monte Carlo mean at each of its 46 bisection steps; "after" is the map size suited to
+  the image (and its 32-row table), the vectorised lgamma, the cached weights, everything of
+  psi that depends on |k| alone once per distinct |k|, and the calibration's bisections
+  answered from the few points ``shading.bisection`` evaluates (the same bits);
+- where one sample's time goes, in one worker process (``time_stages_as_worker``): the sky
+  map, the waves, the exposure, the pipeline's build (and the foam calibration in it), the
+  frame, the label views, the PNG encoding and the record, each summed over samples of the
+  default config, as wall time and as the process's CPU time (the figure to trust on a
+  machine shared with other work);
 - images/s of whole datasets (the default config at 640x360, PNG and record, modern) on the
   local engine with 1 and 2 workers and on a local Ray cluster with 2 actors, in steady state
   (from the first samples done to the last, so process start-up is left out) and overall.
@@ -21,6 +26,7 @@ import contextlib
 import dataclasses
 import functools
 import math
+import multiprocessing as mp
 import os
 import statistics
 import tempfile
@@ -33,14 +39,14 @@ from .. import inputs
 from ..dataset import sample
 from ..dataset.config import load_config
 from ..dataset.draw import draw_scene
-from ..dataset.engine_local import LocalEngine
+from ..dataset.engine_local import LocalEngine, thread_plan, worker_environment
 from ..dataset.engine_ray import RayEngine, local_cluster_config
 from ..dataset.run import plan, run
 from ..dataset.sample import Options, SampleRenderer
 from ..dataset.shards import open_store
 from ..pipelines import modern
 from ..session import Session
-from ..shading import water
+from ..shading import bisection, foam, water
 from ..sky import environment
 from ..sky.atmosphere import atmosphere
 from ..waves import spectrum, synth
@@ -51,17 +57,20 @@ SIZE = (640, 360)
 
 @contextlib.contextmanager
 def before_speedups() -> Iterator[None]:
-    """The inputs' code paths as they were: per-value lgamma, weights computed per call, psi's
-    F(|k|) at every lattice subsample."""
+    """The inputs' code paths as they were: per-value lgamma, weights computed per call, psi
+    in full at every lattice subsample (no per-|k| table), the whitecaps' calibration
+    evaluating its expectation at every bisection step."""
 
     saved = spectrum._lgamma, water._cosine_weights, synth.cell_power
     spectrum._lgamma = np.vectorize(math.lgamma, otypes=[float])
     water._cosine_weights = water._cosine_weights.__wrapped__  # type: ignore[assignment]
     synth.cell_power = functools.partial(synth.cell_power, radial_table=False)
+    bisection.DECIDE_FROM_KNOWN = False
     try:
         yield
     finally:
         spectrum._lgamma, water._cosine_weights, synth.cell_power = saved
+        bisection.DECIDE_FROM_KNOWN = True
 
 
 def time_rebuilds(samples: int = 6, seed: int = 0) -> dict:
@@ -145,6 +154,25 @@ def _stage_timers(totals: dict[str, float], cpu: dict[str, float]) -> Iterator[N
             setattr(obj, name, f)
 
 
+def time_stages_as_worker(samples: int = 12, seed: int = 1, warm: int = 2) -> dict:
+    """``time_stages`` in a process started as the local engine starts its workers (spawned,
+    one BLAS thread, the default worker count's llvmpipe threads): what a sample costs a
+    worker, without the main process's thread pools (a BLAS pool of every core makes the
+    small matrix products of the calibration and the colour conversions several times
+    dearer in CPU time)."""
+    workers, lp_threads = thread_plan(None)
+    ctx = mp.get_context("spawn")
+    with worker_environment(lp_threads):
+        pool = ctx.Pool(1)
+    try:
+        out = pool.apply(time_stages, (samples, seed, warm))
+    finally:
+        pool.close()
+        pool.join()
+    out["worker"] = {"workers": workers, "llvmpipe_threads": lp_threads, "blas_threads": 1}
+    return out
+
+
 def time_stages(samples: int = 12, seed: int = 1, warm: int = 2) -> dict:
     """Mean milliseconds per sample of each stage of ``SampleRenderer.render`` in this process
     (the default config at 640x360, samples ``warm``.. after ``warm`` untimed ones: shader
@@ -188,6 +216,7 @@ def _clear_input_caches() -> None:
 
     for f in (environment._cached, inputs._ocean):
         f.cache_clear()
+    foam._CALIBRATIONS.clear()
 
 
 def time_engines(
@@ -275,7 +304,7 @@ def run_dataset_bench(count: int = 16, with_ray: bool = True) -> dict:
         "size": list(SIZE),
         "pipeline": "modern",
         "rebuild": time_rebuilds(),
-        "stages": time_stages(),
+        "stages": time_stages_as_worker(),
         "engines": time_engines(count, with_ray=with_ray),
     }
     rates = {(r["engine"], r.get("workers")): r.get("images_per_s") for r in report["engines"]}

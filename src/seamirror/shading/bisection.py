@@ -22,6 +22,9 @@ import math
 from collections.abc import Callable
 
 MARGIN = 1e-12  # how far (relative) a known f must be from the target to decide anything
+# False: every comparison evaluates f and ``narrow`` does nothing, the plain bisection (what
+# ``seamirror bench --dataset`` times the calibration against)
+DECIDE_FROM_KNOWN = True
 
 
 class Comparisons:
@@ -54,7 +57,7 @@ class Comparisons:
 
     def above(self, x: float) -> bool:
         """f(x) > target, the bisection's comparison: from a known point where one decides."""
-        if x not in self._values:
+        if DECIDE_FROM_KNOWN and x not in self._values:
             over, under = self._over, self._under
             if over is not None and (x >= over if self.increasing else x <= over):
                 return True
@@ -76,6 +79,8 @@ class Comparisons:
         spent (the bisection then evaluates what is left undecided: at worst ``tries`` + 2
         more evaluations than a plain one, never a different answer). ``log``: interpolate
         log f (a coverage falling like a Gaussian tail is nearly linear there)."""
+        if not DECIDE_FROM_KNOWN:
+            return
         target = self.target
         log = log and target > 0.0
         sign = 1.0 if self.increasing else -1.0  # h rises from a to b

@@ -1262,8 +1262,78 @@ MUTANTS = [
         "water: reference facet weights without Smith's normalisation",
         ("test_facets.py",),
     ),
+    # -- issue 18, dataset throughput (helper speed) -------------------------------------------
+    M(
+        "shading/bisection.py",
+        "        if v > self.target + clear:",
+        "        if v > self.target - clear:",
+        "speed: a known point at the target counts as above it (the bisection's path changes)",
+        ("test_bisection_comparisons.py",),
+    ),
+    M(
+        "shading/bisection.py",
+        "(x >= over if self.increasing else x <= over)",
+        "(x >= over if self.increasing else x >= over)",
+        "speed: a falling f's known point decides the wrong side",
+        ("test_bisection_comparisons.py",),
+    ),
+    M(
+        "shading/bisection.py",
+        "                a, ha = b, hb\n                b = min(hi, b + step)",
+        "                a, ha = b, hb\n                b = min(hi, b + 0.5 * step)",
+        "speed: the guess widened by half steps (more evaluations, never the root missed)",
+        ("test_bisection_comparisons.py",),
+    ),
+    M(
+        "shading/foam.py",
+        "    mu = 1.0 + a\n",
+        "    mu = 1.0 + 0.5 * a\n",
+        "speed: the calibration's samples of the Jacobian at half their spread",
+        ("test_bisection_comparisons.py",),
+    ),
+    M(
+        "waves/synth.py",
+        "                part = f[a, b] * sw.spreading(theta_s) / k",
+        "                part = f[a, b] * sw.spreading(theta) / k",
+        "speed: the lattice table spreads the swell about the wind",
+        ("test_waves_synth_lattice.py",),
+    ),
+    M(
+        "waves/synth.py",
+        "        radial = [sea.f_wind(k), norm, exponent]",
+        "        radial = [sea.f_wind(k), norm, exponent * 0.5]",
+        "speed: the lattice table's cos-2s exponent halved",
+        ("test_waves_synth_lattice.py",),
+    ),
+    M(
+        "waves/spectrum.py",
+        "        out[~low] = ratio[~low] ** p.s_high_exp",
+        "        out[~low] = ratio[~low] ** p.s_low_exp",
+        "speed: Mitsuyasu's s above the peak with the exponent below it",
+        ("test_waves_spectrum.py", "test_waves_synth_lattice.py"),
+    ),
+    M(
+        "sky/atmosphere_map.py",
+        "    view._aureole_source = {}\n",
+        "    pass\n",
+        "speed: a small sky-view table's aureole sources shared with the full-size one's",
+        ("test_atmosphere_view_size.py",),
+    ),
+    M(
+        "sky/atmosphere_map.py",
+        "round(full * n / 1024)",
+        "round(full * n / 4096)",
+        "speed: the sky-view table a quarter of the map's share",
+        ("test_atmosphere_view_size.py",),
+    ),
+    M(
+        "polar/mapping.py",
+        "    out = np.sinc(theta / np.pi) / (k * k) / (n * n)",
+        "    out = np.sinc(theta / np.pi) / (k * k) / (n * n + 1)",
+        "speed: the cached texel solid angles off by a texel",
+        ("test_solid_angle_weights.py", "test_mapping.py"),
+    ),
 ]
-
 
 def _run_tests(tests: list[str], timeout: float) -> tuple[bool, str]:
     cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests]

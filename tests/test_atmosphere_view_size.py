@@ -21,7 +21,7 @@ def test_view_rows_by_map_size():
     assert amap.view_rows(2048) == 64  # larger maps keep the default table
     assert amap.view_rows(768) == 48
     assert amap.view_rows(512) == 32
-    assert amap.view_rows(128) == amap.VIEW_ROWS_MIN
+    assert amap.view_rows(128) == amap.VIEW_ROWS_MIN == 32
     assert amap.view_atmosphere(3.0, 64) is atm.atmosphere(3.0)
     small = amap.view_atmosphere(3.0, 32)
     assert (small.sizes.view_el, small.sizes.view_az) == (32, 32)

@@ -29,6 +29,16 @@ STAGES = (
 )
 
 
+def _worker(stages: dict) -> str:
+    w = stages.get("worker")
+    if not w:
+        return ""
+    return (
+        f", started as one of {w['workers']} local workers ({w['llvmpipe_threads']} llvmpipe "
+        f"thread(s), {w['blas_threads']} BLAS thread)"
+    )
+
+
 def table(report: dict) -> str:
     m, r = report["machine"], report["rebuild"]
     lines = [
@@ -61,9 +71,10 @@ def table(report: dict) -> str:
     if stages:
         lines += [
             "",
-            f"One sample's time by stage, one process (mean of {stages['samples']} samples of the "
-            f"default config, {stages['daylight_samples']} in daylight; CPU time of every "
-            f"thread, and wall time at a load average of {stages.get('load_average', '?')}):",
+            f"One sample's time by stage, one worker process (mean of {stages['samples']} "
+            f"samples of the default config, {stages['daylight_samples']} in daylight; CPU time "
+            f"of every thread, and wall time at a load average of "
+            f"{stages.get('load_average', '?')}){_worker(stages)}:",
             "",
             "| stage | CPU ms | wall ms |",
             "|---|---|---|",
@@ -74,6 +85,12 @@ def table(report: dict) -> str:
             for key, label in STAGES
             if key in ms
         ]
+        if cpu.get("total"):
+            lines += [
+                "",
+                f"A worker with its core to itself: 1000 / {cpu['total']:.1f} CPU ms = "
+                f"**{1000.0 / cpu['total']:.2f} images/s**.",
+            ]
     return "\n".join(lines)
 
 

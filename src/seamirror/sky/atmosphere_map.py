@@ -1,7 +1,8 @@
 """The physically based sky (``atmosphere``) as a finished polar map: sun, moon, night glow.
 
 Per map: one sky-view table for the sun (skipped below SUN_NEGLIGIBLE_DEG) and one for the moon
-when it is up, looked up per texel at (elevation, azimuth from the light); plus the natural
+when it is up, looked up per texel at (elevation, azimuth from the light), its rows and columns
+suited to the map (``view_rows``: the atmosphere's 64 at 1024 texels and above); plus the natural
 night-sky glow and, optionally, the stars; then the below-horizon band. Units: map 1.0 =
 KCD_PER_UNIT kcd/m^2, as every map.
 
@@ -16,6 +17,8 @@ daytime moon in the texels is whole.
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import functools
 import math
 from datetime import datetime
@@ -30,7 +33,7 @@ from ..polar.disc import add_sun_disc
 from ..polar.envmap import CD_PER_UNIT, PolarEnvMap, check_size
 from ..polar.mapping import direction, texel_directions
 from . import atmosphere_tables as tables
-from .atmosphere import SIZES, SUN_RADIUS, atmosphere, atmosphere_at
+from .atmosphere import SIZES, SUN_RADIUS, Atmosphere, atmosphere, atmosphere_at
 from .aureole import add_aureole
 from .starlight import add_stars
 
@@ -42,8 +45,35 @@ MOON_MIN_ELEVATION_DEG = -2.0
 RING_TEXELS = 3.0
 
 
+def view_rows(n: int) -> int:
+    """Rows (and columns) of the sky-view table for an n x n map: the atmosphere's 64 for the
+    default 1024 map and larger ones, in proportion below it, at least 32. The table's error
+    is its steps along each ray's (1.2 % of luminance at the 99th percentile against one with
+    twice the rows, columns and steps), not its rows: a 512 map's 32 x 32 table has the same
+    (``tests/test_atmosphere_view_size.py``) for a quarter of the work."""
+    full = SIZES.view_el
+    return int(min(full, max(VIEW_ROWS_MIN, round(full * n / 1024))))
+
+
+VIEW_ROWS_MIN = 32
+
+
+@functools.lru_cache(maxsize=8)
+def view_atmosphere(turbidity: float, rows: int, observer_m: float | None = None) -> Atmosphere:
+    """The atmosphere seen from ``observer_m`` (``_observer``) with a sky-view table of
+    ``rows`` x ``rows`` (its own aureole sources; the precomputed tables shared). The
+    atmosphere itself at its own size."""
+    atm = _observer(turbidity, observer_m)
+    if rows == atm.sizes.view_el and rows == atm.sizes.view_az:
+        return atm
+    view = copy.copy(atm)
+    view.sizes = dataclasses.replace(atm.sizes, view_el=rows, view_az=rows)
+    view._aureole_source = {}
+    return view
+
+
 @functools.lru_cache(maxsize=4)
-def _texel_coords(n: int, k: float):
+def _texel_coords(n: int, k: float, rows: int = SIZES.view_el):
     """Texel directions (n, n, 3); the texels the sky is computed for (the upper hemisphere and
     a ring of RING_TEXELS below the horizon, which get the horizon's value: the below band's
     bilinear samples at the horizon then never mix in black; the band overwrites the rest);
@@ -53,8 +83,8 @@ def _texel_coords(n: int, k: float):
     up = d[..., 2] >= math.cos(theta_ring)
     du = d[up]
     el = np.arcsin(np.clip(du[:, 2], 0.0, 1.0))
-    row = np.sqrt(el / (0.5 * np.pi)) * (SIZES.view_el - 1)  # the table's rows: el ~ v^2
-    r0 = np.minimum(row.astype(np.intp), SIZES.view_el - 2)
+    row = np.sqrt(el / (0.5 * np.pi)) * (rows - 1)  # the table's rows: el ~ v^2
+    r0 = np.minimum(row.astype(np.intp), rows - 2)
     wr = (row - r0).astype(np.float32)[:, None]
     az = np.arctan2(du[:, 0], du[:, 1]).astype(np.float32)
     for a in (d, up, r0, wr, az):
@@ -87,11 +117,15 @@ def _observer(turbidity: float, observer_m: float | None):
 
 @functools.lru_cache(maxsize=16)
 def _sky_view(
-    turbidity: float, elevation_deg: float | None, observer_m: float | None = None
+    turbidity: float,
+    elevation_deg: float | None,
+    rows: int = SIZES.view_el,
+    observer_m: float | None = None,
 ) -> np.ndarray:
-    """The sky-view table (float32 cd/m^2) of a light of the sun's spectrum at this elevation,
-    with the night glow added (None: the glow alone), seen from ``observer_m``."""
-    atm = _observer(turbidity, observer_m)
+    """The sky-view table (float32 cd/m^2, ``rows`` x ``rows``) of a light of the sun's
+    spectrum at this elevation, with the night glow added (None: the glow alone), seen from
+    ``observer_m``."""
+    atm = view_atmosphere(turbidity, rows, observer_m)
     glow = atm.night_glow()[:, None, :]
     if elevation_deg is None:
         table = np.broadcast_to(glow, (glow.shape[0], atm.sizes.view_az, 3))
@@ -139,18 +173,19 @@ def atmosphere_map(
     t = check_turbidity(turbidity)
     if moon is None and when is not None:
         moon = moon_position(when, lat_deg, lon_deg)
-    atm = _observer(t, observer_height_m)
-    coords = _texel_coords(n, k)
+    rows = view_rows(n)
+    atm = view_atmosphere(t, rows, observer_height_m)
+    coords = _texel_coords(n, k, rows)
     dirs, computed = coords[0], coords[1]
     sun_el = round(sun_elevation_deg, 6) if sun_elevation_deg > SUN_NEGLIGIBLE_DEG else None
-    light = _lookup(_sky_view(t, sun_el, observer_height_m), coords, sun_azimuth_deg)  # + glow
+    light = _lookup(_sky_view(t, sun_el, rows, observer_height_m), coords, sun_azimuth_deg)
     if moon is not None and moon.elevation <= MOON_MIN_ELEVATION_DEG:
         moon = None  # set: it lights neither the sky nor the sea
     if moon is not None:
         scale = np.float32(moon.illuminance_lx / tables.spectrum_luminance(atm.solar))
-        moon_view = _sky_view(t, round(moon.elevation, 6), observer_height_m)
+        moon_view = _sky_view(t, round(moon.elevation, 6), rows, observer_height_m)
         moon_sky = _lookup(moon_view, coords, moon.azimuth)
-        light += scale * (moon_sky - _sky_view(t, None, observer_height_m)[0, 0])  # glow once
+        light += scale * (moon_sky - _sky_view(t, None, rows, observer_height_m)[0, 0])  # glow once
     star_list: np.ndarray | None = None
     rad = np.zeros((n, n, 3), np.float32)
     rad[computed] = np.maximum(light, 0.0) * np.float32(1.0 / CD_PER_UNIT)

@@ -22,6 +22,8 @@ from ..polar.points import without_points
 from ..scene import Camera
 from ..sea.earth import sea_ray
 from ..sea.gpu_grid import GridFrame, grid_frame
+from ..shading import foam_detail
+from ..shading.circumsolar import circumsolar_rings, no_rings
 from ..shading.disc import (
     DISC_STRIPS,
     disc_strips,
@@ -37,6 +39,7 @@ from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_mome
 from ..shading.sparkle import sparkle_uniforms
 from ..shading.water import sky_cosine_mean
 from ..sky.environment import eye_sky, eye_sky_applies, eye_sky_bracket
+from ..water.crest import crest_uniforms
 from ..water.model import water_light
 from ..waves.ocean import OceanWaves
 from .air import AirModel, air_uniforms
@@ -87,9 +90,13 @@ class BandData:
     """What the band textures hold at one time: cascade heights, and every band's slope moments
     as 8-bit codes, all mip levels (see ``shading.moments``)."""
 
-    def __init__(self, waves: OceanWaves | None, foam: FoamField | None = None) -> None:
+    def __init__(
+        self, waves: OceanWaves | None, foam: FoamField | None = None, grid_bands: int = 0
+    ) -> None:
         self.waves = waves
         self.foam = foam
+        # the coarsest cascades, whose slopes the grid pass takes from their heights: no codes
+        self.grid_bands = grid_bands
         self.bands: list[tuple[float, float, float]] = []
         self.bump: tuple[float, float, float] = (0.0, 1.0, 1.0)
         if waves is None or waves.spectrum is None:  # a calm sea
@@ -122,9 +129,10 @@ class BandData:
         tiles = waves.band_tiles(t, GEOMETRY_FIELDS)
         wind = waves.spectrum.downwind
         heights = np.stack([b.fields["h"] for b in tiles[:-1]])
+        g = self.grid_bands
         per_band = [
             _encoded_levels(slope_moments(b.fields["hx"], b.fields["hy"], wind), scale[1:])
-            for b, scale in zip(tiles, [*self.bands, self.bump], strict=True)
+            for b, scale in zip(tiles[g:], [*self.bands[g:], self.bump], strict=True)
         ]
         cascades = [np.stack(levels) for levels in zip(*per_band[:-1], strict=True)]
         foam = None if self.foam is None else self.foam.layers(t)
@@ -200,11 +208,19 @@ class ModernPipeline(Pipeline, name="modern"):
         )
         self.grid_bands = grid_cascades(waves)
         self.air = AirModel(scene)  # the round Earth and the air between eye and sea
+        # a wind sea reflects the sky around an analytic sun through its facet lobe, not the
+        # map's mips (shading/circumsolar.py): the map it reflects goes without it
+        drawn = inputs.sun_disc and inputs.sun_direction is not None
+        self.circumsolar = (
+            circumsolar_rings(env.radiance, env.k, np.asarray(inputs.sun_direction))
+            if drawn and inputs.sun_radiance is not None and not calm
+            else no_rings(env.radiance)
+        )
         self.renderer = ModernRenderer(
             ctx,
             cam.width,
             cam.height,
-            env.radiance,
+            self.circumsolar.radiance,
             env.k,
             scene.render.grid,
             mirror=calm,
@@ -246,8 +262,10 @@ class ModernPipeline(Pipeline, name="modern"):
             # no facets (a calm sea): the far hand-over everywhere
             "u_facet": (1.0, 1.0, -1001.0, -1000.0),
             "u_facet_origin": (0.0, 0.0),
+            "u_facet_tile": (0, 0),
             "u_facet_salt": 0,
             "u_foam_far": (0.0, 0.0),
+            **self.circumsolar.uniforms(),
         }
         if self.grid_bands and waves is not None:
             grid_var, grid_k2 = grid_band_stats(waves, self.grid_bands)
@@ -275,6 +293,15 @@ class ModernPipeline(Pipeline, name="modern"):
                 self.shading["u_lambda_sun"] = float(
                     lambda_of(np.asarray(sun), np.asarray(wind), np.asarray(total))
                 )
+        # the sun through backlit crests (case-1 water, a wind sea, the analytic disc)
+        self.shading.update(
+            crest_uniforms(
+                scene.sea,
+                None if calm or waves.spectrum is None else waves.spectrum.k_p,
+                sun_radiance if sun is not None else None,
+                self.shading["u_sun_solid"],
+            )
+        )
         if self.foam is not None:
             on = sun is not None and sun_radiance is not None
             light = foam_light(
@@ -288,7 +315,7 @@ class ModernPipeline(Pipeline, name="modern"):
         self._waves = waves
         self.reach = 0.0 if waves is None else waves.max_displacement
         self._t: float | None = None
-        self.band_data = BandData(waves, self.foam)
+        self.band_data = BandData(waves, self.foam, self.grid_bands)
         if calm:
             self._upload(0.0)
 
@@ -321,6 +348,10 @@ class ModernPipeline(Pipeline, name="modern"):
         if self._waves is not None and not self._waves.flat:
             self._upload(t)
             self.shading.update(sparkle_uniforms(self._waves, camera.eye, t, self._waves.seed))
+            if self.foam is not None:  # the foam's streaks where the eye is, drifted to t
+                shift = foam_detail.drift_offset(self.foam.drift, t, self._waves.period)
+                wind = self.shading["u_wind"]
+                self.shading.update(foam_detail.uniforms(camera.eye[:2], wind, shift))
         self._upload_air(camera)
         return self.renderer.draw(
             camera,

@@ -12,6 +12,7 @@ from the water body (``seamirror.water``). ``draw`` tone-maps with the one tone 
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -22,6 +23,7 @@ from ..errors import SeamirrorError
 from ..progress import Progress
 from ..reference.surface import ocean_surface
 from ..scene import Camera
+from ..shading import foam_detail
 from ..shading.disc import DISC, sky_display, visible_solid_angle
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle
@@ -29,6 +31,7 @@ from ..shading.sparkle import sparkle_uniforms
 from ..shading.water import sky_cosine_mean
 from ..sky.environment import eye_sky, eye_sky_applies, eye_sky_bracket
 from ..tonemap import to_uint8, tone_map
+from ..water.crest import crest_uniforms
 from ..water.model import water_light
 from ..waves.ocean import OceanWaves
 from .air import AirModel, air_uniforms
@@ -94,6 +97,18 @@ class ReferencePipeline(GroundTruth, name="reference"):
         )
         self._air_height: float | None = None
         self._sky_bracket: tuple[int, float] | None = None  # the eye's sky (environment)
+        # the sun through backlit crests, as modern's (case-1 water, a wind sea, the disc)
+        spectrum = getattr(waves, "spectrum", None)
+        self.tracer.set_crest(
+            crest_uniforms(
+                scene.sea,
+                None if waves is None or waves.flat or spectrum is None else spectrum.k_p,
+                sun_radiance,
+                visible_solid_angle(inputs.sun_direction, math.radians(OPTICS.sun_diameter_deg) / 2)
+                if sun_radiance is not None
+                else 0.0,
+            )
+        )
         # the modern pipeline's foam field (same sea, same calibration), traced at each hit
         self.foam = (
             FoamField(waves)
@@ -127,6 +142,15 @@ class ReferencePipeline(GroundTruth, name="reference"):
         # (key, radiance, sun, mean hit distance): draw and draw_linear share it
         self._last: tuple | None = None
 
+    def _streaks(self, t: float) -> dict:
+        """foam_detail.glsl's uniforms at time t: world coordinates (the hits' rest points)."""
+        assert self.foam is not None and isinstance(self.inputs.waves, OceanWaves)
+        waves = self.inputs.waves
+        shift = foam_detail.drift_offset(self.foam.drift, t, waves.period)
+        assert waves.spectrum is not None
+        streaks = foam_detail.uniforms((0.0, 0.0), waves.spectrum.downwind, shift)
+        return {**streaks, "u_foam_first": self.foam.first}  # (the fields skip these cascades)
+
     def trace(
         self, camera: Camera, t: float, progress: Any = None
     ) -> tuple[np.ndarray, np.ndarray]:
@@ -138,7 +162,8 @@ class ReferencePipeline(GroundTruth, name="reference"):
         if self._surface_t != t:
             self.tracer.set_surface(ocean_surface(self.inputs.waves, t))
             self.tracer.set_foam(
-                None if self.foam is None else self.foam.fields(t), self._foam_uniforms
+                None if self.foam is None else self.foam.fields(t),
+                {**self._foam_uniforms, **self._streaks(t)} if self.foam is not None else None,
             )
             self._surface_t = t
         waves = self.inputs.waves

@@ -360,7 +360,8 @@ there; `atmosphere_map(observer_height_m=h)` is that sky as a map. Maps are buil
 heights 10 m · 2^(i/{d["sky_steps"]}) and blended in log height like the aerial tables
 (`sky.environment.eye_sky`; a 1024² map takes {d["sky_map_s"]:.1f} s here); at 10 m or lower the
 scene's map serves unchanged, so every view from a ship or a buoy keeps its pixels. The modern
-pipeline's sky pass and the reference's rays that miss the sea read it.
+pipeline's sky pass, the reference's rays that miss the sea and the auto-exposure meter read
+it.
 
 Toward the zenith the transmittance from h is exp(−τ(h)), τ(h) the column above h: each
 exponential layer's β·H·(e^(−h/H) − e^(−top/H)) and the ozone's whole tent. At 550 nm, and the
@@ -376,8 +377,9 @@ both pipelines from 5 km against the eye's map read back (from 6 m: the scene's 
 
 Not modelled: light of the moon and the night glow scattered in the path (at night the air
 still dims the sea); from a high eye the sky between the horizontal and the dipped horizon is
-the horizon's sky from that height (the sky-view table starts at 0°), the sun's disc keeps
-its sea-level radiance and hue, and the exposure meter reads the sea-level sky.
+the horizon's sky from that height (the sky-view table starts at 0°), and the sun's disc
+keeps its sea-level radiance and hue. Auto exposure meters the sky the eye sees (from 8 km
+looking 45° up, EV100 about 1.9 lower than the sea-level sky would give; tested).
 """
 
 

@@ -1602,6 +1602,13 @@ MUTANTS = [
         "speed: the cached texel solid angles off by a texel",
         ("test_solid_angle_weights.py", "test_mapping.py"),
     ),
+    M(
+        "inputs.py",
+        "        return meter(env, scene.camera, scene.sea.water_albedo, sky=sky)",
+        "        return meter(env, scene.camera, scene.sea.water_albedo)",
+        "sky from altitude: auto exposure meters the sea-level sky from a high eye",
+        ("test_sky_altitude.py",),
+    ),
 ]
 
 def _run_tests(tests: list[str], timeout: float) -> tuple[bool, str]:

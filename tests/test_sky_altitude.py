@@ -143,3 +143,27 @@ def test_the_sky_seen_directly_is_the_sky_from_the_eyes_height(ctx, pipeline, h)
     if pipeline == "modern":  # the display image: the held tone curve's NumPy twin
         shown = to_uint8(tone_map(sky_display(want, e), e)).astype(int)
         assert np.abs(img[up] - shown[up]).max() <= 1
+
+
+def test_auto_exposure_meters_the_sky_the_eye_sees():
+    from seamirror.exposure import EXPOSURE, ev_for_luminance, meter
+    from seamirror.inputs import build_environment, scene_exposure
+
+    sc = _view(8000.0)
+    sc.camera = Camera(eye=(0.0, 0.0, 8000.0), look_at=(0.0, 100.0, 8100.0), width=64, height=36)
+    sc.sky.exposure = "auto"
+    env = build_environment(sc)
+    own = eye_sky(sc.sun, sc.sky, 8000.0)
+    # independent of the meter's code: the log average of the eye's map over the meter's grid
+    # (all sky: the view looks 45 deg up)
+    cols, rows = EXPOSURE.meter_grid
+    cam = Camera(eye=sc.camera.eye, look_at=sc.camera.look_at, width=cols, height=rows)
+    rays = pixel_rays(cam)
+    assert np.all(rays[..., 2] > 0.0)
+    lum = sample_bilinear(own, polar_uv(rays, env.k)) @ LUMA * 20_000.0
+    want = ev_for_luminance(float(np.exp(np.mean(np.log(lum)))))
+    assert scene_exposure(sc, env) == pytest.approx(want, abs=0.02)
+    # the sea-level sky would have metered a brighter frame
+    assert meter(env, sc.camera) > want + 0.3
+    sc.camera = Camera(eye=(0.0, 0.0, 6.0), look_at=(0.0, 100.0, 106.0), width=64, height=36)
+    assert scene_exposure(sc, env) == meter(env, sc.camera)  # from a ship: the map's, as before

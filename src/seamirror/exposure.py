@@ -89,8 +89,9 @@ def ev_for_luminance(mean_cd_m2: float, c: ExposureConstants = EXPOSURE) -> floa
     return ev + min(c.night_max_ev, comp)
 
 
-def _sample_map(env: PolarEnvMap, dirs: np.ndarray) -> np.ndarray:
-    return sample_bilinear(env.radiance, polar_uv(dirs, env.k)) @ LUMA
+def _sample_map(env: PolarEnvMap, dirs: np.ndarray, radiance: np.ndarray | None = None):
+    img = env.radiance if radiance is None else radiance
+    return sample_bilinear(img, polar_uv(dirs, env.k)) @ LUMA
 
 
 def view_luminance(
@@ -98,10 +99,13 @@ def view_luminance(
     camera: Camera,
     water_albedo=(0.05, 0.12, 0.17),
     c: ExposureConstants = EXPOSURE,
+    sky: np.ndarray | None = None,
 ) -> np.ndarray:
     """Luminance (cd/m^2) along the meter's grid of view rays (rows, cols): the sky from the
-    map; the sea as a flat mirror F * L(mirrored) + (1 - F) * W, with W the water body's light
-    = albedo luminance x the sky's irradiance / pi (as the classic water pass)."""
+    map (or from ``sky``, the sky seen from the eye's height, same layout: ``sky.environment
+    .eye_sky``); the sea as a flat mirror F * L(mirrored) + (1 - F) * W of the map, with W the
+    water body's light = albedo luminance x the sky's irradiance / pi (as the classic water
+    pass)."""
     cols, rows = c.meter_grid
     x = (np.arange(cols) + 0.5) / cols * 2.0 - 1.0
     y = 1.0 - (np.arange(rows) + 0.5) / rows * 2.0
@@ -109,7 +113,7 @@ def view_luminance(
     d = d / np.linalg.norm(d, axis=-1, keepdims=True)
     sea = d[..., 2] < 0.0
     lum = np.empty(d.shape[:2])
-    lum[~sea] = _sample_map(env, d[~sea])
+    lum[~sea] = _sample_map(env, d[~sea], sky)
     if sea.any():
         n = min(env.size, 128)
         step = env.size // n
@@ -127,9 +131,11 @@ def meter(
     camera: Camera,
     water_albedo=(0.05, 0.12, 0.17),
     c: ExposureConstants = EXPOSURE,
+    sky: np.ndarray | None = None,
 ) -> float:
-    """Auto exposure: the EV100 of the frame ``camera`` sees of this map (deterministic)."""
-    lum = view_luminance(env, camera, water_albedo, c)
+    """Auto exposure: the EV100 of the frame ``camera`` sees of this map (deterministic);
+    ``sky``: the sky seen directly, where it is not the map's (see :func:`view_luminance`)."""
+    lum = view_luminance(env, camera, water_albedo, c, sky)
     mean = float(np.exp(np.mean(np.log(np.maximum(lum, c.floor_cd_m2)))))
     return ev_for_luminance(mean, c)
 

@@ -15,7 +15,7 @@ from .pipelines.base import SceneInputs
 from .polar.envmap import PolarEnvMap
 from .scene import Scene, Sea
 from .sea.frame import unresolved_mss
-from .sky.environment import scene_environment
+from .sky.environment import eye_sky, scene_environment
 from .waves.model import WaveModel
 from .waves.ocean import OceanWaves
 
@@ -71,8 +71,10 @@ def scene_exposure(scene: Scene, env: PolarEnvMap) -> float:
     value = check_exposure(scene.sky.exposure)
     if value == "auto":
         # (the meter models the water as water_albedo x the sky, also for case-1 water: the
-        # same exposure as before for every pipeline)
-        return meter(env, scene.camera, scene.sea.water_albedo)
+        # same exposure as before for every pipeline); the sky seen directly from the eye's
+        # height, as the pipelines draw it (None at 10 m or lower: the map's)
+        sky = eye_sky(scene.sun, scene.sky, scene.camera.eye[2])
+        return meter(env, scene.camera, scene.sea.water_albedo, sky=sky)
     return float(value)
 
 

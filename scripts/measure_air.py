@@ -378,8 +378,8 @@ both pipelines from 5 km against the eye's map read back (from 6 m: the scene's 
 Not modelled: light of the moon and the night glow scattered in the path (at night the air
 still dims the sea); from a high eye the sky between the horizontal and the dipped horizon is
 the horizon's sky from that height (the sky-view table starts at 0°), and the sun's disc
-keeps its sea-level radiance and hue. Auto exposure meters the sky the eye sees (from 8 km
-looking 45° up, EV100 about 1.9 lower than the sea-level sky would give; tested).
+keeps its sea-level radiance and hue. Auto exposure meters the sky the eye sees (tested: a
+view 45° up from 8 km meters the eye's darker sky, not the sea-level one).
 """
 
 

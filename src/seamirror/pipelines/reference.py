@@ -17,12 +17,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..camera import pixel_rays
 from ..constants import OPTICS
 from ..errors import SeamirrorError
 from ..progress import Progress
 from ..reference.surface import ocean_surface
 from ..scene import Camera
-from ..shading.disc import sky_display, visible_solid_angle
+from ..shading import foam_detail
+from ..shading.disc import DISC, sky_display, visible_solid_angle
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle
 from ..shading.sparkle import sparkle_uniforms
@@ -137,8 +139,17 @@ class ReferencePipeline(GroundTruth, name="reference"):
         self.quiet = False  # True: no progress bar even on a terminal
         self.seed = SEED
         self._surface_t: float | None = None
-        # (key, radiance, sun, hit distance): draw and draw_linear share it
+        # (key, radiance, sun, mean hit distance): draw and draw_linear share it
         self._last: tuple | None = None
+
+    def _streaks(self, t: float) -> dict:
+        """foam_detail.glsl's uniforms at time t: world coordinates (the hits' rest points)."""
+        assert self.foam is not None and isinstance(self.inputs.waves, OceanWaves)
+        waves = self.inputs.waves
+        shift = foam_detail.drift_offset(self.foam.drift, t, waves.period)
+        assert waves.spectrum is not None
+        streaks = foam_detail.uniforms((0.0, 0.0), waves.spectrum.downwind, shift)
+        return {**streaks, "u_foam_first": self.foam.first}  # (the fields skip these cascades)
 
     def trace(
         self, camera: Camera, t: float, progress: Any = None
@@ -151,7 +162,8 @@ class ReferencePipeline(GroundTruth, name="reference"):
         if self._surface_t != t:
             self.tracer.set_surface(ocean_surface(self.inputs.waves, t))
             self.tracer.set_foam(
-                None if self.foam is None else self.foam.fields(t), self._foam_uniforms
+                None if self.foam is None else self.foam.fields(t),
+                {**self._foam_uniforms, **self._streaks(t)} if self.foam is not None else None,
             )
             self._surface_t = t
         waves = self.inputs.waves
@@ -193,14 +205,27 @@ class ReferencePipeline(GroundTruth, name="reference"):
         if debug_view:
             rgb = to_uint8(lin)
         else:
-            # the sky seen directly as modern's image shows it: its bright part held in hue
-            # (shading.disc.sky_display) where every ray of the pixel missed the sea
-            assert self._last is not None  # draw_linear traced this frame
-            sky = (self._last[3] <= 0.0)[..., None]
-            exposure = self.inputs.exposure
-            rgb = to_uint8(tone_map(np.where(sky, sky_display(lin, exposure), lin), exposure))
+            rgb = to_uint8(tone_map(self._display(lin, camera), self.inputs.exposure))
         alpha = np.full(rgb.shape[:2] + (1,), 255, np.uint8)
         return np.concatenate([rgb, alpha], axis=2)
+
+    def _display(self, lin: np.ndarray, camera: Camera) -> np.ndarray:
+        """The linear frame as the display draws it, as modern's does: the sky seen directly
+        (the pixels wholly sky) held with its hue (``shading.disc.sky_display``), the pixels
+        whose centre lies on the analytic disc held at the shoulder (``held``)."""
+        assert self._last is not None  # draw_linear traced this frame
+        e = self.inputs.exposure
+        sky = self._last[3] == 0.0
+        out = np.array(lin, np.float64)
+        out[sky] = sky_display(out[sky], e)
+        sun = self.inputs.sun_direction
+        if self.inputs.sun_disc and sun is not None and e > 0.0:
+            radius = self.inputs.disc_radius or OPTICS.sun_radius_rad
+            on = sky & (pixel_rays(camera) @ np.asarray(sun, np.float64) > np.cos(radius))
+            x = np.asarray(lin, np.float64)[on] * e
+            peak = np.maximum(x.max(axis=-1, keepdims=True), 1e-30)
+            out[on] = np.where(peak > DISC.shoulder, x * (DISC.shoulder / peak), x) / e
+        return out
 
     def release(self) -> None:
         self.tracer.release()

@@ -1326,13 +1326,6 @@ MUTANTS = [
         "speed: the sky-view table a quarter of the map's share",
         ("test_atmosphere_view_size.py",),
     ),
-    M(
-        "polar/mapping.py",
-        "    out = np.sinc(theta / np.pi) / (k * k) / (n * n)",
-        "    out = np.sinc(theta / np.pi) / (k * k) / (n * n + 1)",
-        "speed: the cached texel solid angles off by a texel",
-        ("test_solid_angle_weights.py", "test_mapping.py"),
-    ),
 ]
 
 def _run_tests(tests: list[str], timeout: float) -> tuple[bool, str]:

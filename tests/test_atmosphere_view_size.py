@@ -40,7 +40,7 @@ def _map_with_view(monkeypatch, sizes, n, elevation, moon=None):
     view._aureole_source = {}
     with monkeypatch.context() as m:
         m.setattr(amap, "view_rows", lambda n: sizes[0])
-        m.setattr(amap, "view_atmosphere", lambda t, rows: view)
+        m.setattr(amap, "view_atmosphere", lambda t, rows, observer_m=None: view)
         amap._sky_view.cache_clear()
         env = amap.atmosphere_map(40.0, elevation, 3.0, size=n, moon=moon)
     amap._sky_view.cache_clear()

@@ -15,7 +15,10 @@
 #endif
 #if FOAM
 #include "foam.glsl"
+#include "foam_detail.glsl"
 #endif
+#include "earth.glsl"
+#include "crest.glsl"
 
 #ifndef MAX_BANDS
 #define MAX_BANDS 8
@@ -31,9 +34,9 @@
 #define MOMENT_SLOPE 127.0
 #endif
 #ifndef GRID_BANDS
-#define GRID_BANDS 0  // the coarsest cascades read from the grid (grid_stats.frag), not per pixel
+#define GRID_BANDS 0  // the coarsest cascades: their slope from the mesh pass, not per pixel
 #endif
-#define GRID_STATS (FOAM || GRID_BANDS > 0)
+#define GRID_STATS FOAM
 #define VIEW_FINAL 0
 #define VIEW_FRESNEL 1
 #define VIEW_ENV 2
@@ -89,21 +92,16 @@ vec4 band_at(sampler2D tex, vec2 uv, float g) {
     return textureGrad(tex, uv, vec2(g, 0.0), vec2(0.0, g));
 }
 
+vec4 g_grid = vec4(0.0);         // this pixel's (W, rho) of the foam (shade_sea sets them)
 #if GRID_STATS
 #include "grid.glsl"
 uniform sampler2D u_grid_foam;   // the grid points' foam z per channel (grid_stats.frag)
-uniform sampler2D u_grid_slope;  // the grid points' mean slope of the coarse cascades
 uniform vec2 u_grid;             // cols, rows
 uniform vec2 u_foam_far;         // (W, rho) of the whole sea's statistics (foam_far)
-uniform vec2 u_grid_var;         // the coarse cascades' slope variance, along / across
-uniform float u_grid_k2;         // half their mean square wavenumber, rad^2/m^2
-uniform float u_grid_cell;       // pixels per grid cell
-vec4 g_grid = vec4(0.0);         // this pixel's grid statistics (shade_sea sets them)
 bool g_on_grid = false;
 
-// the grid's statistics at the sea point whose rest point is p (relative to the eye, z = 0),
-// bilinearly between its points: (W, rho, coarse slope); off the grid the whole sea's: its
-// foam, no coarse slope
+// the grid's foam at the sea point whose rest point is p (relative to the eye, z = 0),
+// bilinearly between its points: (W, rho); off the grid the whole sea's
 vec4 grid_here(vec3 p) {
     vec2 g = grid_of(p);
     vec2 uv = (g * (u_grid - 1.0) + 0.5) / u_grid;
@@ -114,19 +112,20 @@ vec4 grid_here(vec3 p) {
     if (g_on_grid)
         stats.xy = foam_cover_z(texture(u_grid_foam, uv));
 #endif
-#if GRID_BANDS > 0
-    if (g_on_grid)
-        stats.zw = texture(u_grid_slope, uv).xy;
-#endif
     return stats;
 }
+#endif
 
-// the coarse cascades: the grid's mean slope, and the variance the grid's footprint (about
-// u_grid_cell pixels) removed from them, 1 - exp(-k^2 f^2 / 2) of theirs (all of it off grid)
-void grid_slopes(inout Slopes s, float footprint) {
-    float f = footprint * u_grid_cell;
-    s.mean += g_grid.zw;
-    s.var += u_grid_var * (g_on_grid ? 1.0 - exp(-u_grid_k2 * f * f) : 1.0);
+#if GRID_BANDS > 0
+uniform vec2 u_grid_var;         // the coarse cascades' slope variance, along / across
+vec3 g_mesh_slope = vec3(0.0);   // this pixel's from the mesh pass (modern_sea.frag sets it)
+
+// the coarse cascades: the mesh's mean slope (its grid points', interpolated), and the variance
+// the grid's footprint f removed from them: all but the share exp(-k^2 f^2 / 2) it resolves
+// (grid_stats.frag; 0 where the mesh drew nothing: all of it)
+void grid_slopes(inout Slopes s) {
+    s.mean += g_mesh_slope.xy;
+    s.var += u_grid_var * (1.0 - g_mesh_slope.z);
 }
 #endif
 
@@ -164,7 +163,7 @@ Slopes sea_slopes(vec2 offset, float footprint) {
     add_band(s, band_at(u_bump_moments, (offset + u_bump_origin) * u_bump.x,
                         footprint * u_bump.x), u_bump_scale);
 #if GRID_BANDS > 0
-    grid_slopes(s, footprint);
+    grid_slopes(s);
 #endif
     return s;
 }
@@ -183,7 +182,11 @@ vec3 shade_sea(vec3 ray) {
 #if GRID_STATS
     g_grid = grid_here(vec3(ray.xy, -u_eye.z));
 #endif
-    Slopes s = sea_slopes(ray.xy, pixel_footprint(r, V.z, u_pixel_angle));
+    float foot = pixel_footprint(r, V.z, u_pixel_angle);
+#if FOAM
+    g_grid.xy = foam_detail(g_grid.xy, ray.xy, foot);  // crisp where the footprint resolves it
+#endif
+    Slopes s = sea_slopes(ray.xy, foot);
     vec3 N = world_normal(s.mean);
     float cos_i = clamp(dot(E, N), 0.0, 1.0);
     float F = fresnel(cos_i, u_ior);
@@ -199,6 +202,7 @@ vec3 shade_sea(vec3 ray) {
     float grad = sky_grad(s.var, u_k, u_pixel_angle);
     vec3 sky = textureGrad(u_env, etex, vec2(grad, 0.0), vec2(0.0, grad)).rgb;
     vec3 sun = vec3(0.0);
+    vec3 glow = vec3(0.0);  // the circumsolar sky through the facet lobe (glint.glsl)
     if (u_sun.w > 0.0) {
         vec3 L = u_sun.xyz;
 #if MIRROR
@@ -213,13 +217,16 @@ vec3 shade_sea(vec3 ray) {
             sun *= sparkle(ray.xy, footprint_facets(r, V.z, u_pixel_angle),
                            r * u_pixel_angle / u_facet.x,
                            facet_probability(L, E, u_wind, s.mean, s.var, u_sun.w, u_sun_solid));
+        glow = circumsolar_glint(L, E, u_wind, s.mean, s.var, u_var_total, u_lambda_sun, u_ior);
 #endif
     }
+    // the water body's light and the sun's through backlit crests (height above the mean)
+    vec3 water = u_water + crest_glow(u_eye.z + ray.z - sea_drop(ray.xy), N, E, u_sun.xyz, u_ior);
 #if VIEW == VIEW_FINAL
 #if FOAM
-    return foam_mix(F * sky + sun + (1.0 - F) * u_water, g_grid.xy);
+    return foam_mix(F * sky + glow + sun + (1.0 - F) * water, g_grid.xy);
 #else
-    return F * sky + sun + (1.0 - F) * u_water;
+    return F * sky + glow + sun + (1.0 - F) * water;
 #endif
 #elif VIEW == VIEW_FOAM
 #if FOAM

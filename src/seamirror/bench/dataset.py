@@ -154,7 +154,7 @@ def _stage_timers(totals: dict[str, float], cpu: dict[str, float]) -> Iterator[N
             setattr(obj, name, f)
 
 
-def time_stages_as_worker(samples: int = 12, seed: int = 1, warm: int = 2) -> dict:
+def time_stages_as_worker(samples: int = 12, seed: int = 1, warm: int = 8) -> dict:
     """``time_stages`` in a process started as the local engine starts its workers (spawned,
     one BLAS thread, the default worker count's llvmpipe threads): what a sample costs a
     worker, without the main process's thread pools (a BLAS pool of every core makes the
@@ -173,10 +173,10 @@ def time_stages_as_worker(samples: int = 12, seed: int = 1, warm: int = 2) -> di
     return out
 
 
-def time_stages(samples: int = 12, seed: int = 1, warm: int = 2) -> dict:
+def time_stages(samples: int = 12, seed: int = 1, warm: int = 8) -> dict:
     """Mean milliseconds per sample of each stage of ``SampleRenderer.render`` in this process
-    (the default config at 640x360, samples ``warm``.. after ``warm`` untimed ones: shader
-    compiles and first tables). ``pipeline`` includes ``pipeline_foam`` (the whitecaps'
+    (the default config at 640x360, samples ``warm``.. after ``warm`` untimed ones: the
+    shader compiles of the variants the config draws, the first tables). ``pipeline`` includes ``pipeline_foam`` (the whitecaps'
     calibration); ``label_views`` is the debug views drawn for the record (the foam coverage);
     ``other`` is what no stage holds (the session's bookkeeping, the camera's placement).
     ``ms`` is wall time, ``cpu_ms`` this process's CPU time (every thread, llvmpipe's

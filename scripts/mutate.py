@@ -1417,6 +1417,13 @@ MUTANTS = [
         "sky from altitude: the reference's sky rays keep the sea-level map",
         ("test_sky_altitude.py",),
     ),
+    M(
+        "pipelines/reference.py",
+        "            rgb = to_uint8(tone_map(self._display(lin, camera), self.inputs.exposure))",
+        "            rgb = to_uint8(tone_map(lin, self.inputs.exposure))",
+        "sun display: the reference's image neither holds its sky nor its disc",
+        ("test_sun_display.py",),
+    ),
     # -- issue 16 (optics): the reflected sky's level, backlit crests ------------------------
     M(
         "shading/filtering.py",
@@ -1587,6 +1594,13 @@ MUTANTS = [
         "round(full * n / 4096)",
         "speed: the sky-view table a quarter of the map's share",
         ("test_atmosphere_view_size.py",),
+    ),
+    M(
+        "inputs.py",
+        "        return meter(env, scene.camera, scene.sea.water_albedo, sky=sky)",
+        "        return meter(env, scene.camera, scene.sea.water_albedo)",
+        "sky from altitude: auto exposure meters the sea-level sky from a high eye",
+        ("test_sky_altitude.py",),
     ),
 ]
 

@@ -3,6 +3,7 @@
 // Included once however often it is named; fresnel.glsl before it.
 #ifndef CREST_GLSL
 #define CREST_GLSL
+#include "fresnel.glsl"
 #ifndef PI
 #define PI 3.141592653589793
 #endif

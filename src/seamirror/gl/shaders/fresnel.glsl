@@ -1,5 +1,7 @@
 // Exact unpolarised air-to-water Fresnel reflectance and its derivative (twins of
 // vertex/fresnel.py).
+#ifndef FRESNEL_GLSL
+#define FRESNEL_GLSL
 float fresnel(float c, float n) {
     c = clamp(c, 0.0, 1.0);
     float g = sqrt(n * n - 1.0 + c * c);
@@ -20,3 +22,4 @@ float fresnel_dcos(float c, float n) {
     float db = ((g + c + c * (dg + 1.0)) * den - num * (g - c + c * (dg - 1.0))) / (den * den);
     return a * da * (1.0 + b * b) + a * a * b * db;
 }
+#endif

@@ -176,8 +176,9 @@ def time_stages_as_worker(samples: int = 12, seed: int = 1, warm: int = 8) -> di
 def time_stages(samples: int = 12, seed: int = 1, warm: int = 8) -> dict:
     """Mean milliseconds per sample of each stage of ``SampleRenderer.render`` in this process
     (the default config at 640x360, samples ``warm``.. after ``warm`` untimed ones: the
-    shader compiles of the variants the config draws, the first tables). ``pipeline`` includes ``pipeline_foam`` (the whitecaps'
-    calibration); ``label_views`` is the debug views drawn for the record (the foam coverage);
+    shader compiles of the variants the config draws, the first tables). ``pipeline``
+    includes ``pipeline_foam`` (the whitecaps' calibration); ``label_views`` is the debug
+    views drawn for the record (the foam coverage);
     ``other`` is what no stage holds (the session's bookkeeping, the camera's placement).
     ``ms`` is wall time, ``cpu_ms`` this process's CPU time (every thread, llvmpipe's
     included): on a machine shared with other work the CPU time is what a sample costs, the

@@ -15,7 +15,10 @@ from seamirror.vertex.fresnel import fresnel
 pytestmark = pytest.mark.slow  # every test here takes seconds (renders, sweeps)
 
 W, H = 240, 135
-TIMES = np.arange(6) * 1.7
+# 24 frames 9.7 s apart (the facet lattice drifts 2.2 m between them: other counts): at sun 60-85
+# degrees a frame's glitter holds few lit facets (0.5 % of pixels at 25 m/s), and six frames
+# 1.7 s apart, mostly the same counts, scattered 0.82..1.05 of the lobe over seeds
+TIMES = np.arange(24) * 9.7
 
 
 def cox_munk(rays, sun, downwind, radiance, solid, wind, variances=None):

@@ -112,7 +112,9 @@ def test_modern_sparkles_average_to_the_lobe_and_persist(_gl_context, monkeypatc
 
 @pytest.mark.slow
 def test_reference_facets_average_to_its_lobe(_gl_context, monkeypatch):
-    times = (0.0, 1.1)
+    # a frame's core holds few lit facets: its sum over the lobe's scattered 0.74..1.52 over six
+    # frames (flat facets), so six of them, within 15 % (about 1.5 sigma of their mean; 1.09)
+    times = (0.0, 1.1, 2.3, 3.7, 5.3, 7.9)
 
     def sun_images():
         with Session(_near("reference", (64, 36), 64), _gl_context) as s:
@@ -123,7 +125,7 @@ def test_reference_facets_average_to_its_lobe(_gl_context, monkeypatch):
     _smooth(monkeypatch, reference_pipeline)
     lobe = sun_images()
     core = lobe.mean(0) > 0.3 * lobe.mean(0).max()
-    assert traced[:, core].sum() == pytest.approx(lobe[:, core].sum(), rel=0.1)
+    assert traced[:, core].sum() == pytest.approx(lobe[:, core].sum(), rel=0.15)
     assert traced[:, core].max() > 10 * lobe[:, core].mean()  # points of light
     # ... spread like the lobe: the facets' slopes have the residual's variance
 

@@ -121,7 +121,8 @@ def disc_slope_area(sun: np.ndarray, eye_dir: np.ndarray, solid_angle: float) ->
 def sparkle_uniforms(waves, eye_xy, t: float, seed: int, params: SparkleParams = SPARKLE) -> dict:
     """The shaders' lattice uniforms for a wind sea at time t seen from ``eye_xy``: u_facet
     (edge, period, log2 near, log2 far), u_facet_origin (the eye's place on the drifting
-    lattice, modulo its period, in float64 here), u_facet_salt."""
+    lattice, modulo its period, in float64 here), u_facet_tile (which period holds it, modulo
+    2^16: the count's cells are numbered across periods), u_facet_salt."""
     period = float(waves.bump.tile_m)
     edge = facet_edge(period, waves.spectrum.params.k_m, params)
     drift = waves.spectrum.params.c_m * float(t) * np.asarray(waves.spectrum.downwind, float)

@@ -9,16 +9,18 @@ import pytest
 
 from seamirror import Camera, RenderSettings, Scene, Sea, Session, Sun
 from seamirror.camera import pixel_rays
+from seamirror.pipelines import modern as modern_pipeline
 from seamirror.polar.mapping import direction
 from seamirror.vertex.fresnel import fresnel
 
 pytestmark = pytest.mark.slow  # every test here takes seconds (renders, sweeps)
 
 W, H = 240, 135
-# 24 frames 9.7 s apart (the facet lattice drifts 2.2 m between them: other counts): at sun 60-85
-# degrees a frame's glitter holds few lit facets (0.5 % of pixels at 25 m/s), and six frames
-# 1.7 s apart, mostly the same counts, scattered 0.82..1.05 of the lobe over seeds
-TIMES = np.arange(24) * 9.7
+TIMES = np.arange(6) * 1.7
+# ... each with four facet lattices (the count's salt): at sun 60-85 degrees a frame's glitter
+# holds few lit facets (0.5 % of pixels at 25 m/s) and frames 1.7 s apart mostly the same
+# counts, so one lattice's six frames scattered 0.82..1.05 of the lobe over seeds
+SALTS = (0, 1, 2, 3)
 
 
 def cox_munk(rays, sun, downwind, radiance, solid, wind, variances=None):
@@ -66,7 +68,18 @@ CASES = [(w, e, 0.1) for w in (5.0, 7.0, 15.0) for e in SUNS] + [
 
 
 @pytest.mark.parametrize("wind, elevation, tolerance", CASES)
-def test_time_averaged_glitter_is_the_cox_munk_column(_gl_context, wind, elevation, tolerance):
+def test_time_averaged_glitter_is_the_cox_munk_column(
+    _gl_context, monkeypatch, wind, elevation, tolerance
+):
+    salt = [0]
+    real = modern_pipeline.sparkle_uniforms
+
+    def salted(*a, **k):
+        out = real(*a, **k)
+        out["u_facet_salt"] = (out["u_facet_salt"] + 7919 * salt[0]) & 0xFFFF
+        return out
+
+    monkeypatch.setattr(modern_pipeline, "sparkle_uniforms", salted)
     sun = direction(0.0, elevation)
     # look toward the sun's azimuth, at the mirror point, so the column fills the frame
     eye = np.array([0.0, 0.0, 10.0])
@@ -80,7 +93,10 @@ def test_time_averaged_glitter_is_the_cox_munk_column(_gl_context, wind, elevati
     )
     sc.sky.map_size = 256
     with Session(sc, _gl_context) as s:
-        got = np.mean([s.frame_linear(t, debug_view="sun") for t in TIMES], axis=0)[..., 1]
+        frames = []
+        for salt[0] in SALTS:
+            frames += [s.frame_linear(t, debug_view="sun") for t in TIMES]
+        got = np.mean(frames, axis=0)[..., 1]
         downwind = s.waves.spectrum.downwind
         radiance = s.inputs.sun_radiance
         along, across = s.waves.spectrum.band_slope_split(0.0)

@@ -1417,6 +1417,13 @@ MUTANTS = [
         "sky from altitude: the reference's sky rays keep the sea-level map",
         ("test_sky_altitude.py",),
     ),
+    M(
+        "pipelines/reference.py",
+        "            rgb = to_uint8(tone_map(self._display(lin, camera), self.inputs.exposure))",
+        "            rgb = to_uint8(tone_map(lin, self.inputs.exposure))",
+        "sun display: the reference's image neither holds its sky nor its disc",
+        ("test_sun_display.py",),
+    ),
     # -- issue 16 (optics): the reflected sky's level, backlit crests ------------------------
     M(
         "shading/filtering.py",
@@ -1594,6 +1601,13 @@ MUTANTS = [
         "    out = np.sinc(theta / np.pi) / (k * k) / (n * n + 1)",
         "speed: the cached texel solid angles off by a texel",
         ("test_solid_angle_weights.py", "test_mapping.py"),
+    ),
+    M(
+        "inputs.py",
+        "        return meter(env, scene.camera, scene.sea.water_albedo, sky=sky)",
+        "        return meter(env, scene.camera, scene.sea.water_albedo)",
+        "sky from altitude: auto exposure meters the sea-level sky from a high eye",
+        ("test_sky_altitude.py",),
     ),
 ]
 

@@ -1272,9 +1272,9 @@ MUTANTS = [
     ),
     M(
         "gl/shaders/foam_detail.glsl",
-        "        s = 1.0 + 0.5 * d - sqrt(2.0 * d * max(1.0 - w.x, 0.0));\n",
-        "        s = 1.0 - sqrt(2.0 * d * max(1.0 - w.x, 0.0));\n",
-        "foam streaks: GLSL level's high branch off",
+        "    float s = w.x < 0.5 ? sm : 1.0 - sm;\n",
+        "    float s = w.x < 0.5 ? sm : sm;\n",
+        "foam streaks: GLSL level not mirrored for W > 1/2",
         ("test_foam_detail.py",),
     ),
     M(

@@ -17,11 +17,10 @@ uniform vec2 u_foam_detail_origin; // texture coordinates of the eye's point (st
 // footprint in edge lengths
 vec2 foam_sharp(vec2 w, float n, float q) {
     float d = clamp(q, FOAM_DETAIL_MIN, 1.0);
-    float s = w.x;
-    if (w.x < 0.5 * d)
-        s = sqrt(2.0 * d * w.x) - 0.5 * d;
-    else if (w.x > 1.0 - 0.5 * d)
-        s = 1.0 + 0.5 * d - sqrt(2.0 * d * max(1.0 - w.x, 0.0));
+    // the level is symmetric, s(1 - W) = 1 - s(W): one square root, from the nearer end
+    float m = min(w.x, 1.0 - w.x);
+    float sm = m < 0.5 * d ? sqrt(2.0 * d * max(m, 0.0)) - 0.5 * d : m;
+    float s = w.x < 0.5 ? sm : 1.0 - sm;
     float h = clamp((s - n) / d + 0.5, 0.0, 1.0);
     float cov = mix(h, w.x, clamp(2.0 * q - 1.0, 0.0, 1.0));
     return vec2(cov, w.y * cov / w.x);

@@ -1312,6 +1312,35 @@ MUTANTS = [
         "foam streaks: the reference traces the filtered W, not the streaks",
         ("test_foam_detail.py",),
     ),
+    # -- the swell through the mesh, the swell's foam (issue 15: cost) ----------------------
+    M(
+        "gl/shaders/grid_slope.glsl",
+        "    return vec2(dot(grad, u_wind), dot(grad, vec2(-u_wind.y, u_wind.x)));\n",
+        "    return vec2(dot(grad, u_wind), dot(grad, vec2(u_wind.y, -u_wind.x)));\n",
+        "swell slope: the across-wind axis flipped in the grid pass",
+        ("test_sea_weather.py",),
+    ),
+    M(
+        "gl/shaders/grid_slope.glsl",
+        "        / (12.0 * d) * u_band[i].x;  // (dh/dx, dh/dy) per metre\n",
+        "        / (12.0 * d) * u_band[i].x * 0.9;  // (dh/dx, dh/dy) per metre\n",
+        "swell slope: the difference's scale off by 10 %",
+        ("test_sea_weather.py",),
+    ),
+    M(
+        "gl/shaders/modern_sea.frag",
+        "    g_mesh_slope = mesh.yzw;",
+        "    g_mesh_slope = vec3(0.0);",
+        "swell slope: the sea pass ignores the mesh's coarse slope",
+        ("test_sea_weather.py",),
+    ),
+    M(
+        "shading/foam.py",
+        "            and 2.0 * math.pi / waves.cascades[first].k_hi >= FOLD_WAVE_M\n",
+        "            and 2.0 * math.pi / waves.cascades[first].k_hi >= 0.0\n",
+        "swell foam: a wind sea's coarsest cascade dropped too (no wavelength rule)",
+        ("test_foam_detail.py",),
+    ),
 ]
 
 

@@ -219,3 +219,19 @@ def test_the_shaders_read_the_streaks_where_the_twin_does(ctx):
     assert np.abs(got - want).mean() < 2e-3 and np.corrcoef(got, want)[0, 1] > 0.9999
     slope, icept = np.polyfit(want, got, 1)
     assert abs(slope - 1.0) < 1.5e-3 and abs(icept) < 1e-3, (slope, icept)
+
+
+def test_only_a_swells_negligible_cascades_lose_their_foam_field():
+    """The coarsest cascade of a 1.5 m, 12 s swell (0.02 % of the Jacobian variance) carries no
+    foam field; no wind sea's cascade is dropped at 5, 7, 10 or 25 m/s (10 m/s's coarsest
+    holds 1 %: dropping it raised the rendered coverage 3 %), and the fields' tiles follow."""
+    from seamirror.scene import Swell
+    from seamirror.shading.foam import FoamField
+    from seamirror.waves.ocean import OceanWaves
+
+    swell = OceanWaves.from_sea(Sea(wind_speed=7.0, swell=(Swell(1.5, 12.0, 270.0),)))
+    f = FoamField(swell)
+    assert f.first == 1 and len(f.bands) == len(swell.cascades) - 1
+    assert f.tiles == [s.tile_m for s in swell._synths[1:]]
+    for u in (5.0, 7.0, 10.0, 25.0):
+        assert FoamField(OceanWaves.from_sea(Sea(wind_speed=u))).first == 0, u

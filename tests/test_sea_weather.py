@@ -374,8 +374,8 @@ def test_the_grid_carries_a_long_swell_as_the_pixels_would():
     near = sea.copy()
     near[: scene.camera.height // 2] = False
     assert near.mean() > 0.3
-    assert np.abs(grid - per_pixel)[near].mean() < 5e-4
-    assert np.abs(grid - per_pixel)[sea].mean() < 1e-3
+    assert np.abs(grid - per_pixel)[near].mean() < 2.5e-4  # measured 1.0e-4
+    assert np.abs(grid - per_pixel)[sea].mean() < 4e-4  # measured 1.4e-4
     # the defaults' sea has no such cascade: its pixels are drawn as before
     with Session(Scene(camera=scene.camera).validate()) as s:
         assert s.pipeline.grid_bands == 0

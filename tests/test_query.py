@@ -67,7 +67,7 @@ def test_the_modern_meshs_distances_lie_on_the_queried_mesh_surface(ctx):
         session.frame()
         r = session.pipeline.renderer
         w, h = r.size
-        dist = np.flipud(np.frombuffer(r.distance.read(), np.float32).reshape(h, w))
+        dist = r.read_distance()  # (with a coarse cascade the texel also holds its slope)
         cam = session.camera
         near = (dist > 0) & (dist < 25.0)
         assert near.sum() > 0.3 * near.size

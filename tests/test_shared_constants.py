@@ -19,7 +19,8 @@ from seamirror.gl.shared import SHARED, define_lines, glsl_literal
 SHADER_DIR = resources.files("seamirror.gl").joinpath("shaders")
 FILES = sorted(p.name for p in SHADER_DIR.iterdir() if p.name.endswith((".glsl", ".vert", ".frag")))
 # a library that uses its includer's declarations (its header says which): compiled through them
-NEEDS_INCLUDER = {"sky_radiance.glsl", "grid.glsl"}  # use their includer's declarations
+# use their includer's declarations
+NEEDS_INCLUDER = {"sky_radiance.glsl", "grid.glsl", "grid_slope.glsl"}
 _DEFINE = re.compile(r"^\s*#\s*define\s+(\w+)\b(.*)$")
 _FLOAT = re.compile(r"(?<![\w.])(\d+\.\d*|\.\d+)(?:[eE][+-]?\d+)?(?![\w.])")
 

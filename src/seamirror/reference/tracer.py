@@ -108,6 +108,7 @@ class Tracer:
             self.env_sky = ctx.texture((env.size, env.size), 3, data, dtype="f4")
             self.env_sky.filter = (moderngl.LINEAR, moderngl.LINEAR)
             self.env_sky.repeat_x = self.env_sky.repeat_y = False
+        self.eye_sky: moderngl.Texture | None = None  # set_sky's: the sky from the eye's height
         self._geo: moderngl.TextureArray | None = None
         self._bump: moderngl.Texture | None = None
         self._foam: moderngl.TextureArray | None = None
@@ -185,6 +186,25 @@ class Tracer:
     def set_facets(self, uniforms: dict) -> None:
         """The residual's facet lattice (``shading.sparkle.sparkle_uniforms``) and its slope
         variance along / across the wind (``u_res``, ``u_wind``)."""
+        for name, value in uniforms.items():
+            self._set(name, value)
+
+    def set_sky(self, radiance: np.ndarray | None) -> None:
+        """The map (n, n, 3) float32 the rays that miss the sea read instead of the scene's:
+        the sky seen from the eye's height (reflected rays keep the scene's, the sky from the
+        sea); None: back to the scene's. Stars stay points (``stars_into``)."""
+        if self.eye_sky is not None:
+            self.eye_sky.release()
+            self.eye_sky = None
+        if radiance is None:
+            return
+        data = np.ascontiguousarray(np.flipud(radiance), np.float32)
+        self.eye_sky = self.ctx.texture(data.shape[1::-1], 3, data.tobytes(), dtype="f4")
+        self.eye_sky.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        self.eye_sky.repeat_x = self.eye_sky.repeat_y = False
+
+    def set_crest(self, uniforms: dict) -> None:
+        """crest.glsl's uniforms (``water.crest.crest_uniforms``): the sun through crests."""
         for name, value in uniforms.items():
             self._set(name, value)
 
@@ -273,7 +293,7 @@ class Tracer:
         self._geo.use(0)
         self._bump.use(1)
         self.env.use(2)
-        self.env_sky.use(4)
+        (self.eye_sky if self.eye_sky is not None else self.env_sky).use(4)
         self._set("u_geo", 0)
         self._set("u_bump", 1)
         self._set("u_env", 2)
@@ -345,6 +365,7 @@ class Tracer:
             self._detail,
             self.env,
             self.env_sky if self.env_sky is not self.env else None,
+            self.eye_sky,
             self.vao,
             self.prog,
             *self.targets,

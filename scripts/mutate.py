@@ -619,8 +619,8 @@ MUTANTS = [
     ),
     M(
         "gl/shaders/modern_shade.glsl",
-        "    s.mean += g_grid.zw;",
-        "    s.mean -= g_grid.zw;",
+        "    s.mean += g_mesh_slope.xy;",
+        "    s.mean -= g_mesh_slope.xy;",
         "grid cascades: the coarse slope read from the grid with its sign flipped",
         ("test_sea_weather.py",),
     ),
@@ -640,7 +640,7 @@ MUTANTS = [
     ),
     M(
         "gl/modern.py",
-        "        if geometry is None or geometry.size != shape:",
+        "        if geometry is None or geometry.size != shape or len(self.moments) != per_pixel:",
         "        if True:",
         "modern: band textures re-made every frame",
         ("test_modern.py",),

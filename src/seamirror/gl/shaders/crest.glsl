@@ -1,8 +1,9 @@
 // Backlit crests: sunlight crossing a crest toward the eye (twin of water/crest.py): the far
 // face's (1 - F) x b x Henyey-Greenstein(psi) x chord x exp(-c chord), per channel.
-// Included once however often it is named; fresnel.glsl before it.
+// Included once however often it is named.
 #ifndef CREST_GLSL
 #define CREST_GLSL
+#include "fresnel.glsl"
 #ifndef PI
 #define PI 3.141592653589793
 #endif

@@ -1631,6 +1631,14 @@ MUTANTS = [
         "sky from altitude: auto exposure meters the sea-level sky from a high eye",
         ("test_sky_altitude.py",),
     ),
+    # -- the lobe-only frame bench times the sparkles against (issue 17's cost) ----------------
+    M(
+        "pipelines/modern.py",
+        "            params = SPARKLE if self.sparkles else LOBE_ONLY\n",
+        "            params = SPARKLE\n",
+        "bench's lobe-only frame keeps the facet lattice's sparkles",
+        ("test_sparkle.py",),
+    ),
 ]
 
 

@@ -152,8 +152,11 @@ def crest_figures() -> dict:
 
 def crest_section(d: dict) -> str:
     rows = "\n".join(
-        f"| {chl} | " + ", ".join(f"{v:.3f}" for v in r["c_rgb"]) + " | "
-        + ", ".join(f"{v:.3f}" for v in r["b_rgb"]) + " | "
+        f"| {chl} | "
+        + ", ".join(f"{v:.3f}" for v in r["c_rgb"])
+        + " | "
+        + ", ".join(f"{v:.3f}" for v in r["b_rgb"])
+        + " | "
         + " | ".join(
             ", ".join(f"{v:.3f}" for v in np.asarray(g) / max(max(g), 1e-30))
             for g in r["glow"].values()

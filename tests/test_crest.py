@@ -99,8 +99,9 @@ def test_the_glow_peaks_looking_into_the_refracted_sun():
     normal = np.array([0.0, 0.0, 1.0])
     els = np.radians(np.linspace(3.0, 80.0, 40))
     eye = np.c_[np.zeros_like(els), -np.cos(els), np.sin(els)]  # looking toward the sun
-    glow = crest.crest_glow(np.full(40, 0.3), normal, eye, sun, np.ones(3), (0.3, 0.1, 0.05),
-                            (0.04, 0.04, 0.04), 0.2)[:, 1]
+    glow = crest.crest_glow(
+        np.full(40, 0.3), normal, eye, sun, np.ones(3), (0.3, 0.1, 0.05), (0.04, 0.04, 0.04), 0.2
+    )[:, 1]
     # the sun refracted into water travels down at acos(cos(0.2) / n) below horizontal
     t_el = math.acos(math.cos(0.2) / OPTICS.water_ior)
     t_eye = np.arccos(np.cos(els) / OPTICS.water_ior)

@@ -345,6 +345,10 @@ def test_bench_reports_the_frame_with_swell(capsys):
         assert w[key] > 0 and w[ratio] == pytest.approx(w[key] / plain, rel=1e-3)
     assert set(w["cpu_ratios"]) == {"foam", "swell", "foam_swell", "clearance"}
     assert report["foam"]["ratio"] == w["foam_ratio"]
+    # the sparkles' and circumsolar rings' cost, from the same blocks (issue 17's budget)
+    g = report["glitter"]
+    assert g["on_ms_median"] == plain and g["off_ms_median"] > 0 and g["budget_ratio"] == 1.15
+    assert g["ratio"] == pytest.approx(plain / g["off_ms_median"], rel=1e-3)
 
 
 def test_the_grid_carries_a_long_swell_as_the_pixels_would():

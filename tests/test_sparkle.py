@@ -93,7 +93,8 @@ def test_modern_sparkles_average_to_the_lobe_and_persist(_gl_context, monkeypatc
     with Session(_near(), _gl_context) as s:
         lit = np.array([s.frame_linear(t, debug_view="sun")[..., 1] for t in times])
         next_frame = s.frame_linear(times[5] + 1 / 60, debug_view="sun")[..., 1]
-    _smooth(monkeypatch, modern_pipeline)
+    # the pipeline's own switch (bench times the frame both ways): the lobe alone
+    monkeypatch.setattr(modern_pipeline.ModernPipeline, "sparkles", False)
     with Session(_near(), _gl_context) as s:
         smooth = np.array([s.frame_linear(t, debug_view="sun")[..., 1] for t in times])
     core = smooth.mean(0) > 0.3 * smooth.mean(0).max()

@@ -72,6 +72,7 @@ def run_all(
         "off_ms_median": w["ms_median_without_swell"],
         "ratio": w["foam_ratio"],
     }
+    report["glitter"] = w.pop("glitter")  # the sparkles' cost, from the same blocks
     air = w.pop("air")
     if air is not None:  # the air's and the round Earth's cost, from the same blocks
         report["air"] = {**air, "table_ms_median": round(time_air_table(scene), 3)}

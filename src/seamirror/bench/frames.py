@@ -40,6 +40,20 @@ def time_pipeline(scene: Scene, frames: int = 40, warmup: int = 5, fps: float = 
 BENCH_SWELL = (1.5, 12.0, 270.0)  # the swell added when the scene has none: HS m, TP s, from
 WEATHER_BUDGET = 1.15  # foam and a swell together: at most 15 % on today's modern frame
 VARIANT_GAP_S = 1000.0  # how far apart the variants' times are
+GLITTER_BUDGET = 1.15  # the sparkles and the circumsolar rings: at most 15 % on the lobe's frame
+
+
+def _session(scene: Scene, sparkles: bool = True) -> Session:
+    """A session of ``scene``; ``sparkles`` False: its modern pipeline built without the facet
+    lattice and the circumsolar rings (``ModernPipeline.sparkles``)."""
+    from ..pipelines.modern import ModernPipeline
+
+    saved = ModernPipeline.sparkles
+    ModernPipeline.sparkles = sparkles
+    try:
+        return Session(scene)
+    finally:
+        ModernPipeline.sparkles = saved
 
 
 def time_weather(scene: Scene, frames: int = 40, block: int = 5, fps: float = 30.0) -> dict:
@@ -72,11 +86,13 @@ def time_weather(scene: Scene, frames: int = 40, block: int = 5, fps: float = 30
             sky=dataclasses.replace(today.sky, aerial_perspective=False),
             sea=dataclasses.replace(today.sea, earth="flat"),
         )
+    # the glitter before the facet lattice and the circumsolar rings: today's frame without them
+    scenes["lobe"] = today
     t0 = scene.render.time
     times: dict[str, list[float]] = {k: [] for k in (*scenes, "no_clearance")}
     cpu: dict[str, list[float]] = {k: [] for k in times}
     with contextlib.ExitStack() as stack:
-        sessions = {k: stack.enter_context(Session(v)) for k, v in scenes.items()}
+        sessions = {k: stack.enter_context(_session(v, k != "lobe")) for k, v in scenes.items()}
         a = sessions["plain"]
         # every variant at times of its own: sessions of one sea share its per-time wave tiles,
         # and a variant drawn at another's times would find them made
@@ -111,8 +127,16 @@ def time_weather(scene: Scene, frames: int = 40, block: int = 5, fps: float = 30
         if "seed_air" in med
         else None
     )
+    glitter = {
+        "on_ms_median": round(plain, 3),
+        "off_ms_median": round(med["lobe"], 3),
+        "ratio": round(plain / med["lobe"], 4),
+        "cpu_ratio": round(used["plain"] / used["lobe"], 4),
+        "budget_ratio": GLITTER_BUDGET,
+    }
     return {
         "air": air,
+        "glitter": glitter,
         "pipeline": "modern",
         "width": scene.camera.width,
         "height": scene.camera.height,

@@ -168,6 +168,12 @@ def run(ns: argparse.Namespace) -> int:
             f"{'modern':>10} air + round Earth: flat, no air median {f['off_ms_median']:8.2f} ms,"
             f" on / off {f['ratio']:.3f}; air table {f['table_ms_median']:.2f} ms"
         )
+    if "glitter" in report:  # the same blocks timed the lobe without the facet lattice
+        g = report["glitter"]
+        print(
+            f"{'modern':>10} sparkles + circumsolar rings: lobe alone {g['off_ms_median']:8.2f} ms,"
+            f" on / off {g['ratio']:.3f} (CPU {g['cpu_ratio']:.3f}; budget {g['budget_ratio']:.2f})"
+        )
     for row in report.get("breakdown", []):
         delta = f"  (+{row['delta_ms']:.2f})" if "delta_ms" in row else ""
         print(f"{row['step']:>44}  median {row['ms_median']:8.2f} ms{delta}")

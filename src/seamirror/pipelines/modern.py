@@ -36,7 +36,7 @@ from ..shading.disc import (
 from ..shading.foam import FoamField, foam_light
 from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
-from ..shading.sparkle import sparkle_uniforms
+from ..shading.sparkle import LOBE_ONLY, SPARKLE, sparkle_uniforms
 from ..shading.water import sky_cosine_mean
 from ..sky.environment import eye_sky, eye_sky_applies, eye_sky_bracket
 from ..water.crest import crest_uniforms
@@ -189,6 +189,10 @@ class ModernPipeline(Pipeline, name="modern"):
     surface = "mesh"  # the cascade heights the GPU mesh reads, no displacement
     hdr = True
     debug_views = tuple(MODERN_VIEWS)
+    # the facet lattice's sparkles and the circumsolar rings; False (read when a pipeline is
+    # built): the Cox-Munk lobe and the map's mips alone, the glitter before them, which
+    # ``bench`` times against today's frame in one run
+    sparkles = True
 
     def __init__(self, ctx: moderngl.Context, inputs: SceneInputs, prepared: None = None) -> None:
         # GL loads with the first pipeline built, not when its class is declared and listed
@@ -211,9 +215,10 @@ class ModernPipeline(Pipeline, name="modern"):
         # a wind sea reflects the sky around an analytic sun through its facet lobe, not the
         # map's mips (shading/circumsolar.py): the map it reflects goes without it
         drawn = inputs.sun_disc and inputs.sun_direction is not None
+        self.sparkles = bool(type(self).sparkles)
         self.circumsolar = (
             circumsolar_rings(env.radiance, env.k, np.asarray(inputs.sun_direction))
-            if drawn and inputs.sun_radiance is not None and not calm
+            if drawn and inputs.sun_radiance is not None and not calm and self.sparkles
             else no_rings(env.radiance)
         )
         self.renderer = ModernRenderer(
@@ -347,7 +352,10 @@ class ModernPipeline(Pipeline, name="modern"):
     def _draw(self, camera: Camera, t: float, view: str | None, linear: bool) -> np.ndarray:
         if self._waves is not None and not self._waves.flat:
             self._upload(t)
-            self.shading.update(sparkle_uniforms(self._waves, camera.eye, t, self._waves.seed))
+            params = SPARKLE if self.sparkles else LOBE_ONLY
+            self.shading.update(
+                sparkle_uniforms(self._waves, camera.eye, t, self._waves.seed, params)
+            )
             if self.foam is not None:  # the foam's streaks where the eye is, drifted to t
                 shift = foam_detail.drift_offset(self.foam.drift, t, self._waves.period)
                 wind = self.shading["u_wind"]

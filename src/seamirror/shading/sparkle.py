@@ -46,6 +46,8 @@ class SparkleParams:
 
 
 SPARKLE = SparkleParams()
+# the lobe everywhere (the hand-over below any pixel's count: sparkle() returns 1 at once)
+LOBE_ONLY = SparkleParams(near_facets=2.0**-1001, far_facets=2.0**-1000)
 
 
 def facet_edge(bump_tile_m: float, k_m: float, params: SparkleParams = SPARKLE) -> float:

@@ -302,7 +302,7 @@ class ModernPipeline(Pipeline, name="modern"):
         self.shading.update(
             crest_uniforms(
                 scene.sea,
-                None if calm or waves.spectrum is None else waves.spectrum.k_p,
+                None if calm or waves is None or waves.spectrum is None else waves.spectrum.k_p,
                 sun_radiance if sun is not None else None,
                 self.shading["u_sun_solid"],
             )

@@ -173,19 +173,21 @@ def atmosphere_map(
     t = check_turbidity(turbidity)
     if moon is None and when is not None:
         moon = moon_position(when, lat_deg, lon_deg)
-    rows = view_rows(n)
-    atm = view_atmosphere(t, rows, observer_height_m)
-    coords = _texel_coords(n, k, rows)
+    view_n = view_rows(n)
+    atm = view_atmosphere(t, view_n, observer_height_m)
+    coords = _texel_coords(n, k, view_n)
     dirs, computed = coords[0], coords[1]
     sun_el = round(sun_elevation_deg, 6) if sun_elevation_deg > SUN_NEGLIGIBLE_DEG else None
-    light = _lookup(_sky_view(t, sun_el, rows, observer_height_m), coords, sun_azimuth_deg)
+    light = _lookup(_sky_view(t, sun_el, view_n, observer_height_m), coords, sun_azimuth_deg)
     if moon is not None and moon.elevation <= MOON_MIN_ELEVATION_DEG:
         moon = None  # set: it lights neither the sky nor the sea
     if moon is not None:
         scale = np.float32(moon.illuminance_lx / tables.spectrum_luminance(atm.solar))
-        moon_view = _sky_view(t, round(moon.elevation, 6), rows, observer_height_m)
+        moon_view = _sky_view(t, round(moon.elevation, 6), view_n, observer_height_m)
         moon_sky = _lookup(moon_view, coords, moon.azimuth)
-        light += scale * (moon_sky - _sky_view(t, None, rows, observer_height_m)[0, 0])  # glow once
+        light += scale * (
+            moon_sky - _sky_view(t, None, view_n, observer_height_m)[0, 0]
+        )  # glow once
     star_list: np.ndarray | None = None
     rad = np.zeros((n, n, 3), np.float32)
     rad[computed] = np.maximum(light, 0.0) * np.float32(1.0 / CD_PER_UNIT)

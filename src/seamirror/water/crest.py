@@ -151,7 +151,7 @@ def crest_uniforms(
     (its peak wavenumber k_p; None: calm) under an analytic disc of this mean radiance (None:
     no disc) and solid angle; off otherwise (the fixed albedo model has no crests' light)."""
     on = sea.water == "case1" and k_p is not None and k_p > 0.0 and sun_radiance is not None
-    if not on:
+    if not on or k_p is None:  # (on implies k_p; said again for the type checker)
         off = (0.0, 0.0, 0.0)
         return {"u_crest": (1.0, CREST.g, 0.0, 0.0), "u_crest_c": off, "u_crest_b": off}
     rad = np.asarray(sun_radiance, np.float64)

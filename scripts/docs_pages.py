@@ -549,6 +549,56 @@ def validation_page() -> str:
     return "\n".join(out)
 
 
+def _feature_costs(b: dict) -> list[str]:
+    """What the weather, the sparkles and the air cost the modern frame: ratios to the frame
+    without them, from the same alternating blocks of one run (``bench.frames.time_weather``)."""
+    w, g, a = b.get("weather"), b.get("glitter"), b.get("air")
+    if not w:
+        return []
+    plain = w["ms_median_without_swell"]
+    rows = [
+        ("whitecaps (foam)", w["ms_median_with_foam"], w["foam_ratio"], None),
+        ("a swell", w["ms_median_with_swell"], w["swell_ratio"], None),
+        (
+            "whitecaps and a swell",
+            w["ms_median_with_foam_and_swell"],
+            w["foam_swell_ratio"],
+            w["budget_ratio"],
+        ),
+    ]
+    if g:
+        rows.append(
+            (
+                "sparkles and circumsolar rings (against the lobe alone)",
+                g["on_ms_median"],
+                g["ratio"],
+                g["budget_ratio"],
+            )
+        )
+    if a:
+        rows.append(
+            (
+                "aerial perspective and the round Earth (against the seed's flat sea)",
+                a["on_ms_median"],
+                a["ratio"],
+                None,
+            )
+        )
+    out = [
+        "## What each feature costs the modern frame",
+        "",
+        f"Modern at {w['width']}×{w['height']}, {w['frames']} frames a variant in alternating "
+        f"blocks of one run; the frame without foam and swell: {plain:.1f} ms.",
+        "",
+        "| feature | median | ratio | budget |",
+        "|---|---:|---:|---:|",
+    ]
+    for name, ms, ratio, budget in rows:
+        cap = f"≤ {budget:.2f} ({'met' if ratio <= budget else 'not met'})" if budget else "—"
+        out.append(f"| {name} | {ms:.1f} ms | {ratio:.3f} | {cap} |")
+    return [*out, ""]
+
+
 def performance_page() -> str:
     b = load("bench.json")
     m = b.get("machine", {})
@@ -584,6 +634,7 @@ def performance_page() -> str:
         "are in the [validation](validation.md) table.",
         "",
     ]
+    out += _feature_costs(b)
     if b.get("extras"):
         out += ["## CPU work", "", "| work | median | target |", "|---|---:|---:|"]
         for e in b["extras"]:

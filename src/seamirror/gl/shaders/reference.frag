@@ -260,6 +260,23 @@ float facet_weight(vec3 e, vec3 n, vec3 mt, float s2) {
     return max(dot(e, mt), 0.0) / (cv * (1.0 + smith_lambda(cv, s2)));
 }
 
+// a shading normal the eye cannot see, bent to its grazing plane (cosine VISIBLE_COS). The traced
+// height is hit from above, so its own normal faces the ray; the shading normals (the chop's
+// folds, the sub-bump gradients) can face away near the horizon. A facet facing away has no
+// projected area: the eye sees none of it, and shading it as a mirror (F = 1, weight 1) counted
+// light from facets no one sees. modern clamps E.N to 0 and averages the visible facets there
+// (facets.glsl); this is the same: the residual facets about the bent normal, weighted by their
+// projected area with Smith's masking, are the visible-normal expectation at grazing.
+const float VISIBLE_COS = 1.0e-3;
+vec3 visible_normal(vec3 n, vec3 e) {
+    float c = dot(e, n);
+    if (c >= VISIBLE_COS) return n;
+    vec3 t = n - c * e;  // n across the eye
+    float len = length(t);
+    vec3 g = len > 1.0e-6 ? t / len : vec3(0.0, 0.0, 1.0);
+    return normalize(g * sqrt(1.0 - VISIBLE_COS * VISIBLE_COS) + VISIBLE_COS * e);
+}
+
 void frame_of(vec3 n, out vec3 t1, out vec3 t2) {
     vec3 a = abs(n.z) < 0.999 ? vec3(0.0, 0.0, 1.0) : vec3(1.0, 0.0, 0.0);
     t1 = normalize(cross(a, n));
@@ -293,7 +310,7 @@ void main() {
 #if CURVED
     d = normalize(local_ray(p - u_eye));  // shaded in the sea point's own frame
 #endif
-    vec3 n = normal_at(p.xy, x0);
+    vec3 n = visible_normal(normal_at(p.xy, x0), -d);
     float c = dot(-d, n);
     float f = fresnel(c, u_ior);
 
@@ -310,7 +327,7 @@ void main() {
         // facets would light thin strips of many facets, not the few whole ones modern counts)
         vec2 fc = facet_coords(p.xy - u_eye.xy);
         vec2 to_centre = (floor(fc) + 0.5 - fc) * u_facet.x;
-        nf = normal_at(p.xy + to_centre, x0 + to_centre);
+        nf = visible_normal(normal_at(p.xy + to_centre, x0 + to_centre), -d);
         wind_frame(nf, t1, t2);
         vec2 z = facet_residual(fc, u_res);
         vec3 mm = nf - z.x * t1 - z.y * t2;

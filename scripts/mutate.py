@@ -1033,7 +1033,7 @@ MUTANTS = [
     ),
     M(
         "gl/shaders/reference.frag",
-        "        nf = normal_at(p.xy + to_centre, x0 + to_centre);",
+        "        nf = visible_normal(normal_at(p.xy + to_centre, x0 + to_centre), -d);",
         "        nf = n;",
         "sparkle: the reference's facets curved (the resolved normal of each hit point)",
         ("test_sparkle.py::test_reference_facets_are_flat",),
@@ -1124,6 +1124,20 @@ MUTANTS = [
         "return vec3(ray.xy, ray.z + sea_drop(ray.xy));",
         "round Earth: the local frame tilted half as much (GLSL)",
         ("test_air.py",),
+    ),
+    M(
+        "gl/shaders/reference.frag",
+        "    if (c >= VISIBLE_COS) return n;",
+        "    return n;",
+        "farband: the reference shades a normal facing away from the eye as an F = 1 mirror",
+        ("test_reference.py::test_a_shading_normal_facing_away_shows_only_its_visible_facets",),
+    ),
+    M(
+        "gl/shaders/reference.frag",
+        "    return normalize(g * sqrt(1.0 - VISIBLE_COS * VISIBLE_COS) + VISIBLE_COS * e);",
+        "    return normalize(g * sqrt(1.0 - 0.09) + 0.3 * e);",
+        "farband: a normal facing away is bent to 73 deg from the eye, not to grazing",
+        ("test_reference.py::test_a_shading_normal_facing_away_shows_only_its_visible_facets",),
     ),
     M(
         "gl/shaders/reference.frag",

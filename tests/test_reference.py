@@ -3,6 +3,7 @@ image, a sine wave's first hit by brute force, and the GLSL surface against its 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -14,6 +15,7 @@ from seamirror.inputs import _ocean, build_inputs
 from seamirror.polar.mapping import direction, polar_uv
 from seamirror.reference.surface import (
     GEOMETRY_FIELDS,
+    Band,
     Surface,
     interpolant_bounds,
     make_band,
@@ -22,6 +24,7 @@ from seamirror.reference.surface import (
 )
 from seamirror.reference.tracer import Tracer, strata
 from seamirror.scene import Camera, Scene, Sea, Sky, Sun
+from seamirror.shading.facets import facet_average
 from seamirror.shading.water import water_radiance
 from seamirror.testing.fresnel import fresnel_polarised
 
@@ -320,3 +323,32 @@ def test_residual_sun_lobe_is_cox_munk_with_smith_shadowing(ctx):
     sea = d[..., 2] < -0.01
     assert np.allclose(sun[sea], expected[sea], rtol=2e-3, atol=1e-6)
     assert sun[sea].max() > 1.0  # the lobe is in view and bright
+
+
+def test_a_shading_normal_facing_away_shows_only_its_visible_facets(ctx):
+    # a flat sea whose shading normal (a constant bump slope, no height) faces away from every
+    # ray: the eye sees no facet of it. Under a sky of radiance 1, no water light and no sun, a
+    # pixel shows the mean of w F over its residual facets; the facets about the normal bent to
+    # the eye's grazing plane, weighted by their projected area (Smith), give shading/facets.py's
+    # E[F] at mu = VISIBLE_COS (1e-3). The old mirror treatment gave F = 1 everywhere.
+    scene = calm_scene(64, 36, fov_deg=40.0, look_at=(0.0, 60.0, -10.0))
+    inputs = build_inputs(scene)
+    env = dataclasses.replace(inputs.env, radiance=np.ones_like(inputs.env.radiance))
+    tr = Tracer(ctx, 64, 36, env, None, None, np.zeros(3), facets=True)
+    mss = 0.04  # a 20 m/s sea's residual, about (sigma 0.14 per axis)
+    bump = np.zeros((4, 4, 3), np.float32)
+    bump[..., 2] = -1.0  # n = (0, 1, 1) / sqrt 2: tilted away from the eye (+y) by 45 deg
+    tr.set_surface(Surface(bump=Band(10.0, bump), mss_residual=mss))
+    tr.set_facets({"u_facet": (0.02, 2048.0, -1001.0, -1000.0)})  # 2 cm facets, many a pixel
+    rad, _, _ = tr.render(scene.camera, 16)
+    tr.release()
+    d = pixel_rays(scene.camera)
+    n = np.array([0.0, 1.0, 1.0]) / math.sqrt(2.0)
+    sea = d[..., 2] < -0.01
+    assert (np.sum(-d * n, axis=-1)[sea] < 0).all()  # every hit's normal faces away
+    ef, _ = facet_average(1e-3, math.sqrt(mss / 2))
+    got = rad[sea].mean()
+    # Monte Carlo over ~30k sampled facets (w F: relative deviation ~1.2 a sample): ~0.7 % one
+    # sigma; 3 % is over four. The mirror gave 1, 2.6 times this
+    assert abs(got / ef - 1.0) < 0.03, (got, float(ef))
+    assert np.allclose(rad[sea], rad[sea][:, :1], atol=1e-6)  # grey, as the sky

@@ -307,7 +307,13 @@ leave, Smith masking): a table of E[F] over (view cosine, slope deviation), and 
 sky read at the Fresnel-weighted mean facet (``seamirror.shading.facets``), from the map's
 mip level whose spread (its box, 4^lod/12 texels², and the bilinear tent between its texels,
 4^lod/6) equals the reflected rays' (``seamirror.shading.filtering``). The reference
-weights its sub-bump facets the same way, by their visible area. `--no-facet-fresnel` or
+weights its sub-bump facets the same way, by their visible area. Near the horizon the
+reference's shading normals (the chop's folds, the sub-bump slopes) can face away from the eye at
+a hit although the traced height, hit from above, faces it (a quarter of the hits just below
+the horizon of a 20 m/s sea). A facet facing away has no projected area, so the reference bends
+such a normal to the eye's grazing plane and shades the residual facets about it by their
+visible area, E[F] at a view cosine of 0, as modern's clamp of E·N does; shaded as mirrors of
+the sea band (F = 1) they had darkened its far band. `--no-facet-fresnel` or
 `[sea] facet_fresnel = false` takes both at the mean normal again; a calm sea is unchanged
 either way.
 

@@ -30,7 +30,7 @@ from ..shading.foam_detail import detail_texture
 from ..shading.points import pixel_centre_rays, point_pixels
 from .context import release_framebuffer
 from .shaders import program, source
-from .textures import air_texture
+from .textures import air_texture, sky_map_texture
 from .uniforms import set_depth, uniform
 from .views import MODERN_VIEWS
 
@@ -316,10 +316,7 @@ class ModernRenderer:
             self.eye_sky = None
         if radiance is None:
             return
-        data = np.ascontiguousarray(np.flipud(radiance), np.float32)
-        self.eye_sky = self.ctx.texture(data.shape[1::-1], 3, data.tobytes(), dtype="f4")
-        self.eye_sky.filter = (moderngl.LINEAR, moderngl.LINEAR)  # read at level 0
-        self.eye_sky.repeat_x = self.eye_sky.repeat_y = False
+        self.eye_sky = sky_map_texture(self.ctx, radiance)
 
     def set_air(self, transmittance: np.ndarray, inscatter: np.ndarray, uniforms: dict) -> None:
         """Upload one aerial-perspective table (``sky.aerial.AerialTable``): T and L_in, each

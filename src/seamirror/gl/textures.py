@@ -79,3 +79,14 @@ def air_texture(
     tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
     tex.repeat_x = tex.repeat_y = False
     return tex
+
+
+def sky_map_texture(ctx: moderngl.Context, radiance: np.ndarray) -> moderngl.Texture:
+    """A polar map (n, n, 3) float32 as a float texture read at level 0, bilinear, clamped:
+    the sky seen from the eye's height, which the sky pass and the reference's missed rays
+    read instead of the scene's map."""
+    data = np.ascontiguousarray(np.flipud(radiance), np.float32)
+    tex = ctx.texture(data.shape[1::-1], 3, data.tobytes(), dtype="f4")
+    tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+    tex.repeat_x = tex.repeat_y = False
+    return tex

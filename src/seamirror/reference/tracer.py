@@ -13,7 +13,7 @@ from ..camera import basis
 from ..constants import MAX_BANDS, OPTICS
 from ..gl.context import release_framebuffer
 from ..gl.shaders import program, source
-from ..gl.textures import air_texture
+from ..gl.textures import air_texture, sky_map_texture
 from ..gl.uniforms import uniform
 from ..polar.envmap import PolarEnvMap
 from ..polar.points import without_points
@@ -198,10 +198,7 @@ class Tracer:
             self.eye_sky = None
         if radiance is None:
             return
-        data = np.ascontiguousarray(np.flipud(radiance), np.float32)
-        self.eye_sky = self.ctx.texture(data.shape[1::-1], 3, data.tobytes(), dtype="f4")
-        self.eye_sky.filter = (moderngl.LINEAR, moderngl.LINEAR)
-        self.eye_sky.repeat_x = self.eye_sky.repeat_y = False
+        self.eye_sky = sky_map_texture(self.ctx, radiance)
 
     def set_crest(self, uniforms: dict) -> None:
         """crest.glsl's uniforms (``water.crest.crest_uniforms``): the sun through crests."""

@@ -81,12 +81,21 @@ def _build(key: tuple, on_progress: ProgressFn | None) -> PolarEnvMap:
             disc=False,
             on_progress=on_progress,
         )
-    moon = stars = None
-    when, lat, lon = None, 0.0, 0.0
+    env = _atmosphere_sky(key, stars=True)
+    if on_progress is not None:
+        on_progress(size, size)  # the atmosphere is one step
+    return env
+
+
+def _atmosphere_sky(key: tuple, stars: bool, observer_height_m: float | None = None) -> PolarEnvMap:
+    """The atmosphere's map of a sky key (its place: the moon and, if ``stars`` and the key
+    asks for them, the stars), seen from ``observer_height_m`` (None: the default 10 m)."""
+    _, azimuth, elevation, turbidity, size, below, place = key
+    moon, when, lat, lon, want_stars = None, None, 0.0, 0.0, False
     if place is not None:
-        when, lat, lon, want_moon, stars = place
+        when, lat, lon, want_moon, want_stars = place
         moon = moon_position(when, lat, lon) if want_moon else None
-    env = atmosphere_map(
+    return atmosphere_map(
         azimuth,
         elevation,
         turbidity,
@@ -94,13 +103,11 @@ def _build(key: tuple, on_progress: ProgressFn | None) -> PolarEnvMap:
         below=BelowParams(*below),
         moon=moon,
         when=when,
-        stars=bool(stars),
+        stars=stars and bool(want_stars),
         lat_deg=lat,
         lon_deg=lon,
+        observer_height_m=observer_height_m,
     )
-    if on_progress is not None:
-        on_progress(size, size)  # the atmosphere is one step
-    return env
 
 
 # The sky the eye sees directly is the sky from its own height: maps built at grid heights
@@ -155,22 +162,6 @@ def eye_sky(sun: Sun, sky: Sky, eye_height_m: float) -> np.ndarray | None:
 @functools.lru_cache(maxsize=4)  # 12 MB each at 1024^2: a climbing eye needs two at a time
 def _observed(key: tuple, i: int) -> np.ndarray:
     """The scene's sky seen from grid height i (i = 0: the default 10 m), without stars."""
-    _, azimuth, elevation, turbidity, size, below, place = key
-    moon, when, lat, lon = None, None, 0.0, 0.0
-    if place is not None:
-        when, lat, lon, want_moon, _ = place
-        moon = moon_position(when, lat, lon) if want_moon else None
-    env = atmosphere_map(
-        azimuth,
-        elevation,
-        turbidity,
-        size=size,
-        below=BelowParams(*below),
-        moon=moon,
-        when=when,
-        lat_deg=lat,
-        lon_deg=lon,
-        observer_height_m=sky_grid_height(i),
-    )
+    env = _atmosphere_sky(key, stars=False, observer_height_m=sky_grid_height(i))
     env.radiance.flags.writeable = False
     return env.radiance

@@ -1653,6 +1653,13 @@ MUTANTS = [
         "bench's lobe-only frame keeps the facet lattice's sparkles",
         ("test_sparkle.py",),
     ),
+    M(
+        "pipelines/modern.py",
+        "            and whitecapping(waves)\n",
+        "",
+        "foam: a glassy sea below the whitecaps' onset still calibrated (the floor whitens it)",
+        ("test_sea_weather.py",),
+    ),
 ]
 
 

@@ -383,3 +383,19 @@ def test_the_grid_carries_a_long_swell_as_the_pixels_would():
     # the defaults' sea has no such cascade: its pixels are drawn as before
     with Session(Scene(camera=scene.camera).validate()) as s:
         assert s.pipeline.grid_bands == 0
+
+
+def test_a_glassy_sea_below_the_whitecaps_onset_has_no_foam(ctx):
+    """Force 1 (0.9 m/s) is below Callaghan's onset: the target coverage is 0, so the frame is
+    the frame without foam, byte for byte (the thresholds once sat on the slope floor and
+    whitened the whole sea)."""
+    from seamirror.shading.foam import target_coverage
+
+    assert target_coverage(0.9) == 0.0 and target_coverage(7.0) > 0.0
+    cam = Camera(eye=(0.0, 0.0, 10.0), look_at=(0.0, 400.0, -12.0), width=96, height=54)
+    frames = []
+    for foam in (True, False):
+        scene = Scene(camera=cam, sea=Sea(beaufort=1, foam=foam, seed=3)).validate()
+        with Session(scene, ctx=ctx) as s:
+            frames.append(s.frame(10.0))
+    assert np.array_equal(frames[0], frames[1])

@@ -33,7 +33,7 @@ from ..shading.disc import (
     sky_hold,
     visible_solid_angle,
 )
-from ..shading.foam import FoamField, foam_light
+from ..shading.foam import FoamField, foam_light, whitecapping
 from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
 from ..shading.sparkle import LOBE_ONLY, SPARKLE, sparkle_uniforms
@@ -207,7 +207,11 @@ class ModernPipeline(Pipeline, name="modern"):
         # whitecaps need a choppy wind sea: a calm or displacement-free sea never folds
         self.foam = (
             FoamField(waves)
-            if scene.sea.foam and waves is not None and not calm and waves.choppiness != 0.0
+            if scene.sea.foam
+            and waves is not None
+            and not calm
+            and waves.choppiness != 0.0
+            and whitecapping(waves)
             else None
         )
         self.grid_bands = grid_cascades(waves)

@@ -25,7 +25,7 @@ from ..reference.surface import ocean_surface
 from ..scene import Camera
 from ..shading import foam_detail
 from ..shading.disc import DISC, sky_display, visible_solid_angle
-from ..shading.foam import FoamField, foam_light
+from ..shading.foam import FoamField, foam_light, whitecapping
 from ..shading.glint import disc_solid_angle
 from ..shading.sparkle import sparkle_uniforms
 from ..shading.water import sky_cosine_mean
@@ -112,7 +112,11 @@ class ReferencePipeline(GroundTruth, name="reference"):
         # the modern pipeline's foam field (same sea, same calibration), traced at each hit
         self.foam = (
             FoamField(waves)
-            if scene.sea.foam and waves is not None and not waves.flat and waves.choppiness != 0.0
+            if scene.sea.foam
+            and waves is not None
+            and not waves.flat
+            and waves.choppiness != 0.0
+            and whitecapping(waves)
             else None
         )
         self._foam_uniforms: dict = {}

@@ -100,6 +100,13 @@ def target_coverage(u10: float) -> float:
     return float(min(c**CALLAGHAN_WEIGHT * m ** (1.0 - CALLAGHAN_WEIGHT), 0.5))
 
 
+def whitecapping(waves) -> bool:
+    """A wind sea that whitecaps: its wind's target coverage is above zero (below Callaghan's
+    onset, about 3.7 m/s, it is none: the thresholds would sit on the slope floor, not on the
+    sea, and whiten a glassy sea)."""
+    return target_coverage(float(waves.spectrum.wind_speed)) > 0.0
+
+
 # -- the twin of foam.glsl ---------------------------------------------------------------------
 def erfc_pos(x):
     """erfc(x) for x >= 0 (Abramowitz & Stegun 7.1.26, |error| < 1.5e-7): the shaders' own."""

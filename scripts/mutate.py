@@ -1660,6 +1660,22 @@ MUTANTS = [
         "foam: a glassy sea below the whitecaps' onset still calibrated (the floor whitens it)",
         ("test_sea_weather.py",),
     ),
+    # -- dataset speed (issue 18): what a rebuilt pipeline reuses ---------------------------
+    M(
+        "gl/modern.py",
+        "            _zero_uniforms(prog)",
+        "            pass",
+        "speed: an adopted program keeps the last sample's uniforms",
+        ("test_pipeline_reuse.py",),
+    ),
+    M(
+        "session.py",
+        "            _adopt(pipeline, self.pipeline)\n",
+        "",
+        "speed: set_scene's new pipeline compiles its programs again",
+        ("test_pipeline_reuse.py",),
+    ),
+
 ]
 
 

@@ -10,6 +10,7 @@ TypeError deep inside the renderer.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import typing
 from datetime import UTC
@@ -177,9 +178,16 @@ def _checked(value: Any, hint: Any, where: str) -> Any:
     raise TypeError(f"no check for {hint!r}")  # a new field type: teach _checked about it
 
 
+@functools.cache
+def type_hints(cls: type) -> dict:
+    """``typing.get_type_hints(cls)``, once per class: it evaluates every annotation's text
+    afresh each call (~1 ms a scene part), and a dataset validates three scenes a sample."""
+    return typing.get_type_hints(cls)
+
+
 def check_fields(part: object, table: str) -> None:
     """Type-check and normalise every field of a scene part in place (see ``_checked``)."""
-    hints = typing.get_type_hints(type(part))
+    hints = type_hints(type(part))
     for f in dataclasses.fields(part):  # type: ignore[arg-type]
         value = _checked(getattr(part, f.name), hints[f.name], f"[{table}] {f.name}")
         object.__setattr__(part, f.name, value)

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import typing
 from dataclasses import dataclass, field
 
 from .constants import BEAUFORT_PRESETS, LIMITS
@@ -22,6 +21,7 @@ from .fieldcheck import (
     check_time,
     check_turbidity,
     parse_utc,
+    type_hints,
 )
 
 SKY_MODELS = ("atmosphere", "preetham")
@@ -312,7 +312,7 @@ class Scene:
         """Check every field (types, finiteness, ranges) in place; return the scene."""
         for f in dataclasses.fields(self):
             part = getattr(self, f.name)
-            kind = typing.get_type_hints(type(self))[f.name]
+            kind = type_hints(type(self))[f.name]
             if not isinstance(part, kind):
                 raise SeamirrorError(f"scene {f.name} must be a {kind.__name__}, not {part!r}")
             part.validate()

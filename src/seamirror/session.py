@@ -168,6 +168,7 @@ class Session:
             if prepared is None or prepared.key != pipeline_key(new):
                 prepared = prepare_pipeline(new, self.inputs if same_inputs else None)
             pipeline = self._new_pipeline(new.render.pipeline, prepared, new.render.samples)
+            _adopt(pipeline, self.pipeline)
             self.pipeline.release()
             self.pipeline, self.inputs = pipeline, prepared.inputs
             self._drawn = None
@@ -213,6 +214,7 @@ class Session:
 
     def _rebuild_pipeline(self, name: str) -> None:
         new = self._new_pipeline(name)
+        _adopt(new, self.pipeline)
         self.pipeline.release()
         self.pipeline = new
         self._drawn = None
@@ -324,6 +326,14 @@ class Session:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def _adopt(new: Pipeline, old: Pipeline) -> None:
+    """Let ``new`` take over GL objects of ``old`` that it can use (its compiled programs),
+    where the pipeline knows how (``adopt``); ``old`` is released next."""
+    adopt = getattr(new, "adopt", None)
+    if adopt is not None:
+        adopt(old)
 
 
 def _replaced(part, changes: dict, name: str):

@@ -53,6 +53,7 @@ TONE_VIEWS = (None, "sun")  # through exposure and the tone map; other views are
 # bilinear within the nearest mip level for the bands and the map: LEAN's bookkeeping holds under
 # any convex filter, and on llvmpipe trilinear costs ~14 ms of CPU a 720p frame more
 BAND_FILTER = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
+PROGRAMS_KEPT = 48  # program variants a renderer keeps from those before it (adopt_programs)
 
 
 def view_index(view: str | None) -> int:
@@ -65,6 +66,13 @@ def _pairs(values, count: int) -> bytes:
     if values:  # the linker keeps an array up to its last element used: ``count`` of them
         a[: min(len(values), count)] = values[:count]
     return a.tobytes()
+
+
+def _zero_uniforms(prog: moderngl.Program) -> None:
+    for name in prog:
+        member = prog[name]
+        if isinstance(member, moderngl.Uniform):
+            member.write(bytes(member.array_length * member.element_size))
 
 
 class ModernRenderer:
@@ -168,6 +176,9 @@ class ModernRenderer:
         self.fbo_grid = ctx.framebuffer(list(self.grid_stats.values())) if self.grid_stats else None
         self._programs: dict[tuple[str, int, int], moderngl.Program] = {}
         self._vaos: dict[tuple[str, int, int], moderngl.VertexArray] = {}
+        # every program this renderer owns, by its sources: ``adopt_programs`` takes over a
+        # previous renderer's, so a pipeline rebuilt per dataset sample compiles nothing new
+        self._compiled: dict[tuple[str, str], moderngl.Program] = {}
         self.geometry: moderngl.TextureArray | None = None  # heights, one layer a cascade
         self.bump: moderngl.Texture | None = None  # the bump band's moment codes
         self.moments: list[moderngl.Texture] = []
@@ -226,7 +237,10 @@ class ModernRenderer:
                 frag = source("modern_star.frag", {"TONE": tone})
             else:
                 vert, frag = screen, source("modern_sky.frag", {"VIEW": view, "TONE": tone})
-            prog = program(self.ctx, vertex_shader=vert, fragment_shader=frag)
+            prog = self._compiled.get((vert, frag))
+            if prog is None:
+                prog = program(self.ctx, vertex_shader=vert, fragment_shader=frag)
+                self._compiled[(vert, frag)] = prog
             self._programs[key] = prog
             if kind == "mesh":  # (the foam pass draws one triangle without buffers)
                 self._vaos[key] = self.ctx.vertex_array(
@@ -239,6 +253,25 @@ class ModernRenderer:
             else:
                 self._vaos[key] = self.ctx.vertex_array(prog, [])
         return self._programs[key], self._vaos[key]
+
+    def adopt_programs(self, other: ModernRenderer) -> None:
+        """Take over ``other``'s compiled programs (same context; ``other`` is released after
+        and keeps none): on llvmpipe a fresh program costs its first draw ~10 ms of shader
+        JIT, and a dataset's pipeline is rebuilt every sample. Each adopted program's uniforms
+        are set back to zero, the state a freshly linked one starts in (no shader here gives
+        a uniform an initialiser), so what a draw leaves unset reads as it would have."""
+        if other.ctx is not self.ctx or other is self:
+            return
+        taken = {**other._compiled, **self._compiled}
+        other._compiled = {}
+        other._programs = {}
+        # the most recent variants (a dict keeps insertion order): a bounded set
+        keep = list(taken)[-PROGRAMS_KEPT:]
+        for key in list(taken)[:-PROGRAMS_KEPT]:
+            taken[key].release()
+        self._compiled = {k: taken[k] for k in keep}
+        for prog in self._compiled.values():
+            _zero_uniforms(prog)
 
     # -- per-frame data -------------------------------------------------------------------
     def set_bands(
@@ -355,7 +388,9 @@ class ModernRenderer:
     # -- drawing --------------------------------------------------------------------------
     def _set(self, prog: moderngl.Program, values: dict) -> None:
         for name, value in values.items():
-            if name not in prog:  # the linker drops what a program does not use
+            # the linker drops what a program does not use (``prog.get``: ``name in prog``
+            # walks every member)
+            if prog.get(name, None) is None:
                 continue
             u = uniform(prog, name)
             if name == "u_origin":
@@ -555,8 +590,9 @@ class ModernRenderer:
         self._release_bands()
         for vao in self._vaos.values():
             vao.release()
-        for prog in self._programs.values():
+        for prog in self._compiled.values():
             prog.release()
+        self._compiled, self._programs = {}, {}
         for fbo in (
             self.fbo_distance,
             self.fbo,

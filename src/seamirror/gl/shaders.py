@@ -74,7 +74,14 @@ def _expand(name: str, seen: tuple[str, ...]) -> str:
 def source(name: str, defines: Mapping[str, int | float | str] | None = None) -> str:
     """The full text of shader ``name``: the shared constants and ``defines`` as ``#define``
     lines, then the file with its includes expanded."""
-    return _finish(_expand(name, ()), defines, name)
+    # composed once per variant: a pipeline built per dataset sample asks for the same dozen
+    # texts each time (~3 ms each to expand); the shared values are part of the key
+    return _source(name, tuple((defines or {}).items()), tuple(SHARED.items()))
+
+
+@cache
+def _source(name: str, defines: tuple, shared: tuple) -> str:
+    return _finish(_expand(name, ()), dict(defines), name)
 
 
 def standalone(name: str) -> str:

@@ -328,6 +328,12 @@ class ModernPipeline(Pipeline, name="modern"):
         if calm:
             self._upload(0.0)
 
+    def adopt(self, old: Pipeline) -> None:
+        """Take over the programs ``old`` (the pipeline this one replaces, released next)
+        compiled: the session's rebuild for a new scene then compiles nothing it had."""
+        if isinstance(old, ModernPipeline):
+            self.renderer.adopt_programs(old.renderer)
+
     @property
     def env_uploads(self) -> int:
         return self.renderer.env_uploads

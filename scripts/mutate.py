@@ -1675,6 +1675,27 @@ MUTANTS = [
         "speed: set_scene's new pipeline compiles its programs again",
         ("test_pipeline_reuse.py",),
     ),
+    M(
+        "sky/atmosphere_map.py",
+        "        seen = seen.blend(_tables(t, sun_el, moon, view_n, blend[0]), blend[1])",
+        "        seen = seen.blend(_tables(t, sun_el, moon, view_n, blend[0]), 0.0)",
+        "speed: the eye's sky between grid heights is the lower height's",
+        ("test_eye_sky_blend.py",),
+    ),
+    M(
+        "sky/atmosphere_map.py",
+        "            mix(self.aureole, other.aureole),",
+        "            self.aureole,",
+        "speed: the eye's sky blends every table but the aureole's source",
+        ("test_eye_sky_blend.py",),
+    ),
+    M(
+        "sky/atmosphere_map.py",
+        "    if observer_m is not None and float(observer_m) == DEFAULT.observer_height_m:",
+        "    if observer_m is None:",
+        "speed: the eye's lowest grid height computes the sea level's tables again",
+        ("test_eye_sky_blend.py",),
+    ),
 
 ]
 

@@ -33,7 +33,7 @@ from ..polar.disc import add_sun_disc
 from ..polar.envmap import CD_PER_UNIT, PolarEnvMap, check_size
 from ..polar.mapping import direction, texel_directions
 from . import atmosphere_tables as tables
-from .atmosphere import SIZES, SUN_RADIUS, Atmosphere, atmosphere, atmosphere_at
+from .atmosphere import DEFAULT, SIZES, SUN_RADIUS, Atmosphere, atmosphere, atmosphere_at
 from .aureole import add_aureole
 from .starlight import add_stars
 
@@ -115,6 +115,53 @@ def _observer(turbidity: float, observer_m: float | None):
     return atmosphere(turbidity) if observer_m is None else atmosphere_at(turbidity, observer_m)
 
 
+def _observer_key(observer_m: float | None) -> float | None:
+    """None for the default observer's height too: the atmosphere seen from 10 m is the
+    default one (the same numbers), so the eye's lowest grid height shares the sea-level
+    map's tables instead of computing them again."""
+    if observer_m is not None and float(observer_m) == DEFAULT.observer_height_m:
+        return None
+    return observer_m
+
+
+@dataclasses.dataclass(frozen=True)
+class _Tables:
+    """What a map takes from its observer's atmosphere for one sun (and moon): the sky-view
+    tables (night glow included), the glow's first entry, the sun's aureole source."""
+
+    sun: np.ndarray
+    moon: np.ndarray | None
+    glow: np.ndarray
+    aureole: np.ndarray | None
+
+    def blend(self, other: _Tables, w: float) -> _Tables:
+        """(1 - w) self + w other, as a + w (b - a) in each table's own precision. The map is
+        linear in its tables (lookups, aureole and below band are weighted sums), so the map
+        of the blend is the blend of the two maps, built once."""
+
+        def mix(a, b):
+            if a is None or b is None:
+                return None
+            return (a + a.dtype.type(w) * (b - a)).astype(a.dtype)
+
+        return _Tables(
+            mix(self.sun, other.sun), mix(self.moon, other.moon), mix(self.glow, other.glow),
+            mix(self.aureole, other.aureole),
+        )
+
+
+def _tables(t: float, sun_el, moon, view_n: int, observer_m: float | None) -> _Tables:
+    """The tables of a map of this sun (elevation rounded, None: negligible) and moon (None:
+    down), seen from ``observer_m``."""
+    observer_m = _observer_key(observer_m)
+    sun = _sky_view(t, sun_el, view_n, observer_m)  # (fills the aureole source read below)
+    moon_view = None if moon is None else _sky_view(t, round(moon.elevation, 6), view_n, observer_m)
+    aureole = None
+    if sun_el is not None:
+        aureole = view_atmosphere(t, view_n, observer_m).aureole_source(sun_el)
+    return _Tables(sun, moon_view, _sky_view(t, None, view_n, observer_m)[0, 0], aureole)
+
+
 @functools.lru_cache(maxsize=16)
 def _sky_view(
     turbidity: float,
@@ -159,6 +206,7 @@ def atmosphere_map(
     lon_deg: float = 0.0,
     disc: bool = False,
     observer_height_m: float | None = None,
+    blend: tuple[float, float] | None = None,
 ) -> PolarEnvMap:
     """The clear-sky atmosphere for this sun (and moon), polar layout, below band filled in.
 
@@ -167,6 +215,10 @@ def atmosphere_map(
     ``disc=True`` paints the analytic disc (sun or moon) into the texels too, for a map file
     that stands alone (``sun_radiance`` is then None, as for ``preetham_map.sky_map``).
     ``observer_height_m``: the sky seen from this high above the sea (None: from 10 m).
+    ``blend`` (height_m, w): the sky-view tables seen from ``observer_height_m`` and from
+    height_m blended, (1 - w) a + w b, for the sky between two grid heights
+    (``sky.environment.eye_sky``): the blend of the two maps, built once (its disc and other
+    fields are ``observer_height_m``'s).
     """
     n = check_size(size)
     check_sun(sun_azimuth_deg, sun_elevation_deg)
@@ -174,27 +226,27 @@ def atmosphere_map(
     if moon is None and when is not None:
         moon = moon_position(when, lat_deg, lon_deg)
     view_n = view_rows(n)
-    atm = view_atmosphere(t, view_n, observer_height_m)
+    atm = view_atmosphere(t, view_n, _observer_key(observer_height_m))
     coords = _texel_coords(n, k, view_n)
     dirs, computed = coords[0], coords[1]
     sun_el = round(sun_elevation_deg, 6) if sun_elevation_deg > SUN_NEGLIGIBLE_DEG else None
-    light = _lookup(_sky_view(t, sun_el, view_n, observer_height_m), coords, sun_azimuth_deg)
     if moon is not None and moon.elevation <= MOON_MIN_ELEVATION_DEG:
         moon = None  # set: it lights neither the sky nor the sea
-    if moon is not None:
+    seen = _tables(t, sun_el, moon, view_n, observer_height_m)
+    if blend is not None:
+        seen = seen.blend(_tables(t, sun_el, moon, view_n, blend[0]), blend[1])
+    light = _lookup(seen.sun, coords, sun_azimuth_deg)
+    if moon is not None and seen.moon is not None:
         scale = np.float32(moon.illuminance_lx / tables.spectrum_luminance(atm.solar))
-        moon_view = _sky_view(t, round(moon.elevation, 6), view_n, observer_height_m)
-        moon_sky = _lookup(moon_view, coords, moon.azimuth)
-        light += scale * (
-            moon_sky - _sky_view(t, None, view_n, observer_height_m)[0, 0]
-        )  # glow once
+        moon_sky = _lookup(seen.moon, coords, moon.azimuth)
+        light += scale * (moon_sky - seen.glow)  # glow once
     star_list: np.ndarray | None = None
     rad = np.zeros((n, n, 3), np.float32)
     rad[computed] = np.maximum(light, 0.0) * np.float32(1.0 / CD_PER_UNIT)
     sun = direction(sun_azimuth_deg, sun_elevation_deg)
     if sun_el is not None:  # the aerosol's forward lobe at each texel's own angle (the sun's:
         # the moon's aureole is left out, so a night frame shows its phase)
-        add_aureole(rad, k, computed, dirs, atm, sun, sun_el)
+        add_aureole(rad, k, computed, dirs, atm, sun, sun_el, source=seen.aureole)
     if stars and when is not None:
         star_list = add_stars(rad, k, when, lat_deg, lon_deg, atm)
     rad = apply_below(rad, k, below, dirs)

@@ -39,14 +39,18 @@ def aureole_radiance(
     light: np.ndarray,
     light_elevation_deg: float,
     disc_radius: float = SUN_RADIUS,
+    source: np.ndarray | None = None,
 ) -> np.ndarray:
     """Linear sRGB cd/m^2 (..., 3) of the aureole's excess along unit ``dirs`` (above the
-    horizon) for a light of the sun's spectrum and irradiance at ``light`` (unit vector)."""
+    horizon) for a light of the sun's spectrum and irradiance at ``light`` (unit vector);
+    ``source``: the aerosol's phase-free single scattering to use (default ``atm``'s)."""
     # behind the disc (which hides it) the lobe is held at its value at the limb, so that
     # bilinear lookups at the limb see no dip
     cos_g = np.clip(dirs @ np.asarray(light, float), -1.0, math.cos(disc_radius))
     excess = aerosol_peak_excess(cos_g, atm.p)
-    source = atm.aureole_source(light_elevation_deg).astype(np.float64)
+    if source is None:
+        source = atm.aureole_source(light_elevation_deg)
+    source = source.astype(np.float64)
     el = np.arcsin(np.clip(dirs[..., 2], 0.0, 1.0))
     light_az = math.atan2(light[0], light[1])
     rel = np.abs((np.arctan2(dirs[..., 0], dirs[..., 1]) - light_az + np.pi) % (2 * np.pi) - np.pi)
@@ -63,16 +67,20 @@ def add_aureole(
     light: np.ndarray,
     light_elevation_deg: float,
     scale: float = 1.0,
+    source: np.ndarray | None = None,
 ) -> None:
     """Add the aureole of a light at unit ``light`` to the map's ``computed`` texels (map
-    units, in place); ``scale``: the light's irradiance over the sun's (the moon)."""
+    units, in place); ``scale``: the light's irradiance over the sun's (the moon);
+    ``source``: as ``aureole_radiance``'s."""
     n = radiance.shape[0]
     rows, cols = cone_box(n, k, light, AUREOLE_CONE)
     box = computed[rows, cols] & (dirs[rows, cols] @ light >= math.cos(AUREOLE_CONE))
     if not box.any():
         return
     d = dirs[rows, cols][box]
-    extra = aureole_radiance(atm, d, light, light_elevation_deg) * (scale / CD_PER_UNIT)
+    extra = aureole_radiance(atm, d, light, light_elevation_deg, source=source) * (
+        scale / CD_PER_UNIT
+    )
     patch = radiance[rows, cols]
     patch[box] += np.maximum(extra, 0.0).astype(radiance.dtype)
     radiance[rows, cols] = patch

@@ -87,9 +87,15 @@ def _build(key: tuple, on_progress: ProgressFn | None) -> PolarEnvMap:
     return env
 
 
-def _atmosphere_sky(key: tuple, stars: bool, observer_height_m: float | None = None) -> PolarEnvMap:
+def _atmosphere_sky(
+    key: tuple,
+    stars: bool,
+    observer_height_m: float | None = None,
+    blend: tuple[float, float] | None = None,
+) -> PolarEnvMap:
     """The atmosphere's map of a sky key (its place: the moon and, if ``stars`` and the key
-    asks for them, the stars), seen from ``observer_height_m`` (None: the default 10 m)."""
+    asks for them, the stars), seen from ``observer_height_m`` (None: the default 10 m;
+    ``blend``: as ``atmosphere_map``'s)."""
     _, azimuth, elevation, turbidity, size, below, place = key
     moon, when, lat, lon, want_stars = None, None, 0.0, 0.0, False
     if place is not None:
@@ -107,6 +113,7 @@ def _atmosphere_sky(key: tuple, stars: bool, observer_height_m: float | None = N
         lat_deg=lat,
         lon_deg=lon,
         observer_height_m=observer_height_m,
+        blend=blend,
     )
 
 
@@ -151,17 +158,16 @@ def eye_sky(sun: Sun, sky: Sky, eye_height_m: float) -> np.ndarray | None:
     if bracket is None:
         return None
     i, w = bracket
-    key = _sky_key(sun, sky)
-    low = _observed(key, i)
-    if w == 0.0:
-        return low
-    high = _observed(key, i + 1)
-    return (low + np.float32(w) * (high - low)).astype(np.float32)
+    return _observed(_sky_key(sun, sky), i, w)
 
 
-@functools.lru_cache(maxsize=4)  # 12 MB each at 1024^2: a climbing eye needs two at a time
-def _observed(key: tuple, i: int) -> np.ndarray:
-    """The scene's sky seen from grid height i (i = 0: the default 10 m), without stars."""
-    env = _atmosphere_sky(key, stars=False, observer_height_m=sky_grid_height(i))
+@functools.lru_cache(maxsize=4)  # 12 MB each at 1024^2
+def _observed(key: tuple, i: int, w: float = 0.0) -> np.ndarray:
+    """The scene's sky seen from between grid heights i and i + 1 (i = 0: the default 10 m),
+    without stars: the map of the two heights' sky-view tables blended by w, built once (the
+    map is linear in its tables: the blend of the two heights' maps, to rounding), read-only.
+    The exposure meter and the pipeline share it."""
+    blend = (sky_grid_height(i + 1), w) if w > 0.0 else None
+    env = _atmosphere_sky(key, stars=False, observer_height_m=sky_grid_height(i), blend=blend)
     env.radiance.flags.writeable = False
     return env.radiance

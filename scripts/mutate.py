@@ -1696,6 +1696,20 @@ MUTANTS = [
         "speed: the eye's lowest grid height computes the sea level's tables again",
         ("test_eye_sky_blend.py",),
     ),
+    M(
+        "waves/synth.py",
+        "NO_BIT = 2.0**-54",
+        "NO_BIT = 2.0**-30",
+        "speed: a swell's share left out where it still changes the sum's last bits",
+        ("test_waves_synth_lattice.py",),
+    ),
+    M(
+        "waves/synth.py",
+        "            out[at] = out[at] + part",
+        "            out[at] = out[at] + part * 0.5",
+        "speed: the swell's share halved where the lattice table adds it",
+        ("test_waves_synth_lattice.py",),
+    ),
 
 ]
 

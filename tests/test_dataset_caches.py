@@ -11,6 +11,7 @@ from seamirror.polar import mapping
 from seamirror.shading import foam
 from seamirror.sky import atmosphere_map, environment
 from seamirror.sky.atmosphere import atmosphere
+from seamirror.waves import synth
 
 # a sun for every sample (sky-view tables and aureoles), whitecapping winds, a swell half
 # the time (its per-|k| table), a small map (the small sky-view table)
@@ -47,6 +48,8 @@ def _cold() -> None:
         atmosphere_map.view_atmosphere,
         atmosphere_map._texel_coords,
         mapping.texel_solid_angle,
+        synth.lattice_geometry,
+        environment._observed,
     ):
         f.cache_clear()
     foam._CALIBRATIONS.clear()

@@ -11,6 +11,7 @@ P the cell's integral of psi, so the expected height variance is the annulus's i
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 
@@ -40,72 +41,36 @@ def _multipliers(
 
 
 CELL_SUBSAMPLES = 4  # per axis: psi is integrated over each lattice cell on a 4 x 4 grid
+# a swell's share of psi smaller than this fraction of the sum it is added to changes no bit of
+# it (under half its last place: 2^-54 of a double is below half an ulp of any normal one)
+NO_BIT = 2.0**-54
 
 
-def cell_power(
-    sea: WindSea,
-    kx: np.ndarray,
-    ky: np.ndarray,
-    dk: float,
-    k_lo: float,
-    k_hi: float,
-    radial_table: bool = True,
-) -> np.ndarray:
-    """The spectrum's variance in each lattice cell's share of the annulus k_lo <= |k| < k_hi.
+class CellGeometry:
+    """What ``cell_power`` needs of a lattice and an annulus, whatever the sea: the cells near
+    the annulus, every subsample's coordinates, |k| and whether it lies inside, and the index
+    structure of the per-|k| table (``_RadialTable``). A tile's lattice is fixed by its size
+    and edge, so a dataset's every sample meets the same bump-band lattice: ``lattice_geometry``
+    keeps it (the same numbers as building it afresh)."""
 
-    Integrating psi over cell ∩ annulus (rather than sampling it at cell centres) makes each
-    band hold exactly its annulus, so bands that share edges add up to the whole spectrum:
-    none counted twice, none lost. A cell straddling an edge is split between the bands on
-    either side; its mode sits at the cell centre, at most dk / sqrt(2) outside the annulus.
-    ``radial_table=False`` calls ``sea.psi`` at every subsample: the same bits, slower (what
-    the table is tested and timed against).
-    """
-    kk = np.hypot(kx, ky)
-    reach = dk / math.sqrt(2.0)
-    near = (kk >= k_lo - reach) & (kk < k_hi + reach) & (kk > 0)
-    power = np.zeros(kx.shape)
-    if k_hi <= k_lo or not near.any():
-        return power
-    cx, cy = kx[near], ky[near]
-    offsets = ((np.arange(CELL_SUBSAMPLES) + 0.5) / CELL_SUBSAMPLES - 0.5) * dk
-    psi: Callable[[np.ndarray, np.ndarray, np.ndarray, int, int], np.ndarray]
-    if radial_table:
-        psi = _RadialTable(sea, cx, cy, offsets).psi
-    else:
-
-        def psi(sx: np.ndarray, sy: np.ndarray, ks: np.ndarray, a: int, b: int) -> np.ndarray:
-            return sea.psi(sx, sy)
-
-    total = np.zeros(cx.shape)
-    for a, ox in enumerate(offsets):
-        for b, oy in enumerate(offsets):
-            sx, sy = cx + ox, cy + oy
-            ks = np.hypot(sx, sy)
-            inside = (ks >= k_lo) & (ks < k_hi) & (ks > 0)
-            total += np.where(inside, psi(sx, sy, ks, a, b), 0.0)
-    power[near] = total * (dk / CELL_SUBSAMPLES) ** 2
-    return power
-
-
-class _RadialTable:
-    """``sea.psi`` at the cells' subsamples with everything that depends on |k| alone computed
-    once per distinct |k|, the same bits as ``WindSea.psi``.
-
-    Every subsample coordinate is a lattice value plus an offset, q dk + o, and the lattice and
-    the offsets are symmetric about 0, so |k| = hypot(|x|, |y|) takes each value at up to 8
-    points (hypot ignores signs and order, exactly): the wind sea's F(|k|), its spreading's
-    normalisation and exponent (``WindSea.spreading_factors``: Mitsuyasu's and Elfouhaily's s,
-    two lgammas) and each swell's F(|k|), four fifths of psi's cost, are evaluated on the
-    distinct (|x|, |y|) pairs only. What depends on the direction (the angle from the wind and
-    from each swell, the cos-2s power) runs per point as in ``WindSea.psi``;
-    ``tests/test_waves_synth_lattice.py`` holds the two to the same bits, so a change to one
-    must reach the other.
-    """
-
-    def __init__(self, sea: WindSea, cx: np.ndarray, cy: np.ndarray, offsets: np.ndarray) -> None:
-        self.sea = sea
-        # each subsample's coordinate along x (and y) is X = c + offsets[a] as the loop above
-        # adds them: number the distinct |X| (a few hundred) and give every point its index
+    def __init__(self, kx: np.ndarray, ky: np.ndarray, dk: float, k_lo: float, k_hi: float):
+        kk = np.hypot(kx, ky)
+        reach = dk / math.sqrt(2.0)
+        self.shape = kx.shape
+        self.near = near = (kk >= k_lo - reach) & (kk < k_hi + reach) & (kk > 0)
+        self.empty = k_hi <= k_lo or not near.any()
+        if self.empty:
+            return
+        self.cx, self.cy = cx, cy = kx[near], ky[near]
+        self.offsets = offsets = ((np.arange(CELL_SUBSAMPLES) + 0.5) / CELL_SUBSAMPLES - 0.5) * dk
+        # subsample (a, b) at (cx + offsets[a], cy + offsets[b]), as the loop adds them
+        self.sx = cx[None, :] + offsets[:, None]
+        self.sy = cy[None, :] + offsets[:, None]
+        self.ks = np.hypot(self.sx[:, None, :], self.sy[None, :, :])  # (S, S, N)
+        self.inside = (self.ks >= k_lo) & (self.ks < k_hi) & (self.ks > 0)
+        # the per-|k| table's index: each subsample's coordinate along x (and y) is
+        # X = c + offsets[a]; number the distinct |X| (a few hundred) and give every point
+        # its index
         ux, inv_x = np.unique(cx, return_inverse=True)  # the lattice columns met
         uy, inv_y = np.unique(cy, return_inverse=True)
         fx, fy = np.abs(ux[:, None] + offsets), np.abs(uy[:, None] + offsets)
@@ -120,13 +85,90 @@ class _RadialTable:
         needed[pair] = True
         ids = np.flatnonzero(needed)
         # each point's place among the distinct pairs (a running count: no sort)
-        where = (np.cumsum(needed) - 1)[pair]
-        k = np.hypot(values[ids // m], values[ids % m])
+        self.where = (np.cumsum(needed) - 1)[pair]
+        self.pair_k = np.hypot(values[ids // m], values[ids % m])
+        for a in (self.near, cx, cy, self.sx, self.sy, self.ks, self.inside, self.where):
+            a.flags.writeable = False
+        self.pair_k.flags.writeable = False
+
+
+@functools.lru_cache(maxsize=8)
+def lattice_geometry(n: int, tile_m: float, k_lo: float, k_hi: float) -> CellGeometry:
+    """The ``CellGeometry`` of a TileSynth's lattice (n x n modes of a tile_m tile, fft
+    order) and its annulus, kept (read-only) for the next sea with the same tile."""
+    dk = 2 * math.pi / tile_m
+    q = np.fft.fftfreq(n, 1.0 / n).astype(int)
+    kx, ky = np.meshgrid(q * dk, q * dk)
+    return CellGeometry(kx, ky, dk, k_lo, k_hi)
+
+
+def cell_power(
+    sea: WindSea,
+    kx: np.ndarray,
+    ky: np.ndarray,
+    dk: float,
+    k_lo: float,
+    k_hi: float,
+    radial_table: bool = True,
+    geometry: CellGeometry | None = None,
+) -> np.ndarray:
+    """The spectrum's variance in each lattice cell's share of the annulus k_lo <= |k| < k_hi.
+
+    Integrating psi over cell ∩ annulus (rather than sampling it at cell centres) makes each
+    band hold exactly its annulus, so bands that share edges add up to the whole spectrum:
+    none counted twice, none lost. A cell straddling an edge is split between the bands on
+    either side; its mode sits at the cell centre, at most dk / sqrt(2) outside the annulus.
+    ``radial_table=False`` calls ``sea.psi`` at every subsample: the same bits, slower (what
+    the table is tested and timed against). ``geometry``: this lattice's and annulus's
+    ``CellGeometry`` if one was kept (``lattice_geometry``).
+    """
+    g = CellGeometry(kx, ky, dk, k_lo, k_hi) if geometry is None else geometry
+    power = np.zeros(g.shape)
+    if g.empty:
+        return power
+    psi: Callable[[np.ndarray, np.ndarray, np.ndarray, int, int], np.ndarray]
+    if radial_table:
+        psi = _RadialTable(sea, g).psi
+    else:
+
+        def psi(sx: np.ndarray, sy: np.ndarray, ks: np.ndarray, a: int, b: int) -> np.ndarray:
+            return sea.psi(sx, sy)
+
+    total = np.zeros(g.cx.shape)
+    for a in range(CELL_SUBSAMPLES):
+        for b in range(CELL_SUBSAMPLES):
+            sx, sy = g.sx[a], g.sy[b]
+            total += np.where(g.inside[a, b], psi(sx, sy, g.ks[a, b], a, b), 0.0)
+    power[g.near] = total * (dk / CELL_SUBSAMPLES) ** 2
+    return power
+
+
+class _RadialTable:
+    """``sea.psi`` at the cells' subsamples with everything that depends on |k| alone computed
+    once per distinct |k|, the same bits as ``WindSea.psi``.
+
+    Every subsample coordinate is a lattice value plus an offset, q dk + o, and the lattice and
+    the offsets are symmetric about 0, so |k| = hypot(|x|, |y|) takes each value at up to 8
+    points (hypot ignores signs and order, exactly): the wind sea's F(|k|), its spreading's
+    normalisation and exponent (``WindSea.spreading_factors``: Mitsuyasu's and Elfouhaily's s,
+    two lgammas) and each swell's F(|k|), four fifths of psi's cost, are evaluated on the
+    distinct (|x|, |y|) pairs only (``CellGeometry``). What depends on the direction (the
+    angle from the wind and from each swell, the cos-2s power) runs per point as in
+    ``WindSea.psi``, except a swell whose whole share is too small to change any bit of the
+    sum it is added to (a long swell's far tail in the bump band): it is left out, the same
+    bits. ``tests/test_waves_synth_lattice.py`` holds the two to the same bits, so a change to
+    one must reach the other.
+    """
+
+    def __init__(self, sea: WindSea, geometry: CellGeometry) -> None:
+        self.sea = sea
+        k = geometry.pair_k
         with np.errstate(divide="ignore", invalid="ignore"):
             norm, exponent = sea.spreading_factors(k)
         radial = [sea.f_wind(k), norm, exponent] + [sw.f(k) for sw in sea.swells]
         # (S, S, N) each, contiguous: F, the spreading's norm and 2 s, the swells' F, at the
         # points of offsets (a, b)
+        where = geometry.where
         self.f, self.norm, self.exponent, *self.swell_f = (r[where] for r in radial)
 
     def psi(self, kx: np.ndarray, ky: np.ndarray, k: np.ndarray, a: int, b: int) -> np.ndarray:
@@ -141,12 +183,21 @@ class _RadialTable:
             out = self.f[a, b] * spreading / k
         out = np.where(k > 0, out, 0.0)
         for sw, f in zip(sea.swells, self.swell_f, strict=True):
-            # SwellSpectrum.psi with its F(|k|) from the table
+            # SwellSpectrum.psi with its F(|k|) from the table; its spreading is at most its
+            # norm (|cos| <= 1), so f * norm / k bounds its share, rounding included
+            fs = f[a, b]
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+                bound = fs * (math.exp(sw._log_norm) / math.pi) / k
+            # only where the share can change a bit (out + share == out elsewhere): each of
+            # those points gets the very operations WindSea.psi does
+            at = np.flatnonzero((bound >= out * NO_BIT) & (k > 0))
+            if not len(at):
+                continue
             ds = sw.travel
-            theta_s = np.arctan2(ds[0] * ky - ds[1] * kx, ds[0] * kx + ds[1] * ky)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                part = f[a, b] * sw.spreading(theta_s) / k
-            out = out + np.where(k > 0, part, 0.0)
+            px, py, pk = kx[at], ky[at], k[at]
+            theta_s = np.arctan2(ds[0] * py - ds[1] * px, ds[0] * px + ds[1] * py)
+            part = fs[at] * sw.spreading(theta_s) / pk
+            out[at] = out[at] + part
         return out
 
 
@@ -171,7 +222,9 @@ class TileSynth:
         # deterministic from the seed: the same unit normals at every lattice site
         rng = np.random.default_rng(list(seed))
         xi = (rng.standard_normal((n, n)) + 1j * rng.standard_normal((n, n))) / math.sqrt(2)
-        amp = np.sqrt(cell_power(sea, kx_full, ky_full, dk, self.k_lo, self.k_hi) / 2)
+        geometry = lattice_geometry(n, self.tile_m, self.k_lo, self.k_hi)
+        power = cell_power(sea, kx_full, ky_full, dk, self.k_lo, self.k_hi, geometry=geometry)
+        amp = np.sqrt(power / 2)
         # the Nyquist row and column alias +k onto -k: they never carry a mode (what the cells
         # there would hold of the annulus, a sliver at the band's top, is left out)
         amp[np.abs(q) == n // 2, :] = 0.0

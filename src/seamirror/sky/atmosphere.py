@@ -370,24 +370,34 @@ class Atmosphere:
         air, aer, oz = _density(rs - p.earth_radius_m, p)
         dens = np.stack([air, aer, oz], axis=-1) * dt[..., None]
         depth = np.cumsum(dens, axis=-2) - 0.5 * dens
-        t_view = np.exp(-self.extinction(depth))  # (E, A, S, L)
         mu_s = (px * sun[0] + pz * sun[2]) / rs
-        t_sun = self.sun_transmittance(rs, mu_s)
-        ray_sca = air[..., None] * self.rayleigh
-        mie_sca = aer[..., None] * self.mie_sca
         cg = cos_gamma[..., None, None]
         # the aerosol's forward peak is held flat inside AUREOLE_CONE: the table's rows are too
         # far apart there (0.9 deg at 10 deg up); aureole_view's source adds the rest per texel
         mie_phase = aerosol_phase(cg, p, cone=AUREOLE_CONE)
-        single = (ray_sca * rayleigh_phase(cg) + mie_sca * mie_phase) * t_sun
-        multi = (ray_sca + mie_sca) * self.multiple_scattering(rs, mu_s)
-        tv = t_view * dt[..., None]
-        spectrum = ((single + multi) * tv).sum(axis=-2) * self.solar
+        ray_phase = rayleigh_phase(cg)
         # the aerosol's single scattering without its phase (cd/m^2 per sr^-1 of phase), in
         # the columns the aureole reads (within AUREOLE_CONE of the sun, and a margin)
         nc = min(int(math.ceil((s.view_az - 1) * math.sqrt(AUREOLE_CONE / math.pi))) + 2, s.view_az)
+        spectrum = np.zeros((*dt.shape[:2], self.solar.shape[-1]))
         source = np.zeros(spectrum.shape)
-        source[:, :nc] = (mie_sca[:, :nc] * t_sun[:, :nc] * tv[:, :nc]).sum(axis=-2) * self.solar
+        # the spectral work (elevation x azimuth x step x wavelength) a few elevation rows at a
+        # time, so that each step's arrays stay in the cache: every value is computed by the
+        # same operations as on the whole table (the sums run along the steps either way)
+        for e0 in range(0, s.view_el, VIEW_ROWS_PER_PASS):
+            r = slice(e0, e0 + VIEW_ROWS_PER_PASS)
+            rs_r, mu_r = rs[r], mu_s[r]
+            t_view = np.exp(-self.extinction(depth[r]))  # (e, A, S, L)
+            t_sun = self.sun_transmittance(rs_r, mu_r)
+            ray_sca = air[r][..., None] * self.rayleigh
+            mie_sca = aer[r][..., None] * self.mie_sca
+            single = (ray_sca * ray_phase[r] + mie_sca * mie_phase[r]) * t_sun
+            multi = (ray_sca + mie_sca) * self.multiple_scattering(rs_r, mu_r)
+            tv = t_view * dt[r][..., None]
+            spectrum[r] = ((single + multi) * tv).sum(axis=-2) * self.solar
+            source[r, :nc] = (
+                (mie_sca[:, :nc] * t_sun[:, :nc] * tv[:, :nc]).sum(axis=-2) * self.solar
+            )
         if len(self._aureole_source) >= AUREOLE_SOURCES_KEPT:  # a dataset's many suns
             self._aureole_source.pop(next(iter(self._aureole_source)))
         self._aureole_source[round(float(sun_elevation_deg), 6)] = tables.spectrum_to_srgb(source)
@@ -492,6 +502,7 @@ def cornette_shanks(cos_gamma, g: float):
 # Inside this angle from the sun the sky-view table holds the aerosol's forward lobe flat at
 # its value here; the aureole (polar map texels, renderers) adds the excess exactly.
 AUREOLE_CONE = math.radians(15.0)
+VIEW_ROWS_PER_PASS = 2  # sky_view's elevation rows per pass of its spectral work
 AUREOLE_SOURCES_KEPT = 16  # aureole sources an Atmosphere keeps (one per sun elevation)
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -13,8 +14,15 @@ NEAR_M = 0.05  # near clip plane: the eye may sit low over the water
 
 def basis(cam: Camera) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(forward, right, up) unit vectors in world space."""
-    eye, target = np.asarray(cam.eye, float), np.asarray(cam.look_at, float)
-    f = target - eye
+    f, r, u = _basis(tuple(map(float, cam.eye)), tuple(map(float, cam.look_at)))
+    return f.copy(), r.copy(), u.copy()
+
+
+@functools.lru_cache(maxsize=16)
+def _basis(eye: tuple, look_at: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    # once per eye and target: a dataset sample's labels ask for it a few dozen times, and
+    # np.cross of two 3-vectors costs tens of microseconds
+    f = np.asarray(look_at, float) - np.asarray(eye, float)
     f /= np.linalg.norm(f)
     r = np.cross(f, (0.0, 0.0, 1.0))
     r /= np.linalg.norm(r)

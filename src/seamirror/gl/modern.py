@@ -179,6 +179,7 @@ class ModernRenderer:
         # every program this renderer owns, by its sources: ``adopt_programs`` takes over a
         # previous renderer's, so a pipeline rebuilt per dataset sample compiles nothing new
         self._compiled: dict[tuple[str, str], moderngl.Program] = {}
+        self._stale: set[tuple[str, str]] = set()  # adopted, uniforms not yet zeroed
         self.geometry: moderngl.TextureArray | None = None  # heights, one layer a cascade
         self.bump: moderngl.Texture | None = None  # the bump band's moment codes
         self.moments: list[moderngl.Texture] = []
@@ -238,6 +239,9 @@ class ModernRenderer:
             else:
                 vert, frag = screen, source("modern_sky.frag", {"VIEW": view, "TONE": tone})
             prog = self._compiled.get((vert, frag))
+            if (vert, frag) in self._stale:
+                self._stale.discard((vert, frag))
+                _zero_uniforms(prog)
             if prog is None:
                 prog = program(self.ctx, vertex_shader=vert, fragment_shader=frag)
                 self._compiled[(vert, frag)] = prog
@@ -258,8 +262,9 @@ class ModernRenderer:
         """Take over ``other``'s compiled programs (same context; ``other`` is released after
         and keeps none): on llvmpipe a fresh program costs its first draw ~10 ms of shader
         JIT, and a dataset's pipeline is rebuilt every sample. Each adopted program's uniforms
-        are set back to zero, the state a freshly linked one starts in (no shader here gives
-        a uniform an initialiser), so what a draw leaves unset reads as it would have."""
+        are set back to zero when it is first used, the state a freshly linked one starts in
+        (no shader here gives a uniform an initialiser), so what a draw leaves unset reads as
+        it would have."""
         if other.ctx is not self.ctx or other is self:
             return
         taken = {**other._compiled, **self._compiled}
@@ -270,8 +275,7 @@ class ModernRenderer:
         for key in list(taken)[:-PROGRAMS_KEPT]:
             taken[key].release()
         self._compiled = {k: taken[k] for k in keep}
-        for prog in self._compiled.values():
-            _zero_uniforms(prog)
+        self._stale = set(self._compiled)  # zeroed when first used (_program)
 
     # -- per-frame data -------------------------------------------------------------------
     def set_bands(

@@ -65,9 +65,14 @@ def texel_uv(n: int) -> np.ndarray:
     return np.stack([s, t], axis=-1)
 
 
+@functools.lru_cache(maxsize=2)
 def texel_directions(n: int, k: float = POLAR.k) -> np.ndarray:
-    """Unit direction (n, n, 3) of each texel centre, in image order."""
-    return polar_dir(texel_uv(n), k)
+    """Unit direction (n, n, 3) of each texel centre, in image order. Read-only: one array
+    per map size for every caller (a dataset's every sample reads it several times: the
+    circumsolar rings, the water's and the foam's sky integrals)."""
+    out = polar_dir(texel_uv(n), k)
+    out.flags.writeable = False
+    return out
 
 
 @functools.lru_cache(maxsize=4)

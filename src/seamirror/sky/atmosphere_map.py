@@ -92,22 +92,33 @@ def _texel_coords(n: int, k: float, rows: int = SIZES.view_el):
     return d, up, r0, wr, az
 
 
+LOOKUP_TEXELS_PER_PASS = 16384  # _lookup's texels per pass: its arrays stay in the cache
+
+
 def _lookup(table: np.ndarray, coords, light_az_deg: float) -> np.ndarray:
-    """Bilinear sky-view samples (M, 3) of the computed texels for a light at this azimuth."""
+    """Bilinear sky-view samples (M, 3) of the computed texels for a light at this azimuth
+    (float64), a block of texels at a time (each texel's the same operations as in one pass)."""
     _, _, r0, wr, az = coords
     nc = table.shape[1]
-    rel = np.abs(
-        (az - np.float32(math.radians(light_az_deg)) + np.float32(np.pi)) % np.float32(2 * np.pi)
-        - np.float32(np.pi)
-    )
-    col = np.sqrt(rel * np.float32(1 / np.pi)) * np.float32(nc - 1)
-    c0 = np.minimum(col.astype(np.intp), nc - 2)
-    wc = (col - c0)[:, None]
     flat = table.reshape(-1, 3)
-    base = r0 * nc + c0
-    top = np.take(flat, base, axis=0) * (1 - wc) + np.take(flat, base + 1, axis=0) * wc
-    bottom = np.take(flat, base + nc, axis=0) * (1 - wc) + np.take(flat, base + nc + 1, axis=0) * wc
-    return top * (1 - wr) + bottom * wr
+    light = np.float32(math.radians(light_az_deg))
+    out = np.empty((len(az), 3))
+    for i in range(0, len(az), LOOKUP_TEXELS_PER_PASS):
+        b = slice(i, i + LOOKUP_TEXELS_PER_PASS)
+        rel = np.abs(
+            (az[b] - light + np.float32(np.pi)) % np.float32(2 * np.pi) - np.float32(np.pi)
+        )
+        col = np.sqrt(rel * np.float32(1 / np.pi)) * np.float32(nc - 1)
+        c0 = np.minimum(col.astype(np.intp), nc - 2)
+        wc = (col - c0)[:, None]
+        base = r0[b] * nc + c0
+        top = np.take(flat, base, axis=0) * (1 - wc) + np.take(flat, base + 1, axis=0) * wc
+        bottom = (
+            np.take(flat, base + nc, axis=0) * (1 - wc) + np.take(flat, base + nc + 1, axis=0) * wc
+        )
+        w = wr[b]
+        out[b] = top * (1 - w) + bottom * w
+    return out
 
 
 def _observer(turbidity: float, observer_m: float | None):

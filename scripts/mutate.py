@@ -1710,6 +1710,13 @@ MUTANTS = [
         "speed: the swell's share halved where the lattice table adds it",
         ("test_waves_synth_lattice.py",),
     ),
+    M(
+        "dataset/sample.py",
+        'if "foam" not in opts.maps and not getattr(session.pipeline, "whitecaps", True):',
+        'if "foam" not in opts.maps:',
+        "speed: a whitecapping sample's foam view skipped (its whitecap fraction 0)",
+        ("test_pipeline_reuse.py",),
+    ),
 
 ]
 

@@ -4,9 +4,11 @@ pipeline compiled, and draws exactly what a fresh session draws."""
 from __future__ import annotations
 
 import dataclasses
+import json
 
 import moderngl
 import numpy as np
+import pytest
 
 import seamirror
 from seamirror.gl import shaders
@@ -66,3 +68,28 @@ def test_shader_sources_are_composed_once_per_variant():
     a = shaders.source("modern_sky.frag", {"VIEW": 0, "TONE": 1})
     assert shaders.source("modern_sky.frag", {"VIEW": 0, "TONE": 1}) is a
     assert shaders.source("modern_sky.frag", {"VIEW": 0, "TONE": 0}) != a
+
+
+@pytest.mark.parametrize("wind", [1.5, 15.0])
+def test_a_sample_without_whitecaps_skips_a_foam_view_of_zeros(ctx, wind):
+    from seamirror.dataset.config import parse_config
+    from seamirror.dataset.sample import Options, SampleRenderer
+
+    config = parse_config(
+        f'[camera]\nheight_m = 6.0\npitch_deg = -6.0\n[sea]\nwind_speed = {wind}\n'
+        '[render]\nsize = "96x54"\ngrid = [32, 24]\n',
+        "t",
+    )
+    renderer = SampleRenderer(config, Options(seed=2))
+    try:
+        record = json.loads(renderer.render(0)["json"])
+        session = next(iter(renderer._sessions.values()))
+        foam = session.frame_linear(debug_view="foam")[..., 0]
+        sea = session.sea_distance() > 0.0
+    finally:
+        renderer.close()
+    assert sea.any()
+    assert session.pipeline.whitecaps == (wind > 5.0)
+    # the shortcut's 0 is what the view holds; a whitecapping sea's is measured
+    assert record["whitecap_fraction"] == float(foam[sea].mean())
+    assert (record["whitecap_fraction"] > 0.0) == (wind > 5.0)

@@ -165,10 +165,15 @@ class SampleRenderer:
             files["normal.exr"] = exr_bytes(normal, ("X", "Y", "Z"), folder)
         whitecap = None
         if "foam" in views and sea is not None:  # the mean over the view's sea pixels
-            foam = session.frame_linear(debug_view="foam")[..., 0]  # coverage in [0, 1]
-            whitecap = float(foam[sea].mean()) if sea.any() else 0.0
-            if "foam" in opts.maps:
-                files["foam.exr"] = exr_bytes(foam, ("Y",), folder)
+            if "foam" not in opts.maps and not getattr(session.pipeline, "whitecaps", True):
+                # no whitecaps drawn: the view's every sea pixel is exactly 0 (no need to
+                # draw and read back a float frame to learn it)
+                whitecap = 0.0
+            else:
+                foam = session.frame_linear(debug_view="foam")[..., 0]  # coverage in [0, 1]
+                whitecap = float(foam[sea].mean()) if sea.any() else 0.0
+                if "foam" in opts.maps:
+                    files["foam.exr"] = exr_bytes(foam, ("Y",), folder)
         record = self.record(index, scene, session, whitecap)
         files["json"] = _json_bytes(record)
         return files

@@ -335,6 +335,11 @@ class ModernPipeline(Pipeline, name="modern"):
             self.renderer.adopt_programs(old.renderer)
 
     @property
+    def whitecaps(self) -> bool:
+        """Whether this sea draws whitecaps (without, the ``foam`` view is 0 on the sea)."""
+        return self.renderer.foam
+
+    @property
     def env_uploads(self) -> int:
         return self.renderer.env_uploads
 

@@ -1717,6 +1717,20 @@ MUTANTS = [
         "speed: a whitecapping sample's foam view skipped (its whitecap fraction 0)",
         ("test_pipeline_reuse.py",),
     ),
+    M(
+        "bench/dataset.py",
+        "    last = len(log) - 1 - (workers - 1) * shard",
+        "    last = len(log) - 1",
+        "speed: the engines' steady window runs into the last shards' tail",
+        ("test_dataset_bench_window.py",),
+    ),
+    M(
+        "bench/dataset.py",
+        "        if len(seen) == workers:",
+        "        if len(seen) >= 1:",
+        "speed: the engines' steady window starts before every worker is warm",
+        ("test_dataset_bench_window.py",),
+    ),
 
 ]
 

@@ -17,7 +17,9 @@ Three kinds of figure, all from one run:
   machine shared with other work);
 - images/s of whole datasets (the default config at 640x360, PNG and record, modern) on the
   local engine with 1 and 2 workers and on a local Ray cluster with 2 actors, in steady state
-  (from the first samples done to the last, so process start-up is left out) and overall.
+  (``steady_window``: every worker warm and busy, so process start-up, reported apart as
+  ``startup_s``, and the last shards' tail are left out) and overall; the same samples in
+  the same 4-sample shards in every run.
 """
 
 from __future__ import annotations
@@ -220,8 +222,11 @@ def _clear_input_caches() -> None:
     foam._CALIBRATIONS.clear()
 
 
+ENGINE_SHARD = 4  # samples a shard in the engine runs: small, so no worker idles long at the end
+
+
 def time_engines(
-    count: int = 16, workers: tuple[int, ...] = (1, 2), with_ray: bool = True
+    count: int = 48, workers: tuple[int, ...] = (1, 2), with_ray: bool = True
 ) -> list[dict]:
     """images/s of the local engine with each worker count, and of Ray with the largest."""
     rows = [_time_engine("local", k, count) for k in workers]
@@ -233,6 +238,25 @@ def time_engines(
         else:
             rows.append(_time_engine("ray", max(workers), count))
     return rows
+
+
+def steady_window(log: list[tuple[float, int]], workers: int, shard: int) -> tuple[int, int]:
+    """(first, last): indices into ``log`` (each sample's (time done, worker), in time order)
+    between which every worker is warm and busy: from the moment the last of them finished
+    its first sample (start-up: spawn, imports, GL context, first compiles) to the last moment
+    none can be idle (a worker idles once the queue is empty and its shard done; the others
+    then hold at most a shard each, so while more than (workers - 1) shards' samples remain,
+    all work). Images/s over that window is the steady state, whatever the start-up and the
+    tail."""
+    seen: set[int] = set()
+    first = len(log) - 1
+    for i, (_, w) in enumerate(log):
+        seen.add(w)
+        if len(seen) == workers:
+            first = i
+            break
+    last = len(log) - 1 - (workers - 1) * shard
+    return first, max(last, first)
 
 
 def _time_engine(name: str, workers: int, count: int) -> dict:
@@ -252,35 +276,35 @@ def _time_engine(name: str, workers: int, count: int) -> dict:
     else:
         engine = LocalEngine(workers)
     config = load_config().with_size(*SIZE)
-    stamps: list[float] = []
     load = os.getloadavg()[0]  # the 1-minute load: what else shared the cores
     try:
         with tempfile.TemporaryDirectory(prefix="seamirror-bench-") as tmp:
-            # one shard per worker-sized block, so every worker stays busy to the end
-            shard = max(1, count // (2 * workers))
-            p = plan(open_store(tmp), config, Options(seed=1), count, "webdataset", shard)
+            p = plan(open_store(tmp), config, Options(seed=1), count, "webdataset", ENGINE_SHARD)
             t0 = time.perf_counter()
-            run(p, engine, on_sample=lambda n: stamps.extend([time.perf_counter()] * n))
+            run(p, engine)
             total = time.perf_counter() - t0
     finally:
         if name == "ray":
             import ray
 
             ray.shutdown()
-    first = workers  # after each worker's first sample (start-up, shader compiles)
-    steady = (
-        (len(stamps) - first) / (stamps[-1] - stamps[first - 1])
-        if len(stamps) > first and stamps[-1] > stamps[first - 1]
-        else float("nan")
-    )
+    log = sorted(engine.sample_log)  # type: ignore[attr-defined]
+    stamps = [t for t, _ in log]
+    first, last = steady_window(log, workers, ENGINE_SHARD)
+    span = stamps[last] - stamps[first] if len(stamps) == count else 0.0
+    steady = (last - first) / span if span > 0 else float("nan")
     return {
         "engine": name,
         "workers": workers,
         "load_average": [round(load, 2), round(os.getloadavg()[0], 2)],  # before, after
         "samples": count,
+        "shard_size": ENGINE_SHARD,
+        "steady_samples": last - first,
         "images_per_s": round(steady, 3),
         "images_per_s_overall": round(count / total, 3),
         "images_per_s_per_worker": round(steady / workers, 3),
+        # until every worker had its first sample done: process start, imports, GL, compiles
+        "startup_s": round(stamps[first] - t0, 2) if stamps else None,
         "wall_s": round(total, 2),
     }
 
@@ -295,7 +319,7 @@ def warm_tables(scenes) -> int:
     return len(turbidities)
 
 
-def run_dataset_bench(count: int = 16, with_ray: bool = True) -> dict:
+def run_dataset_bench(count: int = 48, with_ray: bool = True) -> dict:
 
     config = load_config().with_size(*SIZE)
     warm_tables([draw_scene(config, 1, i) for i in range(max(count, 14) + 2)])

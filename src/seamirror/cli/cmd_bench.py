@@ -72,9 +72,9 @@ def add_parser(sub) -> None:
     p.add_argument(
         "--dataset-count",
         type=a.positive_int,
-        default=16,
+        default=48,
         metavar="N",
-        help="samples per engine for --dataset (default 16)",
+        help="samples per engine for --dataset (default 48)",
     )
     add_scene_options(p)
     p.set_defaults(func=run)

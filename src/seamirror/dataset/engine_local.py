@@ -15,6 +15,7 @@ import os
 import queue
 import signal
 import threading
+import time
 from collections.abc import Callable, Iterator
 
 from .run import Job, render_job
@@ -69,12 +70,12 @@ def _work(job: Job) -> dict:
     global _RENDERER
     if _RENDERER is None or _RENDERER.config != job.config or _RENDERER.options != job.options:
         _RENDERER = SampleRenderer(job.config, job.options)
-    ticks = _TICKS
+    ticks, pid = _TICKS, os.getpid()
     return render_job(
         _RENDERER,
         job,
         open_store(job.store_url),
-        on_sample=(lambda: ticks.put(1)) if ticks is not None else None,
+        on_sample=(lambda: ticks.put(pid)) if ticks is not None else None,
     )
 
 
@@ -83,6 +84,9 @@ class LocalEngine:
 
     def __init__(self, workers: int | None = None) -> None:
         self.workers, self.lp_threads = thread_plan(workers)
+        # (when, worker pid) of every sample the last run heard of: ``bench --dataset``
+        # measures the steady state from it (every worker warm)
+        self.sample_log: list[tuple[float, int]] = []
 
     def run(
         self, jobs: list[Job], done: Callable[[dict], None], tick: Callable[[int], None]
@@ -90,11 +94,16 @@ class LocalEngine:
         ctx = mp.get_context("spawn")
         ticks = ctx.Queue()
         stop = threading.Event()
+        self.sample_log = log = []
+
+        def heard(pid: int) -> None:  # one sample done by worker ``pid``
+            log.append((time.perf_counter(), pid))
+            tick(1)
 
         def pump() -> None:
             while not stop.is_set():
                 try:
-                    tick(ticks.get(timeout=0.1))
+                    heard(ticks.get(timeout=0.1))
                 except queue.Empty:
                     continue
                 except (EOFError, OSError):
@@ -118,6 +127,6 @@ class LocalEngine:
             reader.join()
             while True:  # the last ticks
                 try:
-                    tick(ticks.get_nowait())
+                    heard(ticks.get_nowait())
                 except (queue.Empty, EOFError, OSError):
                     break

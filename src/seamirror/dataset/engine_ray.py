@@ -18,6 +18,7 @@ place every node can reach.
 from __future__ import annotations
 
 import os
+import time
 from collections.abc import Callable
 
 from ..errors import SeamirrorError
@@ -76,9 +77,11 @@ class ShardActor:
     def render(self, job: Job, progress=None) -> dict:
         from .shards import open_store
 
+        pid = os.getpid()
+
         def tick() -> None:
             if progress is not None:
-                progress.add.remote(1)
+                progress.add.remote(1, pid)
 
         return render_job(self.renderer, job, open_store(job.store_url), on_sample=tick)
 
@@ -91,18 +94,18 @@ class Counter:
     def __init__(self) -> None:
         import asyncio
 
-        self.n = 0
+        self.done: list[int] = []  # the worker (actor pid) of each sample since the last take
         self.ready = asyncio.Event()
 
-    async def add(self, k: int) -> None:
-        self.n += k
+    async def add(self, k: int, worker: int = 0) -> None:
+        self.done.extend([worker] * k)
         self.ready.set()
 
-    async def take(self) -> int:
+    async def take(self) -> list[int]:
         await self.ready.wait()
         self.ready.clear()
-        n, self.n = self.n, 0
-        return n
+        done, self.done = self.done, []
+        return done
 
 
 class RayEngine:
@@ -118,6 +121,7 @@ class RayEngine:
         self.ray = import_ray()
         self.workers, self.address = workers, address
         self.num_cpus, self.num_gpus = num_cpus, num_gpus
+        self.sample_log: list[tuple[float, int]] = []  # as LocalEngine's
 
     def _connect(self) -> None:
         ray = self.ray
@@ -151,6 +155,7 @@ class RayEngine:
     ) -> None:
         ray = self.ray
         self._connect()
+        self.sample_log = []
         k, num_cpus, num_gpus = self.plan()
         k = min(k, len(jobs))
         lp_threads = max(1, int(num_cpus))
@@ -175,9 +180,11 @@ class RayEngine:
                 ready, _ = ray.wait([take, *pending], num_returns=1)
                 for ref in ready:
                     if ref == take:
-                        n = ray.get(take)
-                        ticked += n
-                        tick(n)
+                        workers = ray.get(take)
+                        now = time.perf_counter()
+                        self.sample_log.extend((now, w) for w in workers)
+                        ticked += len(workers)
+                        tick(len(workers))
                         take = counter.take.remote()
                         continue
                     actor, samples = pending.pop(ref)

@@ -548,8 +548,12 @@ def _bilinear(table: np.ndarray, x_row, x_col) -> np.ndarray:
     c0 = np.minimum(fc.astype(np.intp), nc - 2)
     dtype = table.dtype
     wr, wc = (fr - r0)[..., None].astype(dtype), (fc - c0)[..., None].astype(dtype)
-    top = table[r0, c0] * (1 - wc) + table[r0, c0 + 1] * wc
-    bottom = table[r0 + 1, c0] * (1 - wc) + table[r0 + 1, c0 + 1] * wc
+    # the four neighbours by one flat index each (``take`` gathers rows several times faster
+    # than indexing with a pair of arrays; the same values)
+    flat = table.reshape(nr * nc, *table.shape[2:])
+    i = r0 * nc + c0
+    top = flat.take(i, axis=0) * (1 - wc) + flat.take(i + 1, axis=0) * wc
+    bottom = flat.take(i + nc, axis=0) * (1 - wc) + flat.take(i + nc + 1, axis=0) * wc
     return top * (1 - wr) + bottom * wr
 
 

@@ -399,17 +399,25 @@ class ModernPipeline(Pipeline, name="modern"):
         last draw's sea pass took it (modern_sea.frag): the mesh's point where it drew, below
         the horizon elsewhere the mean surface's (the plane, or the round Earth's); 0 where the
         pixel is sky."""
-        from ..camera import pixel_rays
+        from ..camera import ndc_rays
 
         t = self.renderer.read_distance()
-        d = pixel_rays(camera)
+        # the mean surface only where the mesh left a pixel (about half: the sky's), the
+        # rays through those pixels' centres as ``camera.pixel_rays`` makes them
+        rows, cols = np.nonzero(~(t > 0.0))
+        x = (np.arange(camera.width) + 0.5) / camera.width * 2.0 - 1.0
+        y = 1.0 - (np.arange(camera.height) + 0.5) / camera.height * 2.0
+        d = ndc_rays(camera, x[cols], y[rows])
+        d = d / np.linalg.norm(d, axis=-1, keepdims=True)
         if self.air.curv > 0.0:
             plane = sea_ray(d, camera.eye[2], self.air.curv)
         else:
             below = d[..., 2] < 0.0
             with np.errstate(divide="ignore", invalid="ignore"):
                 plane = np.where(below, camera.eye[2] / -d[..., 2], 0.0)
-        return np.where(t > 0.0, t, plane).astype(np.float32)
+        out = t.astype(np.float64)
+        out[rows, cols] = plane
+        return out.astype(np.float32)
 
     def release(self) -> None:
         self.renderer.release()

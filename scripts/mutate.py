@@ -1731,6 +1731,13 @@ MUTANTS = [
         "speed: the engines' steady window starts before every worker is warm",
         ("test_dataset_bench_window.py",),
     ),
+    M(
+        "pipelines/modern.py",
+        "        out[rows, cols] = plane",
+        "        out[rows, cols] = 0.0",
+        "speed: sea_distance leaves the pixels the mesh missed at 0",
+        ("test_dataset.py",),
+    ),
 
 ]
 

@@ -391,10 +391,18 @@ class Atmosphere:
             t_sun = self.sun_transmittance(rs_r, mu_r)
             ray_sca = air[r][..., None] * self.rayleigh
             mie_sca = aer[r][..., None] * self.mie_sca
-            single = (ray_sca * ray_phase[r] + mie_sca * mie_phase[r]) * t_sun
-            multi = (ray_sca + mie_sca) * self.multiple_scattering(rs_r, mu_r)
-            tv = t_view * dt[r][..., None]
-            spectrum[r] = ((single + multi) * tv).sum(axis=-2) * self.solar
+            # (single + multi) * tv, in place: single = (ray_sca * phase_R + mie_sca *
+            # phase_M) * t_sun, multi = (ray_sca + mie_sca) * Psi_ms, tv = t_view * dt
+            lit = ray_sca * ray_phase[r]
+            lit += mie_sca * mie_phase[r]
+            lit *= t_sun
+            multi = ray_sca + mie_sca
+            multi *= self.multiple_scattering(rs_r, mu_r)
+            lit += multi
+            tv = t_view
+            tv *= dt[r][..., None]
+            lit *= tv
+            spectrum[r] = lit.sum(axis=-2) * self.solar
             source[r, :nc] = (
                 (mie_sca[:, :nc] * t_sun[:, :nc] * tv[:, :nc]).sum(axis=-2) * self.solar
             )

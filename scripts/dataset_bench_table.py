@@ -64,6 +64,11 @@ def table(report: dict) -> str:
             f"| {e['engine']}, {e['workers']} worker(s): images/s overall, "
             f"{e['samples']} samples | {e['images_per_s_overall']:.2f} |"
         )
+        if e.get("startup_s") is not None:
+            lines.append(
+                f"| {e['engine']}, {e['workers']} worker(s): start-up (until every worker's "
+                f"first sample) | {e['startup_s']:.1f} s |"
+            )
     q = report["ratios"]
     lines.append(f"| 2 workers / 1 worker | {q['two_workers_over_one']} |")
     lines.append(f"| Ray / local (2 each) | {q['ray_over_local']} |")

@@ -1738,6 +1738,13 @@ MUTANTS = [
         "speed: sea_distance leaves the pixels the mesh missed at 0",
         ("test_dataset.py",),
     ),
+    M(
+        "sky/atmosphere.py",
+        "        key = (self.turbidity, self.r_obs, self.p, self.sizes)",
+        "        key = (self.r_obs, self.p, self.sizes)",
+        "speed: sky_view's kept geometry shared across turbidities",
+        ("test_eye_sky_blend.py",),
+    ),
 
 ]
 

@@ -9,6 +9,7 @@ from seamirror.dataset.config import parse_config
 from seamirror.dataset.sample import Options, SampleRenderer
 from seamirror.polar import mapping
 from seamirror.shading import foam
+from seamirror.sky import atmosphere as atmosphere_module
 from seamirror.sky import atmosphere_map, environment
 from seamirror.sky.atmosphere import atmosphere
 from seamirror.waves import synth
@@ -53,6 +54,7 @@ def _cold() -> None:
     ):
         f.cache_clear()
     foam._CALIBRATIONS.clear()
+    atmosphere_module._VIEW_GEOMETRY.clear()
     for t in (2.0, 2.5, 3.0):
         atmosphere(t)._aureole_source.clear()
 

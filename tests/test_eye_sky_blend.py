@@ -73,3 +73,17 @@ def test_the_lowest_grid_height_shares_the_sea_level_tables(monkeypatch):
     assert eye_sky_bracket(11.0)[0] == 0
     eye_sky(sun, sky, 11.0)  # between 10 m (grid 0, the sea level's) and 11.9 m
     assert calls == [sky_grid_height(1)]  # only the upper height's table is new
+
+
+def test_a_sky_view_table_is_the_same_with_its_geometry_kept_or_built():
+    from seamirror.sky import atmosphere as atm_mod
+
+    def cold(t: float, obs: float | None, el: float) -> bytes:
+        atm_mod._VIEW_GEOMETRY.clear()
+        return amap.view_atmosphere(t, 32, obs).sky_view(el).tobytes()
+
+    want = {(t, o, el): cold(t, o, el) for t in (2.0, 4.5) for o in (None, 300.0) for el in (7, 40)}
+    atm_mod._VIEW_GEOMETRY.clear()
+    for (t, o, el), table in want.items():  # every other turbidity and height seen before
+        assert amap.view_atmosphere(t, 32, o).sky_view(el).tobytes() == table
+    assert len(atm_mod._VIEW_GEOMETRY) <= atm_mod.VIEW_GEOMETRIES_KEPT

@@ -30,6 +30,7 @@ import functools
 import hashlib
 import math
 import os
+from collections import OrderedDict
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -351,14 +352,63 @@ class Atmosphere:
         of the sun's colour (the moon). Night-sky glow not included."""
         self.precompute()
         p, s = self.p, self.sizes
-        el = 0.5 * np.pi * np.linspace(0.0, 1.0, s.view_el) ** 2
-        az = np.pi * np.linspace(0.0, 1.0, s.view_az) ** 2
+        geo = self._view_geometry()
         es = math.radians(sun_elevation_deg)
         sun = np.array([math.cos(es), 0.0, math.sin(es)])
+        cos_gamma = geo.dx * sun[0] + geo.dz * sun[2]  # scattering angle cosine
+        rs = geo.rs
+        mu_s = (geo.px * sun[0] + geo.pz * sun[2]) / rs
+        cg = cos_gamma[..., None, None]
+        # the aerosol's forward peak is held flat inside AUREOLE_CONE: the table's rows are too
+        # far apart there (0.9 deg at 10 deg up); aureole_view's source adds the rest per texel
+        mie_phase = aerosol_phase(cg, p, cone=AUREOLE_CONE)
+        ray_phase = rayleigh_phase(cg)
+        # the aerosol's single scattering without its phase (cd/m^2 per sr^-1 of phase), in
+        # the columns the aureole reads (within AUREOLE_CONE of the sun, and a margin)
+        nc = min(int(math.ceil((s.view_az - 1) * math.sqrt(AUREOLE_CONE / math.pi))) + 2, s.view_az)
+        spectrum = np.zeros((*rs.shape[:2], self.solar.shape[-1]))
+        source = np.zeros(spectrum.shape)
+        # the spectral work (elevation x azimuth x step x wavelength) a few elevation rows at a
+        # time, so that each step's arrays stay in the cache: every value is computed by the
+        # same operations as on the whole table (the sums run along the steps either way)
+        for r, (tv, ray_sca, mie_sca) in zip(geo.rows, geo.passes, strict=True):
+            rs_r, mu_r = rs[r], mu_s[r]
+            t_sun = self.sun_transmittance(rs_r, mu_r)
+            # (single + multi) * tv, in place: single = (ray_sca * phase_R + mie_sca *
+            # phase_M) * t_sun, multi = (ray_sca + mie_sca) * Psi_ms, tv = t_view * dt
+            lit = ray_sca * ray_phase[r]
+            lit += mie_sca * mie_phase[r]
+            lit *= t_sun
+            multi = ray_sca + mie_sca
+            multi *= self.multiple_scattering(rs_r, mu_r)
+            lit += multi
+            lit *= tv
+            spectrum[r] = lit.sum(axis=-2) * self.solar
+            source[r, :nc] = (
+                (mie_sca[:, :nc] * t_sun[:, :nc] * tv[:, :nc]).sum(axis=-2) * self.solar
+            )
+        if len(self._aureole_source) >= AUREOLE_SOURCES_KEPT:  # a dataset's many suns
+            self._aureole_source.pop(next(iter(self._aureole_source)))
+        self._aureole_source[round(float(sun_elevation_deg), 6)] = tables.spectrum_to_srgb(source)
+        return tables.spectrum_to_srgb(spectrum)
+
+    def _view_geometry(self) -> _ViewGeometry:
+        """What sky_view needs that no light changes: the rays, their sample points, the air
+        and aerosol there and the transmittance back to the eye (times each step), for this
+        atmosphere's observer and table size. Kept for the last few atmospheres
+        (``_VIEW_GEOMETRY``): a sample's sun and moon tables, seen from the same height, share
+        it."""
+        key = (self.turbidity, self.r_obs, self.p, self.sizes)
+        geo = _VIEW_GEOMETRY.get(key)
+        if geo is not None:
+            _VIEW_GEOMETRY.move_to_end(key)
+            return geo
+        p, s = self.p, self.sizes
+        el = 0.5 * np.pi * np.linspace(0.0, 1.0, s.view_el) ** 2
+        az = np.pi * np.linspace(0.0, 1.0, s.view_az) ** 2
         ce, se = np.cos(el)[:, None], np.sin(el)[:, None]
         dx, dy = ce * np.cos(az)[None, :], ce * np.sin(az)[None, :]
         dz = np.broadcast_to(se, dx.shape)
-        cos_gamma = dx * sun[0] + dz * sun[2]  # scattering angle cosine
         r0 = self.r_obs
         t_max = distance_to_top(r0, dz, p)
         edge = (np.arange(s.view_steps + 1) / s.view_steps) ** 2  # denser near the eye
@@ -370,46 +420,21 @@ class Atmosphere:
         air, aer, oz = _density(rs - p.earth_radius_m, p)
         dens = np.stack([air, aer, oz], axis=-1) * dt[..., None]
         depth = np.cumsum(dens, axis=-2) - 0.5 * dens
-        mu_s = (px * sun[0] + pz * sun[2]) / rs
-        cg = cos_gamma[..., None, None]
-        # the aerosol's forward peak is held flat inside AUREOLE_CONE: the table's rows are too
-        # far apart there (0.9 deg at 10 deg up); aureole_view's source adds the rest per texel
-        mie_phase = aerosol_phase(cg, p, cone=AUREOLE_CONE)
-        ray_phase = rayleigh_phase(cg)
-        # the aerosol's single scattering without its phase (cd/m^2 per sr^-1 of phase), in
-        # the columns the aureole reads (within AUREOLE_CONE of the sun, and a margin)
-        nc = min(int(math.ceil((s.view_az - 1) * math.sqrt(AUREOLE_CONE / math.pi))) + 2, s.view_az)
-        spectrum = np.zeros((*dt.shape[:2], self.solar.shape[-1]))
-        source = np.zeros(spectrum.shape)
-        # the spectral work (elevation x azimuth x step x wavelength) a few elevation rows at a
-        # time, so that each step's arrays stay in the cache: every value is computed by the
-        # same operations as on the whole table (the sums run along the steps either way)
+        rows, passes = [], []
         for e0 in range(0, s.view_el, VIEW_ROWS_PER_PASS):
             r = slice(e0, e0 + VIEW_ROWS_PER_PASS)
-            rs_r, mu_r = rs[r], mu_s[r]
-            t_view = np.exp(-self.extinction(depth[r]))  # (e, A, S, L)
-            t_sun = self.sun_transmittance(rs_r, mu_r)
-            ray_sca = air[r][..., None] * self.rayleigh
-            mie_sca = aer[r][..., None] * self.mie_sca
-            # (single + multi) * tv, in place: single = (ray_sca * phase_R + mie_sca *
-            # phase_M) * t_sun, multi = (ray_sca + mie_sca) * Psi_ms, tv = t_view * dt
-            lit = ray_sca * ray_phase[r]
-            lit += mie_sca * mie_phase[r]
-            lit *= t_sun
-            multi = ray_sca + mie_sca
-            multi *= self.multiple_scattering(rs_r, mu_r)
-            lit += multi
-            tv = t_view
-            tv *= dt[r][..., None]
-            lit *= tv
-            spectrum[r] = lit.sum(axis=-2) * self.solar
-            source[r, :nc] = (
-                (mie_sca[:, :nc] * t_sun[:, :nc] * tv[:, :nc]).sum(axis=-2) * self.solar
-            )
-        if len(self._aureole_source) >= AUREOLE_SOURCES_KEPT:  # a dataset's many suns
-            self._aureole_source.pop(next(iter(self._aureole_source)))
-        self._aureole_source[round(float(sun_elevation_deg), 6)] = tables.spectrum_to_srgb(source)
-        return tables.spectrum_to_srgb(spectrum)
+            tv = np.exp(-self.extinction(depth[r]))  # (e, A, S, L): t_view ...
+            tv *= dt[r][..., None]  # ... times the step
+            rows.append(r)
+            passes.append((tv, air[r][..., None] * self.rayleigh, aer[r][..., None] * self.mie_sca))
+        geo = _ViewGeometry(dx, dz, px, pz, rs, rows, passes)
+        _VIEW_GEOMETRY[key] = geo
+        while len(_VIEW_GEOMETRY) > 1 and (
+            len(_VIEW_GEOMETRY) > VIEW_GEOMETRIES_KEPT
+            or sum(g.nbytes for g in _VIEW_GEOMETRY.values()) > VIEW_GEOMETRY_BYTES
+        ):
+            _VIEW_GEOMETRY.popitem(last=False)
+        return geo
 
     def aureole_source(self, sun_elevation_deg: float) -> np.ndarray:
         """The aerosol's single scattering without its phase function, linear sRGB cd/m^2 per
@@ -476,6 +501,35 @@ class Atmosphere:
         mu = math.sin(math.radians(elevation_deg))
         t = np.exp(-self.extinction(self.optical_depth(self.r_obs, mu)))
         return tables.spectrum_to_srgb(self.solar * t) / tables.spectrum_to_srgb(self.solar)
+
+
+@dataclass(frozen=True)
+class _ViewGeometry:
+    """Atmosphere._view_geometry's arrays: ray directions (x, z) per table cell, the sample
+    points' x, z and radius, and per pass of VIEW_ROWS_PER_PASS rows (its slice) the
+    transmittance to the eye times the step, and the Rayleigh and aerosol scattering."""
+
+    dx: np.ndarray
+    dz: np.ndarray
+    px: np.ndarray
+    pz: np.ndarray
+    rs: np.ndarray
+    rows: list
+    passes: list
+
+    @property
+    def nbytes(self) -> int:
+        return sum(a.nbytes for a in (self.dx, self.dz, self.px, self.pz, self.rs)) + sum(
+            a.nbytes for p in self.passes for a in p
+        )
+
+
+# sky_view geometries kept: the sea level's and the two grid heights' of a sample's eye sky,
+# so each sample's moon table reuses its sun table's (13 MB each at 32 rows, 50 MB at 64),
+# within VIEW_GEOMETRY_BYTES (the newest is always kept)
+VIEW_GEOMETRIES_KEPT = 3
+VIEW_GEOMETRY_BYTES = 64 * 2**20
+_VIEW_GEOMETRY: OrderedDict = OrderedDict()
 
 
 # ---- helpers ----------------------------------------------------------------------------------

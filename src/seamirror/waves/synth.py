@@ -177,11 +177,17 @@ class _RadialTable:
         ``WindSea.psi``)."""
         sea = self.sea
         d = sea.downwind
-        theta = np.arctan2(d[0] * ky - d[1] * kx, d[0] * kx + d[1] * ky)
-        spreading = self.norm[a, b] * np.abs(np.cos(0.5 * theta)) ** self.exponent[a, b]
+        # norm * |cos(theta / 2)|^(2 s), in place (the same operations, fewer temporaries)
+        c = np.arctan2(d[0] * ky - d[1] * kx, d[0] * kx + d[1] * ky)
+        c *= 0.5
+        np.cos(c, out=c)
+        np.abs(c, out=c)
+        np.power(c, self.exponent[a, b], out=c)
+        c *= self.norm[a, b]  # spreading (a product: the order of its factors is exact)
         with np.errstate(divide="ignore", invalid="ignore"):
-            out = self.f[a, b] * spreading / k
-        out = np.where(k > 0, out, 0.0)
+            c *= self.f[a, b]
+            c /= k
+        out = np.where(k > 0, c, 0.0)
         for sw, f in zip(sea.swells, self.swell_f, strict=True):
             # SwellSpectrum.psi with its F(|k|) from the table; its spreading is at most its
             # norm (|cos| <= 1), so f * norm / k bounds its share, rounding included

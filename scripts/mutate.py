@@ -1660,6 +1660,92 @@ MUTANTS = [
         "foam: a glassy sea below the whitecaps' onset still calibrated (the floor whitens it)",
         ("test_sea_weather.py",),
     ),
+    # -- dataset speed (issue 18): what a rebuilt pipeline reuses ---------------------------
+    M(
+        "gl/modern.py",
+        "            _zero_uniforms(prog)",
+        "            pass",
+        "speed: an adopted program keeps the last sample's uniforms",
+        ("test_pipeline_reuse.py",),
+    ),
+    M(
+        "session.py",
+        "            _adopt(pipeline, self.pipeline)\n",
+        "",
+        "speed: set_scene's new pipeline compiles its programs again",
+        ("test_pipeline_reuse.py",),
+    ),
+    M(
+        "sky/atmosphere_map.py",
+        "        seen = seen.blend(_tables(t, sun_el, moon, view_n, blend[0]), blend[1])",
+        "        seen = seen.blend(_tables(t, sun_el, moon, view_n, blend[0]), 0.0)",
+        "speed: the eye's sky between grid heights is the lower height's",
+        ("test_eye_sky_blend.py",),
+    ),
+    M(
+        "sky/atmosphere_map.py",
+        "            mix(self.aureole, other.aureole),",
+        "            self.aureole,",
+        "speed: the eye's sky blends every table but the aureole's source",
+        ("test_eye_sky_blend.py",),
+    ),
+    M(
+        "sky/atmosphere_map.py",
+        "    if observer_m is not None and float(observer_m) == DEFAULT.observer_height_m:",
+        "    if observer_m is None:",
+        "speed: the eye's lowest grid height computes the sea level's tables again",
+        ("test_eye_sky_blend.py",),
+    ),
+    M(
+        "waves/synth.py",
+        "NO_BIT = 2.0**-54",
+        "NO_BIT = 2.0**-30",
+        "speed: a swell's share left out where it still changes the sum's last bits",
+        ("test_waves_synth_lattice.py",),
+    ),
+    M(
+        "waves/synth.py",
+        "            out[at] = out[at] + part",
+        "            out[at] = out[at] + part * 0.5",
+        "speed: the swell's share halved where the lattice table adds it",
+        ("test_waves_synth_lattice.py",),
+    ),
+    M(
+        "dataset/sample.py",
+        'if "foam" not in opts.maps and not getattr(session.pipeline, "whitecaps", True):',
+        'if "foam" not in opts.maps:',
+        "speed: a whitecapping sample's foam view skipped (its whitecap fraction 0)",
+        ("test_pipeline_reuse.py",),
+    ),
+    M(
+        "bench/dataset.py",
+        "    last = len(log) - 1 - (workers - 1) * shard",
+        "    last = len(log) - 1",
+        "speed: the engines' steady window runs into the last shards' tail",
+        ("test_dataset_bench_window.py",),
+    ),
+    M(
+        "bench/dataset.py",
+        "        if len(seen) == workers:",
+        "        if len(seen) >= 1:",
+        "speed: the engines' steady window starts before every worker is warm",
+        ("test_dataset_bench_window.py",),
+    ),
+    M(
+        "pipelines/modern.py",
+        "        out[rows, cols] = plane",
+        "        out[rows, cols] = 0.0",
+        "speed: sea_distance leaves the pixels the mesh missed at 0",
+        ("test_dataset.py",),
+    ),
+    M(
+        "sky/atmosphere.py",
+        "        key = (self.turbidity, self.r_obs, self.p, self.sizes)",
+        "        key = (self.r_obs, self.p, self.sizes)",
+        "speed: sky_view's kept geometry shared across turbidities",
+        ("test_eye_sky_blend.py",),
+    ),
+
 ]
 
 

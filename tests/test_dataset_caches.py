@@ -9,8 +9,10 @@ from seamirror.dataset.config import parse_config
 from seamirror.dataset.sample import Options, SampleRenderer
 from seamirror.polar import mapping
 from seamirror.shading import foam
+from seamirror.sky import atmosphere as atmosphere_module
 from seamirror.sky import atmosphere_map, environment
 from seamirror.sky.atmosphere import atmosphere
+from seamirror.waves import synth
 
 # a sun for every sample (sky-view tables and aureoles), whitecapping winds, a swell half
 # the time (its per-|k| table), a small map (the small sky-view table)
@@ -47,9 +49,12 @@ def _cold() -> None:
         atmosphere_map.view_atmosphere,
         atmosphere_map._texel_coords,
         mapping.texel_solid_angle,
+        synth.lattice_geometry,
+        environment._observed,
     ):
         f.cache_clear()
     foam._CALIBRATIONS.clear()
+    atmosphere_module._VIEW_GEOMETRY.clear()
     for t in (2.0, 2.5, 3.0):
         atmosphere(t)._aureole_source.clear()
 

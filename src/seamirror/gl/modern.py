@@ -40,6 +40,9 @@ FACET_UNIT = 5  # the averaged-Fresnel table (shading.facets)
 # grid pass), and the grid points' statistics (grid_stats.frag, read by the sea pass)
 FOAM_A_UNIT = MOMENT_UNIT + MAX_BANDS  # cascade i's a on FOAM_A_UNIT + i, a^2 on + MAX_BANDS
 GRID_UNIT = FOAM_A_UNIT + 2 * MAX_BANDS
+# the grid's cascades' slopes (grid_slope.glsl), read by the grid pass only: the first moment
+# unit, which no pass uses when the grid carries a cascade (the moments start past them)
+GRID_SLOPE_UNIT = MOMENT_UNIT
 # the sea pass reads no foam channel: the foam's streak texture (foam_detail.glsl) takes the
 # first channel's unit once the grid pass is done
 DETAIL_UNIT = FOAM_A_UNIT
@@ -118,12 +121,23 @@ class ModernRenderer:
             self.foam_detail.repeat_x = self.foam_detail.repeat_y = True
         self.depth = ctx.depth_renderbuffer((width, height))
         # the distance to the sea; with coarse cascades also their mean slope and the share of
-        # their variance resolved (modern_position.frag), read in the sea pass's one texel
-        self.distance = ctx.texture((width, height), 4 if self.grid_bands else 1, dtype="f4")
+        # their variance resolved (modern_position.frag) in a second target, which is never
+        # cleared: the sea pass reads it only where the mesh drew (on llvmpipe a clear of an
+        # RGBA32F frame costs 4x one of R32F, ~3 ms at 720p)
+        self.distance = ctx.texture((width, height), 1, dtype="f4")
+        self.mesh_slope = (
+            ctx.texture((width, height), 4, dtype="f4") if self.grid_bands else None
+        )
         self.hdr = ctx.texture((width, height), 4, dtype="f4")
-        for tex in (self.distance, self.hdr):
-            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        self.fbo_distance = ctx.framebuffer([self.distance], self.depth)
+        for tex in (self.distance, self.hdr, self.mesh_slope):
+            if tex is not None:
+                tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self.fbo_clear = ctx.framebuffer([self.distance], self.depth)
+        self.fbo_distance = (
+            ctx.framebuffer([self.distance, self.mesh_slope], self.depth)
+            if self.mesh_slope is not None
+            else self.fbo_clear
+        )
         self.fbo = ctx.framebuffer([self.hdr], self.depth)
         self.ldr_colour = ctx.renderbuffer((width, height), 4)
         self.ldr = ctx.framebuffer([self.ldr_colour], self.depth)
@@ -170,6 +184,8 @@ class ModernRenderer:
         self._programs: dict[tuple[str, int, int], moderngl.Program] = {}
         self._vaos: dict[tuple[str, int, int], moderngl.VertexArray] = {}
         self.geometry: moderngl.TextureArray | None = None  # heights, one layer a cascade
+        # the grid's cascades' slopes (dh/dx, dh/dy), one layer each (with grid_bands)
+        self.grid_slopes: moderngl.TextureArray | None = None
         self.bump: moderngl.Texture | None = None  # the bump band's moment codes
         self.moments: list[moderngl.Texture] = []
         self.bands: list[tuple[float, float]] = []
@@ -250,6 +266,7 @@ class ModernRenderer:
         bands: list[tuple[float, float, float]],
         bump_band: tuple[float, float, float],
         foam: tuple | None = None,
+        slopes: np.ndarray | None = None,
     ) -> None:
         """Upload one time's band tiles: ``heights`` (C, n, n) float of the cascades (coarsest
         first; GL builds their mips), ``moments`` every mip level (C - grid_bands, n_m, n_m, 4)
@@ -258,7 +275,9 @@ class ModernRenderer:
         of the bump band's; ``bands`` and ``bump_band`` are (tile metres, S_u, S_c) (tile 0: no
         bump band). Rows from the south. ``foam`` (with foam on): (levels of a, levels of
         a^2), every mip level (C_f, n_l, n_l, 4) float of the Jacobian channels of the
-        cascades with a foam field, the last C_f (``shading.foam.FoamField.layers``)."""
+        cascades with a foam field, the last C_f (``shading.foam.FoamField.layers``).
+        ``slopes`` (with grid_bands): (grid_bands, n, n, 2) float (dh/dx, dh/dy) of the coarsest
+        cascades, which the grid pass reads (GL builds their mips)."""
         ctx = self.ctx
         c, n = heights.shape[0], heights.shape[1]
         if c > MAX_BANDS:
@@ -286,6 +305,8 @@ class ModernRenderer:
             self._write_foam(foam)
         geometry.write(np.ascontiguousarray(heights, np.float32).tobytes())
         geometry.build_mipmaps()
+        if self.grid_bands and slopes is not None:
+            self._write_grid_slopes(slopes)
         for i, tex in enumerate(self.moments):
             for level, data in enumerate(moments):
                 tex.write(np.ascontiguousarray(data[i], np.uint8).tobytes(), level=level)
@@ -347,11 +368,24 @@ class ModernRenderer:
                     tex.write(np.ascontiguousarray(data[i], np.float32).tobytes(), level=level)
         self.foam_texels = float(n)
 
+    def _write_grid_slopes(self, slopes: np.ndarray) -> None:
+        g, n = slopes.shape[0], slopes.shape[1]
+        tex = self.grid_slopes
+        if tex is None or tex.size != (n, n, g):
+            if tex is not None:
+                tex.release()
+            tex = self.grid_slopes = self.ctx.texture_array((n, n, g), 2, dtype="f4")
+            tex.filter = BAND_FILTER
+            tex.repeat_x = tex.repeat_y = True
+        tex.write(np.ascontiguousarray(slopes, np.float32).tobytes())
+        tex.build_mipmaps()
+
     def _release_bands(self) -> None:
-        for tex in (self.geometry, *self.moments, *self.foam_layers):
+        for tex in (self.geometry, *self.moments, *self.foam_layers, self.grid_slopes):
             if tex is not None:
                 tex.release()
         self.geometry, self.moments, self.foam_layers = None, [], []
+        self.grid_slopes = None
 
     # -- drawing --------------------------------------------------------------------------
     def _set(self, prog: moderngl.Program, values: dict) -> None:
@@ -414,6 +448,8 @@ class ModernRenderer:
             "u_grid_foam": GRID_UNIT,
             "u_foam_detail": DETAIL_UNIT,
             "u_grid_points": GRID_UNIT + 1,
+            "u_mesh_slope": GRID_UNIT + 1,
+            "u_grid_slopes": GRID_SLOPE_UNIT,
             "u_foam_a": None,
             "u_foam_a2": None,
             "u_foam_texels": self.foam_texels,
@@ -436,8 +472,9 @@ class ModernRenderer:
         ctx.disable(moderngl.BLEND)
         ctx.enable(moderngl.DEPTH_TEST)
         set_depth(ctx, True, "<")
+        self.fbo_clear.use()
+        self.fbo_clear.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         self.fbo_distance.use()
-        self.fbo_distance.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         for i, tex in enumerate(self.moments):  # cascade grid_bands + i on its own unit
             tex.use(MOMENT_UNIT + self.grid_bands + i)
         c = len(self.foam_layers) // 2
@@ -468,6 +505,8 @@ class ModernRenderer:
             "u_step": self.grid_step,
         }
         if self.fbo_grid is not None and not grid.empty:
+            if self.grid_slopes is not None:
+                self.grid_slopes.use(GRID_SLOPE_UNIT)
             self.fbo_grid.use()  # the grid points' statistics
             ctx.viewport = (0, 0, *self.grid_size)
             ctx.disable(moderngl.DEPTH_TEST)
@@ -486,6 +525,8 @@ class ModernRenderer:
         target = self.fbo if linear else self.ldr
         target.use()
         self.distance.use(4)
+        if self.mesh_slope is not None:  # (only the mesh pass read the grid points' slopes)
+            self.mesh_slope.use(GRID_UNIT + 1)
         v, tone = view_index(view), int(not linear and view in TONE_VIEWS)
         extra = {"u_exposure": float(exposure)}
         prog, vao = self._program("sea", v, tone)
@@ -559,7 +600,8 @@ class ModernRenderer:
         for prog in self._programs.values():
             prog.release()
         for fbo in (
-            self.fbo_distance,
+            *([self.fbo_distance] if self.fbo_distance is not self.fbo_clear else []),
+            self.fbo_clear,
             self.fbo,
             self.ldr,
             *([self.fbo_grid] if self.fbo_grid else []),
@@ -574,6 +616,7 @@ class ModernRenderer:
             self.star_vbo,
             self.hdr,
             self.distance,
+            self.mesh_slope,
             self.depth,
             self.ldr_colour,
             *self.grid_stats.values(),

@@ -125,6 +125,7 @@ class BandData:
                 [],
                 (0.0, 1.0, 1.0),
                 None,
+                None,
             )
         tiles = waves.band_tiles(t, GEOMETRY_FIELDS)
         wind = waves.spectrum.downwind
@@ -136,7 +137,14 @@ class BandData:
         ]
         cascades = [np.stack(levels) for levels in zip(*per_band[:-1], strict=True)]
         foam = None if self.foam is None else self.foam.layers(t)
-        return heights, cascades, per_band[-1], self.bands, self.bump, foam
+        # the grid's cascades: their spectral slopes (the tiles' hx, hy), which the grid pass
+        # reads in one fetch a cascade
+        slopes = (
+            np.stack([np.stack([b.fields["hx"], b.fields["hy"]], axis=-1) for b in tiles[:g]])
+            if g
+            else None
+        )
+        return heights, cascades, per_band[-1], self.bands, self.bump, foam, slopes
 
 
 def _encoded_levels(moments: np.ndarray, scale) -> list[np.ndarray]:

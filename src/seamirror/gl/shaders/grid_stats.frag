@@ -51,7 +51,6 @@ void foam_band(sampler2D a_tex, sampler2D a2_tex, int i, vec2 rest, float foot,
 layout(location = 0) out vec2 o_foam;  // (probit of W, rho / W): foam.glsl foam_grid_point
 #endif
 #if GRID_BANDS > 0
-uniform sampler2DArray u_geometry;  // per cascade: height, mipmapped (the mesh's)
 #include "grid_slope.glsl"
 uniform float u_grid_k2;  // half the coarse cascades' mean square wavenumber, rad^2/m^2
 // the coarse cascades' mean slope (wind frame) and the share of their slope variance the

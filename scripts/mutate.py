@@ -1581,6 +1581,50 @@ MUTANTS = [
         "swell foam: a wind sea's coarsest cascade dropped too (no wavelength rule)",
         ("test_foam_detail.py",),
     ),
+    # -- the whitecaps' calibration bracket (issue 15) --------------------------------------
+    M(
+        "shading/foam.py",
+        "    lo, hi = z_bracket(rough, target, z_limit=reach)\n",
+        "    lo, hi = Z_BRACKET\n",
+        "foam calibration: z bisected on [0, 8] only (a floor-dominated sea returns z = 8)",
+        ("test_bisection_comparisons.py",),
+    ),
+    M(
+        "shading/foam.py",
+        "            lo, hi, width, went_up = hi, hi + width, 2.0 * width, True\n",
+        "            lo, hi, width, went_up = hi, hi + width, width, True\n",
+        "foam calibration: the bracket moves up without doubling",
+        ("test_bisection_comparisons.py",),
+    ),
+    M(
+        "shading/foam.py",
+        "    if not (0.0 < target < 1.0):\n",
+        "    if not (0.0 <= target <= 1.0):\n",
+        "foam calibration: a target of 0 or 1 (no threshold gives it) accepted",
+        ("test_bisection_comparisons.py",),
+    ),
+    # -- the modern grid's foam hand-over (issue 15: cost) -----------------------------------
+    M(
+        "gl/shaders/foam.glsl",
+        "    float ratio = tiny ? u_foam_union.y * dot(u_foam_decay, w) / cov : wr.y / wr.x;\n",
+        "    float ratio = tiny ? u_foam_union.y * dot(u_foam_decay, w) / cov : 1.0;\n",
+        "foam grid: rho / W not handed to the pixels (old foam as bright as fresh)",
+        ("test_foam.py",),
+    ),
+    M(
+        "gl/shaders/foam.glsl",
+        "        p += (foam_half_erfc(p) - w) * refine * exp(min(p * p, 9.0));\n",
+        "        p -= (foam_half_erfc(p) - w) * refine * exp(min(p * p, 9.0));\n",
+        "foam grid: the probit's Newton step the wrong way",
+        ("test_foam.py",),
+    ),
+    M(
+        "shading/foam.py",
+        "    cov = np.where(p > CLEAR, 0.0, below(0.0, p, 1.0 / math.sqrt(2.0)))\n",
+        "    cov = below(0.0, p, 1.0 / math.sqrt(2.0))\n",
+        "foam grid twin: no exact zero past CLEAR",
+        ("test_foam.py",),
+    ),
     # -- issue 18, dataset throughput (helper speed) -------------------------------------------
     M(
         "shading/bisection.py",

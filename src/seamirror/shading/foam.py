@@ -30,6 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import SeamirrorError
 from ..waves.sampling import bilinear_periodic
 from .bisection import Comparisons
 
@@ -341,20 +342,18 @@ def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Cal
     def coverage(z: float) -> float:
         return _union(below(1.0 - z * sigma_m, mu, floor))
 
-    lo, hi = 0.0, 8.0  # z: coverage falls as z grows
-    steps = 22
-    ask = Comparisons(coverage, target, increasing=False)
-    # where the root lies, from a tenth of the samples (any guess gives the same answer)
-    few = params.samples // 10
-    guess = _guess(lambda z: _union(below(1.0 - z * sigma_m, mu[:few], floor)), target, lo, hi)
-    ask.narrow(guess, (lo, hi), width=(hi - lo) / 2**steps, log=True)
-    for _ in range(steps):
-        mid = 0.5 * (lo + hi)
-        if ask.above(mid):
-            lo = mid
-        else:
-            hi = mid
-    z = 0.5 * (lo + hi)
+    few = params.samples // 10  # a tenth of the samples: where the root lies, cheaply
+
+    def rough(z: float) -> float:
+        return _union(below(1.0 - z * sigma_m, mu[:few], floor))
+
+    target = _reachable(target)
+    reach = EPS_REACH / float(np.max(sigma_m))  # z of the farthest threshold
+    lo, hi = z_bracket(rough, target, z_limit=reach)
+    z, moved = _bisect_z(coverage, rough, target, lo, hi)
+    if not all(moved):  # an end never moved: the root may lie past it (the rough one erred)
+        lo, hi = z_bracket(coverage, target, (lo, hi), (not moved[0], not moved[1]), reach)
+        z, _ = _bisect_z(coverage, rough, target, lo, hi)
     eps = 1.0 - z * sigma_m
     # the fading: the e-folding time whose whitecaps reflect Koepke's effective reflectance,
     # E[rho] A / E[W] (rho grows with tau, from the fresh channel alone to the whole union)
@@ -388,6 +387,76 @@ def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Cal
     return Calibration(
         eps, (e_w, e_r), cov, rho * params.albedo, target, z, float(sigma_m[0]), tau, decay
     )
+
+
+Z_BRACKET = (0.0, 8.0)  # z's first bracket: the root of every sea whose own spread dominates
+# the farthest threshold sought, in J from its mean 1: a Jacobian of 1 - 8 folds no real sea
+# (a sea of J spread 1e-4 under the slope floor of 0.03 needs z ~ 1500 for a coverage of 1e-6;
+# the reach is the sea's, not z's)
+EPS_REACH = 8.0
+Z_STEPS = 22  # the bisection's steps on its bracket
+
+
+def _reachable(target: float) -> float:
+    """The calibration's target coverage, refused unless a threshold gives it (0 < W < 1)."""
+    target = float(target)
+    if not (0.0 < target < 1.0):
+        raise SeamirrorError(
+            f"whitecap target coverage {target!r} is unreachable: a threshold gives 0 < W < 1"
+        )
+    return target
+
+
+def z_bracket(
+    f,
+    target: float,
+    start: tuple[float, float] = Z_BRACKET,
+    ends: tuple = (True, True),
+    z_limit: float = math.inf,
+) -> tuple[float, float]:
+    """A bracket [lo, hi] of the root of the decreasing coverage f(z) = target: ``start``
+    ([0, 8]) where it holds it, else moved past the end the root lies beyond, doubling its
+    width each time. ``ends``: which ends to check (after a bisection, the one that never
+    moved). Where the slope floor dominates the sea's own spread (a light wind on a short
+    fetch) the root lies far above 8. A root past +-``z_limit`` is an unreachable target
+    (SeamirrorError)."""
+    lo, hi = start
+    width = hi - lo
+    went_up = False
+    if ends[1]:
+        while f(hi) > target:  # the coverage still above the target at hi: the root is higher
+            lo, hi, width, went_up = hi, hi + width, 2.0 * width, True
+            if hi > z_limit:
+                raise SeamirrorError(
+                    f"whitecap target coverage {target:.3g} is unreachable: the sea's coverage "
+                    f"stays above it for every threshold down to J = {1.0 - EPS_REACH:g}"
+                )
+    if ends[0] and not went_up:
+        while not f(lo) > target:  # the root is lower
+            lo, hi, width = lo - width, lo, 2.0 * width
+            if lo < -z_limit:
+                raise SeamirrorError(
+                    f"whitecap target coverage {target:.3g} is unreachable: the sea's coverage "
+                    f"stays below it for every threshold up to J = {1.0 + EPS_REACH:g}"
+                )
+    return lo, hi
+
+
+def _bisect_z(coverage, rough, target: float, lo: float, hi: float) -> tuple[float, tuple]:
+    """The bisection of Z_STEPS on [lo, hi] of the decreasing coverage for ``target`` (its
+    comparisons asked of ``bisection.Comparisons``, narrowed from ``rough``'s root), and
+    whether each end moved (an end that never moved may hide the root beyond it)."""
+    ask = Comparisons(coverage, target, increasing=False)
+    guess = _guess(rough, target, lo, hi)
+    ask.narrow(guess, (lo, hi), width=(hi - lo) / 2**Z_STEPS, log=True)
+    moved = [False, False]
+    for _ in range(Z_STEPS):
+        mid = 0.5 * (lo + hi)
+        if ask.above(mid):
+            lo, moved[0] = mid, True
+        else:
+            hi, moved[1] = mid, True
+    return 0.5 * (lo + hi), tuple(moved)
 
 
 def _guess(f, target: float, lo: float, hi: float) -> tuple[float, float]:

@@ -1584,8 +1584,8 @@ MUTANTS = [
     # -- the whitecaps' calibration bracket (issue 15) --------------------------------------
     M(
         "shading/foam.py",
-        "    lo, hi = z_bracket(rough, target, z_limit=reach)\n",
-        "    lo, hi = Z_BRACKET\n",
+        "        while f(hi) > target:  # the coverage still above the target at hi: the root is higher\n",
+        "        while False:\n",
         "foam calibration: z bisected on [0, 8] only (a floor-dominated sea returns z = 8)",
         ("test_bisection_comparisons.py",),
     ),

@@ -63,6 +63,22 @@ def view_index(view: str | None) -> int:
     return 0 if view is None else MODERN_VIEWS[view]
 
 
+def grid_uv_axes(grid: GridFrame, size: tuple[int, int]) -> tuple[tuple, tuple]:
+    """(A, B) of grid.glsl's grid_uv: the grid texture's coordinates of a rest point p are
+    (p.A, p.B) / p.forward. grid_of gives g = (p.right / tan_x - x0 p.forward) / (x1 - x0)
+    over p.forward (and likewise in y); the texel of point i sits at (i + 1/2) / size."""
+    fwd = np.asarray(grid.forward, np.float64)
+    x0, x1, y0, y1 = grid.extent
+    axes = []
+    for side, tan, a, b, n in (
+        (grid.right, grid.tan_xy[0], x0, x1, size[0]),
+        (grid.up, grid.tan_xy[1], y0, y1, size[1]),
+    ):
+        g = (np.asarray(side, np.float64) / tan - a * fwd) / (b - a)
+        axes.append(tuple(float(c) for c in g * (n - 1) / n + fwd * 0.5 / n))
+    return axes[0], axes[1]
+
+
 def _pairs(values, count: int) -> bytes:
     a = np.zeros((count, 2), np.float32)
     if values:  # the linker keeps an array up to its last element used: ``count`` of them
@@ -504,6 +520,7 @@ class ModernRenderer:
             "u_tan_dip": grid.tan_dip,
             "u_step": self.grid_step,
         }
+        frame["u_grid_uv_x"], frame["u_grid_uv_y"] = grid_uv_axes(grid, self.grid_size)
         if self.fbo_grid is not None and not grid.empty:
             if self.grid_slopes is not None:
                 self.grid_slopes.use(GRID_SLOPE_UNIT)

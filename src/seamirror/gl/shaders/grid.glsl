@@ -33,3 +33,17 @@ vec2 grid_of(vec3 p) {
     vec2 ndc = vec2(dot(p, u_right) / (f * u_tan.x), dot(p, u_up) / (f * u_tan.y));
     return (ndc - u_extent.xz) / (u_extent.yw - u_extent.xz);
 }
+
+// grid_of(p) as the grid texture's coordinates (texel centres at the points), in one
+// projective map: uv = (p.A, p.B) / p.forward, A and B folding the extent, the field of view
+// and the texel offset (gl/modern.py grid_uv_axes): three dot products and one division a
+// pixel, not grid_of's five divisions and the offsets after it
+uniform vec3 u_grid_uv_x;
+uniform vec3 u_grid_uv_y;
+
+vec2 grid_uv(vec3 p) {
+#if CURVED
+    p.z = -u_eye.z - sea_drop(p.xy);
+#endif
+    return vec2(dot(p, u_grid_uv_x), dot(p, u_grid_uv_y)) / dot(p, u_forward);
+}

@@ -103,10 +103,10 @@ bool g_on_grid = false;
 // the grid's foam at the sea point whose rest point is p (relative to the eye, z = 0),
 // bilinearly between its points: (W, rho); off the grid the whole sea's
 vec4 grid_here(vec3 p) {
-    vec2 g = grid_of(p);
-    vec2 uv = (g * (u_grid - 1.0) + 0.5) / u_grid;
-    g_on_grid = dot(p, u_forward) > 0.0 && all(greaterThanEqual(g, vec2(0.0)))
-                && all(lessThanEqual(g, vec2(1.0)));
+    vec2 uv = grid_uv(p);  // grid_of's point, in texel units / size
+    vec2 texel = uv * u_grid;  // 0.5 .. size - 0.5 on the grid
+    g_on_grid = dot(p, u_forward) > 0.0 && all(greaterThanEqual(texel, vec2(0.5)))
+                && all(lessThanEqual(texel, u_grid - 0.5));
     vec4 stats = vec4(u_foam_far, 0.0, 0.0);
 #if FOAM
     if (g_on_grid)

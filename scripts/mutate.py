@@ -1555,15 +1555,22 @@ MUTANTS = [
     ),
     M(
         "gl/shaders/grid_slope.glsl",
-        "        / (12.0 * d) * u_band[i].x;  // (dh/dx, dh/dy) per metre\n",
-        "        / (12.0 * d) * u_band[i].x * 0.9;  // (dh/dx, dh/dy) per metre\n",
-        "swell slope: the difference's scale off by 10 %",
+        "    vec2 grad = textureLod(u_grid_slopes, vec3(uv, float(i)), lod).rg;  // per metre\n",
+        "    vec2 grad = textureLod(u_grid_slopes, vec3(uv, float(i)), lod).rg * 0.9;\n",
+        "swell slope: the grid cascades' slopes off by 10 %",
+        ("test_sea_weather.py",),
+    ),
+    M(
+        "pipelines/modern.py",
+        'np.stack([b.fields["hx"], b.fields["hy"]], axis=-1)',
+        'np.stack([b.fields["hy"], b.fields["hx"]], axis=-1)',
+        "swell slope: the grid cascades' slope texture with x and y swapped",
         ("test_sea_weather.py",),
     ),
     M(
         "gl/shaders/modern_sea.frag",
-        "    g_mesh_slope = mesh.yzw;",
-        "    g_mesh_slope = vec3(0.0);",
+        "texelFetch(u_mesh_slope, ivec2(gl_FragCoord.xy), 0).xyz",
+        "vec3(0.0)",
         "swell slope: the sea pass ignores the mesh's coarse slope",
         ("test_sea_weather.py",),
     ),
@@ -1573,6 +1580,50 @@ MUTANTS = [
         "            and 2.0 * math.pi / waves.cascades[first].k_hi >= 0.0\n",
         "swell foam: a wind sea's coarsest cascade dropped too (no wavelength rule)",
         ("test_foam_detail.py",),
+    ),
+    # -- the whitecaps' calibration bracket (issue 15) --------------------------------------
+    M(
+        "shading/foam.py",
+        "        while f(hi) > target:  # the coverage still above the target at hi: the root is higher\n",
+        "        while False:\n",
+        "foam calibration: z bisected on [0, 8] only (a floor-dominated sea returns z = 8)",
+        ("test_bisection_comparisons.py",),
+    ),
+    M(
+        "shading/foam.py",
+        "            lo, hi, width, went_up = hi, hi + width, 2.0 * width, True\n",
+        "            lo, hi, width, went_up = hi, hi + width, width, True\n",
+        "foam calibration: the bracket moves up without doubling",
+        ("test_bisection_comparisons.py",),
+    ),
+    M(
+        "shading/foam.py",
+        "    if not (0.0 < target < 1.0):\n",
+        "    if not (0.0 <= target <= 1.0):\n",
+        "foam calibration: a target of 0 or 1 (no threshold gives it) accepted",
+        ("test_bisection_comparisons.py",),
+    ),
+    # -- the modern grid's foam hand-over (issue 15: cost) -----------------------------------
+    M(
+        "gl/shaders/foam.glsl",
+        "    float ratio = tiny ? u_foam_union.y * dot(u_foam_decay, w) / cov : wr.y / wr.x;\n",
+        "    float ratio = tiny ? u_foam_union.y * dot(u_foam_decay, w) / cov : 1.0;\n",
+        "foam grid: rho / W not handed to the pixels (old foam as bright as fresh)",
+        ("test_foam.py",),
+    ),
+    M(
+        "gl/shaders/foam.glsl",
+        "        p += (foam_half_erfc(p) - w) * refine * exp(min(p * p, 9.0));\n",
+        "        p -= (foam_half_erfc(p) - w) * refine * exp(min(p * p, 9.0));\n",
+        "foam grid: the probit's Newton step the wrong way",
+        ("test_foam.py",),
+    ),
+    M(
+        "shading/foam.py",
+        "    cov = np.where(p > CLEAR, 0.0, below(0.0, p, 1.0 / math.sqrt(2.0)))\n",
+        "    cov = below(0.0, p, 1.0 / math.sqrt(2.0))\n",
+        "foam grid twin: no exact zero past CLEAR",
+        ("test_foam.py",),
     ),
     # -- issue 18, dataset throughput (helper speed) -------------------------------------------
     M(

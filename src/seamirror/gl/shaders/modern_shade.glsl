@@ -95,7 +95,7 @@ vec4 band_at(sampler2D tex, vec2 uv, float g) {
 vec4 g_grid = vec4(0.0);         // this pixel's (W, rho) of the foam (shade_sea sets them)
 #if GRID_STATS
 #include "grid.glsl"
-uniform sampler2D u_grid_foam;   // the grid points' foam z per channel (grid_stats.frag)
+uniform sampler2D u_grid_foam;   // the grid points' foam (foam.glsl foam_grid_point)
 uniform vec2 u_grid;             // cols, rows
 uniform vec2 u_foam_far;         // (W, rho) of the whole sea's statistics (foam_far)
 bool g_on_grid = false;
@@ -103,14 +103,14 @@ bool g_on_grid = false;
 // the grid's foam at the sea point whose rest point is p (relative to the eye, z = 0),
 // bilinearly between its points: (W, rho); off the grid the whole sea's
 vec4 grid_here(vec3 p) {
-    vec2 g = grid_of(p);
-    vec2 uv = (g * (u_grid - 1.0) + 0.5) / u_grid;
-    g_on_grid = dot(p, u_forward) > 0.0 && all(greaterThanEqual(g, vec2(0.0)))
-                && all(lessThanEqual(g, vec2(1.0)));
+    vec2 uv = grid_uv(p);  // grid_of's point, in texel units / size
+    vec2 texel = uv * u_grid;  // 0.5 .. size - 0.5 on the grid
+    g_on_grid = dot(p, u_forward) > 0.0 && all(greaterThanEqual(texel, vec2(0.5)))
+                && all(lessThanEqual(texel, u_grid - 0.5));
     vec4 stats = vec4(u_foam_far, 0.0, 0.0);
 #if FOAM
     if (g_on_grid)
-        stats.xy = foam_cover_z(texture(u_grid_foam, uv));
+        stats.xy = foam_from_grid(texture(u_grid_foam, uv).xy);
 #endif
     return stats;
 }

@@ -143,7 +143,7 @@ class ReferencePipeline(GroundTruth, name="reference"):
         self.quiet = False  # True: no progress bar even on a terminal
         self.seed = SEED
         self._surface_t: float | None = None
-        # (key, radiance, sun, mean hit distance): draw and draw_linear share it
+        # (key, radiance, sun, mean hit distance, sky part): draw and draw_linear share it
         self._last: tuple | None = None
 
     def _streaks(self, t: float) -> dict:
@@ -193,7 +193,7 @@ class ReferencePipeline(GroundTruth, name="reference"):
             with Progress(self.spp, "samples", "reference", quiet=self.quiet) as bar:
                 rad, sun, dist = self.tracer.render(camera, self.spp, self.seed, progress=bar)
         self.tracer.stars_into(camera, rad, dist)  # the sky's stars: points, one pixel each
-        self._last = (key, rad, sun, dist)
+        self._last = (key, rad, sun, dist, self.tracer.sky_part)
         return rad, sun
 
     def draw_linear(self, camera: Camera, t: float, debug_view: str | None = None) -> np.ndarray:
@@ -222,6 +222,15 @@ class ReferencePipeline(GroundTruth, name="reference"):
         sky = self._last[3] == 0.0
         out = np.array(lin, np.float64)
         out[sky] = sky_display(out[sky], e)
+        # a pixel part sea, part sky (the horizon's): its sky part held as the sky is, as
+        # modern's horizon rows mix the held sky with the sea (modern_sea.frag)
+        part = self._last[4]
+        share = part[..., 3] if part is not None else np.zeros(sky.shape)
+        mixed = ~sky & (share > 0.0)
+        if mixed.any():
+            s_part = np.asarray(part[mixed][:, :3], np.float64)
+            f = share[mixed][:, None]
+            out[mixed] += f * sky_display(s_part / f, e) - s_part
         sun = self.inputs.sun_direction
         if self.inputs.sun_disc and sun is not None and e > 0.0:
             radius = self.inputs.disc_radius or OPTICS.sun_radius_rad

@@ -93,7 +93,9 @@ class Tracer:
         )
         self.air: list[moderngl.TextureArray] = []
         self.vao = ctx.vertex_array(self.prog, [])
-        self.targets = [ctx.texture((width, height), 4, dtype="f4") for _ in range(2)]
+        # radiance, sun (alpha: hit distance), the sky part (alpha: the share of rays that miss)
+        self.targets = [ctx.texture((width, height), 4, dtype="f4") for _ in range(3)]
+        self.sky_part: np.ndarray | None = None  # render's: (H, W, 4), the sky rays' mean
         self.fbo = ctx.framebuffer(color_attachments=self.targets)
         rad = np.ascontiguousarray(np.flipud(env.radiance), dtype=np.float32)
         self.env = ctx.texture((env.size, env.size), 3, rad.tobytes(), dtype="f4")
@@ -273,7 +275,9 @@ class Tracer:
         progress: Progress | None = None,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(radiance (H, W, 3), sun (H, W, 3), mean hit distance (H, W)), rows from the top:
-        the mean of ``spp`` stratified jittered samples per pixel (a box filter)."""
+        the mean of ``spp`` stratified jittered samples per pixel (a box filter). ``sky_part``
+        holds the rays that missed the sea: their radiance's share of the mean, and the share
+        of rays that missed (alpha)."""
         if self.surface is None or self._geo is None or self._bump is None:
             raise RuntimeError("set_surface first")
         if (camera.width, camera.height) != self.size:
@@ -333,8 +337,10 @@ class Tracer:
                 ).reshape(h, w, 4)
             )
             / spp
-            for a in (0, 1)
+            for a in (0, 1, 2)
         ]
+        # the rays that missed the sea: their radiance summed over spp and their share
+        self.sky_part = np.ascontiguousarray(out[2])
         return (
             np.ascontiguousarray(out[0][..., :3]),
             np.ascontiguousarray(out[1][..., :3]),

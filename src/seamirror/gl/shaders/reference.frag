@@ -77,6 +77,7 @@ uniform int u_jitter;    // 0: every sample through the pixel centre (tests)
 
 layout(location = 0) out vec4 o_rad;  // radiance, alpha 1 (the sample count)
 layout(location = 1) out vec4 o_sun;  // the sun's reflected radiance; alpha the hit distance
+layout(location = 2) out vec4 o_sky;  // a ray that misses the sea: its radiance, alpha 1
 
 uint pcg(uint v) {
     uint state = v * 747796405u + 2891336453u;
@@ -304,6 +305,7 @@ void main() {
 #endif
         o_rad = vec4(env_sky(d) + sun_disc(d), 1.0);
         o_sun = vec4(0.0);
+        o_sky = o_rad;  // the sky part of the pixel, held for display as modern holds it
         return;
     }
     vec3 p = u_eye + t * d;
@@ -390,4 +392,5 @@ void main() {
     }
     o_rad = vec4(aerial(total, p.xy - u_eye.xy), 1.0);  // through the air to the eye
     o_sun = vec4(sun, t);
+    o_sky = vec4(0.0);
 }

@@ -1,6 +1,8 @@
 """The modern sea's sun glitter, averaged over time, against the Cox & Munk (1954) expectation
 computed here from the wind alone: Gaussian slopes of variance 3.16e-3 U along the wind and
-0.003 + 1.92e-3 U across it, exact Fresnel, Smith masking, the sun's true radiance."""
+0.003 + 1.92e-3 U across it, exact Fresnel, Smith masking, the sun's true radiance; the ripples'
+masking and shadowing taken on the wave faces they ride (two-scale, tests/two_scale_truth.py's
+integral), which a low sun's glitter feels."""
 
 import math
 
@@ -12,6 +14,7 @@ from seamirror.camera import pixel_rays
 from seamirror.pipelines import modern as modern_pipeline
 from seamirror.polar.mapping import direction
 from seamirror.vertex.fresnel import fresnel
+from two_scale_truth import integral_shadowing
 
 pytestmark = pytest.mark.slow  # every test here takes seconds (renders, sweeps)
 
@@ -23,9 +26,23 @@ TIMES = np.arange(6) * 1.7
 SALTS = (0, 1, 2, 3)
 
 
-def cox_munk(rays, sun, downwind, radiance, solid, wind, variances=None):
+def two_scale_factor(e, sun, downwind, variances, ripples, step: int = 6):
+    """tests/two_scale_truth.py's factor over a mean-flat sea at every ``step``-th pixel of
+    directions ``e`` (the rest nearest-filled: it varies slowly over the frame)."""
+    h, w = e.shape[:2]
+    out = np.empty((h, w))
+    var = np.asarray(variances, float)
+    for y in range(0, h, step):
+        for x in range(0, w, step):
+            val = integral_shadowing(sun, e[y, x], downwind, np.zeros(2), var, ripples, n=41)
+            out[y : y + step, x : x + step] = val
+    return out
+
+
+def cox_munk(rays, sun, downwind, radiance, solid, wind, variances=None, ripples=None):
     """Expected reflected sun radiance (3,) per pixel of a mean-flat sea (independent code):
-    Cox & Munk's slope variances at ``wind``, or the given (along, across) ``variances``."""
+    Cox & Munk's slope variances at ``wind``, or the given (along, across) ``variances``;
+    ``ripples``: the part of them beyond the bump band (two-scale masking and shadowing)."""
     su2, sc2 = variances or (3.16e-3 * wind, 0.003 + 1.92e-3 * wind)
     e = -rays
     h = sun + e
@@ -48,6 +65,8 @@ def cox_munk(rays, sun, downwind, radiance, solid, wind, variances=None):
         return (np.exp(-v * v) - v * math.sqrt(math.pi) * erfc) / (2 * v * math.sqrt(math.pi))
 
     masking = 1 + smith(np.broadcast_to(sun, e.shape)) + smith(e)
+    if ripples is not None:  # the two-scale factor in place of the one-scale Smith's
+        masking = 1.0 / two_scale_factor(e, sun, u, (su2, sc2), ripples)
     f = fresnel(np.sum(h * sun, axis=-1))
     lum = solid * f * p / (4 * e[..., 2] * h[..., 2] ** 4 * masking)
     return np.where(e[..., 2] > 1e-3, lum, 0.0)[..., None] * radiance
@@ -101,17 +120,17 @@ def test_time_averaged_glitter_is_the_cox_munk_column(
         radiance = s.inputs.sun_radiance
         along, across = s.waves.spectrum.band_slope_split(0.0)
         own = (along, across) / np.float64(along + across) * s.waves.mss_total
+        ripples = np.asarray(s.waves.residual_split, float)
     rays = pixel_rays(cam)
     radius = math.radians(0.533) / 2
-    want = cox_munk(rays, sun, downwind, radiance, 2 * math.pi * (1 - math.cos(radius)), wind)[
-        ..., 1
-    ]
+    solid = 2 * math.pi * (1 - math.cos(radius))
+    # Cox-Munk's slopes with the sea's own share of ripples
+    ripples_cm = ripples / sum(own) * (3.16e-3 * wind + 0.003 + 1.92e-3 * wind)
+    want = cox_munk(rays, sun, downwind, radiance, solid, wind, ripples=ripples_cm)[..., 1]
     assert want.sum() > 0 and got.sum() > 0
     # total glint energy in the frame
     assert got.sum() == pytest.approx(want.sum(), rel=tolerance)
-    sea_own = cox_munk(
-        rays, sun, downwind, radiance, 2 * math.pi * (1 - math.cos(radius)), wind, tuple(own)
-    )[..., 1]
+    sea_own = cox_munk(rays, sun, downwind, radiance, solid, wind, tuple(own), ripples)[..., 1]
     assert got.sum() == pytest.approx(sea_own.sum(), rel=0.1)
     # width of the column: the energy-weighted spread across the image, row by row
     col = np.arange(W) - (W - 1) / 2

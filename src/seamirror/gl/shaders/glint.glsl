@@ -2,6 +2,8 @@
 // density of the slopes that reflect the sun into the eye, exact Fresnel, Smith masking and
 // shadowing, the disc's size as extra slope covariance. Slopes are in the wind frame
 // (u = downwind, c = 90 degrees anticlockwise of it).
+#ifndef GLINT_GLSL  // included once however often it is named
+#define GLINT_GLSL
 #include "fresnel.glsl"
 
 #ifndef PI
@@ -114,3 +116,4 @@ vec3 circumsolar_glint(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 var_
     }
     return g * sum;
 }
+#endif

@@ -1,0 +1,68 @@
+// The sun's glint on a two-scale sea (twin of shading/two_scale.py): the ripples beyond the
+// bump band (u_residual) ride on the longer slopes the footprint filtered away, so they are
+// masked and shadowed at the eye's and the sun's angles to the patch they ride on, not to the
+// mean plane (the reference: its traced patches, the residual's Smith in the patch's frame).
+// The patch under the glint facet is Gaussian given the facet's slope: mean
+// m + B / (B + r) (zeta - m), covariance B r / (B + r) per wind axis; its expectation of the
+// residual's Smith factor by a 5-point sigma set. The longer unresolved slopes hide what the
+// resolved normal shows (Smith's masking of B); the sun's shadowing by them is left out, as the
+// reference traces no shadow rays.
+#ifndef TWO_SCALE_GLSL
+#define TWO_SCALE_GLSL
+#include "glint.glsl"
+
+// Smith's Lambda at cosine mu to a patch, the slopes' variance var (wind frame) taken along w's
+// azimuth
+float patch_lambda(float mu, vec3 w, vec2 wind, vec2 var) {
+    float rho = length(w.xy);
+    vec2 a = rho > 1.0e-6 ? vec2(dot(w.xy, wind), dot(w.xy, vec2(-wind.y, wind.x))) / rho
+                          : vec2(0.70710678);
+    float s2 = max(dot(a * a, var), 1.0e-12);
+    return smith_lambda(mu / sqrt(2.0 * s2 * max(1.0 - mu * mu, 1.0e-12)));
+}
+
+// the unit normal of slope g given in the wind frame
+vec3 wind_slope_normal(vec2 g, vec2 wind) {
+    vec2 s = g.x * wind + g.y * vec2(-wind.y, wind.x);
+    return normalize(vec3(-s, 1.0));
+}
+
+// the masking-shadowing factor of the glint facet mirroring L into E (replaces
+// 1 / (1 + Lambda_L + Lambda_E)): mean, var the pixel's resolved slope and unresolved variance,
+// residual the part of var the ripples hold
+float two_scale_shadowing(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 residual) {
+    vec2 r = max(residual, 1.0e-12);
+    vec2 big = max(var - residual, 0.0);
+    vec2 share = big / (big + r);
+    vec2 g0 = mean + share * (facet_slope(L, E, wind) - mean);
+    vec2 sd = 1.7320508 * sqrt(share * r);  // sqrt(3) sigma of the patch's slope
+    float sum = 0.0;
+    for (int i = 0; i < 5; ++i) {
+        vec2 o = i == 0 ? vec2(0.0) : (i < 3 ? vec2(i == 1 ? 1.0 : -1.0, 0.0)
+                                            : vec2(0.0, i == 3 ? 1.0 : -1.0));
+        vec3 n = wind_slope_normal(g0 + o * sd, wind);
+        float mv = dot(E, n), ml = dot(L, n);
+        if (mv > 0.0 && ml > 0.0)
+            sum += (i == 0 ? 1.0 / 3.0 : 1.0 / 6.0)
+                   / (1.0 + patch_lambda(mv, E, wind, r) + patch_lambda(ml, L, wind, r));
+    }
+    float mn = max(dot(E, wind_slope_normal(mean, wind)), 0.0);
+    return sum / (1.0 + patch_lambda(mn, E, wind, big));
+}
+
+// reflected sun radiance per unit sun radiance: E_sun F p / (4 (E.N / N_z) h_z^4) times the
+// two-scale factor; E.N / N_z: the resolved patch's projected area per unit of the mean plane
+// (the radiance of the patch the pixel shows, as the reference traces it)
+float two_scale_lobe(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 residual, float r,
+                     float solid, float ior) {
+    if (L.z <= 0.0 || E.z <= 0.0) return 0.0;
+    vec3 h = normalize(L + E);
+    vec3 n = wind_slope_normal(mean, wind);
+    float p = lobe_density(L, E, wind, mean, var, r);
+    float f = fresnel(dot(h, L), ior);
+    float hz2 = h.z * h.z;
+    float area = max(dot(E, n), 1.0e-3) / n.z;
+    return solid * f * p * two_scale_shadowing(L, E, wind, mean, var, residual)
+           / (4.0 * area * hz2 * hz2);
+}
+#endif

@@ -9,9 +9,10 @@ import numpy as np
 
 from gltwin import evaluate
 from seamirror.polar.mapping import direction
-from seamirror.shading.glint import disc_solid_angle, facet_slope, lambda_of
+from seamirror.shading.glint import disc_solid_angle, facet_slope, lambda_of, smith_lambda
 from seamirror.shading.glint import sun_lobe as one_scale_lobe
 from seamirror.shading.two_scale import (
+    lambda_fit,
     patch_lambda,
     two_scale_lobe,
     two_scale_shadowing,
@@ -69,13 +70,16 @@ def test_no_filtered_slopes_is_smith_in_the_resolved_patchs_frame():
 
 
 def test_one_scale_limit_is_cox_munk_with_smith():
-    # all the slopes are ripples on a level mean: the lobe is shading.glint's, exactly
+    # all the slopes are ripples on a level mean: the lobe is shading.glint's, but for the
+    # rational fit of Lambda (1 + Lambda within 0.3 % of the exact: checked below)
     sun = direction(10.0, 25.0)
     eye = unit(np.array([[-0.1, -0.9, 0.2], [0.05, -0.95, 0.05], [0.3, -0.6, 0.7]]))
     solid = disc_solid_angle(RADIUS)
     got = two_scale_lobe(sun, eye, WIND, np.zeros(2), TOTAL, TOTAL, RADIUS, solid)
     want = one_scale_lobe(sun, eye, WIND, np.zeros(2), TOTAL, TOTAL, RADIUS, solid)
-    np.testing.assert_allclose(got, want, rtol=1e-9)
+    np.testing.assert_allclose(got, want, rtol=6e-3)
+    v = np.geomspace(1e-3, 4.0, 500)
+    np.testing.assert_allclose(1 + lambda_fit(v), 1 + smith_lambda(v), rtol=3.5e-3)
 
 
 def test_the_lobe_is_the_glint_formula_with_the_patchs_area():

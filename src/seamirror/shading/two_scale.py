@@ -29,7 +29,11 @@ import numpy as np
 
 from ..constants import OPTICS
 from ..vertex.fresnel import fresnel
-from .glint import disc_covariance, facet_slope, smith_lambda
+from .glint import disc_covariance, facet_slope
+
+# the lobe is cut to 0 past 1e-6 of its peak: q = d^T var^-1 d > -2 ln 1e-6 (the disc's own
+# spread, ~1e-6 of the slopes' variance, left out of this q)
+CUT_Q = -2.0 * math.log(1e-6)
 
 SIGMA_POINTS = (  # (offset in sigma along the wind, across, weight)
     (0.0, 0.0, 1.0 / 3.0),
@@ -53,6 +57,14 @@ def wind_slope_normal(g: np.ndarray, downwind) -> np.ndarray:
     return n / np.linalg.norm(n, axis=-1, keepdims=True)
 
 
+def lambda_fit(v: np.ndarray) -> np.ndarray:
+    """Smith's Lambda of Gaussian slopes by Walter et al.'s (2007) rational fit of G1 (within
+    about 1 %), v = mu / sqrt(2 sigma^2 (1 - mu^2)); 0 from v = 1.6."""
+    v = np.maximum(np.asarray(v, np.float64), 1e-4)
+    fit = (1.0 - 1.259 * v + 0.396 * v * v) / (3.535 * v + 2.181 * v * v)
+    return np.where(v < 1.6, fit, 0.0)
+
+
 def patch_lambda(mu: np.ndarray, w: np.ndarray, downwind, var) -> np.ndarray:
     """Smith's Lambda at cosine ``mu`` to a patch, the slopes' variance ``var`` (wind frame)
     taken along the azimuth of direction ``w``."""
@@ -64,7 +76,7 @@ def patch_lambda(mu: np.ndarray, w: np.ndarray, downwind, var) -> np.ndarray:
     s2 = np.maximum(np.sum(a * a * np.asarray(var, np.float64), axis=-1), 1e-12)
     mu = np.asarray(mu, np.float64)
     v = mu / np.sqrt(2.0 * s2 * np.maximum(1.0 - mu * mu, 1e-12))
-    return smith_lambda(np.maximum(v, 1e-4))
+    return lambda_fit(v)
 
 
 def two_scale_shadowing(sun, eye_dir, downwind, mean, var, residual) -> np.ndarray:
@@ -110,6 +122,7 @@ def two_scale_lobe(
     d = facet_slope(sun, eye, wind) - np.asarray(mean, np.float64)
     cov = disc_covariance(sun, eye, wind, radius)
     var = np.asarray(var, np.float64)
+    far = np.sum(d * d / np.maximum(var, 1e-12), axis=-1) > CUT_Q
     a, b, c = cov[..., 0] + var[..., 0], cov[..., 1], cov[..., 2] + var[..., 1]
     det = np.maximum(a * c - b * b, 1e-30)
     q = (c * d[..., 0] ** 2 - 2 * b * d[..., 0] * d[..., 1] + a * d[..., 1] ** 2) / det
@@ -124,4 +137,4 @@ def two_scale_lobe(
         * two_scale_shadowing(sun, eye, wind, mean, var, residual)
         / (4 * area * h[..., 2] ** 4)
     )
-    return np.where((sun[..., 2] > 0) & (eye[..., 2] > 0), out, 0.0)
+    return np.where((sun[..., 2] > 0) & (eye[..., 2] > 0) & ~far, out, 0.0)

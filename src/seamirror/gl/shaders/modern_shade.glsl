@@ -6,6 +6,9 @@
 #include "polar.glsl"
 // sparkle.glsl includes glint.glsl, the lobe whose facets it counts
 #include "sparkle.glsl"
+#ifndef TWO_SCALE
+#define TWO_SCALE 1  // 0: the one-scale lobe (the whole sea's Smith; bench's cost comparison)
+#endif
 #include "two_scale.glsl"
 #include "filtering.glsl"
 #ifndef FACETS
@@ -212,9 +215,14 @@ vec3 shade_sea(vec3 ray) {
         float a = 2.0 * asin(min(0.5 * length(R - L), 1.0));
         sun = u_sun_radiance * F * clamp((u_sun.w - a) / u_pixel_angle + 0.5, 0.0, 1.0);
 #else
+#if TWO_SCALE
         // the ripples masked and shadowed on the patches they ride (two_scale.glsl)
         sun = u_sun_radiance * two_scale_lobe(L, E, u_wind, s.mean, s.var, u_residual,
                                               u_sun.w, u_sun_solid, u_ior);
+#else
+        sun = u_sun_radiance * sun_lobe(L, E, u_wind, s.mean, s.var, u_var_total,
+                                        u_lambda_sun, u_sun.w, u_sun_solid, u_ior);
+#endif
         if (sun.g > 0.0)  // the facets the footprint holds, counted (sparkle.glsl)
             sun *= sparkle(ray.xy, footprint_facets(r, V.z, u_pixel_angle),
                            r * u_pixel_angle / u_facet.x,

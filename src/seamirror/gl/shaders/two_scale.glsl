@@ -10,6 +10,16 @@
 #ifndef TWO_SCALE_GLSL
 #define TWO_SCALE_GLSL
 #include "glint.glsl"
+#ifndef CUT_Q
+#define CUT_Q 27.631  // -2 ln 1e-6 (shading/two_scale.py CUT_Q)
+#endif
+
+// Smith's Lambda of Gaussian slopes by Walter et al.'s (2007) rational fit (within 1 % of G1;
+// no exp or erfc, five points a pixel), v = mu / sqrt(2 s2 (1 - mu^2))
+float lambda_fit(float v) {
+    v = max(v, 1.0e-4);
+    return v < 1.6 ? (1.0 - 1.259 * v + 0.396 * v * v) / (3.535 * v + 2.181 * v * v) : 0.0;
+}
 
 // Smith's Lambda at cosine mu to a patch, the slopes' variance var (wind frame) taken along w's
 // azimuth
@@ -18,7 +28,7 @@ float patch_lambda(float mu, vec3 w, vec2 wind, vec2 var) {
     vec2 a = rho > 1.0e-6 ? vec2(dot(w.xy, wind), dot(w.xy, vec2(-wind.y, wind.x))) / rho
                           : vec2(0.70710678);
     float s2 = max(dot(a * a, var), 1.0e-12);
-    return smith_lambda(mu / sqrt(2.0 * s2 * max(1.0 - mu * mu, 1.0e-12)));
+    return lambda_fit(mu / sqrt(2.0 * s2 * max(1.0 - mu * mu, 1.0e-12)));
 }
 
 // the unit normal of slope g given in the wind frame
@@ -57,8 +67,12 @@ float two_scale_lobe(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 residu
                      float solid, float ior) {
     if (L.z <= 0.0 || E.z <= 0.0) return 0.0;
     vec3 h = normalize(L + E);
-    vec3 n = wind_slope_normal(mean, wind);
+    // past 1e-6 of the lobe's peak (exp(-q / 2), q > 27.6; the disc's own spread, ~1e-6 of the
+    // slopes' variance, left out of q here) the sun adds nothing a display shows
+    vec2 dz = facet_slope(L, E, wind) - mean;
+    if (dot(dz * dz, 1.0 / max(var, 1.0e-12)) > CUT_Q) return 0.0;
     float p = lobe_density(L, E, wind, mean, var, r);
+    vec3 n = wind_slope_normal(mean, wind);
     float f = fresnel(dot(h, L), ior);
     float hz2 = h.z * h.z;
     float area = max(dot(E, n), 1.0e-3) / n.z;

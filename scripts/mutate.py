@@ -1660,6 +1660,49 @@ MUTANTS = [
         "foam: a glassy sea below the whitecaps' onset still calibrated (the floor whitens it)",
         ("test_sea_weather.py",),
     ),
+    # -- quality: the reference's horizon display, the two-scale glint ------------------------
+    M(
+        "pipelines/reference.py",
+        "out[mixed] += f * sky_display(s_part / f, e) - s_part",
+        "out[mixed] += 0.0 * s_part",
+        "reference display: a horizon pixel's sky part not held (only whole-sky pixels)",
+        ("test_reference_display.py",),
+    ),
+    M(
+        "gl/shaders/reference.frag",
+        "        o_sky = o_rad;  // the sky part of the pixel",
+        "        o_sky = vec4(o_rad.rgb, 0.5);  // the sky part of the pixel",
+        "reference: the share of rays that miss the sea miscounted",
+        ("test_reference_display.py",),
+    ),
+    M(
+        "gl/shaders/two_scale.glsl",
+        "float mv = dot(E, n), ml = dot(L, n);",
+        "float mv = E.z, ml = L.z;",
+        "two-scale glsl: the ripples' Smith at the mean plane's angles, not the patch's",
+        ("test_two_scale.py",),
+    ),
+    M(
+        "shading/two_scale.py",
+        "g0 = mean + share * (facet_slope(sun, eye, downwind) - mean)",
+        "g0 = mean + 0.0 * share",
+        "two-scale: the patch under the glint facet taken at the resolved slope",
+        ("test_two_scale.py",),
+    ),
+    M(
+        "shading/two_scale.py",
+        "return total / (1.0 + patch_lambda(mn, eye, downwind, big))",
+        "return total",
+        "two-scale: the filtered slopes' masking dropped",
+        ("test_two_scale.py",),
+    ),
+    M(
+        "gl/shaders/two_scale.glsl",
+        "    float area = max(dot(E, n), 1.0e-3) / n.z;",
+        "    float area = E.z;",
+        "two-scale glsl: the mean plane's cosine for the resolved patch's projected area",
+        ("test_two_scale.py",),
+    ),
 ]
 
 

@@ -133,8 +133,8 @@ def test_time_averaged_glitter_is_the_cox_munk_column(
     # patch covers the mean plane's footprint whatever its tilt: the frame's sum then exceeds the
     # mean-plane expectation by E[E_z N_z / E.N] > 1 (Jensen), a low sun's glitter most, where
     # its mirror point sits low (measured 1.15..1.33 at suns of 2 and 10 deg, 0.93..1.06 above)
-    low = 1.0 if elevation > 15.0 else 1.0 + 2.5 * tolerance
-    assert want.sum() * (1 - tolerance) <= got.sum() <= want.sum() * low * (1 + tolerance)
+    high = 1.4 if elevation <= 15.0 else 1.0 + tolerance
+    assert want.sum() * (1 - tolerance) <= got.sum() <= want.sum() * high
     sea_own = cox_munk(rays, sun, downwind, radiance, solid, wind, tuple(own), ripples)[..., 1]
     assert sea_own.sum() * 0.9 <= got.sum() <= sea_own.sum() * (1.0 if elevation > 15.0 else 1.4)
     # width of the column: the energy-weighted spread across the image, row by row

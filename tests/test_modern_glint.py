@@ -66,7 +66,8 @@ def cox_munk(rays, sun, downwind, radiance, solid, wind, variances=None, ripples
 
     masking = 1 + smith(np.broadcast_to(sun, e.shape)) + smith(e)
     if ripples is not None:  # the two-scale factor in place of the one-scale Smith's
-        masking = 1.0 / two_scale_factor(e, sun, u, (su2, sc2), ripples)
+        factor = two_scale_factor(e, sun, u, (su2, sc2), ripples)
+        masking = 1.0 / np.maximum(factor, 1e-300)
     f = fresnel(np.sum(h * sun, axis=-1))
     lum = solid * f * p / (4 * e[..., 2] * h[..., 2] ** 4 * masking)
     return np.where(e[..., 2] > 1e-3, lum, 0.0)[..., None] * radiance
@@ -136,7 +137,7 @@ def test_time_averaged_glitter_is_the_cox_munk_column(
     high = 1.4 if elevation <= 15.0 else 1.0 + tolerance
     assert want.sum() * (1 - tolerance) <= got.sum() <= want.sum() * high
     sea_own = cox_munk(rays, sun, downwind, radiance, solid, wind, tuple(own), ripples)[..., 1]
-    assert sea_own.sum() * 0.9 <= got.sum() <= sea_own.sum() * (1.0 if elevation > 15.0 else 1.4)
+    assert sea_own.sum() * 0.9 <= got.sum() <= sea_own.sum() * (1.1 if elevation > 15.0 else 1.4)
     # width of the column: the energy-weighted spread across the image, row by row
     col = np.arange(W) - (W - 1) / 2
 

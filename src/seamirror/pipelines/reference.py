@@ -185,7 +185,7 @@ class ReferencePipeline(GroundTruth, name="reference"):
         scene = self.inputs.scene
         bracket = eye_sky_bracket(camera.eye[2]) if eye_sky_applies(scene.sky) else None
         if bracket != self._sky_bracket:
-            self.tracer.set_sky(None)
+            self.tracer.set_sky(eye_sky(scene.sun, scene.sky, camera.eye[2]))
             self._sky_bracket = bracket
         if progress is not None:
             rad, sun, dist = self.tracer.render(camera, self.spp, self.seed, progress=progress)

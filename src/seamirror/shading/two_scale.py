@@ -138,3 +138,41 @@ def two_scale_lobe(
         / (4 * area * h[..., 2] ** 4)
     )
     return np.where((sun[..., 2] > 0) & (eye[..., 2] > 0) & ~far, out, 0.0)
+
+
+def two_scale_circumsolar(
+    sun,
+    eye_dir,
+    downwind,
+    mean,
+    var,
+    residual,
+    ring_irradiance,
+    ring_variance,
+    ior: float = OPTICS.water_ior,
+) -> np.ndarray:
+    """The circumsolar rings (``shading.circumsolar``: irradiance (RINGS, 3), angular variance
+    (RINGS,)) reflected through the same two-scale lobe: (..., 3) radiance."""
+    sun = np.asarray(sun, np.float64)
+    eye = np.asarray(eye_dir, np.float64)
+    eye = eye / np.linalg.norm(eye, axis=-1, keepdims=True)
+    wind = np.asarray(downwind, np.float64)
+    var = np.asarray(var, np.float64)
+    h = sun + eye
+    h = h / np.linalg.norm(h, axis=-1, keepdims=True)
+    n = wind_slope_normal(mean, wind)
+    area = np.maximum(np.sum(eye * n, axis=-1), 1e-3) / n[..., 2]
+    shadow = two_scale_shadowing(sun, eye, wind, mean, var, residual)
+    g = fresnel(np.sum(h * sun, axis=-1), ior) * shadow / (4 * area * h[..., 2] ** 4)
+    d = facet_slope(sun, eye, wind) - np.asarray(mean, np.float64)
+    jj = disc_covariance(sun, eye, wind, 2.0)
+    total = np.zeros(g.shape + (3,))
+    rings = zip(np.asarray(ring_irradiance, float), np.asarray(ring_variance, float), strict=True)
+    for irr, rv in rings:
+        a, b, c = jj[..., 0] * rv + var[..., 0], jj[..., 1] * rv, jj[..., 2] * rv + var[..., 1]
+        det = np.maximum(a * c - b * b, 1e-30)
+        q = (c * d[..., 0] ** 2 - 2 * b * d[..., 0] * d[..., 1] + a * d[..., 1] ** 2) / det
+        total += (np.exp(-0.5 * q) / (2 * math.pi * np.sqrt(det)))[..., None] * irr
+    ok = (sun[..., 2] > 0) & (eye[..., 2] > 0)
+    return np.where(ok[..., None], g[..., None] * total, 0.0)
+

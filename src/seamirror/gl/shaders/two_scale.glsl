@@ -60,23 +60,54 @@ float two_scale_shadowing(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 r
     return sum / (1.0 + patch_lambda(mn, E, wind, big));
 }
 
-// reflected sun radiance per unit sun radiance: E_sun F p / (4 (E.N / N_z) h_z^4) times the
-// two-scale factor; E.N / N_z: the resolved patch's projected area per unit of the mean plane
-// (the radiance of the patch the pixel shows, as the reference traces it)
-float two_scale_lobe(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 residual, float r,
+// the patch's projected area per unit of the mean plane, E.N / N_z (N: the resolved normal):
+// the glint is the radiance of the patch the pixel shows, as the reference traces it
+float patch_area(vec3 E, vec2 mean, vec2 wind) {
+    vec3 n = wind_slope_normal(mean, wind);
+    return max(dot(E, n), 1.0e-3) / n.z;
+}
+
+// whether the glint or the circumsolar rings reach this pixel: the facet slope within
+// q = d^T C^-1 d <= CUT_Q (1e-6 of the peak) of the mean, C the slopes' variance plus the widest
+// ring's spread (diagonal: the cut only skips what is far below any display)
+bool two_scale_reach(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var) {
+    if (L.z <= 0.0 || E.z <= 0.0) return false;
+    vec2 dz = facet_slope(L, E, wind) - mean;
+    vec3 jj = disc_covariance(L, E, wind, 2.0) * u_ring_variance[CIRCUMSOLAR_RINGS - 1];
+    return dot(dz * dz, 1.0 / max(var + jj.xz, 1.0e-12)) <= CUT_Q;
+}
+
+// reflected sun radiance per unit sun radiance: E_sun F p S / (4 (E.N / N_z) h_z^4), S the
+// two-scale factor (two_scale_shadowing), 0 past 1e-6 of the lobe's peak
+float two_scale_lobe(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, float shadow, float r,
                      float solid, float ior) {
     if (L.z <= 0.0 || E.z <= 0.0) return 0.0;
-    vec3 h = normalize(L + E);
-    // past 1e-6 of the lobe's peak (exp(-q / 2), q > 27.6; the disc's own spread, ~1e-6 of the
-    // slopes' variance, left out of q here) the sun adds nothing a display shows
     vec2 dz = facet_slope(L, E, wind) - mean;
     if (dot(dz * dz, 1.0 / max(var, 1.0e-12)) > CUT_Q) return 0.0;
+    vec3 h = normalize(L + E);
     float p = lobe_density(L, E, wind, mean, var, r);
-    vec3 n = wind_slope_normal(mean, wind);
-    float f = fresnel(dot(h, L), ior);
     float hz2 = h.z * h.z;
-    float area = max(dot(E, n), 1.0e-3) / n.z;
-    return solid * f * p * two_scale_shadowing(L, E, wind, mean, var, residual)
-           / (4.0 * area * hz2 * hz2);
+    return solid * fresnel(dot(h, L), ior) * p * shadow
+           / (4.0 * patch_area(E, mean, wind) * hz2 * hz2);
+}
+
+// the circumsolar rings (glint.glsl's circumsolar_glint) through the same two-scale lobe: the
+// aureole's light reaches the ripples past the same crests, and the same patches, as the sun's
+vec3 two_scale_circumsolar(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, float shadow,
+                           float ior) {
+    if (L.z <= 0.0 || E.z <= 0.0) return vec3(0.0);
+    vec3 h = normalize(L + E);
+    float hz2 = h.z * h.z;
+    float g = fresnel(dot(h, L), ior) * shadow / (4.0 * patch_area(E, mean, wind) * hz2 * hz2);
+    vec2 d = facet_slope(L, E, wind) - mean;
+    vec3 jj = disc_covariance(L, E, wind, 2.0);
+    vec3 sum = vec3(0.0);
+    for (int i = 0; i < CIRCUMSOLAR_RINGS; ++i) {
+        vec3 c = jj * u_ring_variance[i] + vec3(var.x, 0.0, var.y);
+        float det = max(c.x * c.z - c.y * c.y, 1.0e-30);
+        float q = (c.z * d.x * d.x - 2.0 * c.y * d.x * d.y + c.x * d.y * d.y) / det;
+        sum += u_ring_irradiance[i] * (exp(-0.5 * q) / (2.0 * PI * sqrt(det)));
+    }
+    return g * sum;
 }
 #endif

@@ -551,7 +551,7 @@ def validation_page() -> str:
 
 def _feature_costs(b: dict) -> list[str]:
     """What the weather, the sparkles and the air cost the modern frame: ratios to the frame
-    without them, from the same alternating blocks of one run (``bench.frames.time_weather``)."""
+    without them, from the same alternating blocks of one run (``bench.frames.time_variants``)."""
     w, g, a = b.get("weather"), b.get("glitter"), b.get("air")
     if not w:
         return []

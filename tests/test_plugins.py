@@ -286,8 +286,9 @@ def test_the_registry_reads_the_declared_flags():
     assert registry.ground_truth().name == "reference"
     assert [c.name for c in registry.pipelines() if c.hdr] == ["modern", "reference"]
     assert [c.name for c in registry.pipelines() if c.blits] == ["classic"]
-    assert set(registry.options()) == {"merged", "samples", "spp"}
+    assert set(registry.options()) == {"merged", "samples", "spp", "sparkles"}
     assert registry.options()["spp"][1] == ("reference",)
+    assert registry.options()["sparkles"][1] == ("modern",)
     assert registry.debug_views()[:5] == ("fresnel", "env", "etex", "normal", "bump")
     assert set(registry.debug_views()) == {
         "fresnel",

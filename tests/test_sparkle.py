@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 from seamirror import Camera, RenderSettings, Scene, Sea, Session, Sun
-from seamirror.pipelines import modern as modern_pipeline
 from seamirror.pipelines import reference as reference_pipeline
 from seamirror.polar.mapping import direction
 from seamirror.shading import sparkle
@@ -58,7 +57,9 @@ def test_cell_uniform_is_uniform_and_fixed():
 EYE, SUN_EL = 2.0, 20.0
 
 
-def _near(pipeline: str = "modern", size=(160, 90), spp: int = 1) -> Scene:
+def _near(
+    pipeline: str = "modern", size=(160, 90), spp: int = 1, sparkles: bool = True
+) -> Scene:
     eye = np.array([0.0, 0.0, EYE])
     cam = Camera(
         eye=tuple(eye),
@@ -71,7 +72,7 @@ def _near(pipeline: str = "modern", size=(160, 90), spp: int = 1) -> Scene:
         camera=cam,
         sun=Sun(azimuth_deg=0.0, elevation_deg=SUN_EL),
         sea=Sea(wind_speed=7.0, foam=False),
-        render=RenderSettings(pipeline=pipeline, spp=spp),
+        render=RenderSettings(pipeline=pipeline, spp=spp, sparkles=sparkles),
     )
 
 
@@ -88,14 +89,13 @@ def _smooth(monkeypatch, module):
 
 
 @pytest.mark.slow
-def test_modern_sparkles_average_to_the_lobe_and_persist(_gl_context, monkeypatch):
+def test_modern_sparkles_average_to_the_lobe_and_persist(_gl_context):
     times = [0.2 * i for i in range(16)]
     with Session(_near(), _gl_context) as s:
         lit = np.array([s.frame_linear(t, debug_view="sun")[..., 1] for t in times])
         next_frame = s.frame_linear(times[5] + 1 / 60, debug_view="sun")[..., 1]
-    # the pipeline's own switch (bench times the frame both ways): the lobe alone
-    monkeypatch.setattr(modern_pipeline.ModernPipeline, "sparkles", False)
-    with Session(_near(), _gl_context) as s:
+    # the pipeline's build option (bench times the frame both ways): the lobe alone
+    with Session(_near(sparkles=False), _gl_context) as s:
         smooth = np.array([s.frame_linear(t, debug_view="sun")[..., 1] for t in times])
     core = smooth.mean(0) > 0.3 * smooth.mean(0).max()
     # the count's mean is the lobe: the same energy over the core, within its Poisson noise

@@ -286,6 +286,9 @@ class RenderSettings:
     grid: tuple[int, int] = (128, 96)  # projected sea grid, vertices across x down
     samples: int = 1  # multisample antialiasing: 1 (off), 2, 4 or 8 samples a pixel
     spp: int = 64  # reference: stratified jittered rays a pixel (box filter)
+    # modern: the facet lattice's sparkles and the circumsolar rings (False: the Cox-Munk lobe
+    # and the map's mips alone, the glitter as it was before them; bench times both)
+    sparkles: bool = True
 
     def validate(self) -> None:
         check_fields(self, "render")

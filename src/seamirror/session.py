@@ -136,7 +136,8 @@ class Session:
         self._scene.render.time = check_time(t)
 
     def set_render(self, **changes) -> None:
-        """Change render settings (debug_view, time, merged, grid, samples, pipeline)."""
+        """Change render settings (debug_view, time, merged, grid, samples, spp, sparkles,
+        pipeline)."""
         self._usable()
         settings = _replaced(self._scene.render, changes, "render")
         settings.validate()

@@ -15,7 +15,16 @@ from typing import Any
 from ..pipelines import registry
 from ..scene import Scene
 from .air import time_air_table
-from .frames import breakdown, machine, time_pipeline, time_weather
+from .frames import (
+    GLITTER_BUDGET,
+    breakdown,
+    cost,
+    feature_variants,
+    machine,
+    time_pipeline,
+    time_variants,
+    weather_report,
+)
 from .maps import time_maps
 from .spheremap import time_rebuild
 from .waves import time_model, time_synthesis
@@ -59,22 +68,20 @@ def run_all(
         )
         for p in realtime_pipelines()
     ]
+    # the weather's, the sparkles' and the air's costs from one run of alternating blocks
+    timed = time_variants(feature_variants(scene), frames)
     report: dict[str, Any] = {
         "results": results,
-        "weather": time_weather(scene, frames),
+        "weather": weather_report(scene, timed, frames),
         "machine": machine(),
     }
-    w = report["weather"]
-    # the whitecaps' cost, from the same alternating blocks (the modern row above draws the
-    # scene as given: with foam unless it is switched off)
-    report["foam"] = {
-        "on_ms_median": w["ms_median_with_foam"],
-        "off_ms_median": w["ms_median_without_swell"],
-        "ratio": w["foam_ratio"],
-    }
-    report["glitter"] = w.pop("glitter")  # the sparkles' cost, from the same blocks
-    air = w.pop("air")
-    if air is not None:  # the air's and the round Earth's cost, from the same blocks
+    # the whitecaps' cost (the modern row above draws the scene as given: with foam unless it
+    # is switched off)
+    foam = cost(timed, "foam", "plain")
+    report["foam"] = {k: foam[k] for k in ("on_ms_median", "off_ms_median", "ratio")}
+    report["glitter"] = {**cost(timed, "plain", "lobe"), "budget_ratio": GLITTER_BUDGET}
+    if "seed_air" in timed:  # the air's and the round Earth's cost
+        air = cost(timed, "plain", "seed_air")
         report["air"] = {**air, "table_ms_median": round(time_air_table(scene), 3)}
     if with_extras:
         report["extras"] = extras(scene)

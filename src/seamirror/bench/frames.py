@@ -9,7 +9,10 @@ import functools
 import os
 import platform
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+import numpy as np
 
 from ..camera import view_projection
 from ..gl.classic import PASS_NAMES, pass_sequence
@@ -41,69 +44,60 @@ BENCH_SWELL = (1.5, 12.0, 270.0)  # the swell added when the scene has none: HS 
 WEATHER_BUDGET = 1.15  # foam and a swell together: at most 15 % on today's modern frame
 VARIANT_GAP_S = 1000.0  # how far apart the variants' times are
 GLITTER_BUDGET = 1.15  # the sparkles and the circumsolar rings: at most 15 % on the lobe's frame
+WARMUP = 4  # frames of each variant drawn before the blocks (at times of their own)
 
 
-def _session(scene: Scene, sparkles: bool = True) -> Session:
-    """A session of ``scene``; ``sparkles`` False: its modern pipeline built without the facet
-    lattice and the circumsolar rings (``ModernPipeline.sparkles``)."""
-    from ..pipelines.modern import ModernPipeline
+@dataclass(frozen=True)
+class Variant:
+    """One frame ``time_variants`` times: ``scene``'s, through its session (the camera kept
+    clear of the waves) or, ``clearance`` False, drawn by the pipeline from the scene's camera
+    directly (what the clearance query costs)."""
 
-    saved = ModernPipeline.sparkles
-    ModernPipeline.sparkles = sparkles
-    try:
-        return Session(scene)
-    finally:
-        ModernPipeline.sparkles = saved
+    scene: Scene
+    clearance: bool = True
 
 
-def time_weather(scene: Scene, frames: int = 40, block: int = 5, fps: float = 30.0) -> dict:
-    """What the weather costs the modern frame, in alternating blocks of ``block`` frames of
-    one run so the machine's drift hits every variant alike: today's frame (no foam, no swell)
-    against it with the whitecaps, with a swell (the scene's swells, or ``BENCH_SWELL`` if it
-    has none), with both (the issue's budget: at most 1.15), the frame without the
-    clearance query (the pipeline drawn from the scene's camera directly), and (under "air")
-    today's frame against the seed's flat sea without aerial perspective. Medians in ms and
-    their ratios to today's frame."""
-    import numpy as np
+@dataclass(frozen=True)
+class Timed:
+    """A variant's median frame: wall clock, and the process's CPU time (every driver
+    thread: on a machine shared with other work it moves less than the wall clock)."""
 
-    base = dataclasses.replace(scene, render=dataclasses.replace(scene.render, pipeline="modern"))
-    swell = tuple(scene.sea.swell) or (Swell(*BENCH_SWELL),)
+    ms: float
+    cpu_ms: float
 
-    def sea(foam: bool, swells: tuple) -> Scene:
-        return dataclasses.replace(base, sea=dataclasses.replace(base.sea, foam=foam, swell=swells))
 
-    scenes = {
-        "plain": sea(False, ()),
-        "foam": sea(True, ()),
-        "swell": sea(False, swell),
-        "both": sea(True, swell),
-    }
-    today = scenes["plain"]
-    if today.sky.aerial_perspective or today.sea.earth != "flat":
-        # the air's and the round Earth's cost: the plain frame on the seed's flat sea, no air
-        scenes["seed_air"] = dataclasses.replace(
-            today,
-            sky=dataclasses.replace(today.sky, aerial_perspective=False),
-            sea=dataclasses.replace(today.sea, earth="flat"),
-        )
-    # the glitter before the facet lattice and the circumsolar rings: today's frame without them
-    scenes["lobe"] = today
-    t0 = scene.render.time
-    times: dict[str, list[float]] = {k: [] for k in (*scenes, "no_clearance")}
-    cpu: dict[str, list[float]] = {k: [] for k in times}
+def time_variants(
+    variants: Mapping[str, Variant], frames: int = 40, block: int = 5, fps: float = 30.0
+) -> dict[str, Timed]:
+    """Every variant's median frame, in alternating blocks of ``block`` frames of one run so
+    the machine's drift hits every variant alike. Each variant is drawn at times of its own
+    (``VARIANT_GAP_S`` apart): sessions of one sea share its per-time wave tiles, and a variant
+    drawn at another's times would find them made. Variants of equal scenes share a session."""
+    t0 = next(iter(variants.values())).scene.render.time if variants else 0.0
+    times: dict[str, list[float]] = {k: [] for k in variants}
+    cpu: dict[str, list[float]] = {k: [] for k in variants}
     with contextlib.ExitStack() as stack:
-        sessions = {k: stack.enter_context(_session(v, k != "lobe")) for k, v in scenes.items()}
-        a = sessions["plain"]
-        # every variant at times of its own: sessions of one sea share its per-time wave tiles,
-        # and a variant drawn at another's times would find them made
+        made: list[tuple[Scene, Session]] = []
+
+        def session_of(scene: Scene) -> Session:
+            for other, session in made:
+                if other == scene:
+                    return session
+            made.append((scene, stack.enter_context(Session(scene))))
+            return made[-1][1]
+
         runs: dict[str, Callable[[int], object]] = {
-            k: functools.partial(_frame_at, s, t0 + VARIANT_GAP_S * n, fps)
-            for n, (k, s) in enumerate(sessions.items())
+            name: functools.partial(
+                _frame_at if v.clearance else _draw_at,
+                session_of(v.scene),
+                t0 + VARIANT_GAP_S * n,
+                fps,
+            )
+            for n, (name, v) in enumerate(variants.items())
         }
-        late = t0 + VARIANT_GAP_S * len(sessions)
-        runs["no_clearance"] = lambda i: a.pipeline.draw(a.camera, late + i / fps)
-        for fn in runs.values():
-            time_ms(fn, 1, 3)
+        for fn in runs.values():  # before the blocks' times: their tiles are not made yet
+            for i in range(-WARMUP, 0):
+                fn(i)
         done = 0
         while done < frames:
             n = min(block, frames - done)
@@ -114,34 +108,91 @@ def time_weather(scene: Scene, frames: int = 40, block: int = 5, fps: float = 30
                     times[name].append((time.perf_counter() - wall) * 1e3)
                     cpu[name].append((time.process_time() - spent) * 1e3)
             done += n
-    med = {k: float(np.median(v)) for k, v in times.items()}
-    used = {k: float(np.median(v)) for k, v in cpu.items()}
-    plain = med["plain"]
-    air = (
-        {
-            "on_ms_median": round(plain, 3),
-            "off_ms_median": round(med["seed_air"], 3),
-            "ratio": round(plain / med["seed_air"], 4),
-            "cpu_ratio": round(used["plain"] / used["seed_air"], 4),
-        }
-        if "seed_air" in med
-        else None
-    )
-    glitter = {
-        "on_ms_median": round(plain, 3),
-        "off_ms_median": round(med["lobe"], 3),
-        "ratio": round(plain / med["lobe"], 4),
-        "cpu_ratio": round(used["plain"] / used["lobe"], 4),
-        "budget_ratio": GLITTER_BUDGET,
-    }
+    return {k: Timed(float(np.median(times[k])), float(np.median(cpu[k]))) for k in variants}
+
+
+def _frame_at(session: Session, t0: float, fps: float, i: int) -> object:
+    return session.frame(t0 + i / fps)
+
+
+def _draw_at(session: Session, t0: float, fps: float, i: int) -> object:
+    return session.pipeline.draw(session.camera, t0 + i / fps)
+
+
+def bench_swell(scene: Scene) -> tuple[Swell, ...]:
+    """The swell the weather variants add: the scene's, or ``BENCH_SWELL`` if it has none."""
+    return tuple(scene.sea.swell) or (Swell(*BENCH_SWELL),)
+
+
+def weather_variants(scene: Scene) -> dict[str, Variant]:
+    """Today's modern frame of ``scene`` (no foam, no swell: "plain") and it with the
+    whitecaps, with a swell (:func:`bench_swell`), with both, and without the clearance query."""
+    render = dataclasses.replace(scene.render, pipeline="modern", sparkles=True)
+    base = dataclasses.replace(scene, render=render)
+
+    def sea(foam: bool, swells: tuple) -> Variant:
+        return Variant(
+            dataclasses.replace(base, sea=dataclasses.replace(base.sea, foam=foam, swell=swells))
+        )
+
+    swell = bench_swell(scene)
+    plain = sea(False, ())
     return {
-        "air": air,
-        "glitter": glitter,
+        "plain": plain,
+        "foam": sea(True, ()),
+        "swell": sea(False, swell),
+        "both": sea(True, swell),
+        "no_clearance": Variant(plain.scene, clearance=False),
+    }
+
+
+def feature_variants(scene: Scene) -> dict[str, Variant]:
+    """:func:`weather_variants` and the frames the other features' costs are measured
+    against: "lobe", today's frame without the sparkles and the circumsolar rings (the glitter
+    before them), and, where the scene has air or a round Earth, "seed_air", today's frame on
+    the seed's flat sea without aerial perspective."""
+    out = weather_variants(scene)
+    today = out["plain"].scene
+    out["lobe"] = Variant(
+        dataclasses.replace(today, render=dataclasses.replace(today.render, sparkles=False))
+    )
+    if today.sky.aerial_perspective or today.sea.earth != "flat":
+        out["seed_air"] = Variant(
+            dataclasses.replace(
+                today,
+                sky=dataclasses.replace(today.sky, aerial_perspective=False),
+                sea=dataclasses.replace(today.sea, earth="flat"),
+            )
+        )
+    return out
+
+
+def cost(timed: Mapping[str, Timed], on: str, off: str) -> dict:
+    """What variant ``on`` costs over ``off``: both medians (ms) and their ratios."""
+    a, b = timed[on], timed[off]
+    return {
+        "on_ms_median": round(a.ms, 3),
+        "off_ms_median": round(b.ms, 3),
+        "ratio": round(a.ms / b.ms, 4),
+        "cpu_ratio": round(a.cpu_ms / b.cpu_ms, 4),
+    }
+
+
+def weather_report(scene: Scene, timed: Mapping[str, Timed], frames: int) -> dict:
+    """The weather's cost from :func:`weather_variants`' timings: medians in ms and their
+    ratios to today's frame (foam and swell together: the issue's budget, at most 1.15)."""
+    med = {k: t.ms for k, t in timed.items()}
+    plain = med["plain"]
+
+    def cpu(on: str, off: str) -> float:
+        return cost(timed, on, off)["cpu_ratio"]
+
+    return {
         "pipeline": "modern",
         "width": scene.camera.width,
         "height": scene.camera.height,
         "grid": list(scene.render.grid),
-        "swell": [dataclasses.astuple(s) for s in swell],
+        "swell": [dataclasses.astuple(s) for s in bench_swell(scene)],
         "frames": frames,
         "ms_median_without_swell": round(plain, 3),
         "ms_median_with_swell": round(med["swell"], 3),
@@ -153,19 +204,20 @@ def time_weather(scene: Scene, frames: int = 40, block: int = 5, fps: float = 30
         "budget_ratio": WEATHER_BUDGET,
         "ms_median_without_clearance": round(med["no_clearance"], 3),
         "clearance_ratio": round(plain / med["no_clearance"], 4),
-        # the same ratios of the process's CPU time (every driver thread): on a machine shared
-        # with other work they move less than wall-clock ones
+        # the same ratios of the process's CPU time
         "cpu_ratios": {
-            "foam": round(used["foam"] / used["plain"], 4),
-            "swell": round(used["swell"] / used["plain"], 4),
-            "foam_swell": round(used["both"] / used["plain"], 4),
-            "clearance": round(used["plain"] / used["no_clearance"], 4),
+            "foam": cpu("foam", "plain"),
+            "swell": cpu("swell", "plain"),
+            "foam_swell": cpu("both", "plain"),
+            "clearance": cpu("plain", "no_clearance"),
         },
     }
 
 
-def _frame_at(session: Session, t0: float, fps: float, i: int) -> object:
-    return session.frame(t0 + i / fps)
+def time_weather(scene: Scene, frames: int = 40, block: int = 5, fps: float = 30.0) -> dict:
+    """:func:`weather_report` of one run of :func:`weather_variants` (what
+    ``scripts/measure_whitecaps.py --cost`` records)."""
+    return weather_report(scene, time_variants(weather_variants(scene), frames, block, fps), frames)
 
 
 def breakdown(scene: Scene, frames: int = 20) -> list[dict]:

@@ -43,7 +43,7 @@ from ..water.crest import crest_uniforms
 from ..water.model import water_light
 from ..waves.ocean import OceanWaves
 from .air import AirModel, air_uniforms
-from .base import Pipeline, SceneInputs
+from .base import Option, Pipeline, SceneInputs
 
 if TYPE_CHECKING:  # (moderngl: declaring a pipeline, and listing it for --help, loads no GL)
     import moderngl
@@ -189,10 +189,15 @@ class ModernPipeline(Pipeline, name="modern"):
     surface = "mesh"  # the cascade heights the GPU mesh reads, no displacement
     hdr = True
     debug_views = tuple(MODERN_VIEWS)
-    # the facet lattice's sparkles and the circumsolar rings; False (read when a pipeline is
-    # built): the Cox-Munk lobe and the map's mips alone, the glitter before them, which
-    # ``bench`` times against today's frame in one run
-    sparkles = True
+    options = (
+        Option(
+            "sparkles",
+            "--no-sparkles",
+            "the glitter as the Cox-Munk lobe alone, without the facet lattice's sparkles and "
+            "the circumsolar rings",
+            {"action": "store_const", "const": False},
+        ),
+    )
 
     def __init__(self, ctx: moderngl.Context, inputs: SceneInputs, prepared: None = None) -> None:
         # GL loads with the first pipeline built, not when its class is declared and listed
@@ -219,7 +224,7 @@ class ModernPipeline(Pipeline, name="modern"):
         # a wind sea reflects the sky around an analytic sun through its facet lobe, not the
         # map's mips (shading/circumsolar.py): the map it reflects goes without it
         drawn = inputs.sun_disc and inputs.sun_direction is not None
-        self.sparkles = bool(type(self).sparkles)
+        self.sparkles = scene.render.sparkles  # a build option: a new value rebuilds
         self.circumsolar = (
             circumsolar_rings(env.radiance, env.k, np.asarray(inputs.sun_direction))
             if drawn and inputs.sun_radiance is not None and not calm and self.sparkles

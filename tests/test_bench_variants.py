@@ -176,3 +176,31 @@ def test_time_variants_draws_each_variant_at_its_own_times(monkeypatch):
     for n, key in enumerate(want):
         i = np.arange(-warm, 7)
         assert times[key] == pytest.approx(list(5.0 + gap * n + i / 10.0))
+
+
+@pytest.mark.slow
+def test_bench_writes_its_report_and_prints_every_feature_cost(tmp_path, capsys):
+    """``bench -o FILE`` writes the report printed by ``--json`` and prints the table; the
+    weather's, the whitecaps', the sparkles' and the air's costs all come from one run."""
+    import json
+
+    from seamirror.cli import main
+
+    out = tmp_path / "bench.json"
+    common = ["bench", "--frames", "1", "--frames-only", "--size", "32x18", "--grid", "8x6"]
+    assert main([*common, "-o", str(out)]) == 0
+    text = capsys.readouterr().out
+    report = json.loads(out.read_text())
+    assert list(report) == ["results", "weather", "machine", "foam", "glitter", "air"]
+    w, g, f, air = report["weather"], report["glitter"], report["foam"], report["air"]
+    plain = w["ms_median_without_swell"]
+    # one run's "plain" frame is what every cost is measured on or against
+    assert g["on_ms_median"] == plain == air["on_ms_median"] == f["off_ms_median"]
+    assert f["on_ms_median"] == w["ms_median_with_foam"] and f["ratio"] == w["foam_ratio"]
+    for cost in (g, air):
+        assert cost["ratio"] == pytest.approx(plain / cost["off_ms_median"], rel=1e-3)
+    assert air["table_ms_median"] > 0
+    for line in ("no foam, no swell", "air + round Earth", "sparkles + circumsolar rings"):
+        assert line in text
+    assert f"lobe alone {g['off_ms_median']:8.2f} ms" in text
+    assert not list(tmp_path.glob(".*"))  # no temporary left behind

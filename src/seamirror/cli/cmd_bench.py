@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 
 from ..output import write_atomic
 from . import args as a
@@ -80,16 +81,23 @@ def add_parser(sub) -> None:
     p.set_defaults(func=run)
 
 
+def _write_report(report: dict, out: Path | None, as_json: bool) -> bool:
+    """The report as JSON into ``out`` (atomically; checked before the measuring began) and,
+    ``as_json``, on stdout: True when that is all the command prints."""
+    text = json.dumps(report, indent=2)
+    if out is not None:
+        write_atomic(out, lambda tmp: tmp.write_text(text + "\n"))
+    if as_json:
+        print(text)
+    return as_json
+
+
 def _run_dataset(ns: argparse.Namespace) -> int:
     from ..bench.dataset import run_dataset_bench
 
     out = check_output(ns.output, (".json",)) if ns.output else None
     report = run_dataset_bench(ns.dataset_count)
-    text = json.dumps(report, indent=2)
-    if out is not None:
-        write_atomic(out, lambda tmp: tmp.write_text(text + "\n"))
-    if ns.json:
-        print(text)
+    if _write_report(report, out, ns.json):
         return 0
     r = report["rebuild"]
     print(
@@ -127,11 +135,7 @@ def run(ns: argparse.Namespace) -> int:
     report = run_all(scene, ns.frames, with_extras=not ns.frames_only, with_breakdown=ns.breakdown)
     if ns.animate:
         report["animate"] = time_animate(scene, ns.frames)
-    text = json.dumps(report, indent=2)
-    if out is not None:
-        write_atomic(out, lambda tmp: tmp.write_text(text + "\n"))
-    if ns.json:
-        print(text)
+    if _write_report(report, out, ns.json):
         return 0
     m = report["machine"]
     print(f"{m['gl']['renderer']} | {m['gl']['version']} | {m['cpus']} CPUs | {m['platform']}")

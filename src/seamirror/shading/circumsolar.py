@@ -26,8 +26,7 @@ import numpy as np
 
 from ..constants import OPTICS
 from ..polar.mapping import polar_uv, texel_directions, texel_solid_angle
-from ..vertex.fresnel import fresnel
-from .glint import disc_covariance, facet_slope, lambda_of
+from .glint import disc_covariance, facet_slope, facet_weight, slope_density
 
 # ring edges, degrees from the sun's centre (glint.glsl's CIRCUMSOLAR_RINGS: as many rings)
 RING_EDGES_DEG = (0.0, 0.6, 1.5, 3.5, 8.0)
@@ -107,22 +106,15 @@ def circumsolar_glint(
     """(..., 3) reflected radiance of the rings (twin of glint.glsl's ``circumsolar_glint``):
     sum_i E_i F p_i / (4 E_z h_z^4 (1 + Lambda_L + Lambda_E)), p_i the facets' Gaussian with
     the ring's covariance J s2_i J^T added (a direction Gaussian in slope space)."""
-    sun = np.asarray(sun, np.float64)
     eye_dir = np.asarray(eye_dir, np.float64)
     eye_dir = eye_dir / np.linalg.norm(eye_dir, axis=-1, keepdims=True)
-    h = sun + eye_dir
-    h = h / np.linalg.norm(h, axis=-1, keepdims=True)
     vt = np.broadcast_to(np.asarray(var_total, np.float64), np.shape(var))
-    masking = 1 + lambda_of(sun, downwind, vt) + lambda_of(eye_dir, downwind, vt)
-    g = fresnel(np.sum(h * sun, axis=-1), ior) / (4 * eye_dir[..., 2] * h[..., 2] ** 4 * masking)
+    g = facet_weight(sun, eye_dir, downwind, vt, ior)
     d = facet_slope(sun, eye_dir, downwind) - np.asarray(mean, np.float64)
     jj = disc_covariance(sun, eye_dir, downwind, 2.0)
     var = np.asarray(var, np.float64)
     out = np.zeros(np.shape(g) + (3,))
     for e, s2 in zip(rings.irradiance, rings.variance, strict=True):
         a, b, c = jj[..., 0] * s2 + var[..., 0], jj[..., 1] * s2, jj[..., 2] * s2 + var[..., 1]
-        det = np.maximum(a * c - b * b, 1e-30)
-        q = (c * d[..., 0] ** 2 - 2 * b * d[..., 0] * d[..., 1] + a * d[..., 1] ** 2) / det
-        out += (np.exp(-0.5 * q) / (2 * math.pi * np.sqrt(det)))[..., None] * e
-    lit = (sun[..., 2] > 0) & (eye_dir[..., 2] > 0)
-    return np.where(lit[..., None], g[..., None] * out, 0.0)
+        out += slope_density(d, a, b, c)[..., None] * e
+    return np.where((g > 0)[..., None], g[..., None] * out, 0.0)  # out may be NaN where unlit

@@ -88,6 +88,34 @@ def disc_covariance(
     )
 
 
+def slope_density(d: np.ndarray, a, b, c) -> np.ndarray:
+    """The density at slope offsets ``d`` (..., 2) of a Gaussian of covariance [[a, b], [b, c]]
+    (its determinant floored, so a lobe narrower than the float grid stays finite)."""
+    det = np.maximum(a * c - b * b, 1e-30)
+    q = (c * d[..., 0] ** 2 - 2 * b * d[..., 0] * d[..., 1] + a * d[..., 1] ** 2) / det
+    return np.exp(-0.5 * q) / (2 * math.pi * np.sqrt(det))
+
+
+def facet_weight(
+    sun: np.ndarray,
+    eye_dir: np.ndarray,
+    downwind: np.ndarray,
+    var_total,
+    ior: float = OPTICS.water_ior,
+) -> np.ndarray:
+    """F(h.l) / (4 E_z h_z^4 (1 + Lambda(l) + Lambda(E))): the radiance reflected per unit
+    irradiance from ``sun`` and unit density of the facet slope that mirrors it into the unit
+    ``eye_dir``; 0 where either is below the horizon, and only there."""
+    sun = np.asarray(sun, np.float64)
+    eye_dir = np.asarray(eye_dir, np.float64)
+    h = _unit(sun + eye_dir)
+    vt = np.asarray(var_total, np.float64)
+    lambda_sun = lambda_of(sun, downwind, vt)  # the shader takes it as a uniform
+    masking = 1 + lambda_sun + lambda_of(eye_dir, downwind, vt)
+    g = fresnel(np.sum(h * sun, axis=-1), ior) / (4 * eye_dir[..., 2] * h[..., 2] ** 4 * masking)
+    return np.where((sun[..., 2] > 0) & (eye_dir[..., 2] > 0), g, 0.0)
+
+
 def sun_lobe(
     sun: np.ndarray,
     eye_dir: np.ndarray,
@@ -100,22 +128,14 @@ def sun_lobe(
     ior: float = OPTICS.water_ior,
 ) -> np.ndarray:
     """Reflected sun radiance per unit sun radiance (see the module docstring)."""
-    sun = np.asarray(sun, np.float64)
     eye_dir = _unit(np.asarray(eye_dir, np.float64))
-    h = _unit(sun + eye_dir)
     d = facet_slope(sun, eye_dir, downwind) - np.asarray(mean, np.float64)
     cov = disc_covariance(sun, eye_dir, downwind, radius)
     var = np.asarray(var, np.float64)
-    a, b, c = cov[..., 0] + var[..., 0], cov[..., 1], cov[..., 2] + var[..., 1]
-    det = np.maximum(a * c - b * b, 1e-30)
-    q = (c * d[..., 0] ** 2 - 2 * b * d[..., 0] * d[..., 1] + a * d[..., 1] ** 2) / det
-    p = np.exp(-0.5 * q) / (2 * math.pi * np.sqrt(det))
-    f = fresnel(np.sum(h * sun, axis=-1), ior)
     vt = np.broadcast_to(np.asarray(var_total, np.float64), var.shape)
-    lambda_sun = lambda_of(sun, downwind, vt)  # the shader takes it as a uniform
-    masking = 1 + lambda_sun + lambda_of(eye_dir, downwind, vt)
-    out = solid_angle * f * p / (4 * eye_dir[..., 2] * h[..., 2] ** 4 * masking)
-    return np.where((sun[..., 2] > 0) & (eye_dir[..., 2] > 0), out, 0.0)
+    p = slope_density(d, cov[..., 0] + var[..., 0], cov[..., 1], cov[..., 2] + var[..., 1])
+    g = facet_weight(sun, eye_dir, downwind, vt, ior)
+    return np.where(g > 0, solid_angle * g * p, 0.0)  # p may be NaN where unlit
 
 
 def disc_solid_angle(radius: float) -> float:

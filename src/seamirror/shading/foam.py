@@ -30,6 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import SeamirrorError
 from ..waves.sampling import bilinear_periodic
 from .bisection import Comparisons
 
@@ -153,6 +154,62 @@ def mix(sea, cov, rho, light):
     return (1.0 - cov) * np.asarray(sea, np.float64) + np.asarray(rho, np.float64)[
         ..., None
     ] * np.asarray(light, np.float64)
+
+
+# -- what the modern grid's points hand its pixels (foam.glsl foam_grid_point, foam_from_grid) --
+NONE = 8.0  # foam.glsl's FOAM_NONE: the probit of a point with no foam at all
+
+
+def probit(w):
+    """p with 1/2 erfc(p) = w (the inverse of ``erfc_pos``'s 1/2 erfc, 0 < w < 1): Giles'
+    erfinv, then two Newton steps on the shaders' own erfc, as foam.glsl does."""
+    w = np.asarray(w, np.float64)
+    x = 1.0 - 2.0 * w
+    ln = -np.log(4.0 * w * (1.0 - w))
+    a = ln - 2.5
+    lo = 2.81022636e-08
+    for c in (3.43273939e-07, -3.5233877e-06, -4.39150654e-06, 0.00021858087, -0.00125372503,
+              -0.00417768164, 0.246640727, 1.50140941):
+        lo = c + lo * a
+    b = np.sqrt(ln) - 3.0
+    hi = -0.000200214257
+    for c in (0.000100950558, 0.00134934322, -0.00367342844, 0.00573950773, -0.0076224613,
+              0.00943887047, 1.00167406, 2.83297682):
+        hi = c + hi * b
+    tail = np.sqrt(-np.log(2.0 * w))  # 2 W = exp(-p^2) / (p sqrt(pi)), by iteration
+    for _ in range(2):
+        tail = np.sqrt(-np.log(2.0 * math.sqrt(math.pi) * w * tail))
+    p = np.where(ln < 5.0, lo, np.where(ln < 16.0, hi, tail)) * x
+    # past p = 3 (W < 1e-5) the erfc's absolute error is not small against W: Giles' stands
+    refine = np.where(p < 3.0, math.sqrt(math.pi), 0.0)
+    for _ in range(2):
+        p = p + (below(0.0, p, 1.0 / math.sqrt(2.0)) - w) * refine * np.exp(np.minimum(p * p, 9.0))
+    return p
+
+
+def grid_point(z, decay, union) -> tuple[np.ndarray, np.ndarray]:
+    """(probit of W, rho / W) of grid points whose channels' z = (mu - eps) / sqrt(2 var) are
+    ``z`` (..., CHANNELS): what the modern grid stores and its pixels interpolate. Where W is
+    below 1e-4 (below float32's resolution of 1 - W in the shader) its small-W limits."""
+    z = np.asarray(z, np.float64)
+    half = 0.5 * erfc_pos(np.abs(z))
+    w = np.clip(np.where(z >= 0.0, half, 1.0 - half), 0.0, 1.0)
+    cov, rho = cover(w, decay, union, np.all(z > CLEAR, axis=-1))
+    sw = w.sum(axis=-1)
+    tiny = cov <= 1e-4
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cov = np.where(tiny, union[0] * sw, cov)
+        ratio = np.where(tiny, union[1] * (w * np.asarray(decay)).sum(axis=-1) / cov, rho / cov)
+        p = np.minimum(probit(np.clip(cov, 1e-30, 1.0 - 1e-7)), NONE)
+    none = sw <= 0.0
+    return np.where(none, NONE, p), np.where(none, 1.0, ratio)
+
+
+def from_grid(p, ratio) -> tuple[np.ndarray, np.ndarray]:
+    """A pixel's (W, rho) from its interpolated (probit, rho / W): none past CLEAR."""
+    p = np.asarray(p, np.float64)
+    cov = np.where(p > CLEAR, 0.0, below(0.0, p, 1.0 / math.sqrt(2.0)))
+    return cov, cov * np.asarray(ratio, np.float64)
 
 
 def foam_light(albedo: float, sun_radiance, sun_solid: float, sun_dir, sky_mean) -> np.ndarray:
@@ -285,20 +342,18 @@ def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Cal
     def coverage(z: float) -> float:
         return _union(below(1.0 - z * sigma_m, mu, floor))
 
-    lo, hi = 0.0, 8.0  # z: coverage falls as z grows
-    steps = 22
-    ask = Comparisons(coverage, target, increasing=False)
-    # where the root lies, from a tenth of the samples (any guess gives the same answer)
-    few = params.samples // 10
-    guess = _guess(lambda z: _union(below(1.0 - z * sigma_m, mu[:few], floor)), target, lo, hi)
-    ask.narrow(guess, (lo, hi), width=(hi - lo) / 2**steps, log=True)
-    for _ in range(steps):
-        mid = 0.5 * (lo + hi)
-        if ask.above(mid):
-            lo = mid
-        else:
-            hi = mid
-    z = 0.5 * (lo + hi)
+    few = params.samples // 10  # a tenth of the samples: where the root lies, cheaply
+
+    def rough(z: float) -> float:
+        return _union(below(1.0 - z * sigma_m, mu[:few], floor))
+
+    target = _reachable(target)
+    reach = EPS_REACH / float(np.max(sigma_m))  # z of the farthest threshold
+    lo, hi = z_bracket(rough, target, z_limit=reach)
+    z, moved = _bisect_z(coverage, rough, target, lo, hi)
+    if not all(moved):  # an end never moved: the root may lie past it (the rough one erred)
+        lo, hi = z_bracket(coverage, target, (lo, hi), (not moved[0], not moved[1]), reach)
+        z, _ = _bisect_z(coverage, rough, target, lo, hi)
     eps = 1.0 - z * sigma_m
     # the fading: the e-folding time whose whitecaps reflect Koepke's effective reflectance,
     # E[rho] A / E[W] (rho grows with tau, from the fresh channel alone to the whole union)
@@ -332,6 +387,76 @@ def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Cal
     return Calibration(
         eps, (e_w, e_r), cov, rho * params.albedo, target, z, float(sigma_m[0]), tau, decay
     )
+
+
+Z_BRACKET = (0.0, 8.0)  # z's first bracket: the root of every sea whose own spread dominates
+# the farthest threshold sought, in J from its mean 1: a Jacobian of 1 - 8 folds no real sea
+# (a sea of J spread 1e-4 under the slope floor of 0.03 needs z ~ 1500 for a coverage of 1e-6;
+# the reach is the sea's, not z's)
+EPS_REACH = 8.0
+Z_STEPS = 22  # the bisection's steps on its bracket
+
+
+def _reachable(target: float) -> float:
+    """The calibration's target coverage, refused unless a threshold gives it (0 < W < 1)."""
+    target = float(target)
+    if not (0.0 < target < 1.0):
+        raise SeamirrorError(
+            f"whitecap target coverage {target!r} is unreachable: a threshold gives 0 < W < 1"
+        )
+    return target
+
+
+def z_bracket(
+    f,
+    target: float,
+    start: tuple[float, float] = Z_BRACKET,
+    ends: tuple = (True, True),
+    z_limit: float = math.inf,
+) -> tuple[float, float]:
+    """A bracket [lo, hi] of the root of the decreasing coverage f(z) = target: ``start``
+    ([0, 8]) where it holds it, else moved past the end the root lies beyond, doubling its
+    width each time. ``ends``: which ends to check (after a bisection, the one that never
+    moved). Where the slope floor dominates the sea's own spread (a light wind on a short
+    fetch) the root lies far above 8. A root past +-``z_limit`` is an unreachable target
+    (SeamirrorError)."""
+    lo, hi = start
+    width = hi - lo
+    went_up = False
+    if ends[1]:
+        while f(hi) > target:  # the coverage still above the target at hi: the root is higher
+            lo, hi, width, went_up = hi, hi + width, 2.0 * width, True
+            if hi > z_limit:
+                raise SeamirrorError(
+                    f"whitecap target coverage {target:.3g} is unreachable: the sea's coverage "
+                    f"stays above it for every threshold down to J = {1.0 - EPS_REACH:g}"
+                )
+    if ends[0] and not went_up:
+        while not f(lo) > target:  # the root is lower
+            lo, hi, width = lo - width, lo, 2.0 * width
+            if lo < -z_limit:
+                raise SeamirrorError(
+                    f"whitecap target coverage {target:.3g} is unreachable: the sea's coverage "
+                    f"stays below it for every threshold up to J = {1.0 + EPS_REACH:g}"
+                )
+    return lo, hi
+
+
+def _bisect_z(coverage, rough, target: float, lo: float, hi: float) -> tuple[float, tuple]:
+    """The bisection of Z_STEPS on [lo, hi] of the decreasing coverage for ``target`` (its
+    comparisons asked of ``bisection.Comparisons``, narrowed from ``rough``'s root), and
+    whether each end moved (an end that never moved may hide the root beyond it)."""
+    ask = Comparisons(coverage, target, increasing=False)
+    guess = _guess(rough, target, lo, hi)
+    ask.narrow(guess, (lo, hi), width=(hi - lo) / 2**Z_STEPS, log=True)
+    moved = [False, False]
+    for _ in range(Z_STEPS):
+        mid = 0.5 * (lo + hi)
+        if ask.above(mid):
+            lo, moved[0] = mid, True
+        else:
+            hi, moved[1] = mid, True
+    return 0.5 * (lo + hi), tuple(moved)
 
 
 def _guess(f, target: float, lo: float, hi: float) -> tuple[float, float]:

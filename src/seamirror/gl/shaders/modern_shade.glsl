@@ -6,6 +6,10 @@
 #include "polar.glsl"
 // sparkle.glsl includes glint.glsl, the lobe whose facets it counts
 #include "sparkle.glsl"
+#ifndef TWO_SCALE
+#define TWO_SCALE 1  // 0: the one-scale lobe (the whole sea's Smith; bench's cost comparison)
+#endif
+#include "two_scale.glsl"
 #include "filtering.glsl"
 #ifndef FACETS
 #define FACETS 0  // 1: Fresnel averaged over the unresolved facets (gl/modern.py sets it)
@@ -95,7 +99,7 @@ vec4 band_at(sampler2D tex, vec2 uv, float g) {
 vec4 g_grid = vec4(0.0);         // this pixel's (W, rho) of the foam (shade_sea sets them)
 #if GRID_STATS
 #include "grid.glsl"
-uniform sampler2D u_grid_foam;   // the grid points' foam z per channel (grid_stats.frag)
+uniform sampler2D u_grid_foam;   // the grid points' foam (foam.glsl foam_grid_point)
 uniform vec2 u_grid;             // cols, rows
 uniform vec2 u_foam_far;         // (W, rho) of the whole sea's statistics (foam_far)
 bool g_on_grid = false;
@@ -103,14 +107,14 @@ bool g_on_grid = false;
 // the grid's foam at the sea point whose rest point is p (relative to the eye, z = 0),
 // bilinearly between its points: (W, rho); off the grid the whole sea's
 vec4 grid_here(vec3 p) {
-    vec2 g = grid_of(p);
-    vec2 uv = (g * (u_grid - 1.0) + 0.5) / u_grid;
-    g_on_grid = dot(p, u_forward) > 0.0 && all(greaterThanEqual(g, vec2(0.0)))
-                && all(lessThanEqual(g, vec2(1.0)));
+    vec2 uv = grid_uv(p);  // grid_of's point, in texel units / size
+    vec2 texel = uv * u_grid;  // 0.5 .. size - 0.5 on the grid
+    g_on_grid = dot(p, u_forward) > 0.0 && all(greaterThanEqual(texel, vec2(0.5)))
+                && all(lessThanEqual(texel, u_grid - 0.5));
     vec4 stats = vec4(u_foam_far, 0.0, 0.0);
 #if FOAM
     if (g_on_grid)
-        stats.xy = foam_cover_z(texture(u_grid_foam, uv));
+        stats.xy = foam_from_grid(texture(u_grid_foam, uv).xy);
 #endif
     return stats;
 }
@@ -211,13 +215,26 @@ vec3 shade_sea(vec3 ray) {
         float a = 2.0 * asin(min(0.5 * length(R - L), 1.0));
         sun = u_sun_radiance * F * clamp((u_sun.w - a) / u_pixel_angle + 0.5, 0.0, 1.0);
 #else
+#if TWO_SCALE
+        // the ripples masked and shadowed on the patches they ride (two_scale.glsl): one
+        // factor for the sun and its aureole, where either reaches the pixel
+        float shadow = two_scale_reach(L, E, u_wind, s.mean, s.var)
+            ? two_scale_shadowing(L, E, u_wind, s.mean, s.var, u_residual) : 0.0;
+        sun = u_sun_radiance * two_scale_lobe(L, E, u_wind, s.mean, s.var, shadow, u_sun.w,
+                                              u_sun_solid, u_ior);
+#else
         sun = u_sun_radiance * sun_lobe(L, E, u_wind, s.mean, s.var, u_var_total,
                                         u_lambda_sun, u_sun.w, u_sun_solid, u_ior);
+#endif
         if (sun.g > 0.0)  // the facets the footprint holds, counted (sparkle.glsl)
             sun *= sparkle(ray.xy, footprint_facets(r, V.z, u_pixel_angle),
                            r * u_pixel_angle / u_facet.x,
                            facet_probability(L, E, u_wind, s.mean, s.var, u_sun.w, u_sun_solid));
+#if TWO_SCALE
+        glow = two_scale_circumsolar(L, E, u_wind, s.mean, s.var, shadow, u_ior);
+#else
         glow = circumsolar_glint(L, E, u_wind, s.mean, s.var, u_var_total, u_lambda_sun, u_ior);
+#endif
 #endif
     }
     // the water body's light and the sun's through backlit crests (height above the mean)

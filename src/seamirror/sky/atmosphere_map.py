@@ -92,7 +92,7 @@ def _texel_coords(n: int, k: float, rows: int = SIZES.view_el):
     return d, up, r0, wr, az
 
 
-LOOKUP_TEXELS_PER_PASS = 16384  # _lookup's texels per pass: its arrays stay in the cache
+LOOKUP_TEXELS_PER_PASS = 16_000  # _lookup's texels per pass: its arrays stay in the cache
 
 
 def _lookup(table: np.ndarray, coords, light_az_deg: float) -> np.ndarray:

@@ -1656,8 +1656,8 @@ MUTANTS = [
     ),
     M(
         "waves/synth.py",
-        "                part = f[a, b] * sw.spreading(theta_s) / k",
-        "                part = f[a, b] * sw.spreading(theta) / k",
+        "            theta_s = np.arctan2(ds[0] * py - ds[1] * px, ds[0] * px + ds[1] * py)",
+        "            theta_s = np.arctan2(d[0] * py - d[1] * px, d[0] * px + d[1] * py)",
         "speed: the lattice table spreads the swell about the wind",
         ("test_waves_synth_lattice.py",),
     ),

@@ -1912,6 +1912,35 @@ MUTANTS = [
         "facet lobe: the slope Gaussian's cross term's sign (sun and rings twins)",
         ("test_modern_twins.py::test_sun_lobe_twin", "test_circumsolar.py"),
     ),
+    # -- speed2: same-bits shortcuts in the lattice and the below-horizon band --------------
+    M(
+        "waves/synth.py",
+        "np.add(total, share, out=total, where=g.inside[a, b])",
+        "np.add(total, share, out=total)",
+        "speed2: lattice cells add subsamples outside the annulus",
+        ("test_waves_synth_lattice.py",),
+    ),
+    M(
+        "waves/synth.py",
+        "self.positive = (self.ks > 0).all(axis=-1)",
+        "self.positive = (self.ks > -1).all(axis=-1)",
+        "speed2: lattice's k > 0 guard skipped where a subsample sits at k = 0",
+        ("test_waves_synth_lattice.py",),
+    ),
+    M(
+        "polar/below.py",
+        "out.reshape(-1, 3)[band_texels] = w1 * sky + w * band",
+        "out.reshape(-1, 3)[band_texels] = w * sky + w1 * band",
+        "speed2: below band's cached blend weights swapped",
+        ("test_below_identity.py", "test_below.py"),
+    ),
+    M(
+        "polar/below.py",
+        "sky = top * fr1 + bottom * fr",
+        "sky = top * fr + bottom * fr1",
+        "speed2: below band's cached row weights swapped",
+        ("test_below_identity.py",),
+    ),
 ]
 
 

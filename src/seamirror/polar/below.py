@@ -93,7 +93,23 @@ def _band_geometry(n: int, k: float):
     fc = (col - c0).astype(np.float32)[:, None]
     fr = (row - r0).astype(np.float32)[:, None]
     depth = np.degrees(np.arcsin(-d[:, 2]))
-    out = (mask, r0 * n + c0, fc, fr, depth)
+    # the weights' complements and the band's flat texel indices, once per map size: the
+    # same values apply_below would compute for every map (writing through indices sets the
+    # same texels as the boolean mask, in the same order, and is cheaper)
+    out = (mask, r0 * n + c0, fc, fr, depth, 1 - fc, 1 - fr, np.flatnonzero(mask))
+    for a in out:
+        a.flags.writeable = False
+    return out
+
+
+@functools.lru_cache(maxsize=8)
+def _band_weights(n: int, k: float, blend_deg: float) -> tuple[np.ndarray, np.ndarray]:
+    """The band's blend weight w (M, 1) float32 of each band texel and 1 - w, per map size and
+    blend width (a dataset's every map has the same): cached, read-only."""
+    depth = _band_geometry(n, k)[4]
+    w = smoothstep(depth / blend_deg) if blend_deg > 0 else np.ones_like(depth)
+    w = w.astype(np.float32)[:, None]
+    out = (w, 1.0 - w)
     for a in out:
         a.flags.writeable = False
     return out
@@ -117,17 +133,16 @@ def apply_below(
     n = radiance.shape[0]
     src = np.asarray(radiance, dtype=np.float32)
     out = src.copy()
-    mask, base, fc, fr, depth = _band_geometry(n, float(k))
+    mask, base, fc, fr, depth, fc1, fr1, band_texels = _band_geometry(n, float(k))
     flat = src.reshape(-1, 3)
-    top = np.take(flat, base, axis=0) * (1 - fc) + np.take(flat, base + 1, axis=0) * fc
-    bottom = np.take(flat, base + n, axis=0) * (1 - fc) + np.take(flat, base + n + 1, axis=0) * fc
-    sky = top * (1 - fr) + bottom * fr  # sample_bilinear at the mirrored directions
+    top = np.take(flat, base, axis=0) * fc1 + np.take(flat, base + 1, axis=0) * fc
+    bottom = np.take(flat, base + n, axis=0) * fc1 + np.take(flat, base + n + 1, axis=0) * fc
+    sky = top * fr1 + bottom * fr  # sample_bilinear at the mirrored directions
     grey = (sky @ LUMA)[..., None]
     if source_max is not None:
         scale = np.minimum(1.0, source_max / np.maximum(grey, 1e-30)).astype(np.float32)
         sky, grey = sky * scale, grey * scale
     band = p.strength * np.asarray(p.tint, dtype=np.float32) * (grey + p.saturation * (sky - grey))
-    w = smoothstep(depth / p.blend_deg) if p.blend_deg > 0 else np.ones_like(depth)
-    w = w.astype(np.float32)[:, None]
-    out[mask] = (1.0 - w) * sky + w * band
+    w, w1 = _band_weights(n, float(k), float(p.blend_deg))
+    out.reshape(-1, 3)[band_texels] = w1 * sky + w * band
     return out

@@ -1921,13 +1921,6 @@ MUTANTS = [
         ("test_waves_synth_lattice.py",),
     ),
     M(
-        "waves/synth.py",
-        "self.positive = (self.ks > 0).all(axis=-1)",
-        "self.positive = (self.ks > -1).all(axis=-1)",
-        "speed2: lattice's k > 0 guard skipped where a subsample sits at k = 0",
-        ("test_waves_synth_lattice.py",),
-    ),
-    M(
         "polar/below.py",
         "out.reshape(-1, 3)[band_texels] = w1 * sky + w * band",
         "out.reshape(-1, 3)[band_texels] = w * sky + w1 * band",

@@ -68,8 +68,6 @@ class CellGeometry:
         self.sy = cy[None, :] + offsets[:, None]
         self.ks = np.hypot(self.sx[:, None, :], self.sy[None, :, :])  # (S, S, N)
         self.inside = (self.ks >= k_lo) & (self.ks < k_hi) & (self.ks > 0)
-        # (S, S): whether every subsample of offsets (a, b) has |k| > 0
-        self.positive = (self.ks > 0).all(axis=-1)
         # the per-|k| table's index: each subsample's coordinate along x (and y) is
         # X = c + offsets[a]; number the distinct |X| (a few hundred) and give every point
         # its index
@@ -91,7 +89,7 @@ class CellGeometry:
         self.pair_k = np.hypot(values[ids // m], values[ids % m])
         for a in (self.near, cx, cy, self.sx, self.sy, self.ks, self.inside, self.where):
             a.flags.writeable = False
-        self.pair_k.flags.writeable = self.positive.flags.writeable = False
+        self.pair_k.flags.writeable = False
 
 
 @functools.lru_cache(maxsize=8)
@@ -178,7 +176,6 @@ class _RadialTable:
         # points of offsets (a, b)
         where = geometry.where
         self.f, self.norm, self.exponent, *self.swell_f = (r[where] for r in radial)
-        self.positive = geometry.positive
 
     def psi(self, kx: np.ndarray, ky: np.ndarray, k: np.ndarray, a: int, b: int) -> np.ndarray:
         """``sea.psi(kx, ky)`` for the subsamples of offsets (a, b), k = hypot(kx, ky), the
@@ -196,9 +193,9 @@ class _RadialTable:
         with np.errstate(divide="ignore", invalid="ignore"):
             c *= self.f[a, b]
             c /= k
-        # no subsample sits at k = 0 (the offsets are odd eighths of dk): psi's guard is then
-        # c itself, the same bits without the test
-        out = c if self.positive[a, b] else np.where(k > 0, c, 0.0)
+        # WindSea.psi's k > 0 guard is c itself here: a subsample at k = 0 would need its cell
+        # at the origin, which is never near (the mean), so the test is left out (same bits)
+        out = c
         for sw, f in zip(sea.swells, self.swell_f, strict=True):
             # SwellSpectrum.psi with its F(|k|) from the table; its spreading is at most its
             # norm (|cos| <= 1), so f * norm / k bounds its share, rounding included

@@ -1934,6 +1934,20 @@ MUTANTS = [
         "speed2: below band's cached row weights swapped",
         ("test_below_identity.py",),
     ),
+    M(
+        "sky/atmosphere_map.py",
+        "out[b] = top * wr1[b] + bottom * wr[b]",
+        "out[b] = top * wr[b] + bottom * wr1[b]",
+        "speed2: sky-view lookup's cached row weights swapped",
+        ("test_atmosphere_lookup_identity.py",),
+    ),
+    M(
+        "sky/atmosphere_map.py",
+        "    wr1 = 1 - wr  # the row weights' complements, once for every light\n",
+        "    wr1 = 1 - wr * 1.0001  # the row weights' complements, once for every light\n",
+        "speed2: sky-view lookup's row-weight complement off by a part in 10^4",
+        ("test_atmosphere_lookup_identity.py",),
+    ),
 ]
 
 

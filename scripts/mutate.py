@@ -1584,8 +1584,8 @@ MUTANTS = [
     # -- the whitecaps' calibration bracket (issue 15) --------------------------------------
     M(
         "shading/foam.py",
-        "        while f(hi) > target:  # the coverage still above the target at hi: the root is higher\n",
-        "        while False:\n",
+        "        while f(hi) > target:",
+        "        while False:",
         "foam calibration: z bisected on [0, 8] only (a floor-dominated sea returns z = 8)",
         ("test_bisection_comparisons.py",),
     ),
@@ -1602,6 +1602,13 @@ MUTANTS = [
         "    if not (0.0 <= target <= 1.0):\n",
         "foam calibration: a target of 0 or 1 (no threshold gives it) accepted",
         ("test_bisection_comparisons.py",),
+    ),
+    M(
+        "gl/shaders/foam.glsl",
+        "    return u_foam_sky + u_foam_sun * max(dot(n, u_foam_sun_dir), 0.0);\n",
+        "    return u_foam_sky + u_foam_sun * max(u_foam_sun_dir.z, 0.0);\n",
+        "foam light: the layer lit as if flat (grey cut-outs on the waves)",
+        ("test_foam.py",),
     ),
     # -- the modern grid's foam hand-over (issue 15: cost) -----------------------------------
     M(

@@ -214,6 +214,35 @@ def test_a_small_patch_stays_small_between_grid_points():
     assert 0.3 < cov.mean() < 0.45 and np.all(np.diff(cov) <= 0.0)
 
 
+def test_foam_is_lit_through_the_surface_normal_glsl_and_twin(ctx):
+    """Foam is a diffuse layer on the waves: the sun's part through max(N.s, 0) of each
+    pixel's normal (a layer lit as if flat read as grey cut-outs pasted on the sea: the blocky
+    patches of the Beaufort sheet); GLSL against the twin, and faces to and from the sun
+    differ."""
+    rng = np.random.default_rng(3)
+    n = 400
+    normal = rng.normal(size=(n, 3)) * (0.3, 0.3, 1.0)
+    normal[:, 2] = np.abs(normal[:, 2]) + 0.2
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    wr = rng.uniform(0.0, 1.0, (n, 2)) * (1.0, 0.8)
+    sun = np.array([0.3, 0.5, 0.4])
+    sun /= np.linalg.norm(sun)
+    lights = F.foam_lights(0.55, (2.0e4, 1.9e4, 1.7e4), 6.8e-5, sun, (0.2, 0.3, 0.4))
+    body = "return vec4(foam_mix_lit(vec3(0.3, 0.2, 0.1), a.xy, b.xyz), 0.0);"
+    a, b = np.c_[wr, np.zeros((n, 2))], np.c_[normal, np.zeros(n)]
+    got = evaluate(ctx, body, a, b, uniforms=lights, includes=("foam.glsl",))[:, :3]
+    want = F.mix_lit(np.array([0.3, 0.2, 0.1]), wr[:, 0], wr[:, 1], lights, normal)
+    np.testing.assert_allclose(got, want, rtol=1e-5, atol=1e-7)
+    lit = F.mix_lit(np.zeros(3), 1.0, 1.0, lights, normal)[:, 0]
+    facing = normal @ lights["u_foam_sun_dir"]
+    assert np.corrcoef(lit, np.maximum(facing, 0.0))[0, 1] > 0.999
+    assert lit.max() > 1.3 * lit.min()  # the waves' relief shows through the foam
+    # a horizontal layer is foam_light's
+    flat = F.mix_lit(np.zeros(3), 1.0, 1.0, lights, np.array([[0.0, 0.0, 1.0]]))[0]
+    horizontal = F.foam_light(0.55, (2.0e4, 1.9e4, 1.7e4), 6.8e-5, sun, (0.2, 0.3, 0.4))
+    np.testing.assert_allclose(flat, horizontal, rtol=1e-12)
+
+
 def small(u: float = 25.0, **sea) -> Scene:
     return Scene(
         camera=Camera(width=160, height=90, eye=(0.0, 0.0, 12.0), look_at=(0.0, 60.0, 0.0)),
@@ -232,7 +261,9 @@ def test_rendered_foam_mixes_by_the_coverage():
     with Session(on) as s:
         lin_on = s.pipeline.draw_linear(s.camera, 2.0)
         cov = s.pipeline.draw_linear(s.camera, 2.0, "foam")[..., 0]
-        light = np.asarray(s.pipeline.shading["u_foam_light"])
+        sh = s.pipeline.shading
+        # the most a pixel's foam is lit: the sky and the sun square on (foam_lit)
+        light = np.asarray(sh["u_foam_sky"]) + np.asarray(sh["u_foam_sun"])
     with Session(off) as s:
         lin_off = s.pipeline.draw_linear(s.camera, 2.0)
     cov[:40] = 0.0  # the rows at the horizon blend sea and sky in the image, not in the view

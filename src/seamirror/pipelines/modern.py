@@ -33,7 +33,7 @@ from ..shading.disc import (
     sky_hold,
     visible_solid_angle,
 )
-from ..shading.foam import FoamField, foam_light, whitecapping
+from ..shading.foam import FoamField, foam_light, foam_lights, whitecapping
 from ..shading.glint import disc_solid_angle, lambda_of
 from ..shading.moments import SLOPE_RANGE, encode_moments, mip_chain, slope_moments
 from ..shading.sparkle import LOBE_ONLY, SPARKLE, sparkle_uniforms
@@ -326,14 +326,15 @@ class ModernPipeline(Pipeline, name="modern"):
         )
         if self.foam is not None:
             on = sun is not None and sun_radiance is not None
-            light = foam_light(
+            lit = (
                 self.foam.params.albedo,
                 sun_radiance if on else None,
                 visible_solid_angle(sun, radius) if on else disc_solid_angle(radius),
                 sun if on else None,
                 sky_cosine_mean(env.radiance[..., :3], env.k),
             )
-            self.shading.update(self.foam.uniforms(light))
+            self.shading.update(self.foam.uniforms(foam_light(*lit)))
+            self.shading.update(foam_lights(*lit))  # each pixel's, through its normal
         self._waves = waves
         self.reach = 0.0 if waves is None else waves.max_displacement
         self._t: float | None = None

@@ -25,7 +25,7 @@ from ..reference.surface import ocean_surface
 from ..scene import Camera
 from ..shading import foam_detail
 from ..shading.disc import DISC, sky_display, visible_solid_angle
-from ..shading.foam import FoamField, foam_light, whitecapping
+from ..shading.foam import FoamField, foam_light, foam_lights, whitecapping
 from ..shading.glint import disc_solid_angle
 from ..shading.sparkle import sparkle_uniforms
 from ..shading.water import sky_cosine_mean
@@ -127,7 +127,7 @@ class ReferencePipeline(GroundTruth, name="reference"):
                 and inputs.sun_radiance is not None
             )
             radius = inputs.disc_radius or OPTICS.sun_radius_rad
-            light = foam_light(
+            lit = (
                 self.foam.params.albedo,
                 inputs.sun_radiance if on else None,
                 (
@@ -138,7 +138,8 @@ class ReferencePipeline(GroundTruth, name="reference"):
                 inputs.sun_direction if on else None,
                 sky_cosine_mean(env.radiance[..., :3], env.k),
             )
-            self._foam_uniforms = self.foam.uniforms(light)
+            # (each hit's foam through its normal, as the modern sea's pixels)
+            self._foam_uniforms = {**self.foam.uniforms(foam_light(*lit)), **foam_lights(*lit)}
         self.spp = scene.render.spp
         self.quiet = False  # True: no progress bar even on a terminal
         self.seed = SEED

@@ -225,6 +225,32 @@ def foam_light(albedo: float, sun_radiance, sun_solid: float, sun_dir, sky_mean)
     return albedo * (e_sun + np.asarray(sky_mean, np.float64)[:3])
 
 
+def foam_lights(
+    albedo: float, sun_radiance, sun_solid: float, sun_dir, sky_mean
+) -> dict[str, tuple]:
+    """foam.glsl's foam_lit uniforms: the sky's part A E_sky / pi, the sun's A L_sun Omega / pi
+    (zero without a disc) and its direction; a pixel of normal N takes sky + sun max(N.s, 0)
+    (a horizontal layer: ``foam_light``)."""
+    on = sun_radiance is not None and sun_dir is not None
+    sun = np.asarray(sun_radiance, np.float64) * sun_solid / math.pi if on else np.zeros(3)
+    direction = np.asarray(sun_dir, np.float64) if on else np.array([0.0, 0.0, 1.0])
+    return {
+        "u_foam_sky": tuple(float(v) for v in albedo * np.asarray(sky_mean, np.float64)[:3]),
+        "u_foam_sun": tuple(float(v) for v in albedo * sun),
+        "u_foam_sun_dir": tuple(float(v) for v in direction),
+    }
+
+
+def mix_lit(sea, cov, rho, lights: dict, normal):
+    """foam.glsl's foam_mix_lit: L = (1 - W) L_sea + rho (sky + sun max(N.s, 0))."""
+    n = np.asarray(normal, np.float64)
+    cos = np.maximum(n @ np.asarray(lights["u_foam_sun_dir"], np.float64), 0.0)[..., None]
+    light = np.asarray(lights["u_foam_sky"]) + np.asarray(lights["u_foam_sun"]) * cos
+    cov = np.asarray(cov, np.float64)[..., None]
+    rho = np.asarray(rho, np.float64)[..., None]
+    return (1.0 - cov) * np.asarray(sea, np.float64) + rho * light
+
+
 # -- the channels' spectral filters ------------------------------------------------------------
 def channel_factors(
     omega: np.ndarray, kx: np.ndarray, ky: np.ndarray, drift: np.ndarray, params: FoamParams = FOAM

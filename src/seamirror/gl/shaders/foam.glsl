@@ -6,7 +6,7 @@
 // z = (mu - eps) / sqrt(2 var), and hands the pixels the union of their probabilities as two
 // values to interpolate (foam_grid_point). Where the mesh drew nothing (below the horizon past
 // its last row) the footprint is the whole sea.
-// NumPy twin: shading/foam.py (below, cover, mix, grid_point, from_grid).
+// NumPy twin: shading/foam.py (below, cover, mix, mix_lit, grid_point, from_grid).
 #define FOAM_CHANNELS 4
 
 uniform vec4 u_foam_eps;     // threshold per channel
@@ -159,4 +159,19 @@ vec2 foam_from_grid(vec2 g) {
 // L = (1 - W) L_sea + rho A E / pi: the foam hides the glitter and the sky it covers
 vec3 foam_mix(vec3 sea, vec2 wr) {
     return (1.0 - wr.x) * sea + wr.y * u_foam_light;
+}
+
+// the foam as a rough diffuse layer on the surface of normal n: the sky's irradiance and the
+// sun's through max(n.s, 0), so foam on a face turned to the sun is brighter than on one
+// turned away (a layer lit as if flat everywhere reads as grey cut-outs pasted on the waves)
+uniform vec3 u_foam_sky;      // albedo x E_sky / pi
+uniform vec3 u_foam_sun;      // albedo x L_sun Omega / pi (0: no sun disc)
+uniform vec3 u_foam_sun_dir;  // unit direction to the sun
+
+vec3 foam_lit(vec3 n) {
+    return u_foam_sky + u_foam_sun * max(dot(n, u_foam_sun_dir), 0.0);
+}
+
+vec3 foam_mix_lit(vec3 sea, vec2 wr, vec3 n) {
+    return (1.0 - wr.x) * sea + wr.y * foam_lit(n);
 }

@@ -241,7 +241,7 @@ vec3 shade_sea(vec3 ray) {
     vec3 water = u_water + crest_glow(u_eye.z + ray.z - sea_drop(ray.xy), N, E, u_sun.xyz, u_ior);
 #if VIEW == VIEW_FINAL
 #if FOAM
-    return foam_mix(F * sky + glow + sun + (1.0 - F) * water, g_grid.xy);
+    return foam_mix_lit(F * sky + glow + sun + (1.0 - F) * water, g_grid.xy, N);
 #else
     return F * sky + glow + sun + (1.0 - F) * water;
 #endif

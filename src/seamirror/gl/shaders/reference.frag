@@ -387,7 +387,7 @@ void main() {
         }
         // with the streaks the modern sea resolves near the eye: a point sample, d -> 0
         vec2 wr = foam_detail(foam_cover(fo), x0, 0.0);
-        total = foam_mix(total, wr);
+        total = foam_mix_lit(total, wr, n);
         sun *= 1.0 - wr.x;  // the glitter the foam leaves uncovered
     }
     o_rad = vec4(aerial(total, p.xy - u_eye.xy), 1.0);  // through the air to the eye

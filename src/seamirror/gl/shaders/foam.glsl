@@ -91,6 +91,9 @@ vec2 foam_cover(Foam f) {
 // and rho / W (smooth: how old the foam is). A pixel then pays one erfc, not four and two pow.
 // A pixel whose p is past FOAM_CLEAR has no foam (exactly); FOAM_NONE: a point with none at all.
 #define FOAM_NONE 8.0
+#ifndef SQRT_PI
+#define SQRT_PI 1.7724538509055159  // (gl/shaders.py injects the shared value)
+#endif
 
 // the p with 1/2 erfc(p) = w, 0 < w < 1: Giles (2010)'s single-precision erfinv, refined by
 // two Newton steps on foam_half_erfc itself so the round trip is exact to float precision
@@ -123,13 +126,13 @@ float foam_probit(float w) {
         p = 2.83297682 + p * l;
     } else {  // the tail: 2 W = exp(-p^2) / (p sqrt(pi)), solved by iteration
         p = sqrt(-log(2.0 * w));
-        p = sqrt(-log(3.5449077018 * w * p));
-        p = sqrt(-log(3.5449077018 * w * p));
+        p = sqrt(-log(2.0 * SQRT_PI * w * p));
+        p = sqrt(-log(2.0 * SQRT_PI * w * p));
     }
     p *= x;
     // (past p = 3, W < 1e-5, the erfc's absolute error is no longer small against W: Giles'
     // value stands, 1e-3 from the refined one at 3)
-    float refine = p < 3.0 ? 1.7724538509 : 0.0;
+    float refine = p < 3.0 ? SQRT_PI : 0.0;
     for (int i = 0; i < 2; ++i)  // d/dp 1/2 erfc(p) = -exp(-p^2) / sqrt(pi)
         p += (foam_half_erfc(p) - w) * refine * exp(min(p * p, 9.0));
     return p;

@@ -6,7 +6,7 @@
 // z = (mu - eps) / sqrt(2 var), and hands the pixels the union of their probabilities as two
 // values to interpolate (foam_grid_point). Where the mesh drew nothing (below the horizon past
 // its last row) the footprint is the whole sea.
-// NumPy twin: shading/foam.py (below, cover, mix, grid_point, from_grid).
+// NumPy twin: shading/foam.py (below, cover, mix, mix_lit, grid_point, from_grid).
 #define FOAM_CHANNELS 4
 
 uniform vec4 u_foam_eps;     // threshold per channel
@@ -91,6 +91,9 @@ vec2 foam_cover(Foam f) {
 // and rho / W (smooth: how old the foam is). A pixel then pays one erfc, not four and two pow.
 // A pixel whose p is past FOAM_CLEAR has no foam (exactly); FOAM_NONE: a point with none at all.
 #define FOAM_NONE 8.0
+#ifndef SQRT_PI
+#define SQRT_PI 1.7724538509055159  // (gl/shaders.py injects the shared value)
+#endif
 
 // the p with 1/2 erfc(p) = w, 0 < w < 1: Giles (2010)'s single-precision erfinv, refined by
 // two Newton steps on foam_half_erfc itself so the round trip is exact to float precision
@@ -123,13 +126,13 @@ float foam_probit(float w) {
         p = 2.83297682 + p * l;
     } else {  // the tail: 2 W = exp(-p^2) / (p sqrt(pi)), solved by iteration
         p = sqrt(-log(2.0 * w));
-        p = sqrt(-log(3.5449077018 * w * p));
-        p = sqrt(-log(3.5449077018 * w * p));
+        p = sqrt(-log(2.0 * SQRT_PI * w * p));
+        p = sqrt(-log(2.0 * SQRT_PI * w * p));
     }
     p *= x;
     // (past p = 3, W < 1e-5, the erfc's absolute error is no longer small against W: Giles'
     // value stands, 1e-3 from the refined one at 3)
-    float refine = p < 3.0 ? 1.7724538509 : 0.0;
+    float refine = p < 3.0 ? SQRT_PI : 0.0;
     for (int i = 0; i < 2; ++i)  // d/dp 1/2 erfc(p) = -exp(-p^2) / sqrt(pi)
         p += (foam_half_erfc(p) - w) * refine * exp(min(p * p, 9.0));
     return p;
@@ -159,4 +162,19 @@ vec2 foam_from_grid(vec2 g) {
 // L = (1 - W) L_sea + rho A E / pi: the foam hides the glitter and the sky it covers
 vec3 foam_mix(vec3 sea, vec2 wr) {
     return (1.0 - wr.x) * sea + wr.y * u_foam_light;
+}
+
+// the foam as a rough diffuse layer on the surface of normal n: the sky's irradiance and the
+// sun's through max(n.s, 0), so foam on a face turned to the sun is brighter than on one
+// turned away (a layer lit as if flat everywhere reads as grey cut-outs pasted on the waves)
+uniform vec3 u_foam_sky;      // albedo x E_sky / pi
+uniform vec3 u_foam_sun;      // albedo x L_sun Omega / pi (0: no sun disc)
+uniform vec3 u_foam_sun_dir;  // unit direction to the sun
+
+vec3 foam_lit(vec3 n) {
+    return u_foam_sky + u_foam_sun * max(dot(n, u_foam_sun_dir), 0.0);
+}
+
+vec3 foam_mix_lit(vec3 sea, vec2 wr, vec3 n) {
+    return (1.0 - wr.x) * sea + wr.y * foam_lit(n);
 }

@@ -1949,6 +1949,20 @@ MUTANTS = [
         ("test_atmosphere_lookup_identity.py",),
     ),
     M(
+        "waves/synth.py",
+        "        w = sea.omega(k)  # once for F and both spreading laws (each would compute it)\n",
+        "        w = sea.omega(k) * (1 + 2**-40)  # once for F and both spreading laws\n",
+        "speed2: lattice table's shared omega(k) off in its last bits",
+        ("test_waves_synth_lattice.py",),
+    ),
+    M(
+        "waves/spectrum.py",
+        "if w is None or not np.all(k0 >= 1e-300) else w / k",
+        "if w is None or not np.all(k0 >= 1e-300) else w / (k * 1.000001)",
+        "speed2: Elfouhaily's phase speed from the caller's omega off by 1e-6",
+        ("test_waves_synth_lattice.py",),
+    ),
+    M(
         "sky/atmosphere_map.py",
         "    wr1 = 1 - wr  # the row weights' complements, once for every light\n",
         "    wr1 = 1 - wr * 1.0001  # the row weights' complements, once for every light\n",

@@ -103,16 +103,17 @@ class WindSea:
             return np.sqrt(self.g * k * (1.0 + (k / self.params.k_m) ** 2))
         return np.sqrt(self.g * k * np.tanh(k * self.depth_m) * (1.0 + (k / self.params.k_m) ** 2))
 
-    def _domega_dk(self, k: np.ndarray) -> np.ndarray:
+    def _domega_dk(self, k: np.ndarray, w: np.ndarray | None = None) -> np.ndarray:
         k = np.asarray(k, float)
+        w = self.omega(k) if w is None else w
         q2 = (k / self.params.k_m) ** 2
         if self.depth_m is None:
-            return self.g * (1.0 + 3.0 * q2) / (2.0 * self.omega(k))
+            return self.g * (1.0 + 3.0 * q2) / (2.0 * w)
         th = np.tanh(k * self.depth_m)
         # d(w^2)/dk of g k tanh(k h) (1 + q^2)
         dw2 = self.g * (th * (1.0 + 3.0 * q2) + k * self.depth_m * (1.0 - th * th) * (1.0 + q2))
         with np.errstate(divide="ignore", invalid="ignore"):
-            return dw2 / (2.0 * self.omega(k))
+            return dw2 / (2.0 * w)
 
     def phase_speed(self, k: np.ndarray) -> np.ndarray:
         """Phase speed w / k, m/s (tends to sqrt(g h) for long waves over depth h)."""
@@ -133,29 +134,32 @@ class WindSea:
         return np.where(w > 0, s, 0.0)
 
     # -- wavenumber spectrum ---------------------------------------------------------------
-    def f_long(self, k: np.ndarray) -> np.ndarray:
-        """Energy range in k: S(w(k)) dw/dk, rolled off above the peak (Elfouhaily's cut-off)."""
+    def f_long(self, k: np.ndarray, w: np.ndarray | None = None) -> np.ndarray:
+        """Energy range in k: S(w(k)) dw/dk, rolled off above the peak (Elfouhaily's cut-off).
+        ``w``: ``omega(k)`` if the caller has it (the same bits, computed once)."""
         k = np.asarray(k, float)
+        w = self.omega(k) if w is None else w
         with np.errstate(divide="ignore", invalid="ignore"):
             x = np.sqrt(np.maximum(k, 0.0) / self.k_p)
             cut = np.exp(-self.inverse_wave_age / math.sqrt(10.0) * np.maximum(x - 1.0, 0.0))
-            f = self.s_omega(self.omega(k)) * self._domega_dk(k) * cut
+            f = self.s_omega(w) * self._domega_dk(k, w) * cut
         return np.where(k > 0, f, 0.0)
 
-    def f_short(self, k: np.ndarray) -> np.ndarray:
+    def f_short(self, k: np.ndarray, w: np.ndarray | None = None) -> np.ndarray:
         """Gravity-capillary range in k: Elfouhaily's B_h / k^3 at the calibrated level."""
         k = np.asarray(k, float)
         p = self.params
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            c = self.omega(k) / k
+            c = (self.omega(k) if w is None else w) / k
             l_pm = np.exp(-1.25 * (self.k_p / k) ** 2)
             b = 0.5 * self.alpha_m * (p.c_m / c) * np.exp(-0.25 * (k / p.k_m - 1.0) ** 2) * l_pm
             f = b / k**3
         return np.where(k > 0, f, 0.0)
 
-    def f_wind(self, k: np.ndarray) -> np.ndarray:
-        """The wind sea's omnidirectional spectrum alone (no swell), m^3."""
-        return self.f_long(k) + self.f_short(k)
+    def f_wind(self, k: np.ndarray, w: np.ndarray | None = None) -> np.ndarray:
+        """The wind sea's omnidirectional spectrum alone (no swell), m^3. ``w``: ``omega(k)``
+        if the caller has it (the same bits: each term would compute that very array)."""
+        return self.f_long(k, w) + self.f_short(k, w)
 
     def f(self, k: np.ndarray) -> np.ndarray:
         """Omnidirectional wavenumber spectrum F(k), m^3 (height variance = integral F dk),
@@ -166,9 +170,9 @@ class WindSea:
         return out
 
     # -- directions ------------------------------------------------------------------------
-    def mitsuyasu_s(self, k: np.ndarray) -> np.ndarray:
+    def mitsuyasu_s(self, k: np.ndarray, w: np.ndarray | None = None) -> np.ndarray:
         """Mitsuyasu's s(w(k)): s_p (w/wp)^5 below the peak, s_p (w/wp)^-2.5 above."""
-        ratio = np.asarray(np.maximum(self.omega(k), 1e-300) / self.omega_p)
+        ratio = np.asarray(np.maximum(self.omega(k) if w is None else w, 1e-300) / self.omega_p)
         p = self.params
         # each power only where it is taken (the values np.where of both would pick)
         low = ratio < 1.0
@@ -177,31 +181,36 @@ class WindSea:
         out[~low] = ratio[~low] ** p.s_high_exp
         return self.s_p * out
 
-    def elfouhaily_delta(self, k: np.ndarray) -> np.ndarray:
+    def elfouhaily_delta(self, k: np.ndarray, w: np.ndarray | None = None) -> np.ndarray:
         """Elfouhaily et al. 1997's Delta(k) = tanh(a0 + ap (c/c_p)^2.5 + am (c_m/c)^2.5),
         am = spread_am u*/c_m: D = (1 + Delta cos 2 theta) / 2 pi, so E[cos 2 theta] = Delta/2."""
         p = self.params
-        k = np.maximum(np.asarray(k, float), 1e-300)
-        c = self.phase_speed(k)
+        k0 = np.asarray(k, float)
+        k = np.maximum(k0, 1e-300)
+        # omega(k) of the caller is omega of the clamped k where no k was clamped
+        c = self.phase_speed(k) if w is None or not np.all(k0 >= 1e-300) else w / k
         c_p = self.omega_p / self.k_p
         am = p.spread_am * self.u_star / p.c_m
         with np.errstate(over="ignore"):
             arg = p.spread_a0 + p.spread_ap * (c / c_p) ** 2.5 + am * (p.c_m / c) ** 2.5
         return np.tanh(np.minimum(arg, 50.0))
 
-    def spreading_s(self, k: np.ndarray) -> np.ndarray:
+    def spreading_s(self, k: np.ndarray, w: np.ndarray | None = None) -> np.ndarray:
         """The cos-2s exponent at k: the larger (narrower) of Mitsuyasu's s and the s whose
         E[cos 2 theta] = s (s - 1) / ((s + 1)(s + 2)) equals Elfouhaily's Delta / 2."""
-        m = self.elfouhaily_delta(k) / 2.0
+        m = self.elfouhaily_delta(k, w) / 2.0
         # (1 - m) s^2 - (1 + 3 m) s - 2 m = 0, the root >= 1 (m in [0, 1/2])
         b = 1.0 + 3.0 * m
         s_elf = (b + np.sqrt(b * b + 8.0 * m * (1.0 - m))) / (2.0 * (1.0 - m))
-        return np.maximum(self.mitsuyasu_s(k), s_elf)
+        return np.maximum(self.mitsuyasu_s(k, w), s_elf)
 
-    def spreading_factors(self, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def spreading_factors(
+        self, k: np.ndarray, w: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
         """(norm, 2 s) of the cos-2s spreading at k: D = norm |cos(theta / 2)|^(2 s). They
-        depend on |k| alone (a lattice computes them once per distinct |k|)."""
-        s = np.maximum(self.spreading_s(k), 1e-9)
+        depend on |k| alone (a lattice computes them once per distinct |k|). ``w``:
+        ``omega(k)`` if the caller has it (the same bits)."""
+        s = np.maximum(self.spreading_s(k, w), 1e-9)
         log_norm = (2 * s - 1) * math.log(2.0) + 2 * _lgamma(s + 1) - _lgamma(2 * s + 1)
         return np.exp(log_norm) / math.pi, 2 * s
 

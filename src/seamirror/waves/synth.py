@@ -169,9 +169,10 @@ class _RadialTable:
     def __init__(self, sea: WindSea, geometry: CellGeometry) -> None:
         self.sea = sea
         k = geometry.pair_k
+        w = sea.omega(k)  # once for F and both spreading laws (each would compute it)
         with np.errstate(divide="ignore", invalid="ignore"):
-            norm, exponent = sea.spreading_factors(k)
-        radial = [sea.f_wind(k), norm, exponent] + [sw.f(k) for sw in sea.swells]
+            norm, exponent = sea.spreading_factors(k, w)
+        radial = [sea.f_wind(k, w), norm, exponent] + [sw.f(k) for sw in sea.swells]
         # (S, S, N) each, contiguous: F, the spreading's norm and 2 s, the swells' F, at the
         # points of offsets (a, b)
         where = geometry.where

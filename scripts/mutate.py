@@ -1960,7 +1960,21 @@ MUTANTS = [
         "if w is None or not np.all(k0 >= 1e-300) else w / k",
         "if w is None or not np.all(k0 >= 1e-300) else w / (k * 1.000001)",
         "speed2: Elfouhaily's phase speed from the caller's omega off by 1e-6",
-        ("test_waves_synth_lattice.py",),
+        ("test_waves_synth_lattice.py", "test_spectrum_shared_omega.py"),
+    ),
+    M(
+        "waves/spectrum.py",
+        "if w is None or not np.all(k0 >= 1e-300) else w / k",
+        "if w is None else w / k",
+        "speed2: Elfouhaily's phase speed takes the caller's omega where k was clamped",
+        ("test_spectrum_shared_omega.py",),
+    ),
+    M(
+        "waves/spectrum.py",
+        "        w = self.omega(k)  # once for the spreading and F (the same bits as each computing it)\n",
+        "        w = self.omega(k) * (1 + 2**-40)  # once for the spreading and F\n",
+        "speed2: band_slope_split's shared omega off in its last bits",
+        ("test_spectrum_shared_omega.py",),
     ),
     M(
         "sky/atmosphere_map.py",

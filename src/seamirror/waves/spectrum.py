@@ -263,9 +263,10 @@ class WindSea:
             return 0.0, 0.0
         lk = np.linspace(math.log(k_lo), math.log(k_hi), points)
         k = np.exp(lk)
-        s = np.maximum(self.spreading_s(k), 1e-9)
+        w = self.omega(k)  # once for the spreading and F (the same bits as each computing it)
+        s = np.maximum(self.spreading_s(k, w), 1e-9)
         along = 0.5 * (1.0 + s * (s - 1.0) / ((s + 1.0) * (s + 2.0)))
-        slope = self.f_wind(k) * k**3  # F k^2 dk = F k^3 dln k
+        slope = self.f_wind(k, w) * k**3  # F k^2 dk = F k^3 dln k
         a = float(np.trapezoid(slope * along, lk))
         c = float(np.trapezoid(slope * (1.0 - along), lk))
         for sw in self.swells:

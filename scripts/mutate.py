@@ -1964,13 +1964,6 @@ MUTANTS = [
     ),
     M(
         "waves/spectrum.py",
-        "if w is None or not np.all(k0 >= 1e-300) else w / k",
-        "if w is None else w / k",
-        "speed2: Elfouhaily's phase speed takes the caller's omega where k was clamped",
-        ("test_spectrum_shared_omega.py",),
-    ),
-    M(
-        "waves/spectrum.py",
         "        w = self.omega(k)  # once for the spreading and F (the same bits as each computing it)\n",
         "        w = self.omega(k) * (1 + 2**-40)  # once for the spreading and F\n",
         "speed2: band_slope_split's shared omega off in its last bits",

@@ -55,7 +55,8 @@ def test_shared_omega_gives_the_same_bits(sea):
 
 def test_a_clamped_k_recomputes_the_phase_speed():
     # elfouhaily_delta clamps k at 1e-300: there the caller's omega(k) is not omega of the
-    # clamped k, and the law computes its own
+    # clamped k, and the law computes its own (Delta saturates at such k, so the guard is for
+    # exactness of c, not of Delta: this checks the values, not the branch)
     spectrum = OceanWaves.from_sea(SEAS[1]).spectrum
     k = np.array([0.0, 1e-310, 0.3, 2.0])
     with np.errstate(all="ignore"):

@@ -1970,6 +1970,13 @@ MUTANTS = [
         ("test_spectrum_shared_omega.py",),
     ),
     M(
+        "waves/lgamma.py",
+        "        nd += ab[:, None]\n",
+        "        nd += ab[::-1, None]\n",
+        "speed2: lgamma's joint Horner adds the denominator's coefficient to the numerator",
+        ("test_waves_lgamma.py",),
+    ),
+    M(
         "sky/atmosphere_map.py",
         "    wr1 = 1 - wr  # the row weights' complements, once for every light\n",
         "    wr1 = 1 - wr * 1.0001  # the row weights' complements, once for every light\n",

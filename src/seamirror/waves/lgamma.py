@@ -52,18 +52,31 @@ LANCZOS_DEN = (
 HORNER_CUTOFF = 5.0
 
 
+def _horner(x: np.ndarray, coefficients: np.ndarray, step) -> np.ndarray:
+    """The numerator and denominator (2, M) of the rational sum at x: (n, d) = step(n, d, x) +
+    (a, b) for each row (a, b) of ``coefficients``, from (0, 0). Both in one array, in place:
+    the same IEEE operations on every value as two separate loops, half the ufunc calls and no
+    temporaries. The first step is the first row itself (0 * x + a and 0 / x + a are a for the
+    finite x >= 1 met here)."""
+    nd = np.empty((2, x.size))
+    nd[:] = coefficients[0][:, None]
+    for ab in coefficients[1:]:
+        step(nd, x, out=nd)
+        nd += ab[:, None]
+    return nd
+
+
+# (a, b) rows in the order each Horner scheme meets them
+_SMALL_COEFFICIENTS = np.array([LANCZOS_NUM[::-1], LANCZOS_DEN[::-1]]).T
+_LARGE_COEFFICIENTS = np.array([LANCZOS_NUM, LANCZOS_DEN]).T
+
+
 def _lanczos_sum(x: np.ndarray) -> np.ndarray:
     out = np.empty_like(x)
     small = x < HORNER_CUTOFF
     xs, xl = x[small], x[~small]
-    ns, ds = np.zeros_like(xs), np.zeros_like(xs)
-    for a, b in zip(LANCZOS_NUM[::-1], LANCZOS_DEN[::-1], strict=True):
-        ns = ns * xs + a
-        ds = ds * xs + b
-    nl, dl = np.zeros_like(xl), np.zeros_like(xl)
-    for a, b in zip(LANCZOS_NUM, LANCZOS_DEN, strict=True):
-        nl = nl / xl + a
-        dl = dl / xl + b
+    ns, ds = _horner(xs, _SMALL_COEFFICIENTS, np.multiply)  # Horner in x
+    nl, dl = _horner(xl, _LARGE_COEFFICIENTS, np.divide)  # Horner in 1 / x
     out[small] = ns / ds
     out[~small] = nl / dl
     return out

@@ -173,10 +173,11 @@ class _RadialTable:
         with np.errstate(divide="ignore", invalid="ignore"):
             norm, exponent = sea.spreading_factors(k, w)
         radial = [sea.f_wind(k, w), norm, exponent] + [sw.f(k) for sw in sea.swells]
-        # (S, S, N) each, contiguous: F, the spreading's norm and 2 s, the swells' F, at the
-        # points of offsets (a, b)
-        where = geometry.where
-        self.f, self.norm, self.exponent, *self.swell_f = (r[where] for r in radial)
+        # per distinct |k|: F, the spreading's norm and 2 s, the swells' F; psi gathers them
+        # for the points of offsets (a, b) as it meets them (a point's value either way, and
+        # the gathered arrays stay in the cache)
+        self.where = geometry.where
+        self.f, self.norm, self.exponent, *self.swell_f = radial
 
     def psi(self, kx: np.ndarray, ky: np.ndarray, k: np.ndarray, a: int, b: int) -> np.ndarray:
         """``sea.psi(kx, ky)`` for the subsamples of offsets (a, b), k = hypot(kx, ky), the
@@ -184,15 +185,16 @@ class _RadialTable:
         ``WindSea.psi``)."""
         sea = self.sea
         d = sea.downwind
+        at_ab = self.where[a, b]
         # norm * |cos(theta / 2)|^(2 s), in place (the same operations, fewer temporaries)
         c = np.arctan2(d[0] * ky - d[1] * kx, d[0] * kx + d[1] * ky)
         c *= 0.5
         np.cos(c, out=c)
         np.abs(c, out=c)
-        np.power(c, self.exponent[a, b], out=c)
-        c *= self.norm[a, b]  # spreading (a product: the order of its factors is exact)
+        np.power(c, self.exponent[at_ab], out=c)
+        c *= self.norm[at_ab]  # spreading (a product: the order of its factors is exact)
         with np.errstate(divide="ignore", invalid="ignore"):
-            c *= self.f[a, b]
+            c *= self.f[at_ab]
             c /= k
         # WindSea.psi's k > 0 guard is c itself here: a subsample at k = 0 would need its cell
         # at the origin, which is never near (the mean), so the test is left out (same bits)
@@ -200,7 +202,7 @@ class _RadialTable:
         for sw, f in zip(sea.swells, self.swell_f, strict=True):
             # SwellSpectrum.psi with its F(|k|) from the table; its spreading is at most its
             # norm (|cos| <= 1), so f * norm / k bounds its share, rounding included
-            fs = f[a, b]
+            fs = f[at_ab]
             with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
                 bound = fs * (math.exp(sw._log_norm) / math.pi) / k
             # only where the share can change a bit (out + share == out elsewhere): each of

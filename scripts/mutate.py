@@ -1671,8 +1671,8 @@ MUTANTS = [
     ),
     M(
         "waves/synth.py",
-        "        radial = [sea.f_wind(k), norm, exponent]",
-        "        radial = [sea.f_wind(k), norm, exponent * 0.5]",
+        "        radial = [sea.f_wind(k, w), norm, exponent]",
+        "        radial = [sea.f_wind(k, w), norm, exponent * 0.5]",
         "speed: the lattice table's cos-2s exponent halved",
         ("test_waves_synth_lattice.py",),
     ),

@@ -192,8 +192,8 @@ MUTANTS = [
     ),
     M(
         "polar/below.py",
-        "w = smoothstep(depth / p.blend_deg) if",
-        "w = (depth / p.blend_deg) if",
+        "w = smoothstep(depth / blend_deg) if",
+        "w = (depth / blend_deg) if",
         "below band: linear instead of smoothstep blend",
         ("test_below.py",),
     ),
@@ -967,8 +967,8 @@ MUTANTS = [
     # -- issue 17: the spreading, the glitter estimator, sparkles -----------------------------
     M(
         "waves/spectrum.py",
-        "return np.maximum(self.mitsuyasu_s(k), s_elf)",
-        "return self.mitsuyasu_s(k)",
+        "return np.maximum(self.mitsuyasu_s(k, w), s_elf)",
+        "return self.mitsuyasu_s(k, w)",
         "spreading: Elfouhaily's short-wave spreading dropped (Mitsuyasu alone)",
         ("test_waves_spectrum.py",),
     ),

@@ -1840,13 +1840,6 @@ MUTANTS = [
         "two-scale glsl: the mean plane's cosine for the resolved patch's projected area",
         ("test_two_scale.py",),
     ),
-    M(
-        "gl/shaders/two_scale.glsl",
-        "float g = fresnel(dot(h, L), ior) * shadow / (4.0",
-        "float g = fresnel(dot(h, L), ior) / (4.0",
-        "two-scale glsl: the circumsolar rings without the two-scale factor",
-        ("test_two_scale.py",),
-    ),
 ]
 
 

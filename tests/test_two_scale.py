@@ -14,7 +14,6 @@ from seamirror.shading.glint import sun_lobe as one_scale_lobe
 from seamirror.shading.two_scale import (
     lambda_fit,
     patch_lambda,
-    two_scale_circumsolar,
     two_scale_lobe,
     two_scale_shadowing,
     wind_slope_normal,
@@ -27,13 +26,6 @@ WIND = np.array([0.342, 0.9397]) / np.hypot(0.342, 0.9397)
 RES = np.array([0.0104, 0.0085])  # a 7 m/s sea's ripples (along, across the wind)
 TOTAL = np.array([0.0219, 0.0169])  # and its whole slope variance
 RADIUS = math.radians(0.2665)
-# four circumsolar rings (shading/circumsolar.py): irradiance (map units sr) and angular variance
-RING_IRR = np.array([[3.0, 2.5, 2.0], [2.0, 1.8, 1.5], [1.0, 0.9, 0.8], [0.5, 0.5, 0.45]])
-RING_VAR = np.radians([0.3, 0.9, 2.2, 5.0]) ** 2
-RINGS_U = {
-    "u_ring_irradiance": [tuple(float(c) for c in row) for row in RING_IRR],
-    "u_ring_variance": [float(v) for v in RING_VAR],
-}
 
 
 def unit(v):
@@ -120,9 +112,8 @@ def test_two_scale_glsl_is_its_numpy_twin(ctx):
     body = (
         f"vec2 w = vec2({WIND[0]}, {WIND[1]});"
         "float s = two_scale_shadowing(a.xyz, b.xyz, w, vec2(a.w, b.w), u_var, u_res);"
-        "vec3 c = two_scale_circumsolar(a.xyz, b.xyz, w, vec2(a.w, b.w), u_var, s, 1.333);"
         "return vec4(two_scale_lobe(a.xyz, b.xyz, w, vec2(a.w, b.w), u_var, s, "
-        f"{RADIUS}, {solid}, 1.333), s, c.g, c.b);"
+        f"{RADIUS}, {solid}, 1.333), s, 0.0, 0.0);"
     )
     got = np.array(
         [
@@ -131,7 +122,7 @@ def test_two_scale_glsl_is_its_numpy_twin(ctx):
                 body,
                 np.c_[sun[i : i + 1], mean[i : i + 1, :1]],
                 np.c_[eye[i : i + 1], mean[i : i + 1, 1:]],
-                uniforms={"u_var": tuple(var[i]), "u_res": tuple(res[i]), **RINGS_U},
+                uniforms={"u_var": tuple(var[i]), "u_res": tuple(res[i])},
                 prelude="uniform vec2 u_var; uniform vec2 u_res;",
                 includes=("two_scale.glsl",),
             )[0]
@@ -142,7 +133,4 @@ def test_two_scale_glsl_is_its_numpy_twin(ctx):
     shadow = two_scale_shadowing(sun, eye, WIND, mean, var, res)
     np.testing.assert_allclose(got[:, 1], shadow, rtol=2e-3, atol=1e-6)
     np.testing.assert_allclose(got[:, 0], lobe, rtol=3e-3, atol=1e-6 * lobe.max())
-    ring = two_scale_circumsolar(sun, eye, WIND, mean, var, res, RING_IRR, RING_VAR)
-    np.testing.assert_allclose(got[:, 2:], ring[:, 1:], rtol=3e-3, atol=1e-6 * ring.max())
-    assert ring[:, 1].max() > 0
     assert (shadow > 0).sum() > n // 2

@@ -216,8 +216,7 @@ vec3 shade_sea(vec3 ray) {
         sun = u_sun_radiance * F * clamp((u_sun.w - a) / u_pixel_angle + 0.5, 0.0, 1.0);
 #else
 #if TWO_SCALE
-        // the ripples masked and shadowed on the patches they ride (two_scale.glsl): one
-        // factor for the sun and its aureole, where either reaches the pixel
+        // the ripples masked and shadowed on the patches they ride (two_scale.glsl)
         float shadow = two_scale_reach(L, E, u_wind, s.mean, s.var)
             ? two_scale_shadowing(L, E, u_wind, s.mean, s.var, u_residual) : 0.0;
         sun = u_sun_radiance * two_scale_lobe(L, E, u_wind, s.mean, s.var, shadow, u_sun.w,
@@ -230,11 +229,10 @@ vec3 shade_sea(vec3 ray) {
             sun *= sparkle(ray.xy, footprint_facets(r, V.z, u_pixel_angle),
                            r * u_pixel_angle / u_facet.x,
                            facet_probability(L, E, u_wind, s.mean, s.var, u_sun.w, u_sun_solid));
-#if TWO_SCALE
-        glow = two_scale_circumsolar(L, E, u_wind, s.mean, s.var, shadow, u_ior);
-#else
+        // the aureole is sky: the reference reflects it facet by facet, shadowed only where a
+        // reflected ray meets the traced waves (no ripple Smith on the sun's side), so the
+        // one-scale lobe's masking stays
         glow = circumsolar_glint(L, E, u_wind, s.mean, s.var, u_var_total, u_lambda_sun, u_ior);
-#endif
 #endif
     }
     // the water body's light and the sun's through backlit crests (height above the mean)

@@ -67,23 +67,19 @@ float patch_area(vec3 E, vec2 mean, vec2 wind) {
     return max(dot(E, n), 1.0e-3) / n.z;
 }
 
-// whether the glint or the circumsolar rings reach this pixel: the facet slope within
-// q = d^T C^-1 d <= CUT_Q (1e-6 of the peak) of the mean, C the slopes' variance plus the widest
-// ring's spread (diagonal: the cut only skips what is far below any display)
+// whether the glint reaches this pixel: the facet slope within q = d^T var^-1 d <= CUT_Q of the
+// mean (1e-6 of the lobe's peak; the disc's own spread, ~1e-6 of the slopes' variance, left out)
 bool two_scale_reach(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var) {
     if (L.z <= 0.0 || E.z <= 0.0) return false;
     vec2 dz = facet_slope(L, E, wind) - mean;
-    vec3 jj = disc_covariance(L, E, wind, 2.0) * u_ring_variance[CIRCUMSOLAR_RINGS - 1];
-    return dot(dz * dz, 1.0 / max(var + jj.xz, 1.0e-12)) <= CUT_Q;
+    return dot(dz * dz, 1.0 / max(var, 1.0e-12)) <= CUT_Q;
 }
 
 // reflected sun radiance per unit sun radiance: E_sun F p S / (4 (E.N / N_z) h_z^4), S the
 // two-scale factor (two_scale_shadowing), 0 past 1e-6 of the lobe's peak
 float two_scale_lobe(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, float shadow, float r,
                      float solid, float ior) {
-    if (L.z <= 0.0 || E.z <= 0.0) return 0.0;
-    vec2 dz = facet_slope(L, E, wind) - mean;
-    if (dot(dz * dz, 1.0 / max(var, 1.0e-12)) > CUT_Q) return 0.0;
+    if (!two_scale_reach(L, E, wind, mean, var)) return 0.0;
     vec3 h = normalize(L + E);
     float p = lobe_density(L, E, wind, mean, var, r);
     float hz2 = h.z * h.z;
@@ -91,23 +87,4 @@ float two_scale_lobe(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, float shado
            / (4.0 * patch_area(E, mean, wind) * hz2 * hz2);
 }
 
-// the circumsolar rings (glint.glsl's circumsolar_glint) through the same two-scale lobe: the
-// aureole's light reaches the ripples past the same crests, and the same patches, as the sun's
-vec3 two_scale_circumsolar(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, float shadow,
-                           float ior) {
-    if (L.z <= 0.0 || E.z <= 0.0) return vec3(0.0);
-    vec3 h = normalize(L + E);
-    float hz2 = h.z * h.z;
-    float g = fresnel(dot(h, L), ior) * shadow / (4.0 * patch_area(E, mean, wind) * hz2 * hz2);
-    vec2 d = facet_slope(L, E, wind) - mean;
-    vec3 jj = disc_covariance(L, E, wind, 2.0);
-    vec3 sum = vec3(0.0);
-    for (int i = 0; i < CIRCUMSOLAR_RINGS; ++i) {
-        vec3 c = jj * u_ring_variance[i] + vec3(var.x, 0.0, var.y);
-        float det = max(c.x * c.z - c.y * c.y, 1.0e-30);
-        float q = (c.z * d.x * d.x - 2.0 * c.y * d.x * d.y + c.x * d.y * d.y) / det;
-        sum += u_ring_irradiance[i] * (exp(-0.5 * q) / (2.0 * PI * sqrt(det)));
-    }
-    return g * sum;
-}
 #endif

@@ -1835,8 +1835,8 @@ MUTANTS = [
     ),
     M(
         "gl/shaders/two_scale.glsl",
-        "    float area = max(dot(E, n), 1.0e-3) / n.z;",
-        "    float area = E.z;",
+        "    return max(dot(E, n), 1.0e-3) / n.z;",
+        "    return E.z;",
         "two-scale glsl: the mean plane's cosine for the resolved patch's projected area",
         ("test_two_scale.py",),
     ),

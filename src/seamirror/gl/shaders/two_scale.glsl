@@ -21,14 +21,23 @@ float lambda_fit(float v) {
     return v < 1.6 ? (1.0 - 1.259 * v + 0.396 * v * v) / (3.535 * v + 2.181 * v * v) : 0.0;
 }
 
-// Smith's Lambda at cosine mu to a patch, the slopes' variance var (wind frame) taken along w's
-// azimuth
-float patch_lambda(float mu, vec3 w, vec2 wind, vec2 var) {
+// 1 / sqrt(2 s2), s2 the slopes' variance var (wind frame) along w's azimuth: Lambda at cosine
+// mu to a patch is lambda_fit(mu k / sqrt(1 - mu^2)), k the same for every patch
+float lambda_scale(vec3 w, vec2 wind, vec2 var) {
     float rho = length(w.xy);
     vec2 a = rho > 1.0e-6 ? vec2(dot(w.xy, wind), dot(w.xy, vec2(-wind.y, wind.x))) / rho
                           : vec2(0.70710678);
-    float s2 = max(dot(a * a, var), 1.0e-12);
-    return lambda_fit(mu / sqrt(2.0 * s2 * max(1.0 - mu * mu, 1.0e-12)));
+    return inversesqrt(2.0 * max(dot(a * a, var), 1.0e-12));
+}
+
+float patch_lambda_k(float mu, float k) {
+    return lambda_fit(mu * k * inversesqrt(max(1.0 - mu * mu, 1.0e-12)));
+}
+
+// Smith's Lambda at cosine mu to a patch, the slopes' variance var (wind frame) taken along w's
+// azimuth
+float patch_lambda(float mu, vec3 w, vec2 wind, vec2 var) {
+    return patch_lambda_k(mu, lambda_scale(w, wind, var));
 }
 
 // the unit normal of slope g given in the wind frame
@@ -46,6 +55,7 @@ float two_scale_shadowing(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 r
     vec2 share = big / (big + r);
     vec2 g0 = mean + share * (facet_slope(L, E, wind) - mean);
     vec2 sd = 1.7320508 * sqrt(share * r);  // sqrt(3) sigma of the patch's slope
+    float ke = lambda_scale(E, wind, r), kl = lambda_scale(L, wind, r);
     float sum = 0.0;
     for (int i = 0; i < 5; ++i) {
         vec2 o = i == 0 ? vec2(0.0) : (i < 3 ? vec2(i == 1 ? 1.0 : -1.0, 0.0)
@@ -54,7 +64,7 @@ float two_scale_shadowing(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 r
         float mv = dot(E, n), ml = dot(L, n);
         if (mv > 0.0 && ml > 0.0)
             sum += (i == 0 ? 1.0 / 3.0 : 1.0 / 6.0)
-                   / (1.0 + patch_lambda(mv, E, wind, r) + patch_lambda(ml, L, wind, r));
+                   / (1.0 + patch_lambda_k(mv, ke) + patch_lambda_k(ml, kl));
     }
     float mn = max(dot(E, wind_slope_normal(mean, wind)), 0.0);
     return sum / (1.0 + patch_lambda(mn, E, wind, big));

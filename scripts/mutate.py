@@ -1091,8 +1091,9 @@ MUTANTS = [
     ),
     M(
         "dataset/engine_ray.py",
-        "ticked += n",
-        "n = 0",
+        "                        ticked += len(workers)\n"
+        "                        tick(len(workers))\n",
+        "                        pass\n",
         "dataset: ray ticks only at the end",
         ("test_dataset_engines.py",),
     ),
@@ -1226,7 +1227,7 @@ MUTANTS = [
     ),
     M(
         "sky/atmosphere_map.py",
-        "        add_aureole(rad, k, computed, dirs, atm, sun, sun_el)\n",
+        "        add_aureole(rad, k, computed, dirs, atm, sun, sun_el, source=seen.aureole)\n",
         "        pass\n",
         "sunset: the aureole's excess never added to the texels",
         ("test_sun_horizon.py",),
@@ -1412,8 +1413,8 @@ MUTANTS = [
     ),
     M(
         "sky/environment.py",
-        "    return (low + np.float32(w) * (high - low)).astype(np.float32)",
-        "    return low",
+        "    blend = (sky_grid_height(i + 1), w) if w > 0.0 else None\n",
+        "    blend = None\n",
         "sky from altitude: the grid map below the eye, not the blend",
         ("test_sky_altitude.py",),
     ),
@@ -1584,8 +1585,8 @@ MUTANTS = [
     # -- the whitecaps' calibration bracket (issue 15) --------------------------------------
     M(
         "shading/foam.py",
-        "        while f(hi) > target:  # the coverage still above the target at hi: the root is higher\n",
-        "        while False:\n",
+        "        while f(hi) > target:",
+        "        while False:",
         "foam calibration: z bisected on [0, 8] only (a floor-dominated sea returns z = 8)",
         ("test_bisection_comparisons.py",),
     ),
@@ -1602,6 +1603,13 @@ MUTANTS = [
         "    if not (0.0 <= target <= 1.0):\n",
         "foam calibration: a target of 0 or 1 (no threshold gives it) accepted",
         ("test_bisection_comparisons.py",),
+    ),
+    M(
+        "gl/shaders/foam.glsl",
+        "    return u_foam_sky + u_foam_sun * max(dot(n, u_foam_sun_dir), 0.0);\n",
+        "    return u_foam_sky + u_foam_sun * max(u_foam_sun_dir.z, 0.0);\n",
+        "foam light: the layer lit as if flat (grey cut-outs on the waves)",
+        ("test_foam.py",),
     ),
     # -- the modern grid's foam hand-over (issue 15: cost) -----------------------------------
     M(
@@ -1656,8 +1664,8 @@ MUTANTS = [
     ),
     M(
         "waves/synth.py",
-        "                part = f[a, b] * sw.spreading(theta_s) / k",
-        "                part = f[a, b] * sw.spreading(theta) / k",
+        "            theta_s = np.arctan2(ds[0] * py - ds[1] * px, ds[0] * px + ds[1] * py)",
+        "            theta_s = np.arctan2(d[0] * py - d[1] * px, d[0] * px + d[1] * py)",
         "speed: the lattice table spreads the swell about the wind",
         ("test_waves_synth_lattice.py",),
     ),
@@ -1839,6 +1847,77 @@ MUTANTS = [
         "    return E.z;",
         "two-scale glsl: the mean plane's cosine for the resolved patch's projected area",
         ("test_two_scale.py",),
+    ),
+    # -- the sparkles a build option, bench's runner of named variants (tidy) ----------------
+    M(
+        "pipelines/modern.py",
+        "        self.sparkles = scene.render.sparkles  # a build option: a new value rebuilds\n",
+        "        self.sparkles = True\n",
+        "sparkles option: the modern pipeline ignores [render] sparkles",
+        ("test_bench_variants.py::test_the_sparkles_are_a_build_option_on_by_default",),
+    ),
+    M(
+        "bench/frames.py",
+        "                _frame_at if v.clearance else _draw_at,\n",
+        "                _frame_at,\n",
+        "bench runner: the frame without the clearance query drawn with it",
+        ("test_bench_variants.py::test_time_variants_draws_each_variant_at_its_own_times",),
+    ),
+    M(
+        "bench/frames.py",
+        "                t0 + VARIANT_GAP_S * n,\n",
+        "                t0,\n",
+        "bench runner: every variant at the same times (the later ones find the tiles made)",
+        ("test_bench_variants.py::test_time_variants_draws_each_variant_at_its_own_times",),
+    ),
+    M(
+        "bench/frames.py",
+        "            for i in range(-WARMUP, 0):\n",
+        "            for i in range(WARMUP):\n",
+        "bench runner: the warm-up draws the first timed frames' times",
+        ("test_bench_variants.py::test_time_variants_draws_each_variant_at_its_own_times",),
+    ),
+    M(
+        "bench/frames.py",
+        "render=dataclasses.replace(today.render, sparkles=False)",
+        "render=dataclasses.replace(today.render, sparkles=True)",
+        "bench variants: the lobe-only frame keeps its sparkles",
+        ("test_bench_variants.py::test_the_feature_variants_are_the_frames_they_name",),
+    ),
+    M(
+        "bench/frames.py",
+        'render = dataclasses.replace(scene.render, pipeline="modern", sparkles=True)',
+        'render = dataclasses.replace(scene.render, pipeline="modern")',
+        "bench variants: today's frame takes the scene's --no-sparkles (the glitter's cost 1)",
+        ("test_bench_variants.py::test_the_feature_variants_are_the_frames_they_name",),
+    ),
+    M(
+        "bench/frames.py",
+        '        "both": sea(True, swell),\n',
+        '        "both": sea(True, ()),\n',
+        "bench variants: foam and swell timed without the swell",
+        ("test_bench_variants.py::test_the_feature_variants_are_the_frames_they_name",),
+    ),
+    M(
+        "bench/__init__.py",
+        'cost(timed, "plain", "lobe")',
+        'cost(timed, "lobe", "plain")',
+        "bench report: the glitter's cost the wrong way round",
+        ("test_bench_variants.py::test_bench_writes_its_report_and_prints_every_feature_cost",),
+    ),
+    M(
+        "cli/cmd_bench.py",
+        "    if out is not None:\n",
+        "    if out is None:\n",
+        "bench -o: the report file never written",
+        ("test_bench_variants.py::test_bench_writes_its_report_and_prints_every_feature_cost",),
+    ),
+    M(
+        "shading/glint.py",
+        "- 2 * b * d[..., 0] * d[..., 1]",
+        "+ 2 * b * d[..., 0] * d[..., 1]",
+        "facet lobe: the slope Gaussian's cross term's sign (sun and rings twins)",
+        ("test_modern_twins.py::test_sun_lobe_twin", "test_circumsolar.py"),
     ),
 ]
 

@@ -21,14 +21,23 @@ float lambda_fit(float v) {
     return v < 1.6 ? (1.0 - 1.259 * v + 0.396 * v * v) / (3.535 * v + 2.181 * v * v) : 0.0;
 }
 
-// Smith's Lambda at cosine mu to a patch, the slopes' variance var (wind frame) taken along w's
-// azimuth
-float patch_lambda(float mu, vec3 w, vec2 wind, vec2 var) {
+// 1 / sqrt(2 s2), s2 the slopes' variance var (wind frame) along w's azimuth: Lambda at cosine
+// mu to a patch is lambda_fit(mu k / sqrt(1 - mu^2)), k the same for every patch
+float lambda_scale(vec3 w, vec2 wind, vec2 var) {
     float rho = length(w.xy);
     vec2 a = rho > 1.0e-6 ? vec2(dot(w.xy, wind), dot(w.xy, vec2(-wind.y, wind.x))) / rho
                           : vec2(0.70710678);
-    float s2 = max(dot(a * a, var), 1.0e-12);
-    return lambda_fit(mu / sqrt(2.0 * s2 * max(1.0 - mu * mu, 1.0e-12)));
+    return inversesqrt(2.0 * max(dot(a * a, var), 1.0e-12));
+}
+
+float patch_lambda_k(float mu, float k) {
+    return lambda_fit(mu * k * inversesqrt(max(1.0 - mu * mu, 1.0e-12)));
+}
+
+// Smith's Lambda at cosine mu to a patch, the slopes' variance var (wind frame) taken along w's
+// azimuth
+float patch_lambda(float mu, vec3 w, vec2 wind, vec2 var) {
+    return patch_lambda_k(mu, lambda_scale(w, wind, var));
 }
 
 // the unit normal of slope g given in the wind frame
@@ -46,6 +55,7 @@ float two_scale_shadowing(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 r
     vec2 share = big / (big + r);
     vec2 g0 = mean + share * (facet_slope(L, E, wind) - mean);
     vec2 sd = 1.7320508 * sqrt(share * r);  // sqrt(3) sigma of the patch's slope
+    float ke = lambda_scale(E, wind, r), kl = lambda_scale(L, wind, r);
     float sum = 0.0;
     for (int i = 0; i < 5; ++i) {
         vec2 o = i == 0 ? vec2(0.0) : (i < 3 ? vec2(i == 1 ? 1.0 : -1.0, 0.0)
@@ -54,7 +64,7 @@ float two_scale_shadowing(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 r
         float mv = dot(E, n), ml = dot(L, n);
         if (mv > 0.0 && ml > 0.0)
             sum += (i == 0 ? 1.0 / 3.0 : 1.0 / 6.0)
-                   / (1.0 + patch_lambda(mv, E, wind, r) + patch_lambda(ml, L, wind, r));
+                   / (1.0 + patch_lambda_k(mv, ke) + patch_lambda_k(ml, kl));
     }
     float mn = max(dot(E, wind_slope_normal(mean, wind)), 0.0);
     return sum / (1.0 + patch_lambda(mn, E, wind, big));
@@ -67,23 +77,19 @@ float patch_area(vec3 E, vec2 mean, vec2 wind) {
     return max(dot(E, n), 1.0e-3) / n.z;
 }
 
-// whether the glint or the circumsolar rings reach this pixel: the facet slope within
-// q = d^T C^-1 d <= CUT_Q (1e-6 of the peak) of the mean, C the slopes' variance plus the widest
-// ring's spread (diagonal: the cut only skips what is far below any display)
+// whether the glint reaches this pixel: the facet slope within q = d^T var^-1 d <= CUT_Q of the
+// mean (1e-6 of the lobe's peak; the disc's own spread, ~1e-6 of the slopes' variance, left out)
 bool two_scale_reach(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var) {
     if (L.z <= 0.0 || E.z <= 0.0) return false;
     vec2 dz = facet_slope(L, E, wind) - mean;
-    vec3 jj = disc_covariance(L, E, wind, 2.0) * u_ring_variance[CIRCUMSOLAR_RINGS - 1];
-    return dot(dz * dz, 1.0 / max(var + jj.xz, 1.0e-12)) <= CUT_Q;
+    return dot(dz * dz, 1.0 / max(var, 1.0e-12)) <= CUT_Q;
 }
 
 // reflected sun radiance per unit sun radiance: E_sun F p S / (4 (E.N / N_z) h_z^4), S the
 // two-scale factor (two_scale_shadowing), 0 past 1e-6 of the lobe's peak
 float two_scale_lobe(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, float shadow, float r,
                      float solid, float ior) {
-    if (L.z <= 0.0 || E.z <= 0.0) return 0.0;
-    vec2 dz = facet_slope(L, E, wind) - mean;
-    if (dot(dz * dz, 1.0 / max(var, 1.0e-12)) > CUT_Q) return 0.0;
+    if (!two_scale_reach(L, E, wind, mean, var)) return 0.0;
     vec3 h = normalize(L + E);
     float p = lobe_density(L, E, wind, mean, var, r);
     float hz2 = h.z * h.z;
@@ -91,23 +97,4 @@ float two_scale_lobe(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, float shado
            / (4.0 * patch_area(E, mean, wind) * hz2 * hz2);
 }
 
-// the circumsolar rings (glint.glsl's circumsolar_glint) through the same two-scale lobe: the
-// aureole's light reaches the ripples past the same crests, and the same patches, as the sun's
-vec3 two_scale_circumsolar(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, float shadow,
-                           float ior) {
-    if (L.z <= 0.0 || E.z <= 0.0) return vec3(0.0);
-    vec3 h = normalize(L + E);
-    float hz2 = h.z * h.z;
-    float g = fresnel(dot(h, L), ior) * shadow / (4.0 * patch_area(E, mean, wind) * hz2 * hz2);
-    vec2 d = facet_slope(L, E, wind) - mean;
-    vec3 jj = disc_covariance(L, E, wind, 2.0);
-    vec3 sum = vec3(0.0);
-    for (int i = 0; i < CIRCUMSOLAR_RINGS; ++i) {
-        vec3 c = jj * u_ring_variance[i] + vec3(var.x, 0.0, var.y);
-        float det = max(c.x * c.z - c.y * c.y, 1.0e-30);
-        float q = (c.z * d.x * d.x - 2.0 * c.y * d.x * d.y + c.x * d.y * d.y) / det;
-        sum += u_ring_irradiance[i] * (exp(-0.5 * q) / (2.0 * PI * sqrt(det)));
-    }
-    return g * sum;
-}
 #endif

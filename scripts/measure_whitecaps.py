@@ -95,14 +95,18 @@ and breaks. Every cascade stores the first-order Jacobian term a = λ(∂Dx/∂x
 (−λ|k|h per wave mode, from the same FFT as the heights) and its square, in mipmapped
 float textures. At every grid point of the sea mesh (one pass of cols × rows texels,
 `grid_stats.frag`) the mean μ of J = 1 + a and its variance σ² over the point's footprint are
-summed over cascades and stored as each channel's z = (μ − ε)/(σ√2); each pixel reads the
-z between grid points, bilinearly, and takes the probability that its footprint is white,
-W = P(J < ε) = ½ erfc(z). Close to the eye σ is small and the edge is crisp within a grid
-cell; far away σ holds the whole sea's variance and the pixel carries the expected coverage.
-Where the mesh leaves a pixel empty (below the horizon) the pixel takes the whole sea's
-statistics (computed once, on the CPU). Interpolating the probabilities themselves between
-grid points would be cheaper but smears a small patch over every cell it touches: the
-rendered fraction then left the band at 7 and 10 m/s.
+summed over cascades into each channel's z = (μ − ε)/(σ√2), the probability that the
+footprint is white, W_m = P(J < ε) = ½ erfc(z_m), and the channels' union (W, ρ) below. The
+grid point stores W as its probit p (½ erfc(p) = W: Giles' erfinv refined by two Newton steps
+on the shaders' own erfc, so a pixel at a grid point gets the point's W back) and ρ/W; each
+pixel reads them between grid points, bilinearly, and pays one erfc: the four channels'
+probabilities and their union cost the grid's 12 000 points, not the frame's million pixels.
+Close to the eye σ is small and the edge is crisp within a grid cell; far away σ holds the
+whole sea's variance and the pixel carries the expected coverage. Where the mesh leaves a
+pixel empty (below the horizon) the pixel takes the whole sea's statistics (computed once, on
+the CPU). Interpolating W itself between grid points would smear a small patch over every
+cell it touches (the rendered fraction then left the band at 7 and 10 m/s); the probit, like
+each channel's z, is near-linear across a patch's edge.
 
 ## Persistence
 
@@ -145,7 +149,9 @@ at each hit's rest point with d → 0 (white where n < W): it traces the same fo
 
 Foam is a rough diffuse layer of albedo A = {p["albedo"]:g} (fresh foam, Whitlock et al. 1982,
 Koepke 1984) lit by the sun and the sky, mixed with the specular sea by its coverage:
-L = (1 − W) L_sea + ρ A (E_sun cos θ_sun + E_sky)/π. It hides the glitter and the reflected
+L = (1 − W) L_sea + ρ A (E_sun max(N·s, 0) + E_sky)/π, N the pixel's (the hit's) normal: foam
+on a face turned to the sun is brighter than on one turned away (lit as if flat everywhere,
+the foam read as grey cut-outs pasted on the waves). It hides the glitter and the reflected
 sky it covers. The reference pipeline traces the same foam field at every hit (the float
 channels at the hit's rest point), so the quality table compares like with like.
 
@@ -158,7 +164,12 @@ rendered view measures 10–20 % more foam than the surface at 7–15 m/s, where
 narrowest (1.24× at 10 m/s), and this leaves it room. Per channel ε_m = 1 − z σ_m, with z
 solved (bisection) so that the expected coverage of the sea's own Jacobian statistics (a
 Gaussian: a linear functional of a Gaussian sea; its 4 channels' covariance from the cascades'
-modes) equals W*. The table gives the laws, the target, the coverage of the sea surface
+modes) equals W*. z is bisected on [0, 8]; where the slope floor (σ 0.03 at a point, the
+width of a crest's edge) dominates the sea's own spread, as for a light wind on a short fetch
+(4 m/s over 1 km: σ_J 0.013), the root lies far above 8 and the bracket is moved up, doubling,
+until it holds it (z = 41 there; it once stopped at 8 and drew the sea 47 % white). A target
+no threshold within 8 of J's mean reaches, or one outside (0, 1), is refused in one line.
+The table gives the laws, the target, the coverage of the sea surface
 measured with the NumPy twin (200 000 random points over four of the longest tiles, 3 times)
 and of the rendered sea (the foam view read back from 300 m, each pixel weighted by its area on
 the sea), the threshold, the fading time τ, and the effective reflectance ρA/W of the
@@ -230,15 +241,22 @@ A long swell adds coarse cascades (the bench's {w0["swell"][0][1]:g} s swell add
 3 km). Their waves (100 m and longer) are resolved by the grid: the grid pass differences
 their heights (the mesh's mipmapped tiles, 4th-order central differences at the sea pass's mip
 level) for their mean slope and the share exp(−k̄² f²/2) of their slope variance its footprint
-f resolves; the mesh's vertices carry both to the pixels in the distance texel the sea pass
-reads anyway. So the CPU makes no slope codes for them and the sea pass reads no texture of
-theirs. A coarsest cascade of 100 m+ waves holding under 0.5 % of the Jacobian variance (the
+f resolves; the mesh's vertices carry both to the pixels, in a second target of the mesh
+pass that is never cleared (the sea pass reads it only where the distance says the mesh drew:
+on llvmpipe a clear of an RGBA32F frame costs 4× one of R32F, ~3 ms at 720p). The grid pass
+reads the slopes from the cascades' own spectral slope tiles (∂h/∂x, ∂h/∂y, mipmapped: one
+fetch a cascade at the sea pass's mip level; differencing the heights took eight, each at a
+per-point level, llvmpipe's slowest kind of fetch). So the CPU makes no slope codes for them
+and the sea pass reads no texture of theirs. A coarsest cascade of 100 m+ waves holding under 0.5 % of the Jacobian variance (the
 swell's 3 km one) carries no foam field. Where the time goes on llvmpipe (the GL work's CPU
-time, 1280×720): the sea pass's foam is the grid lookup (~3.5 ms), its bilinear read (~2.5 ms),
-the four channels' probabilities (~5.5 ms) and the streaks (~5 ms, though nearly every pixel
-skips them by a branch: on llvmpipe a branch saved little in these measurements). The swell
-costs the mesh pass ~3 ms (two more heights a vertex, the wider distance texel) and the grid
-pass ~1.5 ms (measured by timing shader variants in alternating frames).
+time, 1280×720, a shader piece removed at a time, alternating frames; ±1 ms on this shared
+machine): before the grid points took the channels' union, the four erfc cost ~5–6 ms and the
+two pow ~4 ms of the sea pass; now the sea pass's foam is ~12 ms: the streak texture's fetch
+(~4 ms; llvmpipe runs both sides of the branch that would skip it), the grid coordinate (~2.5
+ms), the grid texel's bilinear read (~1.6 ms), the one erfc (~1 ms), the mix; the grid pass
+~1.3 ms fixed plus ~1.6 ms of shading, the foam's FFTs and mips ~1 ms of CPU. The swell costs
+the mesh pass ~2.5 ms (two more heights a vertex, the slope target), the grid pass ~1 ms and
+~2 ms of CPU (two more cascades' FFTs and uploads, the clearance query's modes).
 """
 
 

@@ -192,8 +192,8 @@ MUTANTS = [
     ),
     M(
         "polar/below.py",
-        "w = smoothstep(depth / p.blend_deg) if",
-        "w = (depth / p.blend_deg) if",
+        "w = smoothstep(depth / blend_deg) if",
+        "w = (depth / blend_deg) if",
         "below band: linear instead of smoothstep blend",
         ("test_below.py",),
     ),
@@ -967,8 +967,8 @@ MUTANTS = [
     # -- issue 17: the spreading, the glitter estimator, sparkles -----------------------------
     M(
         "waves/spectrum.py",
-        "return np.maximum(self.mitsuyasu_s(k), s_elf)",
-        "return self.mitsuyasu_s(k)",
+        "return np.maximum(self.mitsuyasu_s(k, w), s_elf)",
+        "return self.mitsuyasu_s(k, w)",
         "spreading: Elfouhaily's short-wave spreading dropped (Mitsuyasu alone)",
         ("test_waves_spectrum.py",),
     ),
@@ -1671,8 +1671,8 @@ MUTANTS = [
     ),
     M(
         "waves/synth.py",
-        "        radial = [sea.f_wind(k), norm, exponent]",
-        "        radial = [sea.f_wind(k), norm, exponent * 0.5]",
+        "        radial = [sea.f_wind(k, w), norm, exponent]",
+        "        radial = [sea.f_wind(k, w), norm, exponent * 0.5]",
         "speed: the lattice table's cos-2s exponent halved",
         ("test_waves_synth_lattice.py",),
     ),
@@ -1918,6 +1918,70 @@ MUTANTS = [
         "+ 2 * b * d[..., 0] * d[..., 1]",
         "facet lobe: the slope Gaussian's cross term's sign (sun and rings twins)",
         ("test_modern_twins.py::test_sun_lobe_twin", "test_circumsolar.py"),
+    ),
+    # -- speed2: same-bits shortcuts in the lattice and the below-horizon band --------------
+    M(
+        "waves/synth.py",
+        "np.add(total, share, out=total, where=g.inside[a, b])",
+        "np.add(total, share, out=total)",
+        "speed2: lattice cells add subsamples outside the annulus",
+        ("test_waves_synth_lattice.py",),
+    ),
+    M(
+        "polar/below.py",
+        "out.reshape(-1, 3)[band_texels] = w1 * sky + w * band",
+        "out.reshape(-1, 3)[band_texels] = w * sky + w1 * band",
+        "speed2: below band's cached blend weights swapped",
+        ("test_below_identity.py", "test_below.py"),
+    ),
+    M(
+        "polar/below.py",
+        "sky = top * fr1 + bottom * fr",
+        "sky = top * fr + bottom * fr1",
+        "speed2: below band's cached row weights swapped",
+        ("test_below_identity.py",),
+    ),
+    M(
+        "sky/atmosphere_map.py",
+        "out[b] = top * wr1[b] + bottom * wr[b]",
+        "out[b] = top * wr[b] + bottom * wr1[b]",
+        "speed2: sky-view lookup's cached row weights swapped",
+        ("test_atmosphere_lookup_identity.py",),
+    ),
+    M(
+        "waves/synth.py",
+        "        w = sea.omega(k)  # once for F and both spreading laws (each would compute it)\n",
+        "        w = sea.omega(k) * (1 + 2**-40)  # once for F and both spreading laws\n",
+        "speed2: lattice table's shared omega(k) off in its last bits",
+        ("test_waves_synth_lattice.py",),
+    ),
+    M(
+        "waves/spectrum.py",
+        "if w is None or not np.all(k0 >= 1e-300) else w / k",
+        "if w is None or not np.all(k0 >= 1e-300) else w / (k * 1.000001)",
+        "speed2: Elfouhaily's phase speed from the caller's omega off by 1e-6",
+        ("test_waves_synth_lattice.py", "test_spectrum_shared_omega.py"),
+    ),
+    M(
+        "waves/spectrum.py",
+        "        w = self.omega(k)  # once for the spreading and F (the same bits as each computing it)\n",
+        "        w = self.omega(k) * (1 + 2**-40)  # once for the spreading and F\n",
+        "speed2: band_slope_split's shared omega off in its last bits",
+        ("test_spectrum_shared_omega.py",),
+    ),
+    M(
+        "waves/lgamma.py",
+        "        nd += ab[:, None]\n",
+        "        nd += ab[::-1, None]\n",
+        "speed2: lgamma's joint Horner adds the denominator's coefficient to the numerator",
+        ("test_waves_lgamma.py",),
+    ),
+    M(
+        "sky/atmosphere_map.py",
+        "    wr1 = 1 - wr  # the row weights' complements, once for every light\n",
+        "    wr1 = 1 - wr * 1.0001  # the row weights' complements, once for every light\n",
+        "speed2: sky-view lookup's row-weight complement off by a part in 10^4",
+        ("test_atmosphere_lookup_identity.py",),
     ),
 ]
 

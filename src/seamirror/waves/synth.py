@@ -138,7 +138,13 @@ def cell_power(
     for a in range(CELL_SUBSAMPLES):
         for b in range(CELL_SUBSAMPLES):
             sx, sy = g.sx[a], g.sy[b]
-            total += np.where(g.inside[a, b], psi(sx, sy, g.ks[a, b], a, b), 0.0)
+            share = psi(sx, sy, g.ks[a, b], a, b)
+            if radial_table:
+                # adding only inside the annulus: elsewhere total + 0.0 == total (total is
+                # never -0.0), the same bits as the reference's np.where, one temporary less
+                np.add(total, share, out=total, where=g.inside[a, b])
+            else:
+                total += np.where(g.inside[a, b], share, 0.0)
     power[g.near] = total * (dk / CELL_SUBSAMPLES) ** 2
     return power
 
@@ -163,13 +169,15 @@ class _RadialTable:
     def __init__(self, sea: WindSea, geometry: CellGeometry) -> None:
         self.sea = sea
         k = geometry.pair_k
+        w = sea.omega(k)  # once for F and both spreading laws (each would compute it)
         with np.errstate(divide="ignore", invalid="ignore"):
-            norm, exponent = sea.spreading_factors(k)
-        radial = [sea.f_wind(k), norm, exponent] + [sw.f(k) for sw in sea.swells]
-        # (S, S, N) each, contiguous: F, the spreading's norm and 2 s, the swells' F, at the
-        # points of offsets (a, b)
-        where = geometry.where
-        self.f, self.norm, self.exponent, *self.swell_f = (r[where] for r in radial)
+            norm, exponent = sea.spreading_factors(k, w)
+        radial = [sea.f_wind(k, w), norm, exponent] + [sw.f(k) for sw in sea.swells]
+        # per distinct |k|: F, the spreading's norm and 2 s, the swells' F; psi gathers them
+        # for the points of offsets (a, b) as it meets them (a point's value either way, and
+        # the gathered arrays stay in the cache)
+        self.where = geometry.where
+        self.f, self.norm, self.exponent, *self.swell_f = radial
 
     def psi(self, kx: np.ndarray, ky: np.ndarray, k: np.ndarray, a: int, b: int) -> np.ndarray:
         """``sea.psi(kx, ky)`` for the subsamples of offsets (a, b), k = hypot(kx, ky), the
@@ -177,21 +185,24 @@ class _RadialTable:
         ``WindSea.psi``)."""
         sea = self.sea
         d = sea.downwind
+        at_ab = self.where[a, b]
         # norm * |cos(theta / 2)|^(2 s), in place (the same operations, fewer temporaries)
         c = np.arctan2(d[0] * ky - d[1] * kx, d[0] * kx + d[1] * ky)
         c *= 0.5
         np.cos(c, out=c)
         np.abs(c, out=c)
-        np.power(c, self.exponent[a, b], out=c)
-        c *= self.norm[a, b]  # spreading (a product: the order of its factors is exact)
+        np.power(c, self.exponent[at_ab], out=c)
+        c *= self.norm[at_ab]  # spreading (a product: the order of its factors is exact)
         with np.errstate(divide="ignore", invalid="ignore"):
-            c *= self.f[a, b]
+            c *= self.f[at_ab]
             c /= k
-        out = np.where(k > 0, c, 0.0)
+        # WindSea.psi's k > 0 guard is c itself here: a subsample at k = 0 would need its cell
+        # at the origin, which is never near (the mean), so the test is left out (same bits)
+        out = c
         for sw, f in zip(sea.swells, self.swell_f, strict=True):
             # SwellSpectrum.psi with its F(|k|) from the table; its spreading is at most its
             # norm (|cos| <= 1), so f * norm / k bounds its share, rounding included
-            fs = f[a, b]
+            fs = f[at_ab]
             with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
                 bound = fs * (math.exp(sw._log_norm) / math.pi) / k
             # only where the share can change a bit (out + share == out elsewhere): each of

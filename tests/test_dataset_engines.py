@@ -47,8 +47,10 @@ def test_thread_plan_fills_the_cores_without_oversubscribing():
 def test_one_and_two_spawned_workers_write_identical_bytes(tmp_path, reference):
     ticks: list[int] = []
     one = _make(tmp_path / "one", LocalEngine(1))
-    two = _make(tmp_path / "two", LocalEngine(2), ticks=ticks)
+    two_engine = LocalEngine(2)
+    two = _make(tmp_path / "two", two_engine, ticks=ticks)
     assert sum(ticks) == 6  # the progress bar hears of every sample once
+    assert len(two_engine.sample_log) == 6 and len({w for _, w in two_engine.sample_log}) == 2
     assert set(one) == {"manifest.json", "shard-000000.tar", "shard-000001.tar", "shard-000002.tar"}
     assert one == reference  # the in-process renderer (other LP_NUM_THREADS) too
     assert two == reference
@@ -84,6 +86,8 @@ def test_a_real_local_ray_cluster_writes_identical_bytes(tmp_path, reference):
     assert got == reference
     # each sample heard of as it is done, not all at the end
     assert sum(ticks) == 6 and len([n for n in ticks if n]) >= 3
+    # and logged, every one, with the actor that made it (bench --dataset's steady window)
+    assert len(engine.sample_log) == 6 and len({w for _, w in engine.sample_log}) == 2
 
 
 def test_ctrl_c_exits_130_and_the_rerun_resumes_to_the_same_bytes(tmp_path, reference):

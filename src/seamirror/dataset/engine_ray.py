@@ -198,7 +198,17 @@ class RayEngine:
                         raise
                     rendered += samples
                     done(entry)
-            if rendered > ticked:  # ticks still on their way when the last shard came back
+            # ticks still on their way when the last shard came back: take them (the sample
+            # log must hold every sample for bench --dataset's steady window), then give up
+            # on any the counter never heard of
+            while ticked < rendered and ray.wait([take], timeout=10.0)[0]:
+                workers = ray.get(take)
+                now = time.perf_counter()
+                self.sample_log.extend((now, w) for w in workers)
+                ticked += len(workers)
+                tick(len(workers))
+                take = counter.take.remote()
+            if rendered > ticked:
                 tick(rendered - ticked)
         finally:
             for actor in actors:

@@ -95,18 +95,17 @@ and breaks. Every cascade stores the first-order Jacobian term a = λ(∂Dx/∂x
 (−λ|k|h per wave mode, from the same FFT as the heights) and its square, in mipmapped
 float textures. At every grid point of the sea mesh (one pass of cols × rows texels,
 `grid_stats.frag`) the mean μ of J = 1 + a and its variance σ² over the point's footprint are
-summed over cascades into each channel's z = (μ − ε)/(σ√2), the probability that the
-footprint is white, W_m = P(J < ε) = ½ erfc(z_m), and the channels' union (W, ρ) below. The
-grid point stores W as its probit p (½ erfc(p) = W: Giles' erfinv refined by two Newton steps
-on the shaders' own erfc, so a pixel at a grid point gets the point's W back) and ρ/W; each
-pixel reads them between grid points, bilinearly, and pays one erfc: the four channels'
-probabilities and their union cost the grid's 12 000 points, not the frame's million pixels.
-Close to the eye σ is small and the edge is crisp within a grid cell; far away σ holds the
-whole sea's variance and the pixel carries the expected coverage. Where the mesh leaves a
-pixel empty (below the horizon) the pixel takes the whole sea's statistics (computed once, on
-the CPU). Interpolating W itself between grid points would smear a small patch over every
-cell it touches (the rendered fraction then left the band at 7 and 10 m/s); the probit, like
-each channel's z, is near-linear across a patch's edge.
+summed over cascades and stored as each channel's z = (μ − ε)/(σ√2); each pixel reads the
+z between grid points, bilinearly, and takes the probability that its footprint is white,
+W = P(J < ε) = ½ erfc(z). Close to the eye σ is small and the edge is crisp within a grid
+cell; far away σ holds the whole sea's variance and the pixel carries the expected coverage.
+Where the mesh leaves a pixel empty (below the horizon) the pixel takes the whole sea's
+statistics (computed once, on the CPU). Interpolating the probabilities themselves between
+grid points would be cheaper but smears a small patch over every cell it touches: the
+rendered fraction then left the band at 7 and 10 m/s. So does interpolating the probit of
+the channels' union (one erfc a pixel instead of four and two pow): where different channels
+whiten neighbouring points, the union's probit joins their patches across the cell, and the
+rendered fraction at 10 m/s rose from 0.96 % to 1.15 %, past Monahan's 0.99 %.
 
 ## Persistence
 
@@ -250,10 +249,9 @@ per-point level, llvmpipe's slowest kind of fetch). So the CPU makes no slope co
 and the sea pass reads no texture of theirs. A coarsest cascade of 100 m+ waves holding under 0.5 % of the Jacobian variance (the
 swell's 3 km one) carries no foam field. Where the time goes on llvmpipe (the GL work's CPU
 time, 1280×720, a shader piece removed at a time, alternating frames; ±1 ms on this shared
-machine): before the grid points took the channels' union, the four erfc cost ~5–6 ms and the
-two pow ~4 ms of the sea pass; now the sea pass's foam is ~12 ms: the streak texture's fetch
-(~4 ms; llvmpipe runs both sides of the branch that would skip it), the grid coordinate (~2.5
-ms), the grid texel's bilinear read (~1.6 ms), the one erfc (~1 ms), the mix; the grid pass
+machine): the four erfc cost ~5–6 ms and the two pow ~4 ms of the sea pass, the streak
+texture's fetch ~4 ms (llvmpipe runs both sides of the branch that would skip it), the grid
+coordinate ~2.5 ms, the grid texel's bilinear read ~1.6 ms, the mix; the grid pass
 ~1.3 ms fixed plus ~1.6 ms of shading, the foam's FFTs and mips ~1 ms of CPU. The swell costs
 the mesh pass ~2.5 ms (two more heights a vertex, the slope target), the grid pass ~1 ms and
 ~2 ms of CPU (two more cascades' FFTs and uploads, the clearance query's modes).

@@ -1612,27 +1612,6 @@ MUTANTS = [
         ("test_foam.py",),
     ),
     # -- the modern grid's foam hand-over (issue 15: cost) -----------------------------------
-    M(
-        "gl/shaders/foam.glsl",
-        "    float ratio = tiny ? u_foam_union.y * dot(u_foam_decay, w) / cov : wr.y / wr.x;\n",
-        "    float ratio = tiny ? u_foam_union.y * dot(u_foam_decay, w) / cov : 1.0;\n",
-        "foam grid: rho / W not handed to the pixels (old foam as bright as fresh)",
-        ("test_foam.py",),
-    ),
-    M(
-        "gl/shaders/foam.glsl",
-        "        p += (foam_half_erfc(p) - w) * refine * exp(min(p * p, 9.0));\n",
-        "        p -= (foam_half_erfc(p) - w) * refine * exp(min(p * p, 9.0));\n",
-        "foam grid: the probit's Newton step the wrong way",
-        ("test_foam.py",),
-    ),
-    M(
-        "shading/foam.py",
-        "    cov = np.where(p > CLEAR, 0.0, below(0.0, p, 1.0 / math.sqrt(2.0)))\n",
-        "    cov = below(0.0, p, 1.0 / math.sqrt(2.0))\n",
-        "foam grid twin: no exact zero past CLEAR",
-        ("test_foam.py",),
-    ),
     # -- issue 18, dataset throughput (helper speed) -------------------------------------------
     M(
         "shading/bisection.py",

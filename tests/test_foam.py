@@ -165,55 +165,6 @@ def test_foam_glsl_matches_the_numpy_twin(ctx):
     assert 0.01 < cov.mean() < 0.99  # the inputs span clear, partial and white
 
 
-def test_grid_points_hand_the_pixels_their_coverage_glsl_and_twin(ctx):
-    """What the modern grid's points store (foam_grid_point) and a pixel makes of it
-    (foam_from_grid): at a point the pixel gets back the point's own (W, rho), from clear
-    (exactly 0) through the tails to all white; GLSL against the NumPy twin."""
-    rng = np.random.default_rng(8)
-    n = 800
-    z = np.concatenate(
-        [rng.uniform(-3.0, 5.0, (n, 4)), rng.uniform(2.5, 4.6, (n // 4, 4)), np.full((4, 4), 9.0)]
-    )
-    decay = tuple(float(x) for x in F.decay_weights())
-    union = (0.93, 0.95)
-    uniforms = {"u_foam_decay": decay, "u_foam_union": union, "u_foam_eps": (0.7,) * 4}
-    body = (
-        "vec2 g = foam_grid_point(a); vec2 wr = foam_from_grid(g);"
-        " return vec4(g, wr);"
-    )
-    got = evaluate(ctx, body, z, uniforms=uniforms, includes=("foam.glsl",))
-    p, ratio = F.grid_point(z, np.asarray(decay), union)
-    w = 0.5 * F.erfc_pos(np.abs(z))
-    w = np.where(z >= 0.0, w, 1.0 - w)
-    cov, rho = F.cover(w, np.asarray(decay), union, np.all(z > F.CLEAR, axis=-1))
-    back_cov, back_rho = F.from_grid(p, ratio)
-    # the round trip: the point's own coverage back, to float32's resolution of the union
-    seen = cov > 1e-5
-    np.testing.assert_allclose(back_cov[seen], cov[seen], rtol=2e-3, atol=1e-6)
-    np.testing.assert_allclose(back_rho[seen], rho[seen], rtol=2e-3, atol=1e-6)
-    assert np.all(back_cov[cov == 0.0] == 0.0) and np.all(back_cov <= 1e-5 + cov * 1.01)
-    # the shader is its twin
-    # (p where float32 resolves 1 - W: near all-white W, not p, is what is kept)
-    mid = seen & (cov < 0.999)
-    np.testing.assert_allclose(got[mid, 0], p[mid], atol=3e-4)
-    np.testing.assert_allclose(got[cov == 0.0, 0], p[cov == 0.0], atol=3e-3)
-    np.testing.assert_allclose(got[:, 2], back_cov, atol=2e-5)
-    np.testing.assert_allclose(got[:, 3], back_rho, atol=2e-5)
-    np.testing.assert_allclose(got[seen, 1], ratio[seen], rtol=5e-3)  # float32 near W = 1e-4
-    assert np.all(got[-4:, 2:] == 0.0)  # a point with no foam hands on exactly none
-    assert 0.05 < (cov > 0.5).mean() < 0.95
-
-
-def test_a_small_patch_stays_small_between_grid_points():
-    """Between a white point and a clear one the pixels interpolate the probit, not W: the
-    patch fades over a fraction of the cell (W interpolated would cover half of it)."""
-    p, ratio = F.grid_point(np.array([[-3.0] * 4, [5.0] * 4]), F.decay_weights(), (1.0, 1.0))
-    f = np.linspace(0.0, 1.0, 101)
-    cov, _ = F.from_grid((1 - f) * p[0] + f * p[1], (1 - f) * ratio[0] + f * ratio[1])
-    assert cov[0] > 0.999 and cov[-1] == 0.0
-    assert 0.3 < cov.mean() < 0.45 and np.all(np.diff(cov) <= 0.0)
-
-
 def test_foam_is_lit_through_the_surface_normal_glsl_and_twin(ctx):
     """Foam is a diffuse layer on the waves: the sun's part through max(N.s, 0) of each
     pixel's normal (a layer lit as if flat read as grey cut-outs pasted on the sea: the blocky

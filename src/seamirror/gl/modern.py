@@ -194,11 +194,10 @@ class ModernRenderer:
         self.grid_ibo = ctx.buffer(grid_indices(cols, rows).tobytes())
         self.grid_step = (1.0 / (cols - 1), 1.0 / (rows - 1))
         self.grid_size = (cols, rows)
-        # per grid point (grid_stats.frag), read bilinearly per pixel: the foam's (probit of W,
-        # rho / W)
+        # per grid point (grid_stats.frag), read bilinearly per pixel: the foam's z per channel
         self.grid_stats: dict[str, moderngl.Texture] = {}
         if self.foam:
-            self.grid_stats["u_grid_foam"] = ctx.texture((cols, rows), 2, dtype="f4")
+            self.grid_stats["u_grid_foam"] = ctx.texture((cols, rows), 4, dtype="f4")
         if self.grid_bands:  # the coarse cascades' slope, which the mesh's vertices take
             self.grid_stats["u_grid_points"] = ctx.texture((cols, rows), 4, dtype="f4")
         for tex in self.grid_stats.values():

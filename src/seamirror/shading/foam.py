@@ -156,62 +156,6 @@ def mix(sea, cov, rho, light):
     ] * np.asarray(light, np.float64)
 
 
-# -- what the modern grid's points hand its pixels (foam.glsl foam_grid_point, foam_from_grid) --
-NONE = 8.0  # foam.glsl's FOAM_NONE: the probit of a point with no foam at all
-
-
-def probit(w):
-    """p with 1/2 erfc(p) = w (the inverse of ``erfc_pos``'s 1/2 erfc, 0 < w < 1): Giles'
-    erfinv, then two Newton steps on the shaders' own erfc, as foam.glsl does."""
-    w = np.asarray(w, np.float64)
-    x = 1.0 - 2.0 * w
-    ln = -np.log(4.0 * w * (1.0 - w))
-    a = ln - 2.5
-    lo = 2.81022636e-08
-    for c in (3.43273939e-07, -3.5233877e-06, -4.39150654e-06, 0.00021858087, -0.00125372503,
-              -0.00417768164, 0.246640727, 1.50140941):
-        lo = c + lo * a
-    b = np.sqrt(ln) - 3.0
-    hi = -0.000200214257
-    for c in (0.000100950558, 0.00134934322, -0.00367342844, 0.00573950773, -0.0076224613,
-              0.00943887047, 1.00167406, 2.83297682):
-        hi = c + hi * b
-    tail = np.sqrt(-np.log(2.0 * w))  # 2 W = exp(-p^2) / (p sqrt(pi)), by iteration
-    for _ in range(2):
-        tail = np.sqrt(-np.log(2.0 * math.sqrt(math.pi) * w * tail))
-    p = np.where(ln < 5.0, lo, np.where(ln < 16.0, hi, tail)) * x
-    # past p = 3 (W < 1e-5) the erfc's absolute error is not small against W: Giles' stands
-    refine = np.where(p < 3.0, math.sqrt(math.pi), 0.0)
-    for _ in range(2):
-        p = p + (below(0.0, p, 1.0 / math.sqrt(2.0)) - w) * refine * np.exp(np.minimum(p * p, 9.0))
-    return p
-
-
-def grid_point(z, decay, union) -> tuple[np.ndarray, np.ndarray]:
-    """(probit of W, rho / W) of grid points whose channels' z = (mu - eps) / sqrt(2 var) are
-    ``z`` (..., CHANNELS): what the modern grid stores and its pixels interpolate. Where W is
-    below 1e-4 (below float32's resolution of 1 - W in the shader) its small-W limits."""
-    z = np.asarray(z, np.float64)
-    half = 0.5 * erfc_pos(np.abs(z))
-    w = np.clip(np.where(z >= 0.0, half, 1.0 - half), 0.0, 1.0)
-    cov, rho = cover(w, decay, union, np.all(z > CLEAR, axis=-1))
-    sw = w.sum(axis=-1)
-    tiny = cov <= 1e-4
-    with np.errstate(divide="ignore", invalid="ignore"):
-        cov = np.where(tiny, union[0] * sw, cov)
-        ratio = np.where(tiny, union[1] * (w * np.asarray(decay)).sum(axis=-1) / cov, rho / cov)
-        p = np.minimum(probit(np.clip(cov, 1e-30, 1.0 - 1e-7)), NONE)
-    none = sw <= 0.0
-    return np.where(none, NONE, p), np.where(none, 1.0, ratio)
-
-
-def from_grid(p, ratio) -> tuple[np.ndarray, np.ndarray]:
-    """A pixel's (W, rho) from its interpolated (probit, rho / W): none past CLEAR."""
-    p = np.asarray(p, np.float64)
-    cov = np.where(p > CLEAR, 0.0, below(0.0, p, 1.0 / math.sqrt(2.0)))
-    return cov, cov * np.asarray(ratio, np.float64)
-
-
 def foam_light(albedo: float, sun_radiance, sun_solid: float, sun_dir, sky_mean) -> np.ndarray:
     """A E / pi of a horizontal foam layer: A (L_sun Omega max(s_z, 0) / pi + the sky's cosine
     mean radiance, which is E_sky / pi)."""

@@ -3,10 +3,10 @@
 // their squares (shading/foam.py says what each channel holds). The grid pass reads both at
 // each grid point's footprint (grid_stats.frag): summed over cascades, the mean mu_m of
 // J = 1 + a and its variance E[a^2] - E[a]^2 within the footprint, stored as each channel's
-// z = (mu - eps) / sqrt(2 var), and hands the pixels the union of their probabilities as two
-// values to interpolate (foam_grid_point). Where the mesh drew nothing (below the horizon past
-// its last row) the footprint is the whole sea.
-// NumPy twin: shading/foam.py (below, cover, mix, mix_lit, grid_point, from_grid).
+// z = (mu - eps) / sqrt(2 var); the sea pass takes the probabilities of the z interpolated to
+// each pixel. Where the mesh drew nothing (below the horizon past its last row) the footprint
+// is the whole sea.
+// NumPy twin: shading/foam.py (below, cover, mix, mix_lit).
 #define FOAM_CHANNELS 4
 
 uniform vec4 u_foam_eps;     // threshold per channel
@@ -82,81 +82,6 @@ vec2 foam_cover_z(vec4 z) {
 
 vec2 foam_cover(Foam f) {
     return foam_cover_z(foam_z(f));
-}
-
-// -- what the grid points hand the pixels (grid_stats.frag -> modern_shade.glsl grid_here) --
-// A grid point's (W, rho) as two values the pixels interpolate bilinearly: the probit p with
-// 1/2 erfc(p) = W (like each channel's z, near-linear in space across a patch's edge, so a
-// small patch stays small, where interpolating W would smear it over every cell it touches),
-// and rho / W (smooth: how old the foam is). A pixel then pays one erfc, not four and two pow.
-// A pixel whose p is past FOAM_CLEAR has no foam (exactly); FOAM_NONE: a point with none at all.
-#define FOAM_NONE 8.0
-#ifndef SQRT_PI
-#define SQRT_PI 1.7724538509055159  // (gl/shaders.py injects the shared value)
-#endif
-
-// the p with 1/2 erfc(p) = w, 0 < w < 1: Giles (2010)'s single-precision erfinv, refined by
-// two Newton steps on foam_half_erfc itself so the round trip is exact to float precision
-// (NumPy twin: shading/foam.py probit)
-float foam_probit(float w) {
-    float x = 1.0 - 2.0 * w;  // erf(p)
-    float l = -log(4.0 * w * (1.0 - w));  // -log((1 - x)(1 + x)), precise for small w
-    float p;
-    if (l < 5.0) {
-        l -= 2.5;
-        p = 2.81022636e-08;
-        p = 3.43273939e-07 + p * l;
-        p = -3.5233877e-06 + p * l;
-        p = -4.39150654e-06 + p * l;
-        p = 0.00021858087 + p * l;
-        p = -0.00125372503 + p * l;
-        p = -0.00417768164 + p * l;
-        p = 0.246640727 + p * l;
-        p = 1.50140941 + p * l;
-    } else if (l < 16.0) {  // (Giles' fit holds down to float's 1 - x: W ~ 3e-8)
-        l = sqrt(l) - 3.0;
-        p = -0.000200214257;
-        p = 0.000100950558 + p * l;
-        p = 0.00134934322 + p * l;
-        p = -0.00367342844 + p * l;
-        p = 0.00573950773 + p * l;
-        p = -0.0076224613 + p * l;
-        p = 0.00943887047 + p * l;
-        p = 1.00167406 + p * l;
-        p = 2.83297682 + p * l;
-    } else {  // the tail: 2 W = exp(-p^2) / (p sqrt(pi)), solved by iteration
-        p = sqrt(-log(2.0 * w));
-        p = sqrt(-log(2.0 * SQRT_PI * w * p));
-        p = sqrt(-log(2.0 * SQRT_PI * w * p));
-    }
-    p *= x;
-    // (past p = 3, W < 1e-5, the erfc's absolute error is no longer small against W: Giles'
-    // value stands, 1e-3 from the refined one at 3)
-    float refine = p < 3.0 ? SQRT_PI : 0.0;
-    for (int i = 0; i < 2; ++i)  // d/dp 1/2 erfc(p) = -exp(-p^2) / sqrt(pi)
-        p += (foam_half_erfc(p) - w) * refine * exp(min(p * p, 9.0));
-    return p;
-}
-
-// a grid point's (probit of W, rho / W) from its channels' z; where W is below float's
-// resolution of 1 - W (1e-4), its small-W limits W = e_W sum w, rho / W = e_rho sum d w / W
-vec2 foam_grid_point(vec4 z) {
-    vec2 wr = foam_cover_z(z);
-    vec4 w = clamp(vec4(foam_half_erfc(z.x), foam_half_erfc(z.y), foam_half_erfc(z.z),
-                        foam_half_erfc(z.w)), 0.0, 1.0);
-    float sw = dot(w, vec4(1.0));
-    if (sw <= 0.0)
-        return vec2(FOAM_NONE, 1.0);
-    bool tiny = wr.x <= 1.0e-4;
-    float cov = tiny ? u_foam_union.x * sw : wr.x;
-    float ratio = tiny ? u_foam_union.y * dot(u_foam_decay, w) / cov : wr.y / wr.x;
-    return vec2(min(foam_probit(clamp(cov, 1.0e-30, 1.0 - 1.0e-7)), FOAM_NONE), ratio);
-}
-
-// a pixel's (W, rho) from its interpolated (probit, rho / W): none past FOAM_CLEAR
-vec2 foam_from_grid(vec2 g) {
-    float cov = g.x > FOAM_CLEAR ? 0.0 : foam_half_erfc(g.x);
-    return vec2(cov, cov * g.y);
 }
 
 // L = (1 - W) L_sea + rho A E / pi: the foam hides the glitter and the sky it covers

@@ -1,13 +1,11 @@
 // The foam the modern sea's grid points carry for the sea pass, one texel a vertex (cols x
 // rows), read bilinearly at each pixel's grid coordinate (modern_shade.glsl grid_here): summed
 // over cascades, the mean of J = 1 + a and the variance of a over the vertex's footprint, per
-// channel (foam.glsl), from the mipmapped channels and their squares, as each channel's
-// z = (mu - eps) / sqrt(2 var) (foam.glsl foam_z), and from them the point's coverage W and
-// reflectance weight rho, stored as the probit of W and rho / W (foam_grid_point), which a
-// pixel interpolates and turns back into (W, rho) with one erfc (foam_from_grid): the
-// channels' union costs the grid's 12 000 points, not the frame's million pixels.
-// GRID_BANDS: the coarse cascades' mean slope (grid_slope.glsl), which the mesh carries to
-// the pixels.
+// channel (foam.glsl), from the mipmapped channels and their squares, stored as each channel's
+// z = (mu - eps) / sqrt(2 var) (foam.glsl foam_z), whose probabilities a pixel takes at the z
+// interpolated to it (interpolating the probabilities instead would smear a small patch over
+// every cell it touches: more foam than the sea has). GRID_BANDS: the coarse cascades' mean
+// slope (grid_slope.glsl), which the mesh carries to the pixels.
 #ifndef MAX_BANDS
 #define MAX_BANDS 8
 #endif
@@ -48,7 +46,7 @@ void foam_band(sampler2D a_tex, sampler2D a2_tex, int i, vec2 rest, float foot,
 #endif
 
 #if FOAM
-layout(location = 0) out vec2 o_foam;  // (probit of W, rho / W): foam.glsl foam_grid_point
+layout(location = 0) out vec4 o_foam_z;  // each channel's z
 #endif
 #if GRID_BANDS > 0
 #include "grid_slope.glsl"
@@ -98,6 +96,6 @@ void main() {
     Foam f;
     f.mu = mu;
     f.var = var;
-    o_foam = foam_grid_point(foam_z(f));
+    o_foam_z = foam_z(f);
 #endif
 }

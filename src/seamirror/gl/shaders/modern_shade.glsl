@@ -99,7 +99,7 @@ vec4 band_at(sampler2D tex, vec2 uv, float g) {
 vec4 g_grid = vec4(0.0);         // this pixel's (W, rho) of the foam (shade_sea sets them)
 #if GRID_STATS
 #include "grid.glsl"
-uniform sampler2D u_grid_foam;   // the grid points' foam (foam.glsl foam_grid_point)
+uniform sampler2D u_grid_foam;   // the grid points' foam z per channel (grid_stats.frag)
 uniform vec2 u_grid;             // cols, rows
 uniform vec2 u_foam_far;         // (W, rho) of the whole sea's statistics (foam_far)
 bool g_on_grid = false;
@@ -114,7 +114,7 @@ vec4 grid_here(vec3 p) {
     vec4 stats = vec4(u_foam_far, 0.0, 0.0);
 #if FOAM
     if (g_on_grid)
-        stats.xy = foam_from_grid(texture(u_grid_foam, uv).xy);
+        stats.xy = foam_cover_z(texture(u_grid_foam, uv));
 #endif
     return stats;
 }

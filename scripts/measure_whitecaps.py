@@ -246,7 +246,8 @@ on llvmpipe a clear of an RGBA32F frame costs 4× one of R32F, ~3 ms at 720p). T
 reads the slopes from the cascades' own spectral slope tiles (∂h/∂x, ∂h/∂y, mipmapped: one
 fetch a cascade at the sea pass's mip level; differencing the heights took eight, each at a
 per-point level, llvmpipe's slowest kind of fetch). So the CPU makes no slope codes for them
-and the sea pass reads no texture of theirs. A coarsest cascade of 100 m+ waves holding under 0.5 % of the Jacobian variance (the
+and the sea pass reads no texture of theirs. A coarsest cascade of 100 m+ waves holding
+under 0.5 % of the Jacobian variance (the
 swell's 3 km one) carries no foam field. Where the time goes on llvmpipe (the GL work's CPU
 time, 1280×720, a shader piece removed at a time, alternating frames; ±1 ms on this shared
 machine): the four erfc cost ~5–6 ms and the two pow ~4 ms of the sea pass, the streak

@@ -1783,7 +1783,6 @@ MUTANTS = [
         "speed: sky_view's kept geometry shared across turbidities",
         ("test_eye_sky_blend.py",),
     ),
-
     # -- quality: the reference's horizon display, the two-scale glint ------------------------
     M(
         "pipelines/reference.py",
@@ -1943,7 +1942,10 @@ MUTANTS = [
     ),
     M(
         "waves/spectrum.py",
-        "        w = self.omega(k)  # once for the spreading and F (the same bits as each computing it)\n",
+        (
+            "        w = self.omega(k)  # once for the spreading and F"
+            " (the same bits as each computing it)\n"
+        ),
         "        w = self.omega(k) * (1 + 2**-40)  # once for the spreading and F\n",
         "speed2: band_slope_split's shared omega off in its last bits",
         ("test_spectrum_shared_omega.py",),

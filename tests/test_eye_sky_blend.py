@@ -32,9 +32,7 @@ def _grid_map(sun: Sun, sky: Sky, i: int) -> np.ndarray:
     ).radiance
 
 
-@pytest.mark.parametrize(
-    ("elevation", "height"), [(25.0, 37.0), (3.0, 900.0), (-3.0, 12.0)]
-)
+@pytest.mark.parametrize(("elevation", "height"), [(25.0, 37.0), (3.0, 900.0), (-3.0, 12.0)])
 def test_the_eye_sky_is_the_blend_of_the_grid_heights_maps(elevation, height):
     sun, sky = dataclasses.replace(Sun(), elevation_deg=elevation), _sky()
     i, w = eye_sky_bracket(height)

@@ -76,7 +76,7 @@ def test_a_sample_without_whitecaps_skips_a_foam_view_of_zeros(ctx, wind):
     from seamirror.dataset.sample import Options, SampleRenderer
 
     config = parse_config(
-        f'[camera]\nheight_m = 6.0\npitch_deg = -6.0\n[sea]\nwind_speed = {wind}\n'
+        f"[camera]\nheight_m = 6.0\npitch_deg = -6.0\n[sea]\nwind_speed = {wind}\n"
         '[render]\nsize = "96x54"\ngrid = [32, 24]\n',
         "t",
     )

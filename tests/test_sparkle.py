@@ -57,9 +57,7 @@ def test_cell_uniform_is_uniform_and_fixed():
 EYE, SUN_EL = 2.0, 20.0
 
 
-def _near(
-    pipeline: str = "modern", size=(160, 90), spp: int = 1, sparkles: bool = True
-) -> Scene:
+def _near(pipeline: str = "modern", size=(160, 90), spp: int = 1, sparkles: bool = True) -> Scene:
     eye = np.array([0.0, 0.0, EYE])
     cam = Camera(
         eye=tuple(eye),

@@ -187,7 +187,7 @@ def type_hints(cls: type) -> dict:
 
 def check_fields(part: object, table: str) -> None:
     """Type-check and normalise every field of a scene part in place (see ``_checked``)."""
-    hints = type_hints(type(part))
+    hints = type_hints(type(part))  # type: ignore[arg-type]  # (a class is hashable)
     for f in dataclasses.fields(part):  # type: ignore[arg-type]
         value = _checked(getattr(part, f.name), hints[f.name], f"[{table}] {f.name}")
         object.__setattr__(part, f.name, value)

@@ -315,7 +315,7 @@ class Scene:
         """Check every field (types, finiteness, ranges) in place; return the scene."""
         for f in dataclasses.fields(self):
             part = getattr(self, f.name)
-            kind = type_hints(type(self))[f.name]
+            kind = type_hints(type(self))[f.name]  # type: ignore[arg-type]
             if not isinstance(part, kind):
                 raise SeamirrorError(f"scene {f.name} must be a {kind.__name__}, not {part!r}")
             part.validate()

@@ -91,7 +91,7 @@ def _zero_uniforms(prog: moderngl.Program) -> None:
     for name in prog:
         member = prog[name]
         if isinstance(member, moderngl.Uniform):
-            member.write(bytes(member.array_length * member.element_size))
+            member.write(bytes(member.array_length * member.element_size))  # type: ignore[attr-defined]
 
 
 class ModernRenderer:
@@ -149,9 +149,7 @@ class ModernRenderer:
         # cleared: the sea pass reads it only where the mesh drew (on llvmpipe a clear of an
         # RGBA32F frame costs 4x one of R32F, ~3 ms at 720p)
         self.distance = ctx.texture((width, height), 1, dtype="f4")
-        self.mesh_slope = (
-            ctx.texture((width, height), 4, dtype="f4") if self.grid_bands else None
-        )
+        self.mesh_slope = ctx.texture((width, height), 4, dtype="f4") if self.grid_bands else None
         self.hdr = ctx.texture((width, height), 4, dtype="f4")
         for tex in (self.distance, self.hdr, self.mesh_slope):
             if tex is not None:
@@ -271,7 +269,7 @@ class ModernRenderer:
             else:
                 vert, frag = screen, source("modern_sky.frag", {"VIEW": view, "TONE": tone})
             prog = self._compiled.get((vert, frag))
-            if (vert, frag) in self._stale:
+            if prog is not None and (vert, frag) in self._stale:
                 self._stale.discard((vert, frag))
                 _zero_uniforms(prog)
             if prog is None:

@@ -326,15 +326,15 @@ class ModernPipeline(Pipeline, name="modern"):
         )
         if self.foam is not None:
             on = sun is not None and sun_radiance is not None
-            lit = (
+            light = (
                 self.foam.params.albedo,
                 sun_radiance if on else None,
                 visible_solid_angle(sun, radius) if on else disc_solid_angle(radius),
                 sun if on else None,
                 sky_cosine_mean(env.radiance[..., :3], env.k),
             )
-            self.shading.update(self.foam.uniforms(foam_light(*lit)))
-            self.shading.update(foam_lights(*lit))  # each pixel's, through its normal
+            self.shading.update(self.foam.uniforms(foam_light(*light)))
+            self.shading.update(foam_lights(*light))  # each pixel's, through its normal
         self._waves = waves
         self.reach = 0.0 if waves is None else waves.max_displacement
         self._t: float | None = None

@@ -384,9 +384,9 @@ class Atmosphere:
             lit += multi
             lit *= tv
             spectrum[r] = lit.sum(axis=-2) * self.solar
-            source[r, :nc] = (
-                (mie_sca[:, :nc] * t_sun[:, :nc] * tv[:, :nc]).sum(axis=-2) * self.solar
-            )
+            source[r, :nc] = (mie_sca[:, :nc] * t_sun[:, :nc] * tv[:, :nc]).sum(
+                axis=-2
+            ) * self.solar
         if len(self._aureole_source) >= AUREOLE_SOURCES_KEPT:  # a dataset's many suns
             self._aureole_source.pop(next(iter(self._aureole_source)))
         self._aureole_source[round(float(sun_elevation_deg), 6)] = tables.spectrum_to_srgb(source)

@@ -155,7 +155,9 @@ class _Tables:
             return (a + a.dtype.type(w) * (b - a)).astype(a.dtype)
 
         return _Tables(
-            mix(self.sun, other.sun), mix(self.moon, other.moon), mix(self.glow, other.glow),
+            mix(self.sun, other.sun),
+            mix(self.moon, other.moon),
+            mix(self.glow, other.glow),
             mix(self.aureole, other.aureole),
         )
 

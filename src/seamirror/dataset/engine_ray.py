@@ -123,6 +123,13 @@ class RayEngine:
         self.num_cpus, self.num_gpus = num_cpus, num_gpus
         self.sample_log: list[tuple[float, int]] = []  # as LocalEngine's
 
+    def _log_done(self, workers: list[int], tick: Callable[[int], None]) -> int:
+        """Log the samples a ``take`` answered (now, with the actor of each), tick the bar."""
+        now = time.perf_counter()
+        self.sample_log.extend((now, w) for w in workers)
+        tick(len(workers))
+        return len(workers)
+
     def _connect(self) -> None:
         ray = self.ray
         if ray.is_initialized():
@@ -180,11 +187,7 @@ class RayEngine:
                 ready, _ = ray.wait([take, *pending], num_returns=1)
                 for ref in ready:
                     if ref == take:
-                        workers = ray.get(take)
-                        now = time.perf_counter()
-                        self.sample_log.extend((now, w) for w in workers)
-                        ticked += len(workers)
-                        tick(len(workers))
+                        ticked += self._log_done(ray.get(take), tick)
                         take = counter.take.remote()
                         continue
                     actor, samples = pending.pop(ref)
@@ -202,11 +205,7 @@ class RayEngine:
             # log must hold every sample for bench --dataset's steady window), then give up
             # on any the counter never heard of
             while ticked < rendered and ray.wait([take], timeout=10.0)[0]:
-                workers = ray.get(take)
-                now = time.perf_counter()
-                self.sample_log.extend((now, w) for w in workers)
-                ticked += len(workers)
-                tick(len(workers))
+                ticked += self._log_done(ray.get(take), tick)
                 take = counter.take.remote()
             if rendered > ticked:
                 tick(rendered - ticked)

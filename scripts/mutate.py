@@ -1091,8 +1091,7 @@ MUTANTS = [
     ),
     M(
         "dataset/engine_ray.py",
-        "                        ticked += len(workers)\n"
-        "                        tick(len(workers))\n",
+        "                        ticked += self._log_done(ray.get(take), tick)\n",
         "                        pass\n",
         "dataset: ray ticks only at the end",
         ("test_dataset_engines.py",),

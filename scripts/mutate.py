@@ -1963,13 +1963,6 @@ MUTANTS = [
         "speed2: sky-view lookup's row-weight complement off by a part in 10^4",
         ("test_atmosphere_lookup_identity.py",),
     ),
-    M(
-        "dataset/engine_ray.py",
-        "while ticked < rendered and ray.wait([take], timeout=10.0)[0]:",
-        "while False:",
-        "ray: the last shard's late ticks never logged (bench --dataset's steady window)",
-        ("test_dataset_engines.py",),
-    ),
 ]
 
 

@@ -1920,9 +1920,9 @@ MUTANTS = [
     ),
     M(
         "sky/atmosphere_map.py",
-        "out[b] = top * wr1[b] + bottom * wr[b]",
-        "out[b] = top * wr[b] + bottom * wr1[b]",
-        "speed2: sky-view lookup's cached row weights swapped",
+        "out[b] = top * (1 - wr[b]) + bottom * wr[b]",
+        "out[b] = top * wr[b] + bottom * (1 - wr[b])",
+        "speed2: sky-view lookup's row weights swapped",
         ("test_atmosphere_lookup_identity.py",),
     ),
     M(
@@ -1955,13 +1955,6 @@ MUTANTS = [
         "        nd += ab[::-1, None]\n",
         "speed2: lgamma's joint Horner adds the denominator's coefficient to the numerator",
         ("test_waves_lgamma.py",),
-    ),
-    M(
-        "sky/atmosphere_map.py",
-        "    wr1 = 1 - wr  # the row weights' complements, once for every light\n",
-        "    wr1 = 1 - wr * 1.0001  # the row weights' complements, once for every light\n",
-        "speed2: sky-view lookup's row-weight complement off by a part in 10^4",
-        ("test_atmosphere_lookup_identity.py",),
     ),
 ]
 

@@ -1,7 +1,7 @@
-"""The sky map's sky-view lookup (``atmosphere_map._lookup``: cached row weights and their
-complements, blocks of texels) is the same bits as the bilinear sample written out in one pass
-over every texel, and is a bilinear sample: a table linear in its row and column index comes
-back as that linear function of the texel's (row, column) coordinates."""
+"""The sky map's sky-view lookup (``atmosphere_map._lookup``, a block of texels at a time) is
+the same bits as the bilinear sample written out in one pass over every texel, and is a
+bilinear sample: a table linear in its row and column index comes back as that linear
+function of the texel's (row, column) coordinates."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from seamirror.sky import atmosphere_map as am
 
 
 def direct_lookup(table, coords, light_az_deg):
-    _, _, r0, wr, az, _ = coords
+    _, _, r0, wr, az = coords
     nc = table.shape[1]
     flat = table.reshape(-1, 3)
     light = np.float32(math.radians(light_az_deg))

@@ -87,10 +87,9 @@ def _texel_coords(n: int, k: float, rows: int = SIZES.view_el):
     r0 = np.minimum(row.astype(np.intp), rows - 2)
     wr = (row - r0).astype(np.float32)[:, None]
     az = np.arctan2(du[:, 0], du[:, 1]).astype(np.float32)
-    wr1 = 1 - wr  # the row weights' complements, once for every light
-    for a in (d, up, r0, wr, az, wr1):
+    for a in (d, up, r0, wr, az):
         a.flags.writeable = False
-    return d, up, r0, wr, az, wr1
+    return d, up, r0, wr, az
 
 
 LOOKUP_TEXELS_PER_PASS = 16_000  # _lookup's texels per pass: its arrays stay in the cache
@@ -99,7 +98,7 @@ LOOKUP_TEXELS_PER_PASS = 16_000  # _lookup's texels per pass: its arrays stay in
 def _lookup(table: np.ndarray, coords, light_az_deg: float) -> np.ndarray:
     """Bilinear sky-view samples (M, 3) of the computed texels for a light at this azimuth
     (float64), a block of texels at a time (each texel's the same operations as in one pass)."""
-    _, _, r0, wr, az, wr1 = coords
+    _, _, r0, wr, az = coords
     nc = table.shape[1]
     flat = table.reshape(-1, 3)
     light = np.float32(math.radians(light_az_deg))
@@ -112,11 +111,12 @@ def _lookup(table: np.ndarray, coords, light_az_deg: float) -> np.ndarray:
         col = np.sqrt(rel * np.float32(1 / np.pi)) * np.float32(nc - 1)
         c0 = np.minimum(col.astype(np.intp), nc - 2)
         wc = (col - c0)[:, None]
-        wc1 = 1 - wc  # once for both rows (the same value each time)
         base = r0[b] * nc + c0
-        top = np.take(flat, base, axis=0) * wc1 + np.take(flat, base + 1, axis=0) * wc
-        bottom = np.take(flat, base + nc, axis=0) * wc1 + np.take(flat, base + nc + 1, axis=0) * wc
-        out[b] = top * wr1[b] + bottom * wr[b]
+        top = np.take(flat, base, axis=0) * (1 - wc) + np.take(flat, base + 1, axis=0) * wc
+        bottom = (
+            np.take(flat, base + nc, axis=0) * (1 - wc) + np.take(flat, base + nc + 1, axis=0) * wc
+        )
+        out[b] = top * (1 - wr[b]) + bottom * wr[b]
     return out
 
 

@@ -294,6 +294,56 @@ def _union(w: np.ndarray) -> float:
     return float(np.mean(1.0 - np.prod(1.0 - w, axis=1)))
 
 
+UNION_BLOCK = 4096  # rows a pass of ``_union_below``: its few arrays stay in the cache
+
+
+def _union_below(eps: np.ndarray, mu: np.ndarray, sigma: float) -> float:
+    """``_union(below(eps, mu, sigma))``, the same bits, a block of rows at a time in place:
+    each element gets the very operations ``below`` and ``erfc_pos`` do, in their order (IEEE
+    products and sums are commutative, so an in-place ``t *= c`` is ``c * t``), each row's
+    union the same product, and the mean is taken once over every row as ``_union`` takes it.
+    The calibration evaluates it ~20 times a sea on 50 000 x 4 samples: arrays that stay in
+    the cache instead of ~25 temporaries of the whole, half the time
+    (``tests/test_foam_union_blocks.py``)."""
+    mu = np.asarray(mu, np.float64)
+    eps = np.asarray(eps, np.float64)
+    scale = np.asarray(sigma, np.float64) * math.sqrt(2.0)
+    rows = np.empty(len(mu))
+    block = min(UNION_BLOCK, len(mu))
+    z = np.empty((block, mu.shape[1]))
+    x, t, e = np.empty_like(z), np.empty_like(z), np.empty_like(z)
+    negative = np.empty(z.shape, bool)
+    for i in range(0, len(mu), block):
+        m = mu[i : i + block]
+        n = len(m)
+        zb, xb, tb, eb, nb = z[:n], x[:n], t[:n], e[:n], negative[:n]
+        np.subtract(m, eps, out=zb)
+        np.divide(zb, scale, out=zb)
+        np.abs(zb, out=xb)
+        # erfc_pos(x): t = 1 / (1 + 0.3275911 x), Horner's polynomial, times exp(-x x)
+        np.multiply(xb, 0.3275911, out=tb)
+        np.add(tb, 1.0, out=tb)
+        np.divide(1.0, tb, out=tb)
+        np.multiply(tb, 1.061405429, out=eb)
+        for c in (-1.453152027, 1.421413741, -0.284496736, 0.254829592):
+            np.add(eb, c, out=eb)
+            np.multiply(eb, tb, out=eb)
+        np.multiply(xb, xb, out=xb)  # (-x) x is -(x x) exactly
+        np.negative(xb, out=xb)
+        np.exp(xb, out=xb)
+        np.multiply(eb, xb, out=eb)
+        np.multiply(eb, 0.5, out=eb)  # half
+        # below: half where z >= 0, else 1 - half
+        np.greater_equal(zb, 0.0, out=nb)
+        np.logical_not(nb, out=nb)
+        np.subtract(1.0, eb, out=tb)
+        np.copyto(eb, tb, where=nb)
+        np.subtract(1.0, eb, out=eb)
+        np.prod(eb, axis=1, out=rows[i : i + n])
+    np.subtract(1.0, rows, out=rows)
+    return float(np.mean(rows))
+
+
 def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Calibration:
     """Thresholds eps_m = 1 - z sigma_m (every channel as likely to be white, so older foam is
     as frequent as fresh foam) with z such that the expected coverage of a sea with channel
@@ -310,12 +360,12 @@ def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Cal
     floor = params.sigma_floor
 
     def coverage(z: float) -> float:
-        return _union(below(1.0 - z * sigma_m, mu, floor))
+        return _union_below(1.0 - z * sigma_m, mu, floor)
 
     few = params.samples // 10  # a tenth of the samples: where the root lies, cheaply
 
     def rough(z: float) -> float:
-        return _union(below(1.0 - z * sigma_m, mu[:few], floor))
+        return _union_below(1.0 - z * sigma_m, mu[:few], floor)
 
     target = _reachable(target)
     reach = EPS_REACH / float(np.max(sigma_m))  # z of the farthest threshold

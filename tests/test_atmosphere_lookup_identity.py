@@ -46,3 +46,26 @@ def test_lookup_is_the_bilinear_sample_bit_for_bit(n, rows, light_az):
     np.testing.assert_allclose(got[:, 0], row, atol=1e-5)
     np.testing.assert_allclose(got[:, 1], col, atol=1e-5)
     np.testing.assert_allclose(got[:, 2], 2.0 * got[:, 0] + 3.0 * got[:, 1], atol=1e-9)
+
+
+def test_kept_column_weights_are_the_ones_computed_afresh():
+    """The lookup's weights kept per (texels, light azimuth, columns) give the lookup computed
+    with none kept, whatever was looked up before (another light, another table size)."""
+    coords = am._texel_coords(128, POLAR.k, 24)
+    rng = np.random.default_rng(5)
+    tables = {nc: rng.random((24, nc, 3)).astype(np.float32) for nc in (24, 20)}
+
+    def cold(table, az):
+        am._LOOKUP_WEIGHTS.clear()
+        return am._lookup(table, coords, az).tobytes()
+
+    want = {(nc, az): cold(t, az) for nc, t in tables.items() for az in (12.0, 200.5)}
+    am._LOOKUP_WEIGHTS.clear()
+    for _ in range(2):
+        for (nc, az), bytes_ in want.items():
+            assert am._lookup(tables[nc], coords, az).tobytes() == bytes_
+    assert len(am._LOOKUP_WEIGHTS) <= am.LOOKUP_WEIGHTS_KEPT
+    other = am._texel_coords(64, POLAR.k, 24)  # other texels: their own weights
+    got = am._lookup(tables[24], other, 12.0)
+    assert got.shape == (len(other[4]), 3)
+    assert got.tobytes() == direct_lookup(tables[24], other, 12.0)[0].tobytes()

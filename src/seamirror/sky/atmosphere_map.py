@@ -21,6 +21,7 @@ import copy
 import dataclasses
 import functools
 import math
+from collections import OrderedDict
 from datetime import datetime
 
 import numpy as np
@@ -92,32 +93,76 @@ def _texel_coords(n: int, k: float, rows: int = SIZES.view_el):
     return d, up, r0, wr, az
 
 
-LOOKUP_TEXELS_PER_PASS = 16_000  # _lookup's texels per pass: its arrays stay in the cache
+LOOKUP_TEXELS_PER_PASS = 16_384  # _lookup's texels per pass: its arrays stay in the cache
+# the column weights of the last few (texels, light azimuth, columns): a sample's sea-level map
+# and its eye sky look the sun (and the moon) up at the same texels and azimuth
+LOOKUP_WEIGHTS_KEPT = 4
+_LOOKUP_WEIGHTS: OrderedDict = OrderedDict()
+
+
+def _column_weights(coords, light_az_deg: float, nc: int):
+    """(base, wc, 1 - wc, wr, 1 - wr) of a lookup: each texel's flat index of its top-left
+    table entry, its column weights (float64, as ``col - c0`` promotes them) and its row
+    weights (float32 ``wr`` and ``1 - wr``, as float64: exact), for a light at this azimuth.
+    Kept for the last LOOKUP_WEIGHTS_KEPT (the coords held with them, so that their ``id``
+    names them)."""
+    key = (id(coords), float(light_az_deg), nc)
+    hit = _LOOKUP_WEIGHTS.get(key)
+    if hit is not None and hit[0] is coords:
+        _LOOKUP_WEIGHTS.move_to_end(key)
+        return hit[1]
+    _, _, r0, wr, az = coords
+    light = np.float32(math.radians(light_az_deg))
+    rel = np.abs((az - light + np.float32(np.pi)) % np.float32(2 * np.pi) - np.float32(np.pi))
+    col = np.sqrt(rel * np.float32(1 / np.pi)) * np.float32(nc - 1)
+    c0 = np.minimum(col.astype(np.intp), nc - 2)
+    wc = col - c0
+    row = wr[:, 0]
+    weights = (r0 * nc + c0, wc, 1 - wc, row.astype(np.float64), (1 - row).astype(np.float64))
+    for a in weights:
+        a.flags.writeable = False
+    _LOOKUP_WEIGHTS[key] = (coords, weights)
+    while len(_LOOKUP_WEIGHTS) > LOOKUP_WEIGHTS_KEPT:
+        _LOOKUP_WEIGHTS.popitem(last=False)
+    return weights
 
 
 def _lookup(table: np.ndarray, coords, light_az_deg: float) -> np.ndarray:
     """Bilinear sky-view samples (M, 3) of the computed texels for a light at this azimuth
-    (float64), a block of texels at a time (each texel's the same operations as in one pass)."""
-    _, _, r0, wr, az = coords
+    (float64), a block of texels and one channel at a time: each value the same operations as
+    the sample written out in one pass (the table's float32 entries taken as float64 first,
+    exactly as the products with the float64 weights promote them; per channel, so that every
+    operation runs over a contiguous row of texels instead of rows of 3)."""
     nc = table.shape[1]
-    flat = table.reshape(-1, 3)
-    light = np.float32(math.radians(light_az_deg))
-    out = np.empty((len(az), 3))
-    for i in range(0, len(az), LOOKUP_TEXELS_PER_PASS):
-        b = slice(i, i + LOOKUP_TEXELS_PER_PASS)
-        rel = np.abs(
-            (az[b] - light + np.float32(np.pi)) % np.float32(2 * np.pi) - np.float32(np.pi)
-        )
-        col = np.sqrt(rel * np.float32(1 / np.pi)) * np.float32(nc - 1)
-        c0 = np.minimum(col.astype(np.intp), nc - 2)
-        wc = (col - c0)[:, None]
-        base = r0[b] * nc + c0
-        top = np.take(flat, base, axis=0) * (1 - wc) + np.take(flat, base + 1, axis=0) * wc
-        bottom = (
-            np.take(flat, base + nc, axis=0) * (1 - wc) + np.take(flat, base + nc + 1, axis=0) * wc
-        )
-        out[b] = top * (1 - wr[b]) + bottom * wr[b]
-    return out
+    base, wc, wc1, wr, wr1 = _column_weights(coords, light_az_deg, nc)
+    planes = np.ascontiguousarray(table.reshape(-1, 3).T, dtype=np.float64)
+    m, block = len(base), LOOKUP_TEXELS_PER_PASS
+    out = np.empty((3, m))
+    top, right, bottom = np.empty(block), np.empty(block), np.empty(block)
+    for i in range(0, m, block):
+        b = slice(i, i + block)
+        at = base[b]
+        n = len(at)
+        at1, below, below1 = at + 1, at + nc, at + (nc + 1)
+        a0, a1, r0, r1 = wc1[b], wc[b], wr1[b], wr[b]
+        t, u, v = top[:n], right[:n], bottom[:n]
+        for c in range(3):
+            plane = planes[c]
+            # top = t00 (1 - wc) + t01 wc; bottom likewise; top (1 - wr) + bottom wr
+            np.take(plane, at, out=t)
+            t *= a0
+            np.take(plane, at1, out=u)
+            u *= a1
+            t += u
+            np.take(plane, below, out=v)
+            v *= a0
+            np.take(plane, below1, out=u)
+            u *= a1
+            v += u
+            t *= r0
+            v *= r1
+            np.add(t, v, out=out[c, b])
+    return out.T
 
 
 def _observer(turbidity: float, observer_m: float | None):

@@ -1,6 +1,7 @@
 """The wind sea's radial laws given ``omega(k)`` by their caller (computed once for several)
 are the same bits as each computing it, on every sea kind (deep, finite depth, swell), and
-``band_slope_split``, which shares it, is the same bits as its terms computed on their own."""
+``band_slope_split``, which shares it, equals the directional spectrum integrated over a
+polar grid."""
 
 from __future__ import annotations
 
@@ -9,20 +10,31 @@ import math
 import numpy as np
 import pytest
 
-from seamirror.scene import Sea, Swell
+from sea_cases import SEAS, sea_id
 from seamirror.waves.ocean import OceanWaves
 
-SEAS = [
-    Sea(wind_speed=0.8, wind_direction_deg=17.0),
-    Sea(wind_speed=21.7, wind_direction_deg=311.3),
-    Sea(wind_speed=9.0, wind_direction_deg=90.0, fetch_km=40.0, depth_m=12.0),
-    Sea(
-        wind_speed=5.0, wind_direction_deg=45.0, swell=(Swell(hs_m=1.5, tp_s=13.0, from_deg=260.0),)
-    ),
-]
+
+def _polar_slope_split(spectrum, k_lo: float, k_hi: float) -> tuple[float, float]:
+    """(along, across) mean square slope of k_lo <= |k| < k_hi: the integral of psi k^2
+    cos^2 (or sin^2) of the angle from downwind, over k dk dtheta (midpoint rule in ln k and
+    theta)."""
+    nk, nt = 3000, 720
+    lk = np.linspace(math.log(k_lo), math.log(k_hi), nk + 1)
+    lk = 0.5 * (lk[1:] + lk[:-1])
+    theta = (np.arange(nt) + 0.5) * (2 * math.pi / nt)
+    k = np.exp(lk)[:, None]
+    d = spectrum.downwind
+    ux, uy = np.cos(theta), np.sin(theta)  # directions measured from downwind
+    kx = k * (d[0] * ux - d[1] * uy)
+    ky = k * (d[1] * ux + d[0] * uy)
+    with np.errstate(all="ignore"):
+        psi = np.nan_to_num(spectrum.psi(kx, ky))
+    # k dk = k^2 dln k; the slope's square adds k^2
+    weight = psi * k**4 * ((lk[1] - lk[0]) * (2 * math.pi / nt))
+    return float((weight * ux**2).sum()), float((weight * uy**2).sum())
 
 
-@pytest.mark.parametrize("sea", SEAS, ids=lambda s: f"U{s.wind_speed}")
+@pytest.mark.parametrize("sea", SEAS, ids=sea_id)
 def test_shared_omega_gives_the_same_bits(sea):
     spectrum = OceanWaves.from_sea(sea).spectrum
     k = np.geomspace(1e-3, 3e3, 5001)
@@ -34,22 +46,14 @@ def test_shared_omega_gives_the_same_bits(sea):
         shared, own = spectrum.spreading_factors(k, w), spectrum.spreading_factors(k)
         for a, b in zip(shared, own, strict=True):
             assert a.tobytes() == b.tobytes()
-    # band_slope_split against its definition, every term computed on its own
+    # band_slope_split against the directional spectrum itself: psi's slope along and across
+    # the wind integrated over a polar grid (psi includes every swell; no closed form of the
+    # spreading's moments is used here)
     k_lo, k_hi = 0.05, 40.0
-    lk = np.linspace(math.log(k_lo), math.log(k_hi), 6000)
-    kk = np.exp(lk)
-    s = np.maximum(spectrum.spreading_s(kk), 1e-9)
-    along = 0.5 * (1.0 + s * (s - 1.0) / ((s + 1.0) * (s + 2.0)))
-    slope = spectrum.f_wind(kk) * kk**3
-    a = float(np.trapezoid(slope * along, lk))
-    c = float(np.trapezoid(slope * (1.0 - along), lk))
-    for sw in spectrum.swells:
-        cos2phi = float(np.dot(sw.travel, spectrum.downwind)) ** 2 * 2.0 - 1.0
-        sw_along = 0.5 * (1.0 + sw.cos2_mean * cos2phi)
-        sl = sw.f(kk) * kk**3
-        a += float(np.trapezoid(sl * sw_along, lk))
-        c += float(np.trapezoid(sl * (1.0 - sw_along), lk))
-    assert spectrum.band_slope_split(k_lo, k_hi) == (a, c)
+    a, c = _polar_slope_split(spectrum, k_lo, k_hi)
+    along, across = spectrum.band_slope_split(k_lo, k_hi)
+    assert along == pytest.approx(a, rel=1e-5)
+    assert across == pytest.approx(c, rel=1e-5)
     assert a > 0.0 and c > 0.0
 
 

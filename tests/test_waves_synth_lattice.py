@@ -9,22 +9,12 @@ import math
 import numpy as np
 import pytest
 
-from seamirror.scene import Sea, Swell
+from sea_cases import SEAS, sea_id
 from seamirror.waves import synth
 from seamirror.waves.ocean import OceanWaves
 
-SEAS = [
-    Sea(wind_speed=0.8, wind_direction_deg=17.0),
-    Sea(wind_speed=7.3, wind_direction_deg=200.0),
-    Sea(wind_speed=21.7, wind_direction_deg=311.3),
-    Sea(wind_speed=9.0, wind_direction_deg=90.0, fetch_km=40.0, depth_m=12.0),
-    Sea(
-        wind_speed=5.0, wind_direction_deg=45.0, swell=(Swell(hs_m=1.5, tp_s=13.0, from_deg=260.0),)
-    ),
-]
 
-
-@pytest.mark.parametrize("sea", SEAS, ids=lambda s: f"U{s.wind_speed}")
+@pytest.mark.parametrize("sea", SEAS, ids=sea_id)
 def test_cell_power_is_psi_integrated_bit_for_bit(sea):
     waves = OceanWaves.from_sea(sea)
     spectrum = waves.spectrum

@@ -1926,6 +1926,20 @@ MUTANTS = [
         ("test_atmosphere_lookup_identity.py",),
     ),
     M(
+        "sky/atmosphere.py",
+        "        key = (self.r_obs, self.p, self.sizes)",
+        "        key = (self.sizes,)",
+        "speed3: the sky-view points kept per table size alone, whatever the observer's height",
+        ("test_eye_sky_blend.py",),
+    ),
+    M(
+        "sky/atmosphere.py",
+        "    top *= wr1\n    bottom *= wr\n",
+        "    top *= wr\n    bottom *= wr1\n",
+        "speed3: the atmosphere tables' bilinear row weights swapped",
+        ("test_atmosphere.py", "test_eye_sky_blend.py"),
+    ),
+    M(
         "sky/atmosphere_map.py",
         "    key = (id(coords), float(light_az_deg), nc)",
         "    key = (id(coords), nc)",

@@ -55,6 +55,7 @@ def _cold() -> None:
         f.cache_clear()
     foam._CALIBRATIONS.clear()
     atmosphere_module._VIEW_GEOMETRY.clear()
+    atmosphere_module._VIEW_POINTS.clear()
     for t in (2.0, 2.5, 3.0):
         atmosphere(t)._aureole_source.clear()
 

@@ -78,10 +78,17 @@ def test_a_sky_view_table_is_the_same_with_its_geometry_kept_or_built():
 
     def cold(t: float, obs: float | None, el: float) -> bytes:
         atm_mod._VIEW_GEOMETRY.clear()
+        atm_mod._VIEW_POINTS.clear()
         return amap.view_atmosphere(t, 32, obs).sky_view(el).tobytes()
 
     want = {(t, o, el): cold(t, o, el) for t in (2.0, 4.5) for o in (None, 300.0) for el in (7, 40)}
     atm_mod._VIEW_GEOMETRY.clear()
+    atm_mod._VIEW_POINTS.clear()
     for (t, o, el), table in want.items():  # every other turbidity and height seen before
         assert amap.view_atmosphere(t, 32, o).sky_view(el).tobytes() == table
     assert len(atm_mod._VIEW_GEOMETRY) <= atm_mod.VIEW_GEOMETRIES_KEPT
+    # the points of both heights kept, each turbidity's geometry built from them
+    assert len(atm_mod._VIEW_POINTS) == 2
+    atm_mod._VIEW_GEOMETRY.clear()
+    for (t, o, el), table in reversed(want.items()):
+        assert amap.view_atmosphere(t, 32, o).sky_view(el).tobytes() == table

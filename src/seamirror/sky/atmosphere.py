@@ -228,14 +228,24 @@ class Atmosphere:
     def _depth_coords(self, r, mu):
         """Bruneton's (x_mu, x_r) in [0, 1] of rays that do not hit the ground; rays below
         the horizon are clamped to the grazing ray."""
+        return self._depth_coords_at(self._radial(r), mu)
+
+    def _radial(self, r) -> tuple:
+        """What ``_depth_coords`` computes from r alone: (r clamped, mu_h the horizon's
+        cosine, d_min, d_max - d_min (at least 1e-9), x_r). Sample points that every light
+        meets (``_ViewPoints``) keep it."""
         p = self.p
         r = np.clip(r, p.earth_radius_m, p.top_radius_m)
         rho = np.sqrt(np.maximum(r * r - p.earth_radius_m**2, 0.0))
         mu_h = -rho / r
-        d = distance_to_top(r, np.maximum(mu, mu_h), p)
         d_min, d_max = p.top_radius_m - r, rho + self.h_top
-        x_mu = (d - d_min) / np.maximum(d_max - d_min, 1e-9)
-        return np.clip(x_mu, 0.0, 1.0), rho / self.h_top
+        return r, mu_h, d_min, np.maximum(d_max - d_min, 1e-9), rho / self.h_top
+
+    def _depth_coords_at(self, radial: tuple, mu):
+        r, mu_h, d_min, span, x_r = radial
+        d = distance_to_top(r, np.maximum(mu, mu_h), self.p)
+        x_mu = (d - d_min) / span
+        return np.clip(x_mu, 0.0, 1.0), x_r
 
     def _build_depth_lut(self) -> np.ndarray:
         p, s = self.p, self.sizes
@@ -262,21 +272,43 @@ class Atmosphere:
         return _bilinear(self.depth32, x_r, x_mu)
 
     def extinction(self, depth: np.ndarray) -> np.ndarray:
-        """Spectral optical thickness (..., BIN_COUNT) of density integrals (..., 3)."""
-        return (
-            depth[..., 0:1] * self.rayleigh
-            + depth[..., 1:2] * self.mie_ext
-            + depth[..., 2:3] * self.ozone
+        """Spectral optical thickness (..., BIN_COUNT) of density integrals (..., 3): air,
+        then aerosol, then ozone summed in that order (in place, the float32 tables' depths
+        taken as float64 first, exactly as the products with the float64 coefficients
+        promote them, so that no product casts as it broadcasts)."""
+        depth = np.asarray(depth).astype(np.float64, copy=False)
+        out = depth[..., 0:1] * self.rayleigh
+        part = depth[..., 1:2] * self.mie_ext
+        out += part
+        np.multiply(depth[..., 2:3], self.ozone, out=part)
+        out += part
+        return out
+
+    def _transmittance(self, depth: np.ndarray) -> np.ndarray:
+        """exp(-extinction(depth)), in place."""
+        t = self.extinction(depth)
+        np.negative(t, out=t)
+        return np.exp(t, out=t)
+
+    def _dip(self, r) -> np.ndarray:
+        """The dip of the horizon seen from radius r (radians)."""
+        return np.arccos(
+            np.clip(self.p.earth_radius_m / np.maximum(r, self.p.earth_radius_m), -1.0, 1.0)
         )
 
     def sun_transmittance(self, r, mu_s) -> np.ndarray:
         """Spectral transmittance (..., BIN_COUNT) toward the sun from (r, mu_s), times the
         fraction of the disc above that point's horizon (the Earth's shadow, no refraction)."""
         r, mu_s = np.asarray(r, float), np.asarray(mu_s, float)
-        t = np.exp(-self.extinction(self.optical_depth(r, mu_s)))
-        dip = np.arccos(
-            np.clip(self.p.earth_radius_m / np.maximum(r, self.p.earth_radius_m), -1.0, 1.0)
-        )
+        return self._sun_transmittance_at(mu_s, self._radial(r), self._dip(r))
+
+    def _sun_transmittance_at(self, mu_s, radial: tuple, dip: np.ndarray, rows=None):
+        """``sun_transmittance`` from what depends on r alone: ``_radial(r)``, ``_dip(r)`` and
+        (if given) the depth table's ``_bilinear_rows`` at x_r."""
+        x_mu, x_r = self._depth_coords_at(radial, mu_s)
+        if rows is None:
+            rows = _bilinear_rows(self.depth32, x_r)
+        t = self._transmittance(_bilinear_at(self.depth32, rows, x_mu))
         elev = np.arcsin(np.clip(mu_s, -1.0, 1.0)) + dip
         return t * disc_fraction_above(elev, SUN_RADIUS)[..., None]
 
@@ -344,6 +376,10 @@ class Atmosphere:
         # a linear blend would let the brighter row dominate
         return np.exp(_bilinear(self.log_ms, x_r, x_mu))
 
+    def _multiple_scattering_at(self, mu_s, rows) -> np.ndarray:
+        """``multiple_scattering`` from the Psi table's ``_bilinear_rows`` at the points' r."""
+        return np.exp(_bilinear_at(self.log_ms, rows, 0.5 * (np.clip(mu_s, -1.0, 1.0) + 1.0)))
+
     # ---- the sky seen from the observer -----------------------------------------------------
     def sky_view(self, sun_elevation_deg: float) -> np.ndarray:
         """Sky radiance as linear sRGB cd/m^2 (view_el, view_az, 3) lit by the sun (its top-of-
@@ -371,16 +407,20 @@ class Atmosphere:
         # the spectral work (elevation x azimuth x step x wavelength) a few elevation rows at a
         # time, so that each step's arrays stay in the cache: every value is computed by the
         # same operations as on the whole table (the sums run along the steps either way)
-        for r, (tv, ray_sca, mie_sca) in zip(geo.rows, geo.passes, strict=True):
-            rs_r, mu_r = rs[r], mu_s[r]
-            t_sun = self.sun_transmittance(rs_r, mu_r)
+        # (what depends on the points' r alone comes from their _ViewPoints, any turbidity's)
+        pts = geo.points
+        for r, (tv, ray_sca, mie_sca), radial, dip, depth_rows, ms_rows in zip(
+            geo.rows, geo.passes, pts.radial, pts.dip, pts.depth_rows, pts.ms_rows, strict=True
+        ):
+            mu_r = mu_s[r]
+            t_sun = self._sun_transmittance_at(mu_r, radial, dip, depth_rows)
             # (single + multi) * tv, in place: single = (ray_sca * phase_R + mie_sca *
             # phase_M) * t_sun, multi = (ray_sca + mie_sca) * Psi_ms, tv = t_view * dt
             lit = ray_sca * ray_phase[r]
             lit += mie_sca * mie_phase[r]
             lit *= t_sun
             multi = ray_sca + mie_sca
-            multi *= self.multiple_scattering(rs_r, mu_r)
+            multi *= self._multiple_scattering_at(mu_r, ms_rows)
             lit += multi
             lit *= tv
             spectrum[r] = lit.sum(axis=-2) * self.solar
@@ -403,6 +443,30 @@ class Atmosphere:
         if geo is not None:
             _VIEW_GEOMETRY.move_to_end(key)
             return geo
+        pts = self._view_points()
+        passes = []
+        for r in pts.rows:
+            tv = self._transmittance(pts.depth[r])  # (e, A, S, L): t_view ...
+            tv *= pts.dt[r][..., None]  # ... times the step
+            passes.append(
+                (tv, pts.air[r][..., None] * self.rayleigh, pts.aer[r][..., None] * self.mie_sca)
+            )
+        geo = _ViewGeometry(pts.dx, pts.dz, pts.px, pts.pz, pts.rs, pts.rows, passes, pts)
+        _VIEW_GEOMETRY[key] = geo
+        _trim(_VIEW_GEOMETRY, VIEW_GEOMETRIES_KEPT, VIEW_GEOMETRY_BYTES)
+        return geo
+
+    def _view_points(self) -> _ViewPoints:
+        """What sky_view needs that neither a light nor the turbidity changes: the rays'
+        sample points, the air, aerosol and ozone integrals from the eye to each, and per pass
+        what the sun's transmittance and Psi_ms take from the points' r alone. Kept per
+        observer height and table size (``_VIEW_POINTS``): a dataset's eyes sit on the few
+        heights of the eye-sky grid, every turbidity's."""
+        key = (self.r_obs, self.p, self.sizes)
+        pts = _VIEW_POINTS.get(key)
+        if pts is not None:
+            _VIEW_POINTS.move_to_end(key)
+            return pts
         p, s = self.p, self.sizes
         el = 0.5 * np.pi * np.linspace(0.0, 1.0, s.view_el) ** 2
         az = np.pi * np.linspace(0.0, 1.0, s.view_az) ** 2
@@ -420,21 +484,29 @@ class Atmosphere:
         air, aer, oz = _density(rs - p.earth_radius_m, p)
         dens = np.stack([air, aer, oz], axis=-1) * dt[..., None]
         depth = np.cumsum(dens, axis=-2) - 0.5 * dens
-        rows, passes = [], []
-        for e0 in range(0, s.view_el, VIEW_ROWS_PER_PASS):
-            r = slice(e0, e0 + VIEW_ROWS_PER_PASS)
-            tv = np.exp(-self.extinction(depth[r]))  # (e, A, S, L): t_view ...
-            tv *= dt[r][..., None]  # ... times the step
-            rows.append(r)
-            passes.append((tv, air[r][..., None] * self.rayleigh, aer[r][..., None] * self.mie_sca))
-        geo = _ViewGeometry(dx, dz, px, pz, rs, rows, passes)
-        _VIEW_GEOMETRY[key] = geo
-        while len(_VIEW_GEOMETRY) > 1 and (
-            len(_VIEW_GEOMETRY) > VIEW_GEOMETRIES_KEPT
-            or sum(g.nbytes for g in _VIEW_GEOMETRY.values()) > VIEW_GEOMETRY_BYTES
-        ):
-            _VIEW_GEOMETRY.popitem(last=False)
-        return geo
+        step = VIEW_ROWS_PER_PASS
+        rows = [slice(e0, e0 + step) for e0 in range(0, s.view_el, step)]
+        radial = [self._radial(rs[r]) for r in rows]
+        ms_r = [self._ms_coords(rs[r], 0.0)[1] for r in rows]
+        pts = _ViewPoints(
+            dx=dx,
+            dz=dz,
+            px=px,
+            pz=pz,
+            rs=rs,
+            dt=dt,
+            air=air,
+            aer=aer,
+            depth=depth,
+            rows=rows,
+            radial=radial,
+            dip=[self._dip(rs[r]) for r in rows],
+            depth_rows=[_bilinear_rows(self.depth32, rad[-1]) for rad in radial],
+            ms_rows=[_bilinear_rows(self.log_ms, x) for x in ms_r],
+        )
+        _VIEW_POINTS[key] = pts
+        _trim(_VIEW_POINTS, VIEW_POINTS_KEPT, VIEW_POINTS_BYTES)
+        return pts
 
     def aureole_source(self, sun_elevation_deg: float) -> np.ndarray:
         """The aerosol's single scattering without its phase function, linear sRGB cd/m^2 per
@@ -516,20 +588,66 @@ class _ViewGeometry:
     rs: np.ndarray
     rows: list
     passes: list
+    points: _ViewPoints
+
+    @property
+    def nbytes(self) -> int:  # the passes' (the points are _VIEW_POINTS')
+        return sum(a.nbytes for p in self.passes for a in p)
+
+
+@dataclass(frozen=True)
+class _ViewPoints:
+    """Atmosphere._view_points' arrays: ray directions (x, z) per table cell, the sample
+    points' x, z and radius, each step's length, the relative air and aerosol densities and
+    the density integrals (air, aerosol, ozone) from the eye; per pass of VIEW_ROWS_PER_PASS
+    rows (``rows``), its points' ``Atmosphere._radial``, horizon dip, and the transmittance
+    and Psi_ms tables' ``_bilinear_rows`` at their r."""
+
+    dx: np.ndarray
+    dz: np.ndarray
+    px: np.ndarray
+    pz: np.ndarray
+    rs: np.ndarray
+    dt: np.ndarray
+    air: np.ndarray
+    aer: np.ndarray
+    depth: np.ndarray
+    rows: list
+    radial: list
+    dip: list
+    depth_rows: list
+    ms_rows: list
 
     @property
     def nbytes(self) -> int:
-        return sum(a.nbytes for a in (self.dx, self.dz, self.px, self.pz, self.rs)) + sum(
-            a.nbytes for p in self.passes for a in p
-        )
+        arrays = [self.dx, self.dz, self.px, self.pz, self.rs, self.dt, self.air, self.aer]
+        arrays += [self.depth, *self.dip]
+        groups = (self.radial, self.depth_rows, self.ms_rows)
+        arrays += [a for group in groups for t in group for a in t]
+        return sum(a.nbytes for a in arrays)
+
+
+def _trim(kept: OrderedDict, most: int, most_bytes: int) -> None:
+    """Drop the oldest entries past ``most`` or ``most_bytes`` (the newest always stays)."""
+    while len(kept) > 1 and (
+        len(kept) > most or sum(v.nbytes for v in kept.values()) > most_bytes
+    ):
+        kept.popitem(last=False)
 
 
 # sky_view geometries kept: the sea level's and the two grid heights' of a sample's eye sky,
-# so each sample's moon table reuses its sun table's (13 MB each at 32 rows, 50 MB at 64),
+# so each sample's moon table reuses its sun table's (13 MB each at 32 rows, 50 MB at 64, the
+# points apart),
 # within VIEW_GEOMETRY_BYTES (the newest is always kept)
 VIEW_GEOMETRIES_KEPT = 3
 VIEW_GEOMETRY_BYTES = 64 * 2**20
 _VIEW_GEOMETRY: OrderedDict = OrderedDict()
+# sky_view sample points kept, per observer height and table size (any turbidity): the sea
+# level's and every eye-sky grid height a dataset's cameras meet (deck to drone: 16 heights,
+# 5 MB each at 32 rows, 20 MB at 64), within VIEW_POINTS_BYTES
+VIEW_POINTS_KEPT = 24
+VIEW_POINTS_BYTES = 96 * 2**20
+_VIEW_POINTS: OrderedDict = OrderedDict()
 
 
 # ---- helpers ----------------------------------------------------------------------------------
@@ -603,20 +721,44 @@ def fibonacci_sphere(n: int) -> np.ndarray:
 def _bilinear(table: np.ndarray, x_row, x_col) -> np.ndarray:
     """Bilinear samples of table (R, C, K) at fractional coordinates in [0, 1] (grid points at
     the ends), returned as (..., K)."""
+    return _bilinear_at(table, _bilinear_rows(table, x_row), x_col)
+
+
+def _bilinear_rows(table: np.ndarray, x_row) -> tuple:
+    """What ``_bilinear`` computes from the row coordinate alone: (r0 * C, wr, 1 - wr), wr in
+    the table's dtype (points met by many lights keep it: ``_ViewPoints``)."""
     nr, nc = table.shape[:2]
     fr = np.clip(np.asarray(x_row, float), 0.0, 1.0) * (nr - 1)
-    fc = np.clip(np.asarray(x_col, float), 0.0, 1.0) * (nc - 1)
     r0 = np.minimum(fr.astype(np.intp), nr - 2)
+    wr = (fr - r0)[..., None].astype(table.dtype)
+    return r0 * nc, wr, 1 - wr
+
+
+def _bilinear_at(table: np.ndarray, rows: tuple, x_col) -> np.ndarray:
+    nr, nc = table.shape[:2]
+    row0, wr, wr1 = rows
+    fc = np.clip(np.asarray(x_col, float), 0.0, 1.0) * (nc - 1)
     c0 = np.minimum(fc.astype(np.intp), nc - 2)
-    dtype = table.dtype
-    wr, wc = (fr - r0)[..., None].astype(dtype), (fc - c0)[..., None].astype(dtype)
+    wc = (fc - c0)[..., None].astype(table.dtype)
+    wc1 = 1 - wc
     # the four neighbours by one flat index each (``take`` gathers rows several times faster
     # than indexing with a pair of arrays; the same values)
     flat = table.reshape(nr * nc, *table.shape[2:])
-    i = r0 * nc + c0
-    top = flat.take(i, axis=0) * (1 - wc) + flat.take(i + 1, axis=0) * wc
-    bottom = flat.take(i + nc, axis=0) * (1 - wc) + flat.take(i + nc + 1, axis=0) * wc
-    return top * (1 - wr) + bottom * wr
+    i = row0 + c0
+    top = flat.take(i, axis=0)
+    top *= wc1
+    part = flat.take(i + 1, axis=0)
+    part *= wc
+    top += part
+    bottom = flat.take(i + nc, axis=0)
+    bottom *= wc1
+    np.take(flat, i + (nc + 1), axis=0, out=part)
+    part *= wc
+    bottom += part
+    top *= wr1
+    bottom *= wr
+    top += bottom
+    return top
 
 
 def cache_dir() -> Path | None:

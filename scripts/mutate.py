@@ -1913,9 +1913,9 @@ MUTANTS = [
     ),
     M(
         "polar/below.py",
-        "sky = top * fr1 + bottom * fr",
-        "sky = top * fr + bottom * fr1",
-        "speed2: below band's cached row weights swapped",
+        "        top *= fr1_\n        bottom *= fr_\n",
+        "        top *= fr_\n        bottom *= fr1_\n",
+        "speed3: below band's row weights swapped",
         ("test_below_identity.py",),
     ),
     M(
@@ -1924,6 +1924,20 @@ MUTANTS = [
         "            t *= r1\n            v *= r0\n",
         "speed3: sky-view lookup's row weights swapped",
         ("test_atmosphere_lookup_identity.py",),
+    ),
+    M(
+        "sky/atmosphere_map.py",
+        "        row *= scale\n",
+        "",
+        "speed3: the map's computed texels filled without the units' scale",
+        ("test_sky_map.py", "test_eye_sky_blend.py"),
+    ),
+    M(
+        "polar/below.py",
+        "        flat_out[band_texels, c] = w1_ * sky_c + w_ * band",
+        "        flat_out[band_texels, 2 - c] = w1_ * sky_c + w_ * band",
+        "speed3: below band's channels written in reverse",
+        ("test_below_identity.py",),
     ),
     M(
         "sky/atmosphere.py",

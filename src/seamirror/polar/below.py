@@ -134,15 +134,38 @@ def apply_below(
     src = np.asarray(radiance, dtype=np.float32)
     out = src.copy()
     mask, base, fc, fr, depth, fc1, fr1, band_texels = _band_geometry(n, float(k))
-    flat = src.reshape(-1, 3)
-    top = np.take(flat, base, axis=0) * fc1 + np.take(flat, base + 1, axis=0) * fc
-    bottom = np.take(flat, base + n, axis=0) * fc1 + np.take(flat, base + n + 1, axis=0) * fc
-    sky = top * fr1 + bottom * fr  # sample_bilinear at the mirrored directions
+    # a channel at a time over contiguous rows of texels (no rows of 3 against broadcast
+    # weights): each value the same float32 operations as on (M, 3) rows
+    planes = np.ascontiguousarray(src.reshape(-1, 3).T)
+    fc_, fc1_, fr_, fr1_ = fc[:, 0], fc1[:, 0], fr[:, 0], fr1[:, 0]
+    sky = np.empty((len(base), 3), np.float32)
+    at1, below, below1 = base + 1, base + n, base + (n + 1)
+    for c in range(3):
+        plane = planes[c]
+        top = np.take(plane, base)
+        top *= fc1_
+        part = np.take(plane, at1)
+        part *= fc_
+        top += part
+        bottom = np.take(plane, below)
+        bottom *= fc1_
+        np.take(plane, below1, out=part)
+        part *= fc_
+        bottom += part
+        top *= fr1_
+        bottom *= fr_
+        top += bottom
+        sky[:, c] = top  # sample_bilinear at the mirrored directions
     grey = (sky @ LUMA)[..., None]
     if source_max is not None:
         scale = np.minimum(1.0, source_max / np.maximum(grey, 1e-30)).astype(np.float32)
         sky, grey = sky * scale, grey * scale
-    band = p.strength * np.asarray(p.tint, dtype=np.float32) * (grey + p.saturation * (sky - grey))
+    coef = p.strength * np.asarray(p.tint, dtype=np.float32)
     w, w1 = _band_weights(n, float(k), float(p.blend_deg))
-    out.reshape(-1, 3)[band_texels] = w1 * sky + w * band
+    w_, w1_, grey_ = w[:, 0], w1[:, 0], grey[:, 0]
+    flat_out = out.reshape(-1, 3)
+    for c in range(3):
+        sky_c = sky[:, c]
+        band = coef[c] * (grey_ + p.saturation * (sky_c - grey_))
+        flat_out[band_texels, c] = w1_ * sky_c + w_ * band
     return out

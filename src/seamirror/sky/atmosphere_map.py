@@ -165,6 +165,28 @@ def _lookup(table: np.ndarray, coords, light_az_deg: float) -> np.ndarray:
     return out.T
 
 
+@functools.lru_cache(maxsize=4)
+def _computed_texels(n: int, k: float, rows: int) -> np.ndarray:
+    """The flat indices of ``_texel_coords``' computed texels (its mask's, in its order)."""
+    out = np.flatnonzero(_texel_coords(n, k, rows)[1])
+    out.flags.writeable = False
+    return out
+
+
+def _fill(rad: np.ndarray, texels: np.ndarray, light: np.ndarray) -> None:
+    """rad[computed] = max(light, 0) / CD_PER_UNIT (float64, cast to the map's float32 as
+    that assignment casts), a channel at a time from ``_lookup``'s channel planes: every
+    operation over a contiguous row of texels (8 ms -> 2 ms a map)."""
+    planes = np.ascontiguousarray(light.T)  # (3, M): the lookup's own layout, no copy
+    flat = rad.reshape(-1, 3)
+    row = np.empty(planes.shape[1])
+    scale = np.float32(1.0 / CD_PER_UNIT)
+    for c in range(3):
+        np.maximum(planes[c], 0.0, out=row)
+        row *= scale
+        flat[texels, c] = row
+
+
 def _observer(turbidity: float, observer_m: float | None):
     """The atmosphere seen from ``observer_m`` (None: its default observer, 10 m up)."""
     return atmosphere(turbidity) if observer_m is None else atmosphere_at(turbidity, observer_m)
@@ -299,7 +321,7 @@ def atmosphere_map(
         light += scale * (moon_sky - seen.glow)  # glow once
     star_list: np.ndarray | None = None
     rad = np.zeros((n, n, 3), np.float32)
-    rad[computed] = np.maximum(light, 0.0) * np.float32(1.0 / CD_PER_UNIT)
+    _fill(rad, _computed_texels(n, k, view_n), light)
     sun = direction(sun_azimuth_deg, sun_elevation_deg)
     if sun_el is not None:  # the aerosol's forward lobe at each texel's own angle (the sun's:
         # the moon's aureole is left out, so a night frame shows its phase)

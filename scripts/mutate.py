@@ -1930,7 +1930,7 @@ MUTANTS = [
         "        row *= scale\n",
         "",
         "speed3: the map's computed texels filled without the units' scale",
-        ("test_sky_map.py", "test_eye_sky_blend.py"),
+        ("test_atmosphere_lookup_identity.py",),
     ),
     M(
         "polar/below.py",

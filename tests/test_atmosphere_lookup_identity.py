@@ -69,3 +69,20 @@ def test_kept_column_weights_are_the_ones_computed_afresh():
     got = am._lookup(tables[24], other, 12.0)
     assert got.shape == (len(other[4]), 3)
     assert got.tobytes() == direct_lookup(tables[24], other, 12.0)[0].tobytes()
+
+
+def test_the_computed_texels_are_filled_as_the_plain_assignment():
+    """``_fill`` (a channel at a time from the lookup's planes) writes what
+    ``rad[computed] = max(light, 0) / CD_PER_UNIT`` writes, negative light clamped."""
+    from seamirror.polar.envmap import CD_PER_UNIT
+
+    n, rows = 128, 24
+    coords = am._texel_coords(n, POLAR.k, rows)
+    table = (np.random.default_rng(9).random((rows, rows, 3)) * 4000.0 - 500.0).astype(np.float32)
+    light = am._lookup(table, coords, 81.0)
+    assert (light < 0.0).any() and (light > 0.0).any()
+    want = np.zeros((n, n, 3), np.float32)
+    want[coords[1]] = np.maximum(light, 0.0) * np.float32(1.0 / CD_PER_UNIT)
+    got = np.zeros((n, n, 3), np.float32)
+    am._fill(got, am._computed_texels(n, POLAR.k, rows), light)
+    assert got.tobytes() == want.tobytes()

@@ -1926,6 +1926,20 @@ MUTANTS = [
         ("test_atmosphere_lookup_identity.py",),
     ),
     M(
+        "waves/spectrum.py",
+        "            if self.gamma != 1.0:",
+        "            if self.gamma > 5.0:",
+        "speed3: a fetch-limited sea's peak enhancement left out",
+        ("test_spectrum_shortcuts.py",),
+    ),
+    M(
+        "waves/swell.py",
+        "            live = np.flatnonzero(fade)",
+        "            live = np.flatnonzero(fade > 1e-300)",
+        "speed3: a swell's tail cut before its roll-off underflows",
+        ("test_spectrum_shortcuts.py",),
+    ),
+    M(
         "sky/atmosphere_map.py",
         "        row *= scale\n",
         "",

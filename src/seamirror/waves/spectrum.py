@@ -126,9 +126,13 @@ class WindSea:
         w = np.asarray(w, float)
         p, wp = self.params, self.omega_p
         with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
-            sig = np.where(w <= wp, p.sigma_low, p.sigma_high)
-            r = np.exp(-((w - wp) ** 2) / (2 * sig**2 * wp**2))
-            s = self.alpha * self.g**2 * w**-5.0 * np.exp(-1.25 * (wp / w) ** 4) * self.gamma**r
+            s = self.alpha * self.g**2 * w**-5.0 * np.exp(-1.25 * (wp / w) ** 4)
+            # the peak enhancement gamma^r; a fully developed sea's gamma is 1, and 1^r is 1
+            # for every r (NaN included), x * 1 is x: left out then, the same bits
+            if self.gamma != 1.0:
+                sig = np.where(w <= wp, p.sigma_low, p.sigma_high)
+                r = np.exp(-((w - wp) ** 2) / (2 * sig**2 * wp**2))
+                s = s * self.gamma**r
         if self.depth_m is not None:  # TMA: the depth factor of Bouws et al. 1985
             s = s * tma_factor(w * math.sqrt(self.depth_m / self.g))
         return np.where(w > 0, s, 0.0)

@@ -64,6 +64,21 @@ class SwellSpectrum:
     def s_omega(self, w: np.ndarray) -> np.ndarray:
         """The swell's frequency spectrum (m^2 s): JONSWAP shape, roll-off, depth factor."""
         w = np.asarray(w, float)
+        if w.ndim == 1 and len(w) > 64:
+            # far above the peak the roll-off exp(-(w / w_p - 2)^2) is 0.0 (below the
+            # smallest double), and the shape it multiplies is finite there, so the spectrum
+            # is 0.0 (what ``_s_omega`` gives those points): the rest computed only where
+            # the roll-off is not (a short-wave band's every point, for a swell)
+            with np.errstate(under="ignore"):
+                fade = np.exp(-(np.maximum(w / self.omega_p - 2.0, 0.0) ** 2))
+            live = np.flatnonzero(fade)
+            if len(live) < len(w):
+                out = np.zeros(w.shape)
+                out[live] = self._s_omega(w[live])
+                return out
+        return self._s_omega(w)
+
+    def _s_omega(self, w: np.ndarray) -> np.ndarray:
         wp = self.omega_p
         with np.errstate(divide="ignore", over="ignore", invalid="ignore", under="ignore"):
             lam = self.swell.ochi_lambda

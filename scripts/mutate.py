@@ -1926,6 +1926,20 @@ MUTANTS = [
         ("test_atmosphere_lookup_identity.py",),
     ),
     M(
+        "shading/foam.py",
+        "        np.subtract(1.0, part, out=part)\n        acc *= part\n",
+        "        acc *= part\n",
+        "speed3: the fading's union multiplies w instead of 1 - w",
+        ("test_foam_union_blocks.py",),
+    ),
+    M(
+        "shading/foam.py",
+        "            np.subtract(planes[m, i : i + n], eps[m], out=zb)",
+        "            np.subtract(planes[m, i : i + n], eps[0], out=zb)",
+        "speed3: the blocked coverage's every channel at channel 0's threshold",
+        ("test_foam_union_blocks.py",),
+    ),
+    M(
         "waves/spectrum.py",
         "            if self.gamma != 1.0:",
         "            if self.gamma > 5.0:",

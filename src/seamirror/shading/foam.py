@@ -297,51 +297,73 @@ def _union(w: np.ndarray) -> float:
 UNION_BLOCK = 4096  # rows a pass of ``_union_below``: its few arrays stay in the cache
 
 
-def _union_below(eps: np.ndarray, mu: np.ndarray, sigma: float) -> float:
-    """``_union(below(eps, mu, sigma))``, the same bits, a block of rows at a time in place:
-    each element gets the very operations ``below`` and ``erfc_pos`` do, in their order (IEEE
-    products and sums are commutative, so an in-place ``t *= c`` is ``c * t``), each row's
-    union the same product, and the mean is taken once over every row as ``_union`` takes it.
-    The calibration evaluates it ~20 times a sea on 50 000 x 4 samples: arrays that stay in
-    the cache instead of ~25 temporaries of the whole, half the time
+def _union_below(eps: np.ndarray, mu: np.ndarray, sigma: float, planes=None) -> float:
+    """``_union(below(eps, mu, sigma))``, the same bits, a block of rows and one channel at a
+    time in place: each element gets the very operations ``below`` and ``erfc_pos`` do, in
+    their order (IEEE products and sums are commutative, so an in-place ``t *= c`` is
+    ``c * t``), each row's union the same product (``np.prod`` along a row multiplies left to
+    right), and the mean is taken once over every row as ``_union`` takes it. ``planes``:
+    mu's channels as contiguous rows (C, S), if the caller keeps them. The calibration
+    evaluates it ~20 times a sea on 50 000 x 4 samples: arrays that stay in the cache instead
+    of ~25 temporaries of the whole, and no reduction along rows of 4, a third of the time
     (``tests/test_foam_union_blocks.py``)."""
-    mu = np.asarray(mu, np.float64)
-    eps = np.asarray(eps, np.float64)
+    if planes is None:
+        planes = np.ascontiguousarray(np.asarray(mu, np.float64).T)
+    channels, count = planes.shape
+    eps = np.broadcast_to(np.asarray(eps, np.float64), (channels,))
     scale = np.asarray(sigma, np.float64) * math.sqrt(2.0)
-    rows = np.empty(len(mu))
-    block = min(UNION_BLOCK, len(mu))
-    z = np.empty((block, mu.shape[1]))
-    x, t, e = np.empty_like(z), np.empty_like(z), np.empty_like(z)
-    negative = np.empty(z.shape, bool)
-    for i in range(0, len(mu), block):
-        m = mu[i : i + block]
-        n = len(m)
+    rows = np.empty(count)
+    block = min(UNION_BLOCK, count)
+    z, x, t, e = (np.empty(block) for _ in range(4))
+    negative = np.empty(block, bool)
+    for i in range(0, count, block):
+        acc = rows[i : i + block]
+        n = len(acc)
         zb, xb, tb, eb, nb = z[:n], x[:n], t[:n], e[:n], negative[:n]
-        np.subtract(m, eps, out=zb)
-        np.divide(zb, scale, out=zb)
-        np.abs(zb, out=xb)
-        # erfc_pos(x): t = 1 / (1 + 0.3275911 x), Horner's polynomial, times exp(-x x)
-        np.multiply(xb, 0.3275911, out=tb)
-        np.add(tb, 1.0, out=tb)
-        np.divide(1.0, tb, out=tb)
-        np.multiply(tb, 1.061405429, out=eb)
-        for c in (-1.453152027, 1.421413741, -0.284496736, 0.254829592):
-            np.add(eb, c, out=eb)
-            np.multiply(eb, tb, out=eb)
-        np.multiply(xb, xb, out=xb)  # (-x) x is -(x x) exactly
-        np.negative(xb, out=xb)
-        np.exp(xb, out=xb)
-        np.multiply(eb, xb, out=eb)
-        np.multiply(eb, 0.5, out=eb)  # half
-        # below: half where z >= 0, else 1 - half
-        np.greater_equal(zb, 0.0, out=nb)
-        np.logical_not(nb, out=nb)
-        np.subtract(1.0, eb, out=tb)
-        np.copyto(eb, tb, where=nb)
-        np.subtract(1.0, eb, out=eb)
-        np.prod(eb, axis=1, out=rows[i : i + n])
+        for m in range(channels):
+            np.subtract(planes[m, i : i + n], eps[m], out=zb)
+            np.divide(zb, scale, out=zb)
+            np.abs(zb, out=xb)
+            # erfc_pos(x): t = 1 / (1 + 0.3275911 x), Horner's polynomial, times exp(-x x)
+            np.multiply(xb, 0.3275911, out=tb)
+            np.add(tb, 1.0, out=tb)
+            np.divide(1.0, tb, out=tb)
+            np.multiply(tb, 1.061405429, out=eb)
+            for c in (-1.453152027, 1.421413741, -0.284496736, 0.254829592):
+                np.add(eb, c, out=eb)
+                np.multiply(eb, tb, out=eb)
+            np.multiply(xb, xb, out=xb)  # (-x) x is -(x x) exactly
+            np.negative(xb, out=xb)
+            np.exp(xb, out=xb)
+            np.multiply(eb, xb, out=eb)
+            np.multiply(eb, 0.5, out=eb)  # half
+            # below: half where z >= 0, else 1 - half
+            np.greater_equal(zb, 0.0, out=nb)
+            np.logical_not(nb, out=nb)
+            np.subtract(1.0, eb, out=tb)
+            np.copyto(eb, tb, where=nb)
+            # the row's product of 1 - w_m, channel by channel
+            if m == 0:
+                np.subtract(1.0, eb, out=acc)
+            else:
+                np.subtract(1.0, eb, out=eb)
+                acc *= eb
     np.subtract(1.0, rows, out=rows)
     return float(np.mean(rows))
+
+
+def _union_scaled(d: np.ndarray, planes: np.ndarray) -> float:
+    """``_union(d * w)`` of w given as its channels' contiguous rows (C, S), the same bits
+    (the row's product channel by channel, as ``np.prod`` multiplies it)."""
+    acc = np.multiply(planes[0], d[0])
+    np.subtract(1.0, acc, out=acc)
+    part = np.empty_like(acc)
+    for m in range(1, len(planes)):
+        np.multiply(planes[m], d[m], out=part)
+        np.subtract(1.0, part, out=part)
+        acc *= part
+    np.subtract(1.0, acc, out=acc)
+    return float(np.mean(acc))
 
 
 def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Calibration:
@@ -357,15 +379,16 @@ def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Cal
     chol = np.linalg.cholesky(cov4 + 1e-9 * np.diag(sigma_m**2))
     a = _normals(params.samples) @ chol.T
     mu = 1.0 + a
+    planes = np.ascontiguousarray(mu.T)  # the channels as rows, for _union_below
     floor = params.sigma_floor
 
     def coverage(z: float) -> float:
-        return _union_below(1.0 - z * sigma_m, mu, floor)
+        return _union_below(1.0 - z * sigma_m, mu, floor, planes)
 
     few = params.samples // 10  # a tenth of the samples: where the root lies, cheaply
 
     def rough(z: float) -> float:
-        return _union_below(1.0 - z * sigma_m, mu[:few], floor)
+        return _union_below(1.0 - z * sigma_m, mu[:few], floor, planes[:, :few])
 
     target = _reachable(target)
     reach = EPS_REACH / float(np.max(sigma_m))  # z of the farthest threshold
@@ -382,13 +405,18 @@ def calibrate(cov4: np.ndarray, target: float, params: FoamParams = FOAM) -> Cal
     w = below(eps, mu, floor)  # the coverage is the fading's at every time: once
     cov = _union(w)
 
+    w_planes = np.ascontiguousarray(w.T)
+
     def reflecting(log_tau: float) -> float:
-        return _union(decay_weights(params, math.exp(log_tau)) * w)
+        return _union_scaled(decay_weights(params, math.exp(log_tau)), w_planes)
 
     steps = 24
     ask = Comparisons(reflecting, want * cov, increasing=True)
     guess = _guess(
-        lambda t: -_union(decay_weights(params, math.exp(t)) * w[:few]), -want * cov, lo_t, hi_t
+        lambda t: -_union_scaled(decay_weights(params, math.exp(t)), w_planes[:, :few]),
+        -want * cov,
+        lo_t,
+        hi_t,
     )
     ask.narrow(guess, (lo_t, hi_t), width=(hi_t - lo_t) / 2**steps)
     for _ in range(steps):

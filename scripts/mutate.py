@@ -1997,8 +1997,8 @@ MUTANTS = [
     ),
     M(
         "shading/foam.py",
-        "        np.negative(xb, out=xb)\n        np.exp(xb, out=xb)\n",
-        "        np.exp(xb, out=xb)\n",
+        "            np.negative(xb, out=xb)\n            np.exp(xb, out=xb)\n",
+        "            np.exp(xb, out=xb)\n",
         "speed3: the blocked coverage's exp(-x x) loses its sign",
         ("test_foam_union_blocks.py",),
     ),

@@ -132,32 +132,39 @@ def _lookup(table: np.ndarray, coords, light_az_deg: float) -> np.ndarray:
     (float64), a block of texels and one channel at a time: each value the same operations as
     the sample written out in one pass (the table's float32 entries taken as float64 first,
     exactly as the products with the float64 weights promote them; per channel, so that every
-    operation runs over a contiguous row of texels instead of rows of 3)."""
+    operation runs over a contiguous row of texels instead of rows of 3). Each table entry is
+    gathered with its right-hand neighbour as one 16-byte pair: two gathers a texel and
+    channel instead of four."""
     nc = table.shape[1]
     base, wc, wc1, wr, wr1 = _column_weights(coords, light_az_deg, nc)
-    planes = np.ascontiguousarray(table.reshape(-1, 3).T, dtype=np.float64)
+    planes = np.ascontiguousarray(table.reshape(-1, 3).T, dtype=np.float64)  # (3, R * C)
+    # (entry, the next one): a row's last entry pairs with the next row's first, never read
+    # (c0 + 1 <= C - 1)
+    pairs = np.zeros((3, planes.shape[1], 2))
+    pairs[:, :, 0] = planes
+    pairs[:, :-1, 1] = planes[:, 1:]
+    pairs = pairs.view(np.complex128)[..., 0]  # (3, R * C): a pair a 16-byte item
     m, block = len(base), LOOKUP_TEXELS_PER_PASS
     out = np.empty((3, m))
+    top_pair, bottom_pair = np.empty(block, np.complex128), np.empty(block, np.complex128)
     top, right, bottom = np.empty(block), np.empty(block), np.empty(block)
     for i in range(0, m, block):
         b = slice(i, i + block)
         at = base[b]
         n = len(at)
-        at1, below, below1 = at + 1, at + nc, at + (nc + 1)
+        below = at + nc
         a0, a1, r0, r1 = wc1[b], wc[b], wr1[b], wr[b]
-        t, u, v = top[:n], right[:n], bottom[:n]
+        t, u, v, tp, bp = top[:n], right[:n], bottom[:n], top_pair[:n], bottom_pair[:n]
         for c in range(3):
-            plane = planes[c]
             # top = t00 (1 - wc) + t01 wc; bottom likewise; top (1 - wr) + bottom wr
-            np.take(plane, at, out=t)
-            t *= a0
-            np.take(plane, at1, out=u)
-            u *= a1
+            np.take(pairs[c], at, out=tp)
+            np.take(pairs[c], below, out=bp)
+            tf, bf = tp.view(np.float64), bp.view(np.float64)
+            np.multiply(tf[0::2], a0, out=t)
+            np.multiply(tf[1::2], a1, out=u)
             t += u
-            np.take(plane, below, out=v)
-            v *= a0
-            np.take(plane, below1, out=u)
-            u *= a1
+            np.multiply(bf[0::2], a0, out=v)
+            np.multiply(bf[1::2], a1, out=u)
             v += u
             t *= r0
             v *= r1

@@ -1940,6 +1940,20 @@ MUTANTS = [
         ("test_foam_union_blocks.py",),
     ),
     M(
+        "waves/synth.py",
+        "            fs = factors[:, 3 + i]",
+        "            fs = factors[:, 2 + i]",
+        "speed3: psi's swell reads the wind sea's F from the factor rows",
+        ("test_waves_synth_lattice.py",),
+    ),
+    M(
+        "waves/synth.py",
+        "            table[:, i] = column",
+        "            table[:, i] = column[::-1]",
+        "speed3: psi's factor rows out of |k| order",
+        ("test_waves_synth_lattice.py",),
+    ),
+    M(
         "waves/spectrum.py",
         "            if self.gamma != 1.0:",
         "            if self.gamma > 5.0:",

@@ -178,6 +178,15 @@ class _RadialTable:
         # the gathered arrays stay in the cache)
         self.where = geometry.where
         self.f, self.norm, self.exponent, *self.swell_f = radial
+        # the factors of each |k| side by side in one row (2 s, norm, F, each swell's F,
+        # padded to whole 16-byte pairs): psi gathers a point's in one row, one cache line,
+        # instead of one gather per factor, each missing the cache (the table holds ~1e5
+        # |k|, the gathers were a quarter of psi's time)
+        columns = [self.exponent, self.norm, self.f, *self.swell_f]
+        table = np.zeros((len(k), len(columns) + len(columns) % 2))
+        for i, column in enumerate(columns):
+            table[:, i] = column
+        self.rows = table.view(np.complex128)  # (|k|, pairs): a row one item of take
 
     def psi(self, kx: np.ndarray, ky: np.ndarray, k: np.ndarray, a: int, b: int) -> np.ndarray:
         """``sea.psi(kx, ky)`` for the subsamples of offsets (a, b), k = hypot(kx, ky), the
@@ -186,23 +195,25 @@ class _RadialTable:
         sea = self.sea
         d = sea.downwind
         at_ab = self.where[a, b]
+        # each point's row of factors: 2 s, norm, F, the swells' F
+        factors = np.take(self.rows, at_ab, axis=0).view(np.float64)
         # norm * |cos(theta / 2)|^(2 s), in place (the same operations, fewer temporaries)
         c = np.arctan2(d[0] * ky - d[1] * kx, d[0] * kx + d[1] * ky)
         c *= 0.5
         np.cos(c, out=c)
         np.abs(c, out=c)
-        np.power(c, self.exponent[at_ab], out=c)
-        c *= self.norm[at_ab]  # spreading (a product: the order of its factors is exact)
+        np.power(c, factors[:, 0], out=c)
+        c *= factors[:, 1]  # spreading (a product: the order of its factors is exact)
         with np.errstate(divide="ignore", invalid="ignore"):
-            c *= self.f[at_ab]
+            c *= factors[:, 2]
             c /= k
         # WindSea.psi's k > 0 guard is c itself here: a subsample at k = 0 would need its cell
         # at the origin, which is never near (the mean), so the test is left out (same bits)
         out = c
-        for sw, f in zip(sea.swells, self.swell_f, strict=True):
+        for i, sw in enumerate(sea.swells):
             # SwellSpectrum.psi with its F(|k|) from the table; its spreading is at most its
             # norm (|cos| <= 1), so f * norm / k bounds its share, rounding included
-            fs = f[at_ab]
+            fs = factors[:, 3 + i]
             with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
                 bound = fs * (math.exp(sw._log_norm) / math.pi) / k
             # only where the share can change a bit (out + share == out elsewhere): each of

@@ -1906,8 +1906,8 @@ MUTANTS = [
     ),
     M(
         "polar/below.py",
-        "out.reshape(-1, 3)[band_texels] = w1 * sky + w * band",
-        "out.reshape(-1, 3)[band_texels] = w * sky + w1 * band",
+        "        flat_out[band_texels, c] = w1_ * sky_c + w_ * band",
+        "        flat_out[band_texels, c] = w_ * sky_c + w1_ * band",
         "speed2: below band's cached blend weights swapped",
         ("test_below_identity.py", "test_below.py"),
     ),

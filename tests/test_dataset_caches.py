@@ -48,6 +48,7 @@ def _cold() -> None:
         atmosphere_map._sky_view,
         atmosphere_map.view_atmosphere,
         atmosphere_map._texel_coords,
+        atmosphere_map._computed_texels,
         mapping.texel_solid_angle,
         synth.lattice_geometry,
         environment._observed,
@@ -56,6 +57,7 @@ def _cold() -> None:
     foam._CALIBRATIONS.clear()
     atmosphere_module._VIEW_GEOMETRY.clear()
     atmosphere_module._VIEW_POINTS.clear()
+    atmosphere_map._LOOKUP_WEIGHTS.clear()
     for t in (2.0, 2.5, 3.0):
         atmosphere(t)._aureole_source.clear()
 

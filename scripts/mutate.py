@@ -619,8 +619,8 @@ MUTANTS = [
     ),
     M(
         "gl/shaders/modern_shade.glsl",
-        "    s.mean += g_mesh_slope.xy;",
-        "    s.mean -= g_mesh_slope.xy;",
+        "    s.mean += m.xy;",
+        "    s.mean -= m.xy;",
         "grid cascades: the coarse slope read from the grid with its sign flipped",
         ("test_sea_weather.py",),
     ),
@@ -1568,10 +1568,16 @@ MUTANTS = [
         ("test_sea_weather.py",),
     ),
     M(
-        "gl/shaders/modern_sea.frag",
-        "texelFetch(u_mesh_slope, ivec2(gl_FragCoord.xy), 0).xyz",
-        "vec3(0.0)",
-        "swell slope: the sea pass ignores the mesh's coarse slope",
+        "gl/shaders/modern_shade.glsl",
+        "        m = texture(u_grid_points, g_grid_uv).xyz;",
+        "        m = vec3(0.0, 0.0, texture(u_grid_points, g_grid_uv).z);",
+        "swell slope: the sea pass ignores the grid points' coarse slope",
+    ),
+    M(
+        "gl/shaders/modern_shade.glsl",
+        "    g_grid_uv = grid_uv(p);  // grid_of's point, in texel units / size",
+        "    g_grid_uv = grid_uv(p) + 1.0 / u_grid;  // grid_of's point, in texel units / size",
+        "grid location: the sea pass reads the grid points one point off",
         ("test_sea_weather.py",),
     ),
     M(

@@ -144,22 +144,13 @@ class ModernRenderer:
             self.foam_detail.filter = (moderngl.LINEAR, moderngl.LINEAR)
             self.foam_detail.repeat_x = self.foam_detail.repeat_y = True
         self.depth = ctx.depth_renderbuffer((width, height))
-        # the distance to the sea; with coarse cascades also their mean slope and the share of
-        # their variance resolved (modern_position.frag) in a second target, which is never
-        # cleared: the sea pass reads it only where the mesh drew (on llvmpipe a clear of an
-        # RGBA32F frame costs 4x one of R32F, ~3 ms at 720p)
+        # the distance to the sea, the mesh pass's one target (the coarse cascades' slopes reach
+        # the sea pass from the grid points: a second RGBA32F target cost more than its fetch)
         self.distance = ctx.texture((width, height), 1, dtype="f4")
-        self.mesh_slope = ctx.texture((width, height), 4, dtype="f4") if self.grid_bands else None
         self.hdr = ctx.texture((width, height), 4, dtype="f4")
-        for tex in (self.distance, self.hdr, self.mesh_slope):
-            if tex is not None:
-                tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        for tex in (self.distance, self.hdr):
+            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
         self.fbo_clear = ctx.framebuffer([self.distance], self.depth)
-        self.fbo_distance = (
-            ctx.framebuffer([self.distance, self.mesh_slope], self.depth)
-            if self.mesh_slope is not None
-            else self.fbo_clear
-        )
         self.fbo = ctx.framebuffer([self.hdr], self.depth)
         self.ldr_colour = ctx.renderbuffer((width, height), 4)
         self.ldr = ctx.framebuffer([self.ldr_colour], self.depth)
@@ -196,7 +187,7 @@ class ModernRenderer:
         self.grid_stats: dict[str, moderngl.Texture] = {}
         if self.foam:
             self.grid_stats["u_grid_foam"] = ctx.texture((cols, rows), 4, dtype="f4")
-        if self.grid_bands:  # the coarse cascades' slope, which the mesh's vertices take
+        if self.grid_bands:  # the coarse cascades' slope, which the sea pass reads likewise
             self.grid_stats["u_grid_points"] = ctx.texture((cols, rows), 4, dtype="f4")
         for tex in self.grid_stats.values():
             tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
@@ -229,9 +220,8 @@ class ModernRenderer:
             screen = source("modern_screen.vert")
             curved = {"CURVED": int(self.curved)}
             if kind == "mesh":
-                coarse = {"GRID_BANDS": self.grid_bands}
-                vert = source("modern_sea.vert", {**curved, **coarse})
-                frag = source("modern_position.frag", coarse)
+                vert = source("modern_sea.vert", curved)
+                frag = source("modern_position.frag")
             elif kind == "grid":
                 vert = source("fullscreen.vert")
                 frag = source(
@@ -500,7 +490,6 @@ class ModernRenderer:
             "u_grid_foam": GRID_UNIT,
             "u_foam_detail": DETAIL_UNIT,
             "u_grid_points": GRID_UNIT + 1,
-            "u_mesh_slope": GRID_UNIT + 1,
             "u_grid_slopes": GRID_SLOPE_UNIT,
             "u_foam_a": None,
             "u_foam_a2": None,
@@ -526,14 +515,12 @@ class ModernRenderer:
         set_depth(ctx, True, "<")
         self.fbo_clear.use()
         self.fbo_clear.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
-        self.fbo_distance.use()
         for i, tex in enumerate(self.moments):  # cascade grid_bands + i on its own unit
             tex.use(MOMENT_UNIT + self.grid_bands + i)
         c = len(self.foam_layers) // 2
         for i, tex in enumerate(self.foam_layers):
             tex.use(FOAM_A_UNIT + i + (MAX_BANDS - c if i >= c else 0))
         for name, tex in self.grid_stats.items():
-            # (the mesh pass reads the slopes; the sea pass the per-pixel ones on this unit)
             tex.use(GRID_UNIT + (name == "u_grid_points"))
         bump, geometry = self.bump, self.geometry
         if bump is None or geometry is None:
@@ -568,7 +555,7 @@ class ModernRenderer:
             vao.render(moderngl.TRIANGLES, vertices=3)
             ctx.viewport = (0, 0, w, h)
             ctx.enable(moderngl.DEPTH_TEST)
-            self.fbo_distance.use()
+            self.fbo_clear.use()
         if self.foam_detail is not None:
             self.foam_detail.use(DETAIL_UNIT)  # (the grid pass read a foam channel there)
         if not grid.empty:
@@ -578,8 +565,6 @@ class ModernRenderer:
         target = self.fbo if linear else self.ldr
         target.use()
         self.distance.use(4)
-        if self.mesh_slope is not None:  # (only the mesh pass read the grid points' slopes)
-            self.mesh_slope.use(GRID_UNIT + 1)
         v, tone = view_index(view), int(not linear and view in TONE_VIEWS)
         extra = {"u_exposure": float(exposure)}
         prog, vao = self._program("sea", v, tone)
@@ -654,7 +639,6 @@ class ModernRenderer:
             prog.release()
         self._compiled, self._programs = {}, {}
         for fbo in (
-            *([self.fbo_distance] if self.fbo_distance is not self.fbo_clear else []),
             self.fbo_clear,
             self.fbo,
             self.ldr,
@@ -670,7 +654,6 @@ class ModernRenderer:
             self.star_vbo,
             self.hdr,
             self.distance,
-            self.mesh_slope,
             self.depth,
             self.ldr_colour,
             *self.grid_stats.values(),

@@ -37,9 +37,6 @@
 in vec3 v_ray;
 
 uniform sampler2D u_distance;  // the mesh's distance from the eye, 0: no mesh
-#if GRID_BANDS > 0
-uniform sampler2D u_mesh_slope;  // where the mesh drew: its coarse cascades' slope, share
-#endif
 uniform float u_exposure;
 uniform float u_dip;  // CURVED: radians the horizon lies below the horizontal
 
@@ -57,10 +54,6 @@ vec3 sea_seen(vec3 ray) {
 
 void main() {
     float t = texelFetch(u_distance, ivec2(gl_FragCoord.xy), 0).r;
-#if GRID_BANDS > 0
-    // the coarse cascades' slope (grid_slopes) where the mesh drew; none where it did not
-    g_mesh_slope = t > 0.0 ? texelFetch(u_mesh_slope, ivec2(gl_FragCoord.xy), 0).xyz : vec3(0.0);
-#endif
     vec3 d = normalize(v_ray);
 #if HORIZON
     // the rows at the horizon, drawn last: each pixel is the sea below the horizon and the sky

@@ -2,14 +2,9 @@
 // per-vertex work on the CPU), lifted by every geometry cascade's height tile at a mip level
 // of the vertex spacing, so waves the mesh cannot carry fade instead of aliasing. Heights only:
 // each pixel's sea point is then its own rest point, where the band slopes are read. CURVED:
-// the rest points lie on the round Earth's surface (earth.glsl). GRID_BANDS: the mean slope of
-// that many coarsest cascades at the vertex (the grid pass's, grid_slope.glsl), for the mesh
-// pass to write.
+// the rest points lie on the round Earth's surface (earth.glsl).
 #ifndef MAX_BANDS
 #define MAX_BANDS 8
-#endif
-#ifndef GRID_BANDS
-#define GRID_BANDS 0
 #endif
 
 in vec2 in_grid;  // (i / (cols - 1), j / (rows - 1)), j = 0 at the bottom row
@@ -25,11 +20,6 @@ uniform vec2 u_band[MAX_BANDS];    // (1 / tile metres, texels per metre)
 uniform vec2 u_origin[MAX_BANDS];  // the eye's xy modulo each tile (see modern_shade.glsl)
 
 out vec3 v_ray;  // the displaced sea point minus the eye
-#if GRID_BANDS > 0
-uniform sampler2D u_grid_points;  // per grid point: the coarse cascades' slope (grid_stats.frag)
-uniform vec2 u_grid;              // cols, rows
-out vec3 v_slope;  // the coarse cascades' mean slope (wind frame), the share resolved
-#endif
 
 void main() {
     vec2 rest = ground(in_grid);
@@ -42,8 +32,5 @@ void main() {
         h += textureLod(u_geometry, vec3((rest + u_origin[i]) * u_band[i].x, float(i)), lod).r;
     }
     v_ray = vec3(rest, h - u_eye.z - sea_drop(rest));  // on a round Earth, below its curve
-#if GRID_BANDS > 0
-    v_slope = texelFetch(u_grid_points, ivec2(in_grid * (u_grid - 1.0) + 0.5), 0).xyz;
-#endif
     gl_Position = u_vp_eye * vec4(v_ray, 1.0);
 }

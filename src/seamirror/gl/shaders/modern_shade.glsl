@@ -38,9 +38,9 @@
 #define MOMENT_SLOPE 127.0
 #endif
 #ifndef GRID_BANDS
-#define GRID_BANDS 0  // the coarsest cascades: their slope from the mesh pass, not per pixel
+#define GRID_BANDS 0  // the coarsest cascades: their slope from the grid points, not per pixel
 #endif
-#define GRID_STATS FOAM
+#define GRID_STATS (FOAM || GRID_BANDS > 0)  // the pixel located on the grid
 #define VIEW_FINAL 0
 #define VIEW_FRESNEL 1
 #define VIEW_ENV 2
@@ -99,37 +99,48 @@ vec4 band_at(sampler2D tex, vec2 uv, float g) {
 vec4 g_grid = vec4(0.0);         // this pixel's (W, rho) of the foam (shade_sea sets them)
 #if GRID_STATS
 #include "grid.glsl"
-uniform sampler2D u_grid_foam;   // the grid points' foam z per channel (grid_stats.frag)
 uniform vec2 u_grid;             // cols, rows
-uniform vec2 u_foam_far;         // (W, rho) of the whole sea's statistics (foam_far)
-bool g_on_grid = false;
+bool g_on_grid = false;          // the pixel's rest point lies on the grid (grid_locate)
+vec2 g_grid_uv = vec2(0.0);      // ... at these grid texture coordinates
 
-// the grid's foam at the sea point whose rest point is p (relative to the eye, z = 0),
-// bilinearly between its points: (W, rho); off the grid the whole sea's
-vec4 grid_here(vec3 p) {
-    vec2 uv = grid_uv(p);  // grid_of's point, in texel units / size
-    vec2 texel = uv * u_grid;  // 0.5 .. size - 0.5 on the grid
+// where the sea point whose rest point is p (relative to the eye, z = 0) lies on the grid:
+// one projective map a pixel, shared by the foam and the coarse cascades' slopes
+void grid_locate(vec3 p) {
+    g_grid_uv = grid_uv(p);  // grid_of's point, in texel units / size
+    vec2 texel = g_grid_uv * u_grid;  // 0.5 .. size - 0.5 on the grid
     g_on_grid = dot(p, u_forward) > 0.0 && all(greaterThanEqual(texel, vec2(0.5)))
                 && all(lessThanEqual(texel, u_grid - 0.5));
-    vec4 stats = vec4(u_foam_far, 0.0, 0.0);
-#if FOAM
-    if (g_on_grid)
-        stats.xy = foam_cover_z(texture(u_grid_foam, uv));
+}
 #endif
+
+#if FOAM
+uniform sampler2D u_grid_foam;   // the grid points' foam z per channel (grid_stats.frag)
+uniform vec2 u_foam_far;         // (W, rho) of the whole sea's statistics (foam_far)
+
+// the grid's foam at the located point, bilinearly between its points: (W, rho); off the
+// grid the whole sea's
+vec4 grid_here() {
+    vec4 stats = vec4(u_foam_far, 0.0, 0.0);
+    if (g_on_grid)
+        stats.xy = foam_cover_z(texture(u_grid_foam, g_grid_uv));
     return stats;
 }
 #endif
 
 #if GRID_BANDS > 0
+uniform sampler2D u_grid_points; // per grid point: the coarse cascades' slope, share resolved
 uniform vec2 u_grid_var;         // the coarse cascades' slope variance, along / across
-vec3 g_mesh_slope = vec3(0.0);   // this pixel's from the mesh pass (modern_sea.frag sets it)
 
-// the coarse cascades: the mesh's mean slope (its grid points', interpolated), and the variance
-// the grid's footprint f removed from them: all but the share exp(-k^2 f^2 / 2) it resolves
-// (grid_stats.frag; 0 where the mesh drew nothing: all of it)
+// the coarse cascades: the grid points' mean slope (bilinearly between them, at the located
+// point), and the variance the grid's footprint f removed from them: all but the share
+// exp(-k^2 f^2 / 2) it resolves (grid_stats.frag; off the grid: all of it). Read here, not
+// carried by the mesh: a second full-screen target for the mesh pass cost more than the fetch
 void grid_slopes(inout Slopes s) {
-    s.mean += g_mesh_slope.xy;
-    s.var += u_grid_var * (1.0 - g_mesh_slope.z);
+    vec3 m = vec3(0.0);
+    if (g_on_grid)
+        m = texture(u_grid_points, g_grid_uv).xyz;
+    s.mean += m.xy;
+    s.var += u_grid_var * (1.0 - m.z);
 }
 #endif
 
@@ -184,7 +195,10 @@ vec3 shade_sea(vec3 ray) {
     vec3 V = ray / r;
     vec3 E = -V;
 #if GRID_STATS
-    g_grid = grid_here(vec3(ray.xy, -u_eye.z));
+    grid_locate(vec3(ray.xy, -u_eye.z));
+#endif
+#if FOAM
+    g_grid = grid_here();
 #endif
     float foot = pixel_footprint(r, V.z, u_pixel_angle);
 #if FOAM

@@ -625,6 +625,13 @@ MUTANTS = [
         ("test_sea_weather.py",),
     ),
     M(
+        "cli/cmd_bench.py",
+        '    if ns.only == "weather":',
+        "    if False:",
+        "bench: --only weather ignored (the whole bench runs)",
+        ("test_sea_weather.py",),
+    ),
+    M(
         "gl/shaders/grid_stats.frag",
         "    vec4 var = u_foam_floor2;",
         "    vec4 var = 4.0 * u_foam_floor2;",

@@ -351,6 +351,30 @@ def test_bench_reports_the_frame_with_swell(capsys):
     assert g["ratio"] == pytest.approx(plain / g["off_ms_median"], rel=1e-3)
 
 
+def test_bench_times_the_weather_alone(capsys, tmp_path):
+    """``bench --only weather``: the weather block alone (no pipeline rows, no CPU extras),
+    its ratios from one run, the load average it ran under; in a table or as JSON."""
+    import json
+
+    small = ["--frames", "2", "--size", "64x36", "--grid", "8x6"]
+    out = tmp_path / "weather.json"
+    assert main(["bench", "--only", "weather", *small, "-o", str(out)]) == 0
+    table = capsys.readouterr().out
+    report = json.loads(out.read_text())
+    assert set(report) == {"weather", "machine"}
+    w = report["weather"]
+    assert w["width"] == 64 and w["grid"] == [8, 6] and w["frames"] == 2
+    assert w["foam_swell_ratio"] == pytest.approx(
+        w["ms_median_with_foam_and_swell"] / w["ms_median_without_swell"], rel=1e-3
+    )
+    assert len(report["machine"]["load_average"]) == 3
+    assert "load average" in table and "+ foam + swell" in table and "CPU-time ratios" in table
+    assert "median" not in table.split("\n", 2)[2]  # no pipeline rows after the header
+    # the other timings are not combined with it: one line, exit 2
+    assert main(["bench", "--only", "weather", "--animate", *small]) == 2
+    assert "--only weather" in capsys.readouterr().err
+
+
 def test_the_grid_carries_a_long_swell_as_the_pixels_would():
     """The coarsest cascades (shortest wave >= 100 m: a 14 s swell's) come to the sea pass from
     the grid points (grid_stats.frag) instead of one texture each per pixel: the shaded

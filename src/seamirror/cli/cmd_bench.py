@@ -6,6 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
+from ..errors import SeamirrorError
 from ..output import write_atomic
 from . import args as a
 from .options import check_output
@@ -14,6 +15,9 @@ from .scene_args import add_scene_options, scene_from_args
 # 10 000 frames of every pipeline at the default size is about an hour on two CPU cores: a
 # median of more says nothing new
 MAX_FRAMES = 10_000
+
+
+ONLY = ("weather",)  # the parts --only times alone
 
 
 def _frames(text: str) -> int:
@@ -56,6 +60,12 @@ def add_parser(sub) -> None:
         "--frames-only",
         action="store_true",
         help="skip the CPU figures (environment maps, wave synthesis)",
+    )
+    p.add_argument(
+        "--only",
+        choices=ONLY,
+        help="time one part alone: 'weather', today's modern frame against it with foam, "
+        "a swell and both (alternating blocks of one run; the ratios and the CPU-time ratios)",
     )
     p.add_argument(
         "--animate",
@@ -123,9 +133,51 @@ def _run_dataset(ns: argparse.Namespace) -> int:
     return 0
 
 
+def _run_weather(ns: argparse.Namespace) -> int:
+    from ..bench.frames import machine, time_weather
+
+    out = check_output(ns.output, (".json",)) if ns.output else None
+    scene = scene_from_args(ns)
+    report = {"weather": time_weather(scene, ns.frames), "machine": machine()}
+    if _write_report(report, out, ns.json):
+        return 0
+    m = report["machine"]
+    load = ", ".join(f"{x:.2f}" for x in m["load_average"])
+    print(f"{m['gl']['renderer']} | {m['cpus']} CPUs | load average {load} | {m['utc']}")
+    _print_weather(report["weather"])
+    return 0
+
+
+def _print_weather(w: dict) -> None:
+    plain = w["ms_median_without_swell"]
+    print(f"{'modern weather':>18} {w['width']}x{w['height']}  no foam, no swell {plain:8.2f} ms")
+    for label, ms, ratio in (
+        ("+ foam", w["ms_median_with_foam"], w["foam_ratio"]),
+        ("+ swell", w["ms_median_with_swell"], w["swell_ratio"]),
+        ("+ foam + swell", w["ms_median_with_foam_and_swell"], w["foam_swell_ratio"]),
+    ):
+        print(f"{label:>33} {ms:8.2f} ms  ratio {ratio:.3f}")
+    print(
+        f"{'foam + swell budget':>33} {w['budget_ratio']:.2f}  "
+        f"({'met' if w['foam_swell_ratio'] <= w['budget_ratio'] else 'NOT met'}); "
+        f"clearance query ratio {w['clearance_ratio']:.3f}"
+    )
+    c = w["cpu_ratios"]
+    print(
+        f"{'CPU-time ratios':>33} foam {c['foam']:.3f}, swell {c['swell']:.3f}, "
+        f"foam + swell {c['foam_swell']:.3f}, clearance {c['clearance']:.3f}"
+    )
+
+
 def run(ns: argparse.Namespace) -> int:
     if ns.dataset:
         return _run_dataset(ns)
+    if ns.only == "weather":
+        others = [f for f, on in (("--dataset", ns.dataset), ("--animate", ns.animate),
+                                  ("--breakdown", ns.breakdown)) if on]
+        if others:
+            raise SeamirrorError(f"--only weather times the weather alone, not {others[0]}")
+        return _run_weather(ns)
     # bench imports every pipeline and the session: loaded when a benchmark runs, not for --help
     from ..bench import run_all
     from ..bench.animate import time_animate
@@ -144,28 +196,8 @@ def run(ns: argparse.Namespace) -> int:
             f"{r['pipeline']:>10} {r['width']}x{r['height']}  median {r['ms_median']:8.2f} ms"
             f"  p90 {r['ms_p90']:8.2f} ms  ({r['frames']} frames)"
         )
-    w = report.get("weather")
-    if w:
-        plain = w["ms_median_without_swell"]
-        print(
-            f"{'modern weather':>18} {w['width']}x{w['height']}  no foam, no swell {plain:8.2f} ms"
-        )
-        for label, ms, ratio in (
-            ("+ foam", w["ms_median_with_foam"], w["foam_ratio"]),
-            ("+ swell", w["ms_median_with_swell"], w["swell_ratio"]),
-            ("+ foam + swell", w["ms_median_with_foam_and_swell"], w["foam_swell_ratio"]),
-        ):
-            print(f"{label:>33} {ms:8.2f} ms  ratio {ratio:.3f}")
-        print(
-            f"{'foam + swell budget':>33} {w['budget_ratio']:.2f}  "
-            f"({'met' if w['foam_swell_ratio'] <= w['budget_ratio'] else 'NOT met'}); "
-            f"clearance query ratio {w['clearance_ratio']:.3f}"
-        )
-        c = w["cpu_ratios"]
-        print(
-            f"{'CPU-time ratios':>33} foam {c['foam']:.3f}, swell {c['swell']:.3f}, "
-            f"foam + swell {c['foam_swell']:.3f}, clearance {c['clearance']:.3f}"
-        )
+    if report.get("weather"):
+        _print_weather(report["weather"])
     if "air" in report:  # the weather blocks timed the seed's flat sea without air beside them
         f = report["air"]
         print(

@@ -1579,6 +1579,7 @@ MUTANTS = [
         "        m = texture(u_grid_points, g_grid_uv).xyz;",
         "        m = vec3(0.0, 0.0, texture(u_grid_points, g_grid_uv).z);",
         "swell slope: the sea pass ignores the grid points' coarse slope",
+        ("test_sea_weather.py",),
     ),
     M(
         "gl/shaders/modern_shade.glsl",

@@ -173,8 +173,8 @@ def run(ns: argparse.Namespace) -> int:
     if ns.dataset:
         return _run_dataset(ns)
     if ns.only == "weather":
-        flags = (("--dataset", ns.dataset), ("--animate", ns.animate), ("--breakdown", ns.breakdown))
-        others = [f for f, on in flags if on]
+        asked = {"--dataset": ns.dataset, "--animate": ns.animate, "--breakdown": ns.breakdown}
+        others = [flag for flag, on in asked.items() if on]
         if others:
             raise SeamirrorError(f"--only weather times the weather alone, not {others[0]}")
         return _run_weather(ns)

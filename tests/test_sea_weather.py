@@ -404,6 +404,8 @@ def test_the_grid_carries_a_long_swell_as_the_pixels_would():
     assert near.mean() > 0.3
     assert np.abs(grid - per_pixel)[near].mean() < 2.5e-4  # measured 1.0e-4
     assert np.abs(grid - per_pixel)[sea].mean() < 4e-4  # measured 1.4e-4
+    # read where the pixel's rest point lies on the grid: one grid point off gives 7e-4
+    assert np.sqrt(np.mean((grid - per_pixel)[near] ** 2)) < 2.5e-4  # measured 1.3e-4
     # the defaults' sea has no such cascade: its pixels are drawn as before
     with Session(Scene(camera=scene.camera).validate()) as s:
         assert s.pipeline.grid_bands == 0

@@ -368,7 +368,10 @@ def test_bench_times_the_weather_alone(capsys, tmp_path):
         w["ms_median_with_foam_and_swell"] / w["ms_median_without_swell"], rel=1e-3
     )
     assert len(report["machine"]["load_average"]) == 3
+    assert set(w["cpu_min_ratios"]) == {"foam", "swell", "foam_swell", "clearance"}
+    assert all(r > 0 for r in w["cpu_min_ratios"].values())
     assert "load average" in table and "+ foam + swell" in table and "CPU-time ratios" in table
+    assert "fastest frames' CPU" in table
     assert "median" not in table.split("\n", 2)[2]  # no pipeline rows after the header
     # the other timings are not combined with it: one line, exit 2
     assert main(["bench", "--only", "weather", "--animate", *small]) == 2

@@ -60,10 +60,13 @@ class Variant:
 @dataclass(frozen=True)
 class Timed:
     """A variant's median frame: wall clock, and the process's CPU time (every driver
-    thread: on a machine shared with other work it moves less than the wall clock)."""
+    thread: on a machine shared with other work it moves less than the wall clock); and its
+    fastest frame's CPU time (other work only ever slows a frame: on a shared machine the
+    least disturbed figure)."""
 
     ms: float
     cpu_ms: float
+    cpu_min_ms: float = 0.0
 
 
 def time_variants(
@@ -108,7 +111,10 @@ def time_variants(
                     times[name].append((time.perf_counter() - wall) * 1e3)
                     cpu[name].append((time.process_time() - spent) * 1e3)
             done += n
-    return {k: Timed(float(np.median(times[k])), float(np.median(cpu[k]))) for k in variants}
+    return {
+        k: Timed(float(np.median(times[k])), float(np.median(cpu[k])), float(np.min(cpu[k])))
+        for k in variants
+    }
 
 
 def _frame_at(session: Session, t0: float, fps: float, i: int) -> object:
@@ -187,6 +193,9 @@ def weather_report(scene: Scene, timed: Mapping[str, Timed], frames: int) -> dic
     def cpu(on: str, off: str) -> float:
         return cost(timed, on, off)["cpu_ratio"]
 
+    def fastest(on: str, off: str) -> float:
+        return round(timed[on].cpu_min_ms / max(timed[off].cpu_min_ms, 1e-9), 4)
+
     return {
         "pipeline": "modern",
         "width": scene.camera.width,
@@ -210,6 +219,13 @@ def weather_report(scene: Scene, timed: Mapping[str, Timed], frames: int) -> dic
             "swell": cpu("swell", "plain"),
             "foam_swell": cpu("both", "plain"),
             "clearance": cpu("plain", "no_clearance"),
+        },
+        # ... of each variant's fastest frame (CPU time)
+        "cpu_min_ratios": {
+            "foam": fastest("foam", "plain"),
+            "swell": fastest("swell", "plain"),
+            "foam_swell": fastest("both", "plain"),
+            "clearance": fastest("plain", "no_clearance"),
         },
     }
 

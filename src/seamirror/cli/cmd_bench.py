@@ -162,11 +162,14 @@ def _print_weather(w: dict) -> None:
         f"({'met' if w['foam_swell_ratio'] <= w['budget_ratio'] else 'NOT met'}); "
         f"clearance query ratio {w['clearance_ratio']:.3f}"
     )
-    c = w["cpu_ratios"]
-    print(
-        f"{'CPU-time ratios':>33} foam {c['foam']:.3f}, swell {c['swell']:.3f}, "
-        f"foam + swell {c['foam_swell']:.3f}, clearance {c['clearance']:.3f}"
-    )
+    rows = (("CPU-time ratios", "cpu_ratios"), ("fastest frames' CPU", "cpu_min_ratios"))
+    for label, key in rows:
+        c = w.get(key)
+        if c:
+            print(
+                f"{label:>33} foam {c['foam']:.3f}, swell {c['swell']:.3f}, "
+                f"foam + swell {c['foam_swell']:.3f}, clearance {c['clearance']:.3f}"
+            )
 
 
 def run(ns: argparse.Namespace) -> int:

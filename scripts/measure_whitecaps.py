@@ -231,6 +231,9 @@ clearance query (the camera kept out of the water) is timed the same way: the qu
 tiles the frame synthesises anyway. Ratios of wall-clock medians, in brackets of the process's
 CPU time (every driver thread: steadier on a shared machine); {len(runs)} runs of
 `scripts/measure_whitecaps.py --cost` ({w0["frames"]} frames per variant), llvmpipe, 2 cores.
+`seamirror bench --only weather` times this block alone (with the load average it ran under,
+and the ratios of each variant's fastest frame's CPU time, the least disturbed figure when
+other work shares the cores).
 
 | run | UTC | load | no foam, no swell | + foam | + swell | + foam + swell | clearance |
 |---|---|---:|---:|---:|---:|---:|---:|
@@ -240,9 +243,12 @@ A long swell adds coarse cascades (the bench's {w0["swell"][0][1]:g} s swell add
 3 km). Their waves (100 m and longer) are resolved by the grid: the grid pass differences
 their heights (the mesh's mipmapped tiles, 4th-order central differences at the sea pass's mip
 level) for their mean slope and the share exp(−k̄² f²/2) of their slope variance its footprint
-f resolves; the mesh's vertices carry both to the pixels, in a second target of the mesh
-pass that is never cleared (the sea pass reads it only where the distance says the mesh drew:
-on llvmpipe a clear of an RGBA32F frame costs 4× one of R32F, ~3 ms at 720p). The grid pass
+f resolves; the sea pass reads both bilinearly from the grid points at the pixel's rest
+point, where it reads the foam's (one projective map a pixel locates it for both). The mesh's
+vertices once carried them to the pixels in a second RGBA32F target of the mesh pass: that
+target cost the mesh pass ~4 ms at 720p, more than the fetch (13.2 → 9.1 ms with the swell,
+one llvmpipe thread; the whole GL frame with foam and swell went from +29 to +19.5 ms over
+the plain one). The grid pass
 reads the slopes from the cascades' own spectral slope tiles (∂h/∂x, ∂h/∂y, mipmapped: one
 fetch a cascade at the sea pass's mip level; differencing the heights took eight, each at a
 per-point level, llvmpipe's slowest kind of fetch). So the CPU makes no slope codes for them
@@ -254,8 +260,12 @@ machine): the four erfc cost ~5–6 ms and the two pow ~4 ms of the sea pass, th
 texture's fetch ~4 ms (llvmpipe runs both sides of the branch that would skip it), the grid
 coordinate ~2.5 ms, the grid texel's bilinear read ~1.6 ms, the mix; the grid pass
 ~1.3 ms fixed plus ~1.6 ms of shading, the foam's FFTs and mips ~1 ms of CPU. The swell costs
-the mesh pass ~2.5 ms (two more heights a vertex, the slope target), the grid pass ~1 ms and
-~2 ms of CPU (two more cascades' FFTs and uploads, the clearance query's modes).
+the sea pass ~2–4 ms (the grid points' slope fetch; the grid location too where there is no
+foam), the mesh pass next to nothing (two more heights a vertex), the grid pass ~0.5 ms and
+~1–2 ms of CPU (two more cascades' FFTs and uploads, the clearance query's modes). On llvmpipe
+a branch skips nothing: an `if` runs its body for every pixel under a mask (only a loop stops
+early once no pixel is left in it), so the early-outs of the cover and the streaks save no
+time; the cost above is paid by every sea pixel.
 """
 
 

@@ -625,6 +625,13 @@ MUTANTS = [
         ("test_sea_weather.py",),
     ),
     M(
+        "bench/frames.py",
+        "        return round(timed[on].cpu_min_ms / max(timed[off].cpu_min_ms, 1e-9), 4)",
+        "        return round(timed[on].cpu_ms / max(timed[off].cpu_min_ms, 1e-9), 4)",
+        "bench: the fastest frames' ratio from a median",
+        ("test_bench_variants.py",),
+    ),
+    M(
         "cli/cmd_bench.py",
         '    if ns.only == "weather":',
         "    if False:",

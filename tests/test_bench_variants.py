@@ -178,6 +178,25 @@ def test_time_variants_draws_each_variant_at_its_own_times(monkeypatch):
         assert times[key] == pytest.approx(list(5.0 + gap * n + i / 10.0))
 
 
+def test_weather_report_ratios_of_medians_and_of_fastest_frames():
+    """The weather's ratios to today's frame: of the wall-clock medians, of the CPU-time
+    medians and of each variant's fastest frame's CPU time (here all different)."""
+    t = frames.Timed
+    timed = {
+        "plain": t(100.0, 80.0, 50.0),
+        "foam": t(110.0, 96.0, 55.0),
+        "swell": t(104.0, 84.0, 51.0),
+        "both": t(112.0, 100.0, 56.0),
+        "no_clearance": t(98.0, 79.0, 49.0),
+    }
+    w = frames.weather_report(Scene(), timed, 7)
+    assert w["foam_swell_ratio"] == pytest.approx(1.12) and w["swell_ratio"] == pytest.approx(1.04)
+    assert w["cpu_ratios"]["foam_swell"] == pytest.approx(1.25)
+    assert w["cpu_min_ratios"] == pytest.approx(
+        {"foam": 1.1, "swell": 1.02, "foam_swell": 1.12, "clearance": 50.0 / 49.0}, abs=1e-4
+    )
+
+
 @pytest.mark.slow
 def test_bench_writes_its_report_and_prints_every_feature_cost(tmp_path, capsys):
     """``bench -o FILE`` writes the report printed by ``--json`` and prints the table; the

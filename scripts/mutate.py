@@ -619,9 +619,23 @@ MUTANTS = [
     ),
     M(
         "gl/shaders/modern_shade.glsl",
-        "    s.mean += g_mesh_slope.xy;",
-        "    s.mean -= g_mesh_slope.xy;",
+        "    s.mean += m.xy;",
+        "    s.mean -= m.xy;",
         "grid cascades: the coarse slope read from the grid with its sign flipped",
+        ("test_sea_weather.py",),
+    ),
+    M(
+        "bench/frames.py",
+        "        return round(timed[on].cpu_min_ms / max(timed[off].cpu_min_ms, 1e-9), 4)",
+        "        return round(timed[on].cpu_ms / max(timed[off].cpu_min_ms, 1e-9), 4)",
+        "bench: the fastest frames' ratio from a median",
+        ("test_bench_variants.py",),
+    ),
+    M(
+        "cli/cmd_bench.py",
+        '    if ns.only == "weather":',
+        "    if False:",
+        "bench: --only weather ignored (the whole bench runs)",
         ("test_sea_weather.py",),
     ),
     M(
@@ -1568,10 +1582,17 @@ MUTANTS = [
         ("test_sea_weather.py",),
     ),
     M(
-        "gl/shaders/modern_sea.frag",
-        "texelFetch(u_mesh_slope, ivec2(gl_FragCoord.xy), 0).xyz",
-        "vec3(0.0)",
-        "swell slope: the sea pass ignores the mesh's coarse slope",
+        "gl/shaders/modern_shade.glsl",
+        "        m = texture(u_grid_points, g_grid_uv).xyz;",
+        "        m = vec3(0.0, 0.0, texture(u_grid_points, g_grid_uv).z);",
+        "swell slope: the sea pass ignores the grid points' coarse slope",
+        ("test_sea_weather.py",),
+    ),
+    M(
+        "gl/shaders/modern_shade.glsl",
+        "    g_grid_uv = grid_uv(p);  // grid_of's point, in texel units / size",
+        "    g_grid_uv = grid_uv(p) + 1.0 / u_grid;  // grid_of's point, in texel units / size",
+        "grid location: the sea pass reads the grid points one point off",
         ("test_sea_weather.py",),
     ),
     M(

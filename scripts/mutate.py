@@ -1054,6 +1054,20 @@ MUTANTS = [
         ("test_circumsolar.py::test_ring_glint_is_the_sky_convolved_with_the_facet_lobe",),
     ),
     M(
+        "shading/circumsolar.py",
+        "        slope = mean + var * cd  # where the ring's and the facets' Gaussians overlap",
+        "        slope = mean + d  # where the ring's and the facets' Gaussians overlap",
+        "far band: the ring glint's facet weight at the sun-mirroring slope (grazing blow-up)",
+        ("test_circumsolar.py",),
+    ),
+    M(
+        "gl/shaders/glint.glsl",
+        "* ring_facet_weight(mean + var * cd, wind, E, ior));",
+        "* ring_facet_weight(mean + d, wind, E, ior));",
+        "far band: the GLSL ring glint's facet weight at the sun-mirroring slope",
+        ("test_circumsolar.py",),
+    ),
+    M(
         "gl/shaders/glint.glsl",
         "        vec3 c = jj * u_ring_variance[i] + vec3(var.x, 0.0, var.y);",
         "        vec3 c = jj * 0.0 + vec3(var.x, 0.0, var.y);",

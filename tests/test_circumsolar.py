@@ -104,7 +104,8 @@ def test_circumsolar_glint_glsl_twin(ctx):
 @pytest.mark.slow
 def test_the_sky_seen_directly_keeps_the_aureole(_gl_context, monkeypatch):
     """Looking at a low sun over a wind sea: the sky's pixels are the same with the rings or
-    without them; the sea's glitter is brighter with them (the aureole's reflection)."""
+    without them; the glitter's core reflects more of the sky with them (the aureole's
+    reflection, which the map's mips spread over two to four times the area)."""
     cam = Camera(eye=(0.0, 0.0, 3.0), look_at=(0.0, 100.0, 3.0), fov_deg=30, width=96, height=54)
     scene = Scene(
         camera=cam,
@@ -115,6 +116,7 @@ def test_the_sky_seen_directly_keeps_the_aureole(_gl_context, monkeypatch):
     with Session(scene, _gl_context) as s:
         with_rings = np.asarray(s.frame_linear(0.5))
         sea = np.asarray(s.frame_linear(0.5, debug_view="normal")).any(axis=-1)
+        sun = np.asarray(s.frame_linear(0.5, debug_view="sun"))
     monkeypatch.setattr(
         modern_pipeline, "circumsolar_rings", lambda r, k, d: circumsolar.no_rings(r)
     )
@@ -123,4 +125,35 @@ def test_the_sky_seen_directly_keeps_the_aureole(_gl_context, monkeypatch):
     sky = ~sea
     assert sky.sum() > 1000 and sea.sum() > 1000
     np.testing.assert_array_equal(with_rings[sky], without[sky])
-    assert with_rings[sea][:, 1].sum() > 1.02 * without[sea][:, 1].sum()
+    core = sea & (sun[..., 1] > 0.1 * sun[sea][:, 1].max())
+    assert core.sum() > 50
+    assert (with_rings - sun)[core][:, 1].sum() > 1.5 * (without - sun)[core][:, 1].sum()
+
+
+@pytest.mark.parametrize("sun_el,var", [(4.0, 0.015), (4.0, 0.08), (8.0, 0.015), (25.0, 0.08)])
+def test_near_grazing_the_ring_glint_keeps_the_aureoles_light(sun_el, var):
+    """Eyes 0.5-4 degrees above the sea, swept across 120 degrees of azimuth about the sun's
+    mirror: the rings' reflection summed against each aureole texel as a point sun through the
+    same lobe (falling as the angle^-2 from 0.3 to 8 degrees), within 15 %. A ring is wide in
+    slope near grazing: the facets that mirror the sun's centre into an eye far off its azimuth
+    are steep (F / h_z^4 hundreds of times the mean facet's), those that carry the ring's
+    light are not; weighted at the former the sum was 2-50 times the light."""
+    sun = direction(0.0, sun_el)
+    d = texel_directions(N, K)
+    ang = np.arccos(np.clip(d @ sun, -1, 1))
+    s = math.radians(1.0)
+    lum = np.where(ang < math.radians(8.0), 50.0 * (np.maximum(ang, 0.3 * s) / s) ** -2.0, 0.0)
+    radiance = np.repeat(lum[..., None], 3, axis=-1).astype(np.float32)
+    rings = circumsolar.circumsolar_rings(radiance, K, sun)
+    near = (ang < math.radians(8.0)) & (d[..., 2] > 0.0)
+    src, w = d[near], (radiance[..., 1] * texel_solid_angle(N, K))[near]
+    wind, v = np.array([0.0, 1.0]), np.array([var, 0.8 * var])
+    total = v + 0.007
+    for el in (0.5, 1.0, 4.0):
+        want = got = 0.0
+        for az in np.arange(150.0, 270.0, 2.0):
+            eye = direction(az, el)
+            mean = np.zeros(2)
+            want += float((w * sun_lobe(src, eye, wind, mean, v, total, 1e-5, 1.0)).sum())
+            got += float(circumsolar.circumsolar_glint(sun, eye, wind, mean, v, total, rings)[1])
+        assert got == pytest.approx(want, rel=0.15)

@@ -26,7 +26,8 @@ import numpy as np
 
 from ..constants import OPTICS
 from ..polar.mapping import polar_uv, texel_directions, texel_solid_angle
-from .glint import disc_covariance, facet_slope, facet_weight, slope_density
+from ..vertex.fresnel import fresnel
+from .glint import disc_covariance, facet_slope, lambda_of, slope_density
 
 # ring edges, degrees from the sun's centre (glint.glsl's CIRCUMSOLAR_RINGS: as many rings)
 RING_EDGES_DEG = (0.0, 0.6, 1.5, 3.5, 8.0)
@@ -104,17 +105,34 @@ def circumsolar_glint(
     ior: float = OPTICS.water_ior,
 ) -> np.ndarray:
     """(..., 3) reflected radiance of the rings (twin of glint.glsl's ``circumsolar_glint``):
-    sum_i E_i F p_i / (4 E_z h_z^4 (1 + Lambda_L + Lambda_E)), p_i the facets' Gaussian with
-    the ring's covariance J s2_i J^T added (a direction Gaussian in slope space)."""
+    sum_i E_i p_i F / (4 E_z h_z^4 (1 + Lambda_L + Lambda_E)), p_i the facets' Gaussian with
+    the ring's covariance J s2_i J^T added (a direction Gaussian in slope space), F / h_z^4 at
+    the slope where the two Gaussians overlap, mean + var C_i^-1 d (near grazing the slope
+    mirroring the sun's centre can be steep while the facets carrying a wide ring's light sit
+    near the mean)."""
+    sun = np.asarray(sun, np.float64)
     eye_dir = np.asarray(eye_dir, np.float64)
     eye_dir = eye_dir / np.linalg.norm(eye_dir, axis=-1, keepdims=True)
+    wind = np.asarray(downwind, np.float64)
     vt = np.broadcast_to(np.asarray(var_total, np.float64), np.shape(var))
-    g = facet_weight(sun, eye_dir, downwind, vt, ior)
-    d = facet_slope(sun, eye_dir, downwind) - np.asarray(mean, np.float64)
-    jj = disc_covariance(sun, eye_dir, downwind, 2.0)
+    masking = 1.0 + lambda_of(sun, wind, vt) + lambda_of(eye_dir, wind, vt)
+    lit = (sun[..., 2] > 0.0) & (eye_dir[..., 2] > 0.0)
+    g = 1.0 / (4.0 * np.where(lit, eye_dir[..., 2], 1.0) * masking)
+    mean = np.asarray(mean, np.float64)
+    d = facet_slope(sun, eye_dir, wind) - mean
+    jj = disc_covariance(sun, eye_dir, wind, 2.0)
     var = np.asarray(var, np.float64)
+    across = np.array([-wind[1], wind[0]])
     out = np.zeros(np.shape(g) + (3,))
     for e, s2 in zip(rings.irradiance, rings.variance, strict=True):
         a, b, c = jj[..., 0] * s2 + var[..., 0], jj[..., 1] * s2, jj[..., 2] * s2 + var[..., 1]
-        out += slope_density(d, a, b, c)[..., None] * e
-    return np.where((g > 0)[..., None], g[..., None] * out, 0.0)  # out may be NaN where unlit
+        det = np.maximum(a * c - b * b, 1e-30)
+        cd = np.stack([c * d[..., 0] - b * d[..., 1], a * d[..., 1] - b * d[..., 0]], -1)
+        cd = cd / det[..., None]
+        slope = mean + var * cd  # where the ring's and the facets' Gaussians overlap
+        world = slope[..., :1] * wind + slope[..., 1:] * across
+        h = np.concatenate([-world, np.ones(world.shape[:-1] + (1,))], axis=-1)
+        h = h / np.linalg.norm(h, axis=-1, keepdims=True)
+        f = fresnel(np.clip(np.sum(h * eye_dir, axis=-1), 0.0, 1.0), ior) / h[..., 2] ** 4
+        out += (slope_density(d, a, b, c) * f)[..., None] * e
+    return np.where(lit[..., None], g[..., None] * out, 0.0)  # out may be NaN where unlit

@@ -98,21 +98,32 @@ float sun_lobe(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 var_total, f
 uniform vec3 u_ring_irradiance[CIRCUMSOLAR_RINGS];
 uniform float u_ring_variance[CIRCUMSOLAR_RINGS];
 
+// F(h.E) / h_z^4 of the facet of slope g (wind frame): the part of the facet weight that
+// follows the facet
+float ring_facet_weight(vec2 g, vec2 wind, vec3 E, float ior) {
+    vec2 s = g.x * wind + g.y * vec2(-wind.y, wind.x);
+    vec3 h = normalize(vec3(-s, 1.0));
+    float hz2 = h.z * h.z;
+    return fresnel(dot(h, E), ior) / (hz2 * hz2);
+}
+
+// the facet weight F / h_z^4 is taken where the ring's and the facets' Gaussians overlap (the
+// slope mean + var C^-1 d, C their summed covariance), not at the slope mirroring the sun's
+// centre: near grazing a ring wide in slope reaches pixels whose sun-mirroring facet is steep
+// (slopes of 2-5, h_z^4 ~ 1/400) although the facets that carry its light are near the mean
 vec3 circumsolar_glint(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 var_total,
                        float lambda_l, float ior) {
     if (L.z <= 0.0 || E.z <= 0.0) return vec3(0.0);
-    vec3 h = normalize(L + E);
-    float hz2 = h.z * h.z;
-    float g = fresnel(dot(h, L), ior)
-              / (4.0 * E.z * hz2 * hz2 * (1.0 + lambda_l + lambda_of(E, wind, var_total)));
+    float g = 1.0 / (4.0 * E.z * (1.0 + lambda_l + lambda_of(E, wind, var_total)));
     vec2 d = facet_slope(L, E, wind) - mean;
     vec3 jj = disc_covariance(L, E, wind, 2.0);
     vec3 sum = vec3(0.0);
     for (int i = 0; i < CIRCUMSOLAR_RINGS; ++i) {
         vec3 c = jj * u_ring_variance[i] + vec3(var.x, 0.0, var.y);
         float det = max(c.x * c.z - c.y * c.y, 1.0e-30);
-        float q = (c.z * d.x * d.x - 2.0 * c.y * d.x * d.y + c.x * d.y * d.y) / det;
-        sum += u_ring_irradiance[i] * (exp(-0.5 * q) / (2.0 * PI * sqrt(det)));
+        vec2 cd = vec2(c.z * d.x - c.y * d.y, c.x * d.y - c.y * d.x) / det;  // C^-1 d
+        sum += u_ring_irradiance[i] * (exp(-0.5 * dot(d, cd)) / (2.0 * PI * sqrt(det))
+               * ring_facet_weight(mean + var * cd, wind, E, ior));
     }
     return g * sum;
 }

@@ -1353,30 +1353,9 @@ MUTANTS = [
     ),
     M(
         "gl/shaders/facets.glsl",
-        "return texture(u_facets, (x * (n - 1.0) + 0.5) / n).rgb;",
-        "return texture(u_facets, x).rgb;",
+        "return texture(u_facets, (x * (n - 1.0) + 0.5) / n).rg;",
+        "return texture(u_facets, x).rg;",
         "water: facet table read off its texel centres",
-        ("test_facets.py",),
-    ),
-    M(
-        "shading/facets.py",
-        "sf = np.sqrt(np.maximum(z2 - (zf / np.where(sigma > 0.0, sigma, 1.0)) ** 2, 0.0))",
-        "sf = np.sqrt(np.maximum(z2, 0.0))",
-        "far band: the visible facets' spread about zero, not about their mean slope",
-        ("test_facets.py",),
-    ),
-    M(
-        "gl/shaders/facets.glsl",
-        "    return var * (facet.z * facet.z);",
-        "    return var * facet.z;",
-        "far band: the sky filtered over the facets' spread, not its square",
-        ("test_facets.py",),
-    ),
-    M(
-        "gl/shaders/modern_shade.glsl",
-        "    vec2 sky_var = facet_sky_variance(s.var, facet);",
-        "    vec2 sky_var = s.var;",
-        "far band: the reflected sky filtered over the whole slope spread near grazing",
         ("test_facets.py",),
     ),
     M(

@@ -23,20 +23,17 @@ def monte_carlo(mu: float, sigma: float, n: int = 400_000, seed: int = 3):
     cos_i = (m @ e) / np.linalg.norm(m, axis=1)
     f = fresnel(np.clip(cos_i, 0, 1))
     ef = (f * proj).sum() / proj.sum()
-    zf = (f * proj * z[:, 0]).sum() / (f * proj).sum()
-    spread = np.sqrt((f * proj * z[:, 0] ** 2).sum() / (f * proj).sum() - zf * zf) / sigma
-    return ef, zf, proj.mean(), spread
+    return ef, (f * proj * z[:, 0]).sum() / (f * proj).sum(), proj.mean()
 
 
 @pytest.mark.parametrize(
     "mu,sigma", [(0.02, 0.1), (0.05, 0.2), (0.1, 0.05), (0.3, 0.3), (0.7, 0.15), (1.0, 0.2)]
 )
 def test_the_average_is_the_visible_facets_mean(mu, sigma):
-    ef, zf, sf = facets.facet_moments(mu, sigma)
-    mc_ef, mc_zf, area, mc_sf = monte_carlo(mu, sigma)
+    ef, zf = facets.facet_average(mu, sigma)
+    mc_ef, mc_zf, area = monte_carlo(mu, sigma)
     assert float(ef) == pytest.approx(mc_ef, rel=0.01)
     assert float(zf) == pytest.approx(mc_zf, abs=0.01 * sigma + 2e-4)
-    assert float(sf) == pytest.approx(mc_sf, rel=0.01)
     # Smith: the eye sees mu (1 + Lambda) of projected area per unit of mean surface
     v = mu / np.sqrt(2 * sigma**2 * max(1 - mu * mu, 1e-12))
     assert area == pytest.approx(mu * (1 + float(smith_lambda(v))), rel=0.01)
@@ -55,35 +52,22 @@ def test_near_the_horizon_the_facets_reflect_far_less_than_the_mean_normal():
     assert float(facets.facet_average(1.0, 0.1)[0]) == pytest.approx(fresnel(1.0), rel=0.02)
 
 
-def test_near_the_horizon_the_visible_facets_spread_less_than_the_slopes():
-    # the eye sees a one-sided slice of the slopes, those tilted toward it: at grazing their
-    # spread tends to that of z given z > 0 under the area weight z, sqrt(2 - pi / 2) sigma
-    # (the Rayleigh law's), less the Fresnel weighting's narrowing; overhead the whole Gaussian
-    sf = float(facets.facet_moments(1.0e-4, 0.05)[2])
-    assert 0.5 < sf < np.sqrt(2.0 - np.pi / 2.0) + 1e-3
-    assert float(facets.facet_moments(1.0, 0.05)[2]) == pytest.approx(1.0, abs=0.01)
-    assert float(facets.facet_moments(0.3, 0.0)[2]) == 1.0  # a mirror: the variance is 0
-
-
 def test_the_table_reads_back_the_average():
     rng = np.random.default_rng(5)
     mu = rng.uniform(0.0, 1.0, 200) ** 2
     sigma = rng.uniform(0.0, 0.5, 200)
-    ratio, zf, sf = facets.facet_lookup(mu, sigma**2)
-    ef, want_z, want_s = facets.facet_moments(mu, sigma)
+    ratio, zf = facets.facet_lookup(mu, sigma**2)
+    ef, want_z = facets.facet_average(mu, sigma)
     assert ratio * fresnel(mu) == pytest.approx(ef, rel=0.02, abs=1e-3)
     assert zf == pytest.approx(want_z, abs=0.01)
-    # the spread steps from 1 (sigma = 0) to mu / sigma's value within the first sigma node
-    assert sf == pytest.approx(want_s, abs=0.035)
-    # exactly 1, 0 and 1 on a mirror (the calm sea's exact Fresnel)
-    r0, z0, s0 = facets.facet_lookup(mu, np.zeros_like(mu))
+    # exactly 1 and 0 on a mirror (the calm sea's exact Fresnel)
+    r0, z0 = facets.facet_lookup(mu, np.zeros_like(mu))
     assert np.all(np.abs(r0 - 1.0) < 1e-6) and np.all(np.abs(z0) < 1e-6)
-    assert np.all(np.abs(s0 - 1.0) < 1e-6)
 
 
 def test_glsl_twins(ctx):
     table = facets.facet_table()
-    tex = ctx.texture(table.shape[1::-1], 3, table.tobytes(), dtype="f4")
+    tex = ctx.texture(table.shape[1::-1], 2, table.tobytes(), dtype="f4")
     tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
     tex.repeat_x = tex.repeat_y = False
     tex.use(0)
@@ -94,20 +78,10 @@ def test_glsl_twins(ctx):
     a = np.stack([mu, var, np.zeros(n), np.zeros(n)], axis=1)
     try:
         got = evaluate(
-            ctx, "return vec4(facet_fresnel(a.x, a.y), 0.0);", a, includes=("facets.glsl",)
+            ctx, "return vec4(facet_fresnel(a.x, a.y), 0.0, 0.0);", a, includes=("facets.glsl",)
         )
         want = np.stack(facets.facet_lookup(mu, var), axis=1)
-        assert got[:, :3] == pytest.approx(want, abs=2e-3)
-        # the variance the reflected sky is filtered over: the facets' spread of it
-        v = rng.uniform(0.0, 0.1, (n, 2))
-        fac = np.stack([np.ones(n), np.zeros(n), rng.uniform(0.4, 1.1, n)], axis=1)
-        got = evaluate(
-            ctx,
-            "return vec4(facet_sky_variance(a.xy, vec3(1.0, 0.0, a.z)), 0.0, 0.0);",
-            np.concatenate([v, fac[:, 2:], np.zeros((n, 1))], axis=1),
-            includes=("facets.glsl",),
-        )
-        assert got[:, :2] == pytest.approx(facets.facet_sky_variance(v, fac[:, 2]), rel=1e-5)
+        assert got[:, :2] == pytest.approx(want, abs=2e-3)
         # the view's slope variance from per-axis variances in the wind frame, and the facet
         # normal tilted toward the eye
         e = rng.normal(size=(n, 3))
@@ -197,34 +171,3 @@ def test_reference_facet_weights_conserve_light(tmp_path, _gl_context):
     for lo, hi in ((0.2, 3.0), (3.0, 90.0)):
         band = (dip > lo) & (dip < hi)
         assert img[band].mean() == pytest.approx(0.05, rel=0.03)
-
-
-def test_the_far_band_reflects_the_sky_its_visible_facets_see(tmp_path, _gl_context):
-    # a sky of 1 above the horizon and 0 below: near grazing the facets the eye sees all
-    # reflect upward, so the reflected sky is ~1; filtered over the whole slope spread about
-    # the mean reflection (which lies a few degrees up) the lookup reached into the dark half
-    from seamirror import Session
-    from seamirror.camera import pixel_rays
-    from seamirror.polar.envmap import PolarEnvMap
-    from seamirror.polar.mapfile import write_polar_map
-    from seamirror.polar.mapping import texel_directions
-
-    n = 256
-    k = PolarEnvMap(np.zeros((n, n, 3), np.float32)).k
-    up = texel_directions(n, k)[..., 2] > 0.0
-    rad = np.repeat(up[..., None], 3, axis=2).astype(np.float32)
-    path = write_polar_map(tmp_path / "half.exr", PolarEnvMap(rad))
-    scene = wind_scene(True)
-    scene.camera.look_at = (0.0, 400.0, -10.0)
-    scene.sky.env_path = str(path)
-    scene.sea.wind_speed = 20.0
-    s = Session(scene, _gl_context)
-    try:
-        env = s.frame_linear(debug_view="env")[..., 1]
-        d = pixel_rays(s.camera)
-    finally:
-        s.close()
-    dip = np.degrees(np.arcsin(np.clip(-d[..., 2], -1, 1)))
-    band = (dip > 0.6) & (dip < 4.0)
-    assert band.sum() > 200
-    assert env[band].mean() > 0.9

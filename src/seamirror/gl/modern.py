@@ -130,7 +130,7 @@ class ModernRenderer:
         self.facets: moderngl.Texture | None = None
         if facets and not mirror:
             table = facet_table()
-            self.facets = ctx.texture(table.shape[1::-1], 3, table.tobytes(), dtype="f4")
+            self.facets = ctx.texture(table.shape[1::-1], 2, table.tobytes(), dtype="f4")
             self.facets.filter = (moderngl.LINEAR, moderngl.LINEAR)
             self.facets.repeat_x = self.facets.repeat_y = False
         self.foam = foam and not mirror

@@ -11,21 +11,13 @@ Over it:
 - E[F] = <F(E.m)>, the reflectance the pixel shows (Bruneton, Neyret & Holzschuch 2010 fit it
   analytically; we tabulate it exactly), and
 - z_F = <F z_a> / <F>, the Fresnel-weighted mean slope toward the eye: the reflected sky is
-  looked up at the facet of that slope, and
-- s_F = sqrt(<F z_a^2> / <F> - z_F^2) / sigma, the Fresnel-weighted spread of that slope over
-  the visible facets relative to sigma: the reflected sky is filtered over the slope variance
-  times s_F^2 (``filtering``). Near grazing the eye sees only the facets tilted toward it, a
-  one-sided (Rayleigh-like) slice of the Gaussian whose spread is ~0.65 sigma, all reflecting
-  above the horizon; filtered over the whole sigma the lookup reached far below it (into the
-  dark band the map holds there) and darkened a rough sea's far band (storm_25: the sky its
-  far band reflects 0.67 of the reference's).
+  looked up at the facet of that slope, its spread as before (``filtering``).
 
 Near the horizon a mean normal sees F ~ 0.8-0.97 while the facets facing the eye, the ones the
 pixel mostly shows, reflect far less: E[F] is 0.3-0.5 there.
 
-The table holds E[F] / F(mu) (exactly 1 on a mirror, so a calm sea keeps its exact Fresnel), z_F
-and s_F (1 on a mirror) over (sqrt(mu), sigma / SIGMA_MAX), mu = E.N; read bilinearly at texel
-centres, as GL does.
+The table holds E[F] / F(mu) (exactly 1 on a mirror, so a calm sea keeps its exact Fresnel) and
+z_F over (sqrt(mu), sigma / SIGMA_MAX), mu = E.N; read bilinearly at texel centres, as GL does.
 """
 
 from __future__ import annotations
@@ -57,13 +49,6 @@ FACETS = FacetTable()
 def facet_average(mu, sigma, ior: float = OPTICS.water_ior, t: FacetTable = FACETS):
     """(E[F], z_F) over visible facets for view cosines mu and slope deviations sigma
     (broadcast; sigma = 0: (F(mu), 0))."""
-    ef, zf, _ = facet_moments(mu, sigma, ior, t)
-    return ef, zf
-
-
-def facet_moments(mu, sigma, ior: float = OPTICS.water_ior, t: FacetTable = FACETS):
-    """(E[F], z_F, s_F) over visible facets for view cosines mu and slope deviations sigma
-    (broadcast; sigma = 0: (F(mu), 0, 1))."""
     mu, sigma = np.broadcast_arrays(np.asarray(mu, np.float64), np.asarray(sigma, np.float64))
     s = np.sqrt(np.maximum(1.0 - mu * mu, 0.0))
     x_a = (np.arange(t.along) + 0.5) / t.along * 2.0 - 1.0  # unit nodes in [-1, 1]
@@ -81,38 +66,31 @@ def facet_moments(mu, sigma, ior: float = OPTICS.water_ior, t: FacetTable = FACE
     flat = total <= 0.0
     total = np.where(flat, 1.0, total)
     ef = (f * vis).sum(axis=(-1, -2)) / total
-    fw = np.maximum(ef * total, 1e-30)
-    zf = (f * vis * sg * za).sum(axis=(-1, -2)) / fw
-    # the spread in sigma units: the slopes za are sigma x the nodes
-    z2 = (f * vis * za * za).sum(axis=(-1, -2)) / fw
-    sf = np.sqrt(np.maximum(z2 - (zf / np.where(sigma > 0.0, sigma, 1.0)) ** 2, 0.0))
-    mirror = flat | (sigma == 0.0)
-    ef = np.where(mirror, fresnel(mu, ior), ef)
-    zf = np.where(mirror, 0.0, zf)
-    sf = np.where(mirror, 1.0, sf)
-    return ef, zf, sf
+    zf = (f * vis * sg * za).sum(axis=(-1, -2)) / np.maximum(ef * total, 1e-30)
+    ef = np.where(flat | (sigma == 0.0), fresnel(mu, ior), ef)
+    zf = np.where(flat | (sigma == 0.0), 0.0, zf)
+    return ef, zf
 
 
 @functools.lru_cache(maxsize=2)
 def facet_table(ior: float = OPTICS.water_ior, t: FacetTable = FACETS) -> np.ndarray:
-    """(sigma_nodes, mu_nodes, 3) float32: E[F] / F(mu), z_F and s_F; row j at sigma =
+    """(sigma_nodes, mu_nodes, 2) float32: E[F] / F(mu) and z_F; row j at sigma =
     sigma_max j / (sigma_nodes - 1), column i at mu = (i / (mu_nodes - 1))^2 (~0.15 s, once
     a process)."""
     mu = (np.arange(t.mu_nodes) / (t.mu_nodes - 1)) ** 2
     sigma = np.arange(t.sigma_nodes) / (t.sigma_nodes - 1) * t.sigma_max
-    out = np.empty((t.sigma_nodes, t.mu_nodes, 3), np.float32)
+    out = np.empty((t.sigma_nodes, t.mu_nodes, 2), np.float32)
     for j, sg in enumerate(sigma):  # a row at a time: (64, 64, 12) doubles, not (32, ...)
-        ef, zf, sf = facet_moments(mu, np.full_like(mu, sg), ior, t)
+        ef, zf = facet_average(mu, np.full_like(mu, sg), ior, t)
         out[j, :, 0] = ef / fresnel(mu, ior)
         out[j, :, 1] = zf
-        out[j, :, 2] = sf
     out.flags.writeable = False
     return out
 
 
 def facet_lookup(mu, sigma2, table: np.ndarray | None = None, t: FacetTable = FACETS):
-    """(E[F] / F(mu), z_F, s_F) read from the table as facets.glsl does: bilinear between the
-    nodes at (sqrt(mu), sqrt(sigma2) / sigma_max), both clamped to [0, 1]."""
+    """(E[F] / F(mu), z_F) read from the table as facets.glsl does: bilinear between the nodes
+    at (sqrt(mu), sqrt(sigma2) / sigma_max), both clamped to [0, 1]."""
     tab = facet_table() if table is None else table
     x = np.sqrt(np.clip(np.asarray(mu, np.float64), 0.0, 1.0)) * (t.mu_nodes - 1)
     y = np.clip(np.sqrt(np.maximum(sigma2, 0.0)) / t.sigma_max, 0.0, 1.0) * (t.sigma_nodes - 1)
@@ -122,10 +100,4 @@ def facet_lookup(mu, sigma2, table: np.ndarray | None = None, t: FacetTable = FA
     top = tab[y0, x0] * (1 - wx) + tab[y0, x0 + 1] * wx
     bottom = tab[y0 + 1, x0] * (1 - wx) + tab[y0 + 1, x0 + 1] * wx
     v = top * (1 - wy) + bottom * wy
-    return v[..., 0], v[..., 1], v[..., 2]
-
-
-def facet_sky_variance(var, spread):
-    """The slope variance (..., 2) the reflected sky is filtered over (twin of facets.glsl's):
-    the unresolved variance ``var`` times the visible facets' spread s_F squared."""
-    return np.asarray(var, np.float64) * (np.asarray(spread, np.float64)[..., None] ** 2)
+    return v[..., 0], v[..., 1]

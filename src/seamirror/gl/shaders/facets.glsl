@@ -1,7 +1,6 @@
 // Fresnel averaged over the facets a pixel does not resolve (twin of shading/facets.py): the
-// table of E[F] / F(mu), the Fresnel-weighted mean slope toward the eye and its spread (over
-// sigma) over visible, Smith-masked Gaussian facets, at (sqrt(mu), sigma / FACET_SIGMA_MAX),
-// texel centres.
+// table of E[F] / F(mu) and the Fresnel-weighted mean slope toward the eye over visible,
+// Smith-masked Gaussian facets, at (sqrt(mu), sigma / FACET_SIGMA_MAX), texel centres.
 #ifndef FACET_MU_NODES
 #define FACET_MU_NODES 64
 #endif
@@ -12,20 +11,14 @@
 #define FACET_SIGMA_MAX 0.6
 #endif
 
-uniform sampler2D u_facets;  // RGB32F, (mu nodes) x (sigma nodes), bilinear, clamped
+uniform sampler2D u_facets;  // RG32F, (mu nodes) x (sigma nodes), bilinear, clamped
 
-// (E[F] / F(mu), z_F, s_F) for view cosine mu and slope variance sigma2 along the view's azimuth
-vec3 facet_fresnel(float mu, float sigma2) {
+// (E[F] / F(mu), z_F) for view cosine mu and slope variance sigma2 along the view's azimuth
+vec2 facet_fresnel(float mu, float sigma2) {
     vec2 x = vec2(sqrt(clamp(mu, 0.0, 1.0)),
                   clamp(sqrt(max(sigma2, 0.0)) / FACET_SIGMA_MAX, 0.0, 1.0));
     vec2 n = vec2(FACET_MU_NODES, FACET_SIGMA_NODES);
-    return texture(u_facets, (x * (n - 1.0) + 0.5) / n).rgb;
-}
-
-// the slope variance the reflected sky is filtered over: the visible facets' spread, s_F^2 of
-// the unresolved variance (near grazing the eye sees a one-sided slice of the slopes)
-vec2 facet_sky_variance(vec2 var, vec3 facet) {
-    return var * (facet.z * facet.z);
+    return texture(u_facets, (x * (n - 1.0) + 0.5) / n).rg;
 }
 
 // the slope variance along the azimuth of E (world), from per-axis variances in the wind frame

@@ -196,16 +196,14 @@ vec3 shade_sea(vec3 ray) {
     float F = fresnel(cos_i, u_ior);
 #if FACETS
     // Fresnel and the reflected sky over the facets the pixel does not resolve
-    vec3 facet = facet_fresnel(cos_i, view_variance(E, u_wind, s.var));
+    vec2 facet = facet_fresnel(cos_i, view_variance(E, u_wind, s.var));
     F *= facet.x;
     vec3 R = reflect(V, facet_normal(N, E, facet.y));
-    vec2 sky_var = facet_sky_variance(s.var, facet);
 #else
     vec3 R = reflect(V, N);
-    vec2 sky_var = s.var;
 #endif
     vec2 etex = polar_uv(R, u_k);
-    float grad = sky_grad(sky_var, u_k, u_pixel_angle);
+    float grad = sky_grad(s.var, u_k, u_pixel_angle);
     vec3 sky = textureGrad(u_env, etex, vec2(grad, 0.0), vec2(0.0, grad)).rgb;
     vec3 sun = vec3(0.0);
     vec3 glow = vec3(0.0);  // the circumsolar sky through the facet lobe (glint.glsl)

@@ -1054,20 +1054,6 @@ MUTANTS = [
         ("test_circumsolar.py::test_ring_glint_is_the_sky_convolved_with_the_facet_lobe",),
     ),
     M(
-        "shading/two_scale.py",
-        "    return total * np.maximum(mn, 1e-3) / shown",
-        "    return total * np.maximum(mn, 1e-3) / np.maximum(mn, 1e-3) / 1000.0",
-        "far band: the long slopes' masking clamped where the resolved normal faces away",
-        ("test_two_scale.py",),
-    ),
-    M(
-        "gl/shaders/two_scale.glsl",
-        "    return max(mu, 0.0) + area;",
-        "    return mu + area;",
-        "far band: the GLSL visible area without the facets facing away from the mean",
-        ("test_two_scale.py",),
-    ),
-    M(
         "shading/circumsolar.py",
         "        slope = mean + var * cd  # where the ring's and the facets' Gaussians overlap",
         "        slope = mean + d  # where the ring's and the facets' Gaussians overlap",

@@ -16,7 +16,6 @@ from seamirror.shading.two_scale import (
     patch_lambda,
     two_scale_lobe,
     two_scale_shadowing,
-    visible_area,
     wind_slope_normal,
 )
 from seamirror.vertex.fresnel import fresnel
@@ -135,50 +134,3 @@ def test_two_scale_glsl_is_its_numpy_twin(ctx):
     np.testing.assert_allclose(got[:, 1], shadow, rtol=2e-3, atol=1e-6)
     np.testing.assert_allclose(got[:, 0], lobe, rtol=3e-3, atol=1e-6 * lobe.max())
     assert (shadow > 0).sum() > n // 2
-
-
-def _shown(mu, sigma):
-    """E[max(mu + sqrt(1 - mu^2) z, 0)] over z ~ N(0, sigma^2): the projected area the facets
-    facing w show per unit patch area, in closed form (a Gaussian's partial mean)."""
-    sd = np.sqrt(1.0 - mu * mu) * sigma
-    x = mu / sd
-    cdf = 0.5 * (1.0 + np.vectorize(math.erf)(x / math.sqrt(2.0)))
-    return mu * cdf + sd * np.exp(-0.5 * x * x) / math.sqrt(2.0 * math.pi)
-
-
-def test_the_visible_area_is_the_facets_partial_mean_on_both_sides_of_grazing(ctx):
-    # the patch's normal from 0.1 facing away to 0.3 toward w: Smith's mu (1 + Lambda) above 0
-    # (within the rational fit's 2 %), the facets tilted toward w below it, no jump at 0
-    mu = np.linspace(-0.1, 0.3, 41)
-    w = eye_at(20.0, 3.0)
-    var = np.array([0.02, 0.012])
-    across = np.array([-WIND[1], WIND[0]])
-    a = w[:2] / np.hypot(w[0], w[1])
-    sigma = math.sqrt(float((a @ WIND) ** 2 * var[0] + (a @ across) ** 2 * var[1]))
-    got = visible_area(mu, w, WIND, var)
-    np.testing.assert_allclose(got, _shown(mu, sigma), rtol=0.02)
-    body = (
-        f"return vec4(visible_area(a.x, vec3({w[0]}, {w[1]}, {w[2]}), "
-        f"vec2({WIND[0]}, {WIND[1]}), vec2({var[0]}, {var[1]})), 0.0, 0.0, 0.0);"
-    )
-    glsl = evaluate(ctx, body, np.c_[mu, np.zeros((41, 3))], includes=("two_scale.glsl",))
-    np.testing.assert_allclose(glsl[:, 0], got, rtol=2e-4)
-
-
-def test_a_resolved_normal_facing_a_little_away_keeps_its_glint():
-    # a grazing eye (2 deg) looking down the glitter of a low sun, the resolved normal tilted
-    # from 0.02 toward the eye to 0.02 away: the pixel shows the facets tilted toward it all
-    # the while, so the glint changes smoothly (it fell 1000-fold where E.N crossed 0)
-    sun, eye = direction(8.0, 8.0), eye_at(8.0, 2.0)
-    var, res = np.array([0.024, 0.017]), RES
-    toward = np.array([-eye[0], -eye[1]]) / np.hypot(eye[0], eye[1])  # slope facing the eye
-    g = np.array([toward @ WIND, toward @ np.array([-WIND[1], WIND[0]])])
-    lobes = []
-    for tilt in np.linspace(-0.07, 0.0, 15):  # E.N = sin(2 deg) + tilt: 0.035 .. -0.035
-        mean = tilt * g
-        mn = float(eye @ wind_slope_normal(mean, WIND))
-        lobes.append((mn, float(two_scale_lobe(sun, eye, WIND, mean, var, res, RADIUS, 1e-4))))
-    mns, vals = np.array(lobes).T
-    assert mns.min() < -0.02 and mns.max() > 0.03
-    assert vals.min() > 0.2 * vals.max()
-    assert np.all(np.abs(np.diff(np.log(vals))) < 0.5)

@@ -79,26 +79,6 @@ def patch_lambda(mu: np.ndarray, w: np.ndarray, downwind, var) -> np.ndarray:
     return lambda_fit(v)
 
 
-def visible_area(mu: np.ndarray, w: np.ndarray, downwind, var) -> np.ndarray:
-    """The projected area per unit area of a patch of slope variance ``var`` (wind frame, taken
-    along the azimuth of ``w``) about a mean normal at cosine ``mu`` to w, over the facets
-    facing w: mu (1 + Lambda) for mu > 0, |mu| Lambda(|mu|) for mu < 0 (the facets tilted
-    toward w still show), continuous through 0; |mu| Lambda by the fit with |mu| / v
-    cancelled, so it holds at mu = 0."""
-    wind = np.asarray(downwind, np.float64)
-    w = np.asarray(w, np.float64)
-    rho = np.hypot(w[..., 0], w[..., 1])
-    a = np.stack([w[..., :2] @ wind, w[..., :2] @ _across(wind)], axis=-1)
-    a = np.where(rho[..., None] > 1e-6, a / np.maximum(rho, 1e-300)[..., None], math.sqrt(0.5))
-    k = 1.0 / np.sqrt(2.0 * np.maximum(np.sum(a * a * np.asarray(var, np.float64), -1), 1e-12))
-    mu = np.asarray(mu, np.float64)
-    m = np.abs(mu)
-    s = np.sqrt(np.maximum(1.0 - m * m, 0.0))
-    v = m * k / np.maximum(s, 1e-6)
-    area = np.where(v < 1.6, s / k * (1 - 1.259 * v + 0.396 * v * v) / (3.535 + 2.181 * v), 0.0)
-    return np.maximum(mu, 0.0) + area
-
-
 def two_scale_shadowing(sun, eye_dir, downwind, mean, var, residual) -> np.ndarray:
     """The glint facet's masking-shadowing factor (in place of 1 / (1 + Lambda_L + Lambda_E)):
     ``mean``, ``var`` the pixel's resolved slope and unresolved variance (wind frame),
@@ -116,12 +96,8 @@ def two_scale_shadowing(sun, eye_dir, downwind, mean, var, residual) -> np.ndarr
         mv, ml = np.sum(eye * n, axis=-1), np.sum(sun * n, axis=-1)
         m = 1.0 + patch_lambda(mv, eye, downwind, r) + patch_lambda(ml, sun, downwind, r)
         total += np.where((mv > 0) & (ml > 0), weight / m, 0.0)
-    # the longer unresolved slopes' masking: E.N (floored as the lobe's patch area is) over
-    # the projected area their facets show; where the resolved normal faces away from a
-    # grazing eye the pixel still shows the facets tilted toward it
-    mn = np.sum(eye * wind_slope_normal(mean, downwind), axis=-1)
-    shown = np.maximum(visible_area(mn, eye, downwind, big), 1e-3)
-    return total * np.maximum(mn, 1e-3) / shown
+    mn = np.maximum(np.sum(eye * wind_slope_normal(mean, downwind), axis=-1), 0.0)
+    return total / (1.0 + patch_lambda(mn, eye, downwind, big))
 
 
 def two_scale_lobe(

@@ -40,20 +40,6 @@ float patch_lambda(float mu, vec3 w, vec2 wind, vec2 var) {
     return patch_lambda_k(mu, lambda_scale(w, wind, var));
 }
 
-// the projected area per unit area of a patch whose slopes have variance var (wind frame) about
-// a mean normal at cosine mu to w, over the facets facing w: mu (1 + Lambda) for mu > 0 and
-// |mu| Lambda(|mu|) below (the facets tilted toward w still show: the two differ by the mean's
-// own mu), continuous through 0 where both are Smith's limit; |mu| Lambda from the fit's
-// rational form with |mu| / v cancelled, so it holds at mu = 0
-float visible_area(float mu, vec3 w, vec2 wind, vec2 var) {
-    float k = lambda_scale(w, wind, var);
-    float a = abs(mu);
-    float s = sqrt(max(1.0 - a * a, 0.0));
-    float v = a * k / max(s, 1.0e-6);
-    float area = v < 1.6 ? s / k * (1.0 - 1.259 * v + 0.396 * v * v) / (3.535 + 2.181 * v) : 0.0;
-    return max(mu, 0.0) + area;
-}
-
 // the unit normal of slope g given in the wind frame
 vec3 wind_slope_normal(vec2 g, vec2 wind) {
     vec2 s = g.x * wind + g.y * vec2(-wind.y, wind.x);
@@ -80,18 +66,12 @@ float two_scale_shadowing(vec3 L, vec3 E, vec2 wind, vec2 mean, vec2 var, vec2 r
             sum += (i == 0 ? 1.0 / 3.0 : 1.0 / 6.0)
                    / (1.0 + patch_lambda_k(mv, ke) + patch_lambda_k(ml, kl));
     }
-    // the longer unresolved slopes' masking: the patch's projected area over what they show of
-    // it (1 / (1 + Lambda) where the mean normal faces the eye). Near grazing the resolved
-    // normal often faces away (E.N < 0 a few hundredths) while the pixel still shows its
-    // facets tilted toward the eye; Lambda there, clamped at mu = 0, cut the glint 1000-fold,
-    // row by row with the resolved slope
-    float mn = dot(E, wind_slope_normal(mean, wind));
-    return sum * max(mn, 1.0e-3) / max(visible_area(mn, E, wind, big), 1.0e-3);
+    float mn = max(dot(E, wind_slope_normal(mean, wind)), 0.0);
+    return sum / (1.0 + patch_lambda(mn, E, wind, big));
 }
 
 // the patch's projected area per unit of the mean plane, E.N / N_z (N: the resolved normal):
-// the glint is the radiance of the patch the pixel shows, as the reference traces it (the
-// shadowing factor holds the ratio of E.N, floored alike, to what its facets show)
+// the glint is the radiance of the patch the pixel shows, as the reference traces it
 float patch_area(vec3 E, vec2 mean, vec2 wind) {
     vec3 n = wind_slope_normal(mean, wind);
     return max(dot(E, n), 1.0e-3) / n.z;

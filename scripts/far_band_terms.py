@@ -9,7 +9,8 @@ Each pipeline renders the scene as compare does, then with the air off, then als
 water body off (water albedo 0) and then also the foam off; the sun's term is each pipeline's
 "sun" output. The terms: sun, sky (reflected sky: the last render less its sun), water, foam,
 air (the full render less the airless one). Prints per-row luminance ratios modern /
-reference, and a JSON line of the band means.
+reference, and a JSON line of the band means; ``-o FILE`` writes them and the rows (the page
+docs/guide/water.md reads docs/data/far_band_terms.json).
 """
 
 from __future__ import annotations
@@ -23,6 +24,14 @@ from pathlib import Path
 import numpy as np
 
 LUMA = np.array([0.2126, 0.7152, 0.0722])
+TERMS = {  # what each term is, for the page (scripts/water_figures.py)
+    "total": "the image",
+    "sun": "the sun's glitter (each pipeline's sun output)",
+    "sky": "the reflected sky, the aureole's rings included",
+    "water": "the water body's light",
+    "foam": "what the whitecaps change",
+    "air": "what the air between changes",
+}
 
 
 def variants(scene):
@@ -78,6 +87,9 @@ def main() -> None:
         type=Path,
         help="keep the reference's renders in DIR and reuse them (when only modern changed)",
     )
+    p.add_argument(
+        "-o", "--output", type=Path, help="also write the band means and rows to this JSON file"
+    )
     ns = p.parse_args()
     w, h = (int(v) for v in ns.size.split("x"))
     base = base_scene(w, h, ns.spp)
@@ -121,8 +133,22 @@ def main() -> None:
             for t in terms["modern"]
         }
         print("band " + " ".join(f"{t}={a:.3f}/{b:.3f}" for t, (a, b) in means.items()))
-        summary[entry.name] = means
-    print(json.dumps(summary), file=sys.stderr)
+        per_row = [
+            {
+                "dip_deg": float(dip[r][band[r]].mean()),
+                **{
+                    t: [float(terms[k][t][r][band[r]].mean()) for k in ("modern", "reference")]
+                    for t in terms["modern"]
+                },
+            }
+            for r in rows
+        ]
+        summary[entry.name] = {"band": means, "rows": per_row}
+    print(json.dumps({k: v["band"] for k, v in summary.items()}), file=sys.stderr)
+    if ns.output is not None:
+        out = {"size": ns.size, "spp": ns.spp, "terms": TERMS, "scenes": summary}
+        ns.output.write_text(json.dumps(out, indent=1) + "\n")
+        print(f"wrote {ns.output}", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -226,6 +226,35 @@ charges modern is its own model's difference from the reference's, not the refer
 """
 
 
+def far_terms_section() -> str:
+    path = ROOT / "docs" / "data" / "far_band_terms.json"
+    if not path.exists():
+        return ""
+    t = json.loads(path.read_text())
+    names = list(t["terms"])
+    rows = "\n".join(
+        f"| {name} | "
+        + " | ".join(
+            f"{m:.3f} / {r:.3f} = {m / r:.2f}" if abs(r) > 1e-3 else f"{m:.3f} / {r:.3f}"
+            for m, r in (r["band"][k] for k in names)
+        )
+        + " |"
+        for name, r in t["scenes"].items()
+    )
+    what = "; ".join(f"{k}: {v}" for k, v in t["terms"].items())
+    return f"""## The far band term by term
+
+`scripts/far_band_terms.py` splits the band 0-4° below the horizon of compare-suite scenes
+({t["size"]}, {t["spp"]} rays a pixel, whitecaps as the scene has them) into its terms, each
+pipeline rendered with the air, then also the water body, then also the foam switched off
+({what}). Mean luminance, modern / reference:
+
+| scene | {" | ".join(names)} |
+|---|{"---|" * len(names)}
+{rows}
+"""
+
+
 def page(d: dict) -> str:
     spectra_rows = "\n".join(
         f"| {chl} | "
@@ -327,6 +356,7 @@ sea/sky reference |
 |---|---|---|---|---|---|---|
 {far_rows}
 
+{far_terms_section()}
 {crest_section(d)}
 {noise_section()}"""
 

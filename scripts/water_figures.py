@@ -235,7 +235,7 @@ def far_terms_section() -> str:
     rows = "\n".join(
         f"| {name} | "
         + " | ".join(
-            f"{m:.3f} / {r:.3f} = {m / r:.2f}" if abs(r) > 1e-3 else f"{m:.3f} / {r:.3f}"
+            f"{m:.3f} / {r:.3f} = {m / r:.2f}" if abs(r) > 5e-3 else f"{m:.3f} / {r:.3f}"
             for m, r in (r["band"][k] for k in names)
         )
         + " |"

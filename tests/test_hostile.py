@@ -448,12 +448,17 @@ def test_4_ctrl_c_in_render_is_exit_130_and_one_line(tmp_path):
             stderr=err,
             text=True,
         )
-    deadline = time.monotonic() + 20
-    while "will take about" not in err_file.read_text() and time.monotonic() < deadline:
-        assert proc.poll() is None, err_file.read_text()
-        time.sleep(0.05)
-    proc.send_signal(signal.SIGINT)
-    assert proc.wait(timeout=120) == 130
+    try:
+        deadline = time.monotonic() + 20
+        while "will take about" not in err_file.read_text() and time.monotonic() < deadline:
+            assert proc.poll() is None, err_file.read_text()
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=120) == 130
+    finally:  # a failed (or interrupted) test leaves no render of hours behind
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
     text = err_file.read_text()
     assert text.splitlines()[-1] == "seamirror render: interrupted; nothing was written", text
     assert "Traceback" not in text and text.count("\n") <= 2, text

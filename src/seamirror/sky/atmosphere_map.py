@@ -93,7 +93,7 @@ def _texel_coords(n: int, k: float, rows: int = SIZES.view_el):
     return d, up, r0, wr, az
 
 
-LOOKUP_TEXELS_PER_PASS = 16_384  # _lookup's texels per pass: its arrays stay in the cache
+LOOKUP_TEXELS_PER_PASS = 16_000  # _lookup's texels per pass: its arrays stay in the cache
 # the column weights of the last few (texels, light azimuth, columns): a sample's sea-level map
 # and its eye sky look the sun (and the moon) up at the same texels and azimuth
 LOOKUP_WEIGHTS_KEPT = 4

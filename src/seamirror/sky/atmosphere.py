@@ -629,9 +629,7 @@ class _ViewPoints:
 
 def _trim(kept: OrderedDict, most: int, most_bytes: int) -> None:
     """Drop the oldest entries past ``most`` or ``most_bytes`` (the newest always stays)."""
-    while len(kept) > 1 and (
-        len(kept) > most or sum(v.nbytes for v in kept.values()) > most_bytes
-    ):
+    while len(kept) > 1 and (len(kept) > most or sum(v.nbytes for v in kept.values()) > most_bytes):
         kept.popitem(last=False)
 
 

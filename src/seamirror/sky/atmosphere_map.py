@@ -143,7 +143,7 @@ def _lookup(table: np.ndarray, coords, light_az_deg: float) -> np.ndarray:
     pairs = np.zeros((3, planes.shape[1], 2))
     pairs[:, :, 0] = planes
     pairs[:, :-1, 1] = planes[:, 1:]
-    pairs = pairs.view(np.complex128)[..., 0]  # (3, R * C): a pair a 16-byte item
+    paired: np.ndarray = pairs.view(np.complex128)[..., 0]  # (3, R * C): a pair a 16-byte item
     m, block = len(base), LOOKUP_TEXELS_PER_PASS
     out = np.empty((3, m))
     top_pair, bottom_pair = np.empty(block, np.complex128), np.empty(block, np.complex128)
@@ -157,8 +157,8 @@ def _lookup(table: np.ndarray, coords, light_az_deg: float) -> np.ndarray:
         t, u, v, tp, bp = top[:n], right[:n], bottom[:n], top_pair[:n], bottom_pair[:n]
         for c in range(3):
             # top = t00 (1 - wc) + t01 wc; bottom likewise; top (1 - wr) + bottom wr
-            np.take(pairs[c], at, out=tp)
-            np.take(pairs[c], below, out=bp)
+            np.take(paired[c], at, out=tp)
+            np.take(paired[c], below, out=bp)
             tf, bf = tp.view(np.float64), bp.view(np.float64)
             np.multiply(tf[0::2], a0, out=t)
             np.multiply(tf[1::2], a1, out=u)

@@ -3,11 +3,19 @@ state is reset between tests (moderngl's own fixture does the same)."""
 
 from __future__ import annotations
 
+import signal
+
 import moderngl
 import pytest
 
 from globjects import GL_FACTORIES
 from seamirror.gl.context import get_context
+
+# a suite started in the background without job control (`cmd &` in a script, nohup) inherits
+# SIGINT ignored, and every command a test starts inherits it too, so the Ctrl-C tests would
+# see their signal ignored: give the run the default disposition a terminal's command has
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 @pytest.fixture(scope="session")
